@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(graphprox VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRAPHPROX_WERROR "Treat compiler warnings as errors" OFF)
+option(GRAPHPROX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(GRAPHPROX_BUILD_TESTS "Build the GoogleTest suites" ON)
+set(GRAPHPROX_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/mapf-benchmark"
+    CACHE PATH "MovingAI benchmark files used by tests and examples")
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(cmake/Warnings.cmake)
+
+find_package(Protobuf REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(proto)
+add_subdirectory(common)
+add_subdirectory(actor)
+add_subdirectory(learner)
+add_subdirectory(cli)
+
+if(GRAPHPROX_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

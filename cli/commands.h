@@ -1,0 +1,16 @@
+#pragma once
+// Subcommands of the `graphprox` command line. Each add_* registers its
+// options on the app and returns the action to run when it was chosen; the
+// action returns the process exit status.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace gp::cli {
+
+using Action = std::function<int()>;
+
+Action add_eval_command(CLI::App& app);
+Action add_bench_command(CLI::App& app);
+
+}  // namespace gp::cli

@@ -1,0 +1,40 @@
+// graphprox: the user's command line (eval, bench; train, monitor, plan,
+// render come with later parts).
+
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "cli/commands.h"
+#include "util/input_error.h"
+#include "util/logging.h"
+#include "util/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"GraphProx: graph reinforcement learning for warehouse robot fleets"};
+  app.set_version_flag("--version", std::string("graphprox ") + gp::kVersion);
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+  const gp::cli::Action eval = gp::cli::add_eval_command(app);
+  const gp::cli::Action bench = gp::cli::add_bench_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; any usage error is bad input (status 2).
+    const int code = app.exit(e);
+    return code == 0 ? 0 : gp::kExitBadInput;
+  }
+  try {
+    gp::setup_logging("graphprox", log_level);
+    if (app.got_subcommand("eval")) return eval();
+    if (app.got_subcommand("bench")) return bench();
+  } catch (const gp::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return gp::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return gp::kExitBadInput;
+}

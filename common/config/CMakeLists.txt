@@ -1,0 +1,3 @@
+graphprox_library(graphprox_config
+  SOURCES run_config.cc
+  DEPS graphprox_sim graphprox_warehouse graphprox_proto)

@@ -1,0 +1,303 @@
+#include "config/run_config.h"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <vector>
+
+#include "util/input_error.h"
+#include "warehouse/warehouse_generator.h"
+
+namespace gp {
+namespace {
+
+using google::protobuf::Descriptor;
+using google::protobuf::FieldDescriptor;
+using google::protobuf::TextFormat;
+
+std::string line_text(const std::string& text, int line /* 1-based */) {
+  std::istringstream in(text);
+  std::string l;
+  for (int i = 1; std::getline(in, l); ++i) {
+    if (i == line) return l;
+  }
+  return {};
+}
+
+// Collects the first syntax error with its location. Protobuf's messages do
+// not always name the field ("Expected integer, got: abc"), so the field
+// written on that line is added when there is one.
+class FirstErrorCollector : public google::protobuf::io::ErrorCollector {
+ public:
+  FirstErrorCollector(const std::string& text) : text_(text) {}
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    if (line_ > 0) return;
+    line_ = line + 1;
+    message_ = message + " (column " + std::to_string(column + 1) + ")";
+    static const std::regex kField(R"(^\s*([A-Za-z_][A-Za-z0-9_]*)\s*[:{])");
+    std::smatch m;
+    const std::string l = line_text(text_, line_);
+    if (std::regex_search(l, m, kField)) message_ = std::string(m[1]) + ": " + message_;
+  }
+  int line() const { return line_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  const std::string& text_;
+  int line_ = 0;
+  std::string message_;
+};
+
+// Finds where a field was written, by its dotted path ("sim.max_steps").
+class Locator {
+ public:
+  Locator(const TextFormat::ParseInfoTree& tree, std::string file)
+      : tree_(tree), file_(std::move(file)) {}
+
+  // 1-based line of the deepest part of `path` that was written; 0 if none.
+  int line(const std::string& path) const {
+    const Descriptor* d = proto::RunConfig::descriptor();
+    const TextFormat::ParseInfoTree* tree = &tree_;
+    int best = 0;
+    std::istringstream parts(path);
+    std::string part;
+    while (std::getline(parts, part, '.')) {
+      const FieldDescriptor* f = d ? d->FindFieldByName(part) : nullptr;
+      if (!f || !tree) break;
+      const int index = f->is_repeated() ? 0 : -1;
+      const auto loc = tree->GetLocation(f, index);
+      if (loc.line < 0) break;
+      best = loc.line + 1;
+      if (f->type() != FieldDescriptor::TYPE_MESSAGE) break;
+      tree = tree->GetTreeForNested(f, index);
+      d = f->message_type();
+    }
+    return best;
+  }
+
+  [[noreturn]] void fail(const std::string& path, const std::string& reason) const {
+    throw InputError(file_, line(path), path + ": " + reason);
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  const TextFormat::ParseInfoTree& tree_;
+  std::string file_;
+};
+
+std::string resolve_path(const std::string& config_path, const std::string& p) {
+  namespace fs = std::filesystem;
+  if (p.empty() || fs::path(p).is_absolute() || config_path.empty()) return p;
+  return (fs::path(config_path).parent_path() / p).lexically_normal().string();
+}
+
+void require_file(const Locator& loc, const std::string& field, const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    loc.fail(field, "no such file '" + path + "'");
+  }
+}
+
+int checked_uint(const Locator& loc, const std::string& field, uint64_t value, uint64_t lo,
+                 uint64_t hi) {
+  if (value < lo || value > hi) {
+    loc.fail(field, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
+                        std::to_string(value));
+  }
+  return static_cast<int>(value);
+}
+
+WarehouseSpec warehouse_spec(const proto::WarehouseGenerator& g, const Locator& loc) {
+  const std::string p = "map.warehouse.";
+  WarehouseSpec s;
+  if (g.width() == 0) loc.fail(p + "width", "required (8..4096)");
+  if (g.height() == 0) loc.fail(p + "height", "required (8..4096)");
+  s.width = checked_uint(loc, p + "width", g.width(), 8, 4096);
+  s.height = checked_uint(loc, p + "height", g.height(), 8, 4096);
+  if (g.has_aisle_width()) s.aisle_width = checked_uint(loc, p + "aisle_width", g.aisle_width(), 1, 64);
+  s.cross_aisle_width = s.aisle_width;
+  s.border_width = s.aisle_width;
+  if (g.has_cross_aisle_width()) {
+    s.cross_aisle_width = checked_uint(loc, p + "cross_aisle_width", g.cross_aisle_width(), 1, 64);
+  }
+  if (g.has_shelf_depth()) s.shelf_depth = checked_uint(loc, p + "shelf_depth", g.shelf_depth(), 1, 64);
+  if (g.has_shelf_length()) {
+    s.shelf_length = checked_uint(loc, p + "shelf_length", g.shelf_length(), 1, 1024);
+  }
+  if (g.has_border_width()) {
+    s.border_width = checked_uint(loc, p + "border_width", g.border_width(), 1, 64);
+  }
+  if (g.has_station_spacing()) {
+    s.station_spacing = checked_uint(loc, p + "station_spacing", g.station_spacing(), 1, 4096);
+  }
+  if (g.has_shelf_gap_prob()) {
+    if (!(g.shelf_gap_prob() >= 0.0 && g.shelf_gap_prob() < 1.0)) {
+      loc.fail(p + "shelf_gap_prob", "must be in [0, 1), got " + std::to_string(g.shelf_gap_prob()));
+    }
+    s.shelf_gap_prob = g.shelf_gap_prob();
+  }
+  if (g.has_pillars()) s.pillars = checked_uint(loc, p + "pillars", g.pillars(), 0, 1u << 20);
+  if (g.has_seed()) s.seed = g.seed();
+  return s;
+}
+
+float checked_weight(const Locator& loc, const std::string& field, double v) {
+  if (!std::isfinite(v) || std::abs(v) > 1e6) {
+    loc.fail(field, "must be a finite number of magnitude at most 1e6, got " + std::to_string(v));
+  }
+  return static_cast<float>(v);
+}
+
+void load_map(RunSetup& s, const Locator& loc) {
+  const proto::MapSource& m = s.config.map();
+  switch (m.source_case()) {
+    case proto::MapSource::kFile: {
+      const std::string path = resolve_path(s.config_path, m.file());
+      if (m.file().empty()) loc.fail("map.file", "empty path");
+      require_file(loc, "map.file", path);
+      s.map = std::make_shared<const GridMap>(read_movingai_map(path));
+      s.map_source = path;
+      break;
+    }
+    case proto::MapSource::kWarehouse: {
+      const WarehouseSpec spec = warehouse_spec(m.warehouse(), loc);
+      try {
+        s.map = std::make_shared<const GridMap>(generate_warehouse(spec));
+      } catch (const std::invalid_argument& e) {
+        loc.fail("map.warehouse", e.what());
+      }
+      s.map_source = spec.describe();
+      break;
+    }
+    case proto::MapSource::SOURCE_NOT_SET:
+      loc.fail("map", s.config.has_map() ? "give either 'file' or 'warehouse { ... }'"
+                                          : "required: map { file: \"x.map\" } or map { warehouse { ... } }");
+  }
+}
+
+void load_tasks(RunSetup& s, const Locator& loc) {
+  const proto::TaskSource& t = s.config.tasks();
+  if (t.source_case() != proto::TaskSource::kScenario) return;
+  const std::string path = resolve_path(s.config_path, t.scenario().file());
+  if (t.scenario().file().empty()) loc.fail("tasks.scenario.file", "required");
+  require_file(loc, "tasks.scenario.file", path);
+  Scenario scen = read_movingai_scen(path);
+  validate_scenario(scen, *s.map);
+  s.scenario = std::move(scen);
+}
+
+}  // namespace
+
+std::unique_ptr<TaskSource> RunSetup::make_tasks(uint64_t task_seed) const {
+  if (scenario) return std::make_unique<ScenarioTaskSource>(map, *scenario, robots, task_seed);
+  return std::make_unique<RandomTaskSource>(map, robots, task_seed);
+}
+
+int max_robots(const RunSetup& setup) {
+  if (setup.scenario) return static_cast<int>(setup.scenario->entries.size());
+  if (setup.map->largest_component() < 0) return 0;
+  const int free = static_cast<int>(setup.map->component_nodes(setup.map->largest_component()).size());
+  return free >= 2 ? free : 0;  // a lone robot still needs a goal apart from its start
+}
+
+void set_robots(RunSetup& setup, int robots, const std::string& origin, int line) {
+  const std::string file = origin;
+  if (robots < 1) throw InputError(file, line, "robots: must be at least 1, got " + std::to_string(robots));
+  const int most = max_robots(setup);
+  if (robots > most) {
+    const std::string what = setup.scenario
+                                 ? "the scenario " + setup.scenario->path + " has " +
+                                       std::to_string(most) + " rows"
+                                 : "the largest connected component of " + setup.map_source +
+                                       " has " + std::to_string(most) + " usable free cells";
+    throw InputError(file, line, "robots: " + std::to_string(robots) + " robots, but " + what);
+  }
+  setup.robots = robots;
+}
+
+RunSetup parse_run_config(const std::string& text, const std::string& path) {
+  RunSetup s;
+  s.config_path = path;
+  TextFormat::Parser parser;
+  FirstErrorCollector errors(text);
+  TextFormat::ParseInfoTree tree;
+  parser.RecordErrorsTo(&errors);
+  parser.WriteLocationsTo(&tree);
+  if (!parser.ParseFromString(text, &s.config)) {
+    throw InputError(path, errors.line(), errors.message().empty() ? "cannot parse" : errors.message());
+  }
+  const Locator loc(tree, path);
+  const proto::RunConfig& c = s.config;
+
+  if (!c.run_id().empty()) {
+    static const std::regex kId("[A-Za-z0-9_-]{1,64}");
+    if (!std::regex_match(c.run_id(), kId)) {
+      loc.fail("run_id", "use 1 to 64 of A-Z a-z 0-9 _ -, got '" + c.run_id() + "'");
+    }
+    s.run_id = c.run_id();
+  }
+  if (c.has_seed()) s.seed = c.seed();
+  load_map(s, loc);
+  load_tasks(s, loc);
+
+  if (c.has_sim()) {
+    const proto::SimulatorConfig& sim = c.sim();
+    if (sim.has_max_steps()) s.sim.max_steps = checked_uint(loc, "sim.max_steps", sim.max_steps(), 1, 1000000);
+    if (sim.has_lifelong_goals()) s.sim.lifelong_goals = sim.lifelong_goals();
+    const proto::RewardWeights& r = sim.reward();
+    if (r.has_step()) s.sim.reward.step = checked_weight(loc, "sim.reward.step", r.step());
+    if (r.has_goal()) s.sim.reward.goal = checked_weight(loc, "sim.reward.goal", r.goal());
+    if (r.has_collision()) {
+      s.sim.reward.collision = checked_weight(loc, "sim.reward.collision", r.collision());
+    }
+  }
+  if (c.has_eval()) {
+    if (c.eval().has_episodes()) {
+      s.eval_episodes = checked_uint(loc, "eval.episodes", c.eval().episodes(), 1, 1000000);
+    }
+    if (c.eval().has_seed()) s.eval_seed = c.eval().seed();
+  }
+  if (loc.line("robots") == 0 && c.robots() == 0) {
+    throw InputError(path, 0, "robots: required (the number of robots, at least 1)");
+  }
+  set_robots(s, static_cast<int>(std::min<uint32_t>(c.robots(), 1u << 30)), path, loc.line("robots"));
+  return s;
+}
+
+RunSetup load_run_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open config file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_run_config(text.str(), path);
+}
+
+RunSetup setup_from_files(const std::string& map_path, const std::string& scen_path, int robots) {
+  RunSetup s;
+  std::string map_file = map_path;
+  if (!scen_path.empty()) {
+    Scenario scen = read_movingai_scen(scen_path);
+    if (map_file.empty()) map_file = scenario_map_path(scen);
+    s.scenario = std::move(scen);
+  }
+  if (map_file.empty()) throw InputError("--map", 0, "give --map (and optionally --scen) or --config");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(map_file, ec)) {
+    throw InputError(map_file, 0, map_path.empty() ? "no such file (the map named by " + scen_path + ")"
+                                                   : "no such file (--map)");
+  }
+  s.map = std::make_shared<const GridMap>(read_movingai_map(map_file));
+  s.map_source = map_file;
+  if (s.scenario) validate_scenario(*s.scenario, *s.map);
+  set_robots(s, robots, "--agents", 0);
+  return s;
+}
+
+}  // namespace gp

@@ -1,0 +1,42 @@
+#pragma once
+// A Controller is anything that drives the robots of one episode: a learned
+// policy, a random walk, or a planner whose plan is replayed. Evaluation,
+// rendering and plan export all run methods through this one interface, so
+// planners and policies are measured by the same simulator code.
+//
+// Call order per episode: begin_episode() once, then act() once per step
+// until the simulator says the episode is over.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "sim/warehouse_sim.h"
+
+namespace gp {
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+
+  // Called after sim.reset(). Planners solve the whole instance here.
+  // `seed` is the episode's seed for any randomness of the method.
+  virtual void begin_episode(const WarehouseSim& sim, uint64_t seed) = 0;
+
+  // Writes one action per robot for the current step.
+  virtual void act(const WarehouseSim& sim, uint8_t* actions) = 0;
+
+  // True when the method gave up within its own compute limit (a planner
+  // timing out) for the current episode.
+  virtual bool timed_out() const { return false; }
+};
+
+// The controllers the command line knows, by method name ("random", ...).
+// Throws InputError("--method") for an unknown name.
+std::unique_ptr<Controller> make_controller(const std::string& method);
+
+// Method names make_controller accepts, comma separated, for --help.
+std::string known_methods();
+
+}  // namespace gp

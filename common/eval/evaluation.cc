@@ -1,0 +1,187 @@
+#include "eval/evaluation.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "util/json_writer.h"
+#include "util/rng.h"
+
+namespace gp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Seed of a method's own randomness in episode e; independent of the task's.
+uint64_t method_seed(uint64_t seed, uint64_t episode) {
+  return derive_seed(seed ^ 0x5bd1e995ULL, episode);
+}
+
+std::string pm(const MeanStd& v, int decimals) {
+  if (std::isnan(v.mean)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f ± %.*f", decimals, v.mean, decimals, v.std);
+  return buf;
+}
+
+void write_mean_std(JsonWriter& w, const std::string& key, const MeanStd& v) {
+  w.key(key).begin_object().key("mean").value(v.mean).key("std").value(v.std).end_object();
+}
+
+}  // namespace
+
+MethodSummary evaluate(const RunSetup& setup, Controller& controller, const EvalOptions& options) {
+  auto tasks = setup.make_tasks(options.seed);
+  WarehouseSim sim(setup.map, setup.sim, setup.robots, options.seed);
+  std::vector<uint8_t> actions(setup.robots);
+  Task task;
+  std::vector<EpisodeResult> results;
+  results.reserve(options.episodes);
+  for (int e = 0; e < options.episodes; ++e) {
+    tasks->make(static_cast<uint64_t>(e), task);
+    sim.reset(task, static_cast<uint64_t>(e));
+    EpisodeResult r;
+    const auto begin = Clock::now();
+    controller.begin_episode(sim, method_seed(options.seed, static_cast<uint64_t>(e)));
+    double solve = seconds_since(begin);
+    double acting = 0.0;
+    int steps = 0;
+    while (!sim.over()) {
+      const auto t0 = Clock::now();
+      controller.act(sim, actions.data());
+      acting += seconds_since(t0);
+      sim.step(actions.data());
+      ++steps;
+    }
+    r.metrics = sim.metrics();
+    r.solve_s = solve + acting;
+    r.decision_ms = steps ? 1000.0 * acting / steps : 0.0;
+    r.timed_out = controller.timed_out();
+    results.push_back(r);
+  }
+  return summarise(controller.name(), std::move(results));
+}
+
+MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> episodes) {
+  MethodSummary s;
+  s.method = method;
+  s.episodes = static_cast<int>(episodes.size());
+  std::vector<double> success, all, makespan, soc, coll, path, dec, solve;
+  for (const EpisodeResult& r : episodes) {
+    const EpisodeMetrics& m = r.metrics;
+    success.push_back(m.success_rate());
+    all.push_back(m.all_arrived() ? 100.0 : 0.0);
+    makespan.push_back(m.makespan);
+    soc.push_back(static_cast<double>(m.sum_of_costs));
+    coll.push_back(static_cast<double>(m.collisions()));
+    if (m.arrived > 0) path.push_back(m.avg_path_length());
+    dec.push_back(r.decision_ms);
+    solve.push_back(r.solve_s);
+    s.timeouts += r.timed_out ? 1 : 0;
+  }
+  s.success_rate = mean_std(success);
+  s.all_success_rate = mean_std(all);
+  s.makespan = mean_std(makespan);
+  s.sum_of_costs = mean_std(soc);
+  s.collisions = mean_std(coll);
+  s.avg_path_length = path.empty() ? MeanStd{std::nan(""), std::nan("")} : mean_std(path);
+  s.decision_ms = mean_std(dec);
+  s.solve_s = mean_std(solve);
+  s.per_episode = std::move(episodes);
+  return s;
+}
+
+std::string format_table(const std::vector<MethodSummary>& summaries) {
+  struct Column {
+    const char* title;
+    std::string (*cell)(const MethodSummary&);
+  };
+  static const Column kColumns[] = {
+      {"method", [](const MethodSummary& s) { return s.method; }},
+      {"success %", [](const MethodSummary& s) { return pm(s.success_rate, 1); }},
+      {"all-success %", [](const MethodSummary& s) { return pm(s.all_success_rate, 1); }},
+      {"makespan", [](const MethodSummary& s) { return pm(s.makespan, 1); }},
+      {"sum of costs", [](const MethodSummary& s) { return pm(s.sum_of_costs, 0); }},
+      {"collisions", [](const MethodSummary& s) { return pm(s.collisions, 1); }},
+      {"avg path", [](const MethodSummary& s) { return pm(s.avg_path_length, 1); }},
+      {"decision ms", [](const MethodSummary& s) { return pm(s.decision_ms, 3); }},
+      {"solve s", [](const MethodSummary& s) { return pm(s.solve_s, 3); }},
+      {"timeouts", [](const MethodSummary& s) { return std::to_string(s.timeouts) + "/" +
+                                                       std::to_string(s.episodes); }},
+  };
+  std::vector<std::vector<std::string>> rows;
+  std::vector<size_t> width;
+  // Width in characters, counting the two-byte '±' once.
+  const auto display_width = [](const std::string& c) {
+    size_t w = 0;
+    for (unsigned char ch : c) w += (ch & 0xC0) != 0x80;
+    return w;
+  };
+  rows.emplace_back();
+  for (const Column& col : kColumns) rows.back().push_back(col.title);
+  for (const MethodSummary& s : summaries) {
+    rows.emplace_back();
+    for (const Column& col : kColumns) rows.back().push_back(col.cell(s));
+  }
+  width.assign(rows.front().size(), 0);
+  for (const auto& row : rows) {
+    for (size_t i = 0; i < row.size(); ++i) width[i] = std::max(width[i], display_width(row[i]));
+  }
+  std::string out;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    out += "|";
+    for (size_t i = 0; i < rows[r].size(); ++i) {
+      out += " " + rows[r][i] + std::string(width[i] - display_width(rows[r][i]), ' ') + " |";
+    }
+    out += "\n";
+    if (r == 0) {
+      out += "|";
+      for (size_t w : width) out += std::string(w + 2, '-') + "|";
+      out += "\n";
+    }
+  }
+  return out;
+}
+
+std::string eval_json(const RunSetup& setup, const EvalOptions& options,
+                      const std::vector<MethodSummary>& summaries) {
+  JsonWriter w;
+  w.begin_object();
+  w.key("tasks").begin_object();
+  w.key("map").value(setup.map_source);
+  w.key("map_size").begin_array().value(setup.map->width()).value(setup.map->height()).end_array();
+  w.key("free_cells").value(setup.map->num_nodes());
+  w.key("source").value(setup.scenario ? "scenario" : "random");
+  if (setup.scenario) w.key("scenario").value(setup.scenario->path);
+  if (!setup.config_path.empty()) w.key("config").value(setup.config_path);
+  w.key("robots").value(setup.robots);
+  w.key("episodes").value(options.episodes);
+  w.key("seed").value(static_cast<unsigned long long>(options.seed));
+  w.key("max_steps").value(setup.sim.max_steps);
+  w.key("lifelong_goals").value(setup.sim.lifelong_goals);
+  w.end_object();
+  w.key("methods").begin_object();
+  for (const MethodSummary& s : summaries) {
+    w.key(s.method).begin_object();
+    w.key("episodes").value(s.episodes);
+    write_mean_std(w, "success_rate", s.success_rate);
+    write_mean_std(w, "all_success_rate", s.all_success_rate);
+    write_mean_std(w, "makespan", s.makespan);
+    write_mean_std(w, "sum_of_costs", s.sum_of_costs);
+    write_mean_std(w, "collisions", s.collisions);
+    write_mean_std(w, "avg_path_length", s.avg_path_length);
+    write_mean_std(w, "decision_ms", s.decision_ms);
+    write_mean_std(w, "solve_s", s.solve_s);
+    w.key("timeouts").value(s.timeouts);
+    w.end_object();
+  }
+  w.end_object();
+  w.end_object();
+  return w.str() + "\n";
+}
+
+}  // namespace gp

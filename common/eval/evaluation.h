@@ -1,0 +1,56 @@
+#pragma once
+// Runs methods on the same seeded tasks and summarises them: the paper's
+// Table 1 columns (mean and standard deviation over episodes) plus
+// all-success rate, sum of costs, decision and solve time and timeouts.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "config/run_config.h"
+#include "eval/controller.h"
+#include "sim/episode_metrics.h"
+#include "util/stats.h"
+
+namespace gp {
+
+struct EpisodeResult {
+  EpisodeMetrics metrics;
+  double decision_ms = 0.0;  // mean wall time of one act() call
+  double solve_s = 0.0;      // begin_episode() plus every act() of the episode
+  bool timed_out = false;
+};
+
+struct MethodSummary {
+  std::string method;
+  int episodes = 0;
+  MeanStd success_rate;      // percent of robots on goal at the end
+  MeanStd all_success_rate;  // percent of episodes where every robot arrived
+  MeanStd makespan;
+  MeanStd sum_of_costs;
+  MeanStd collisions;
+  MeanStd avg_path_length;   // over episodes where at least one robot arrived
+  MeanStd decision_ms;
+  MeanStd solve_s;
+  int timeouts = 0;
+  std::vector<EpisodeResult> per_episode;
+};
+
+struct EvalOptions {
+  int episodes = 100;
+  uint64_t seed = 1;  // seeds the tasks and each method's own randomness
+};
+
+// Episode e of every method runs task e of setup.make_tasks(seed).
+MethodSummary evaluate(const RunSetup& setup, Controller& controller, const EvalOptions& options);
+
+MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> episodes);
+
+// The table printed by `graphprox eval`.
+std::string format_table(const std::vector<MethodSummary>& summaries);
+
+// DESIGN.md's eval JSON: {"tasks": {...}, "methods": {"<name>": {...}}}.
+std::string eval_json(const RunSetup& setup, const EvalOptions& options,
+                      const std::vector<MethodSummary>& summaries);
+
+}  // namespace gp

@@ -1,0 +1,222 @@
+#include "sim/warehouse_sim.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace gp {
+
+WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config, int num_robots,
+                           uint64_t seed)
+    : map_(std::move(map)), config_(config), n_(num_robots), rng_(seed) {
+  if (n_ < 1) throw std::invalid_argument("WarehouseSim: need at least 1 robot");
+  if (n_ > map_->num_nodes()) throw std::invalid_argument("WarehouseSim: more robots than free cells");
+  if (config_.max_steps < 1) throw std::invalid_argument("WarehouseSim: max_steps must be >= 1");
+  for (auto* v : {&pos_, &goal_, &target_, &arrival_step_, &moves_}) v->assign(n_, 0);
+  done_.assign(n_, 0);
+  stays_.assign(n_, 0);
+  reward_.assign(n_, 0.0f);
+  worklist_.assign(n_, 0);
+  occ_.assign(map_->num_nodes(), -1);
+  intended_.assign(map_->num_nodes(), 0);
+  claimant_.assign(map_->num_nodes(), -1);
+  is_goal_.assign(map_->num_nodes(), 0);
+}
+
+void WarehouseSim::reset(const Task& task, uint64_t episode) {
+  if (task.num_robots() != n_ || static_cast<int>(task.goals.size()) != n_) {
+    throw std::invalid_argument("WarehouseSim::reset: task has " + std::to_string(task.num_robots()) +
+                                " robots, simulator " + std::to_string(n_));
+  }
+  std::fill(occ_.begin(), occ_.end(), -1);
+  std::fill(is_goal_.begin(), is_goal_.end(), 0);
+  for (int i = 0; i < n_; ++i) {
+    const int s = task.starts[i], g = task.goals[i];
+    if (s < 0 || s >= map_->num_nodes() || g < 0 || g >= map_->num_nodes()) {
+      throw std::invalid_argument("WarehouseSim::reset: robot " + std::to_string(i) +
+                                  " has a node off the map");
+    }
+    if (occ_[s] >= 0) {
+      throw std::invalid_argument("WarehouseSim::reset: robots " + std::to_string(occ_[s]) + " and " +
+                                  std::to_string(i) + " share a start");
+    }
+    if (is_goal_[g]) {
+      throw std::invalid_argument("WarehouseSim::reset: robot " + std::to_string(i) +
+                                  " shares its goal with another robot");
+    }
+    occ_[s] = i;
+    is_goal_[g] = 1;
+    pos_[i] = s;
+    goal_[i] = g;
+  }
+  t_ = 0;
+  over_ = false;
+  last_collisions_ = 0;
+  metrics_ = EpisodeMetrics{};
+  metrics_.episode = episode;
+  metrics_.robots = n_;
+  metrics_.max_steps = config_.max_steps;
+  remaining_ = n_;
+  std::fill(done_.begin(), done_.end(), 0);
+  std::fill(moves_.begin(), moves_.end(), 0);
+  std::fill(arrival_step_.begin(), arrival_step_.end(), 0);
+  for (int i = 0; i < n_; ++i) {
+    if (pos_[i] == goal_[i]) finish_arrival(i);
+  }
+  if (remaining_ == 0 && !config_.lifelong_goals) {
+    over_ = true;
+    finalise_metrics();
+  }
+}
+
+int WarehouseSim::draw_free_goal(int robot) {
+  const auto& nodes = map_->component_nodes(map_->component_of(pos_[robot]));
+  const uint32_t size = static_cast<uint32_t>(nodes.size());
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    const int v = nodes[rng_.below(size)];
+    if (v != pos_[robot] && !is_goal_[v]) return v;
+  }
+  const uint32_t offset = rng_.below(size);
+  for (uint32_t k = 0; k < size; ++k) {
+    const int v = nodes[(offset + k) % size];
+    if (v != pos_[robot] && !is_goal_[v]) return v;
+  }
+  return pos_[robot];  // every other node of the component is someone's goal
+}
+
+void WarehouseSim::finish_arrival(int robot) {
+  arrival_step_[robot] = t_;
+  if (config_.lifelong_goals) {
+    ++metrics_.goals_reached;
+    is_goal_[goal_[robot]] = 0;
+    goal_[robot] = draw_free_goal(robot);
+    is_goal_[goal_[robot]] = 1;
+  } else {
+    done_[robot] = 1;
+    --remaining_;
+  }
+}
+
+void WarehouseSim::step(const uint8_t* actions) {
+  if (over_) throw std::logic_error("WarehouseSim::step: the episode is over; call reset()");
+  const int32_t* next = map_->next_table();
+  int illegal = 0;
+  // Intended targets.
+  for (int i = 0; i < n_; ++i) {
+    const uint8_t a = done_[i] ? uint8_t{kWait} : actions[i];
+    if (a >= kNumActions) {
+      throw std::out_of_range("WarehouseSim::step: robot " + std::to_string(i) + " action " +
+                              std::to_string(a) + " is not in 0..4");
+    }
+    int target = next[pos_[i] * kNumActions + a];
+    if (target < 0) {
+      ++illegal;
+      target = pos_[i];
+    }
+    target_[i] = target;
+    ++intended_[target];
+    claimant_[target] = i;
+    reward_[i] = 0.0f;
+  }
+  // Conflicts among intentions.
+  int vertex = 0, edge = 0;
+  for (int i = 0; i < n_; ++i) {
+    const int target = target_[i];
+    const bool moving = target != pos_[i];
+    bool blocked = false;
+    if (intended_[target] > 1) {
+      vertex += claimant_[target] == i ? 0 : 1;  // (robots on the node) - 1 per node
+      blocked = moving;
+    }
+    if (moving) {
+      const int j = occ_[target];
+      if (j >= 0 && target_[j] == pos_[i]) {
+        blocked = true;
+        if (i < j) ++edge;
+      }
+    }
+    if (blocked) reward_[i] += config_.reward.collision;
+    stays_[i] = !moving || blocked;
+  }
+  // Cascade: whoever targets the node of a robot that stays, stays too.
+  int top = 0;
+  for (int i = 0; i < n_; ++i) {
+    if (stays_[i]) worklist_[top++] = i;
+  }
+  while (top > 0) {
+    const int j = worklist_[--top];
+    const int v = pos_[j];
+    if (intended_[v] == 1) {
+      const int k = claimant_[v];
+      if (!stays_[k]) {
+        stays_[k] = 1;
+        worklist_[top++] = k;
+      }
+    }
+  }
+  // Move.
+  for (int i = 0; i < n_; ++i) {
+    intended_[target_[i]] = 0;
+    if (!stays_[i]) occ_[pos_[i]] = -1;
+  }
+  ++t_;
+  for (int i = 0; i < n_; ++i) {
+    if (!stays_[i]) {
+      pos_[i] = target_[i];
+      occ_[pos_[i]] = i;
+      ++moves_[i];
+    }
+  }
+  // Arrivals and rewards.
+  for (int i = 0; i < n_; ++i) {
+    if (done_[i]) continue;
+    if (pos_[i] == goal_[i]) {
+      reward_[i] += config_.reward.goal;
+      finish_arrival(i);
+    } else {
+      reward_[i] += config_.reward.step;
+    }
+  }
+  last_collisions_ = vertex + edge;
+  metrics_.vertex_collisions += vertex;
+  metrics_.edge_collisions += edge;
+  metrics_.illegal_actions += illegal;
+  metrics_.steps = t_;
+  if ((remaining_ == 0 && !config_.lifelong_goals) || t_ >= config_.max_steps) {
+    over_ = true;
+    finalise_metrics();
+  }
+}
+
+void WarehouseSim::action_mask(uint8_t* out) const {
+  const int32_t* next = map_->next_table();
+  for (int i = 0; i < n_; ++i) {
+    const int32_t* row = next + pos_[i] * kNumActions;
+    uint8_t* m = out + i * kNumActions;
+    m[kWait] = 1;
+    for (int a = 1; a < kNumActions; ++a) m[a] = !done_[i] && row[a] >= 0;
+  }
+}
+
+void WarehouseSim::finalise_metrics() {
+  EpisodeMetrics& m = metrics_;
+  m.steps = t_;
+  m.arrived = 0;
+  m.makespan = 0;
+  m.sum_of_costs = 0;
+  m.moves_of_arrived = 0;
+  for (int i = 0; i < n_; ++i) {
+    const bool arrived = config_.lifelong_goals ? pos_[i] == goal_[i] : done_[i] != 0;
+    if (arrived) {
+      ++m.arrived;
+      m.makespan = std::max(m.makespan, arrival_step_[i]);
+      m.sum_of_costs += arrival_step_[i];
+      m.moves_of_arrived += moves_[i];
+    } else {
+      m.sum_of_costs += config_.max_steps;
+    }
+  }
+  if (m.arrived < n_) m.makespan = config_.max_steps;
+}
+
+}  // namespace gp

@@ -1,0 +1,101 @@
+#pragma once
+// One warehouse episode at a time: the rules every policy and planner is
+// judged by.
+//
+// Rules, applied by step() to the joint intended moves of all robots:
+//  * An action that leaves the map or enters an obstacle is illegal; it is
+//    executed as wait and counted (action_mask() forbids it).
+//  * A robot on its goal is done and stays there (unless lifelong goals are on,
+//    in which case it gets a new goal and goes on).
+//  * Vertex conflict: two or more robots intend to end the step on the same
+//    node (a waiting robot intends to end on its own node). None of the movers
+//    among them moves. Counted as (robots intending that node) - 1.
+//  * Edge conflict: two robots intend to swap nodes. Neither moves. Counted
+//    once per pair.
+//  * Cascade: a robot whose target is held by a robot that stays also stays,
+//    repeated until stable. A cascade is a consequence, not an attempt, so it
+//    is not counted again. Rotations of three or more robots move.
+// After a step no two robots share a node and no two swapped.
+//
+// The object allocates only in its constructor and reset(); step() does not.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "sim/episode_metrics.h"
+#include "sim/sim_config.h"
+#include "util/rng.h"
+#include "warehouse/grid_map.h"
+#include "warehouse/tasks.h"
+
+namespace gp {
+
+class WarehouseSim {
+ public:
+  // `seed` drives the lifelong goal draws; classic episodes are deterministic
+  // given the task and the actions.
+  WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config, int num_robots, uint64_t seed);
+
+  // Starts an episode. Throws std::invalid_argument if the task has the wrong
+  // number of robots, a node off the map, or shared starts or goals.
+  void reset(const Task& task, uint64_t episode = 0);
+
+  // One step; `actions` has one value per robot. Throws std::logic_error when
+  // the episode is over and std::out_of_range for an action outside 0..4.
+  void step(const uint8_t* actions);
+
+  // Writes num_robots * kNumActions flags: 1 where the action is legal.
+  // Wait is always legal; a done robot may only wait.
+  void action_mask(uint8_t* out) const;
+
+  bool over() const { return over_; }
+  int t() const { return t_; }
+  int num_robots() const { return n_; }
+  const GridMap& map() const { return *map_; }
+  const std::shared_ptr<const GridMap>& map_ptr() const { return map_; }
+  const SimConfig& config() const { return config_; }
+
+  const int32_t* positions() const { return pos_.data(); }
+  const int32_t* goals() const { return goal_.data(); }
+  // 1 for robots on their goal that are done (classic mode).
+  const uint8_t* done() const { return done_.data(); }
+  // Rewards of the last step, one per robot (reset() keeps them, so a
+  // batch that resets finished episodes can still read them).
+  const float* rewards() const { return reward_.data(); }
+  // Robot index on `node`, or -1.
+  int robot_at(int node) const { return occ_[node]; }
+  // Collisions prevented in the last step.
+  int last_step_collisions() const { return last_collisions_; }
+
+  // Metrics so far; final once over().
+  const EpisodeMetrics& metrics() const { return metrics_; }
+
+ private:
+  void finish_arrival(int robot);
+  int draw_free_goal(int robot);
+  void finalise_metrics();
+
+  std::shared_ptr<const GridMap> map_;
+  SimConfig config_;
+  int n_;
+  Rng rng_;
+  int t_ = 0;
+  bool over_ = true;
+  int remaining_ = 0;  // robots not yet done (classic mode)
+  int last_collisions_ = 0;
+  EpisodeMetrics metrics_;
+
+  // Per robot.
+  std::vector<int32_t> pos_, goal_, target_, arrival_step_, moves_;
+  std::vector<uint8_t> done_, stays_;
+  std::vector<float> reward_;
+  std::vector<int32_t> worklist_;
+  // Per node.
+  std::vector<int32_t> occ_;       // robot on the node, -1 if none
+  std::vector<int32_t> intended_;  // robots intending to end the step on the node
+  std::vector<int32_t> claimant_;  // one of those robots (the unique one when intended_ == 1)
+  std::vector<uint8_t> is_goal_;   // lifelong: node is some robot's current goal
+};
+
+}  // namespace gp
