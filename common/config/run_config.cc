@@ -121,13 +121,15 @@ WarehouseSpec warehouse_spec(const proto::WarehouseGenerator& g, const Locator& 
   if (g.height() == 0) loc.fail(p + "height", "required (8..4096)");
   s.width = checked_uint(loc, p + "width", g.width(), 8, 4096);
   s.height = checked_uint(loc, p + "height", g.height(), 8, 4096);
-  if (g.has_aisle_width()) s.aisle_width = checked_uint(loc, p + "aisle_width", g.aisle_width(), 1, 64);
+  if (g.has_aisle_width())
+    s.aisle_width = checked_uint(loc, p + "aisle_width", g.aisle_width(), 1, 64);
   s.cross_aisle_width = s.aisle_width;
   s.border_width = s.aisle_width;
   if (g.has_cross_aisle_width()) {
     s.cross_aisle_width = checked_uint(loc, p + "cross_aisle_width", g.cross_aisle_width(), 1, 64);
   }
-  if (g.has_shelf_depth()) s.shelf_depth = checked_uint(loc, p + "shelf_depth", g.shelf_depth(), 1, 64);
+  if (g.has_shelf_depth())
+    s.shelf_depth = checked_uint(loc, p + "shelf_depth", g.shelf_depth(), 1, 64);
   if (g.has_shelf_length()) {
     s.shelf_length = checked_uint(loc, p + "shelf_length", g.shelf_length(), 1, 1024);
   }
@@ -139,7 +141,8 @@ WarehouseSpec warehouse_spec(const proto::WarehouseGenerator& g, const Locator& 
   }
   if (g.has_shelf_gap_prob()) {
     if (!(g.shelf_gap_prob() >= 0.0 && g.shelf_gap_prob() < 1.0)) {
-      loc.fail(p + "shelf_gap_prob", "must be in [0, 1), got " + std::to_string(g.shelf_gap_prob()));
+      loc.fail(p + "shelf_gap_prob",
+               "must be in [0, 1), got " + std::to_string(g.shelf_gap_prob()));
     }
     s.shelf_gap_prob = g.shelf_gap_prob();
   }
@@ -177,8 +180,9 @@ void load_map(RunSetup& s, const Locator& loc) {
       break;
     }
     case proto::MapSource::SOURCE_NOT_SET:
-      loc.fail("map", s.config.has_map() ? "give either 'file' or 'warehouse { ... }'"
-                                          : "required: map { file: \"x.map\" } or map { warehouse { ... } }");
+      loc.fail("map", s.config.has_map()
+                          ? "give either 'file' or 'warehouse { ... }'"
+                          : "required: map { file: \"x.map\" } or map { warehouse { ... } }");
   }
 }
 
@@ -203,20 +207,22 @@ std::unique_ptr<TaskSource> RunSetup::make_tasks(uint64_t task_seed) const {
 int max_robots(const RunSetup& setup) {
   if (setup.scenario) return static_cast<int>(setup.scenario->entries.size());
   if (setup.map->largest_component() < 0) return 0;
-  const int free = static_cast<int>(setup.map->component_nodes(setup.map->largest_component()).size());
+  const int free =
+      static_cast<int>(setup.map->component_nodes(setup.map->largest_component()).size());
   return free >= 2 ? free : 0;  // a lone robot still needs a goal apart from its start
 }
 
 void set_robots(RunSetup& setup, int robots, const std::string& origin, int line) {
   const std::string file = origin;
-  if (robots < 1) throw InputError(file, line, "robots: must be at least 1, got " + std::to_string(robots));
+  if (robots < 1)
+    throw InputError(file, line, "robots: must be at least 1, got " + std::to_string(robots));
   const int most = max_robots(setup);
   if (robots > most) {
-    const std::string what = setup.scenario
-                                 ? "the scenario " + setup.scenario->path + " has " +
-                                       std::to_string(most) + " rows"
-                                 : "the largest connected component of " + setup.map_source +
-                                       " has " + std::to_string(most) + " usable free cells";
+    const std::string what =
+        setup.scenario
+            ? "the scenario " + setup.scenario->path + " has " + std::to_string(most) + " rows"
+            : "the largest connected component of " + setup.map_source + " has " +
+                  std::to_string(most) + " usable free cells";
     throw InputError(file, line, "robots: " + std::to_string(robots) + " robots, but " + what);
   }
   setup.robots = robots;
@@ -231,7 +237,8 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
   parser.RecordErrorsTo(&errors);
   parser.WriteLocationsTo(&tree);
   if (!parser.ParseFromString(text, &s.config)) {
-    throw InputError(path, errors.line(), errors.message().empty() ? "cannot parse" : errors.message());
+    throw InputError(path, errors.line(),
+                     errors.message().empty() ? "cannot parse" : errors.message());
   }
   const Locator loc(tree, path);
   const proto::RunConfig& c = s.config;
@@ -249,7 +256,8 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
 
   if (c.has_sim()) {
     const proto::SimulatorConfig& sim = c.sim();
-    if (sim.has_max_steps()) s.sim.max_steps = checked_uint(loc, "sim.max_steps", sim.max_steps(), 1, 1000000);
+    if (sim.has_max_steps())
+      s.sim.max_steps = checked_uint(loc, "sim.max_steps", sim.max_steps(), 1, 1000000);
     if (sim.has_lifelong_goals()) s.sim.lifelong_goals = sim.lifelong_goals();
     const proto::RewardWeights& r = sim.reward();
     if (r.has_step()) s.sim.reward.step = checked_weight(loc, "sim.reward.step", r.step());
@@ -267,7 +275,8 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
   if (loc.line("robots") == 0 && c.robots() == 0) {
     throw InputError(path, 0, "robots: required (the number of robots, at least 1)");
   }
-  set_robots(s, static_cast<int>(std::min<uint32_t>(c.robots(), 1u << 30)), path, loc.line("robots"));
+  set_robots(s, static_cast<int>(std::min<uint32_t>(c.robots(), 1u << 30)), path,
+             loc.line("robots"));
   return s;
 }
 
@@ -287,11 +296,13 @@ RunSetup setup_from_files(const std::string& map_path, const std::string& scen_p
     if (map_file.empty()) map_file = scenario_map_path(scen);
     s.scenario = std::move(scen);
   }
-  if (map_file.empty()) throw InputError("--map", 0, "give --map (and optionally --scen) or --config");
+  if (map_file.empty())
+    throw InputError("--map", 0, "give --map (and optionally --scen) or --config");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(map_file, ec)) {
-    throw InputError(map_file, 0, map_path.empty() ? "no such file (the map named by " + scen_path + ")"
-                                                   : "no such file (--map)");
+    throw InputError(map_file, 0,
+                     map_path.empty() ? "no such file (the map named by " + scen_path + ")"
+                                      : "no such file (--map)");
   }
   s.map = std::make_shared<const GridMap>(read_movingai_map(map_file));
   s.map_source = map_file;

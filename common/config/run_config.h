@@ -28,8 +28,8 @@ struct RunSetup {
   proto::RunConfig config;  // as written (defaults are not filled in)
   std::string run_id = "graphprox";
   std::shared_ptr<const GridMap> map;
-  std::string map_source;             // the .map path or the generator settings
-  std::optional<Scenario> scenario;   // set when tasks come from a .scen
+  std::string map_source;            // the .map path or the generator settings
+  std::optional<Scenario> scenario;  // set when tasks come from a .scen
   int robots = 0;
   SimConfig sim;
   int eval_episodes = 100;

@@ -9,7 +9,8 @@ std::string known_methods() { return "random"; }
 
 std::unique_ptr<Controller> make_controller(const std::string& method) {
   if (method == "random") return std::make_unique<RandomController>();
-  throw InputError("--method", 0, "unknown method '" + method + "' (known: " + known_methods() + ")");
+  throw InputError("--method", 0,
+                   "unknown method '" + method + "' (known: " + known_methods() + ")");
 }
 
 }  // namespace gp

@@ -110,8 +110,10 @@ std::string format_table(const std::vector<MethodSummary>& summaries) {
       {"avg path", [](const MethodSummary& s) { return pm(s.avg_path_length, 1); }},
       {"decision ms", [](const MethodSummary& s) { return pm(s.decision_ms, 3); }},
       {"solve s", [](const MethodSummary& s) { return pm(s.solve_s, 3); }},
-      {"timeouts", [](const MethodSummary& s) { return std::to_string(s.timeouts) + "/" +
-                                                       std::to_string(s.episodes); }},
+      {"timeouts",
+       [](const MethodSummary& s) {
+         return std::to_string(s.timeouts) + "/" + std::to_string(s.episodes);
+       }},
   };
   std::vector<std::vector<std::string>> rows;
   std::vector<size_t> width;

@@ -29,7 +29,7 @@ struct MethodSummary {
   MeanStd makespan;
   MeanStd sum_of_costs;
   MeanStd collisions;
-  MeanStd avg_path_length;   // over episodes where at least one robot arrived
+  MeanStd avg_path_length;  // over episodes where at least one robot arrived
   MeanStd decision_ms;
   MeanStd solve_s;
   int timeouts = 0;

@@ -4,7 +4,9 @@
 
 namespace gp {
 
-void RandomController::begin_episode(const WarehouseSim& /*sim*/, uint64_t seed) { rng_.reseed(seed); }
+void RandomController::begin_episode(const WarehouseSim& /*sim*/, uint64_t seed) {
+  rng_.reseed(seed);
+}
 
 void RandomController::act(const WarehouseSim& sim, uint8_t* actions) {
   random_walk_actions(sim, rng_, actions);

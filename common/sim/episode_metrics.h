@@ -10,9 +10,9 @@ namespace gp {
 struct EpisodeMetrics {
   uint64_t episode = 0;  // the task index this episode ran
   int robots = 0;
-  int steps = 0;        // steps taken before the episode ended
-  int max_steps = 0;    // the time limit it ran under
-  int arrived = 0;      // robots on their goal at the end
+  int steps = 0;      // steps taken before the episode ended
+  int max_steps = 0;  // the time limit it ran under
+  int arrived = 0;    // robots on their goal at the end
   // Step at which the last robot arrived; max_steps if some never did.
   int makespan = 0;
   // Sum over robots of the arrival step (max_steps for those that never

@@ -10,7 +10,8 @@ WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config,
                            uint64_t seed)
     : map_(std::move(map)), config_(config), n_(num_robots), rng_(seed) {
   if (n_ < 1) throw std::invalid_argument("WarehouseSim: need at least 1 robot");
-  if (n_ > map_->num_nodes()) throw std::invalid_argument("WarehouseSim: more robots than free cells");
+  if (n_ > map_->num_nodes())
+    throw std::invalid_argument("WarehouseSim: more robots than free cells");
   if (config_.max_steps < 1) throw std::invalid_argument("WarehouseSim: max_steps must be >= 1");
   for (auto* v : {&pos_, &goal_, &target_, &arrival_step_, &moves_}) v->assign(n_, 0);
   done_.assign(n_, 0);
@@ -25,8 +26,9 @@ WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config,
 
 void WarehouseSim::reset(const Task& task, uint64_t episode) {
   if (task.num_robots() != n_ || static_cast<int>(task.goals.size()) != n_) {
-    throw std::invalid_argument("WarehouseSim::reset: task has " + std::to_string(task.num_robots()) +
-                                " robots, simulator " + std::to_string(n_));
+    throw std::invalid_argument("WarehouseSim::reset: task has " +
+                                std::to_string(task.num_robots()) + " robots, simulator " +
+                                std::to_string(n_));
   }
   std::fill(occ_.begin(), occ_.end(), -1);
   std::fill(is_goal_.begin(), is_goal_.end(), 0);
@@ -37,8 +39,8 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
                                   " has a node off the map");
     }
     if (occ_[s] >= 0) {
-      throw std::invalid_argument("WarehouseSim::reset: robots " + std::to_string(occ_[s]) + " and " +
-                                  std::to_string(i) + " share a start");
+      throw std::invalid_argument("WarehouseSim::reset: robots " + std::to_string(occ_[s]) +
+                                  " and " + std::to_string(i) + " share a start");
     }
     if (is_goal_[g]) {
       throw std::invalid_argument("WarehouseSim::reset: robot " + std::to_string(i) +
@@ -105,6 +107,7 @@ void WarehouseSim::step(const uint8_t* actions) {
   for (int i = 0; i < n_; ++i) {
     const uint8_t a = done_[i] ? uint8_t{kWait} : actions[i];
     if (a >= kNumActions) {
+      for (int k = 0; k < i; ++k) intended_[target_[k]] = 0;  // leave the state as it was
       throw std::out_of_range("WarehouseSim::step: robot " + std::to_string(i) + " action " +
                               std::to_string(a) + " is not in 0..4");
     }

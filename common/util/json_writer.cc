@@ -11,11 +11,21 @@ std::string json_escape(const std::string& s) {
   out.reserve(s.size() + 2);
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];
@@ -77,7 +87,8 @@ JsonWriter& JsonWriter::end_array() {
 }
 
 JsonWriter& JsonWriter::key(const std::string& k) {
-  if (stack_.empty() || !stack_.back().is_object) throw std::logic_error("JsonWriter: key outside object");
+  if (stack_.empty() || !stack_.back().is_object)
+    throw std::logic_error("JsonWriter: key outside object");
   if (stack_.back().count++ > 0) out_ += ',';
   newline();
   out_ += '"' + json_escape(k) + "\":";
@@ -105,6 +116,12 @@ JsonWriter& JsonWriter::value(double v) {
 }
 
 JsonWriter& JsonWriter::value(long long v) {
+  before_value();
+  out_ += std::to_string(v);
+  return *this;
+}
+
+JsonWriter& JsonWriter::value(unsigned long long v) {
   before_value();
   out_ += std::to_string(v);
   return *this;

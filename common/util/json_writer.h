@@ -22,9 +22,9 @@ class JsonWriter {
   JsonWriter& value(double v);
   JsonWriter& value(long long v);
   JsonWriter& value(int v) { return value(static_cast<long long>(v)); }
-  JsonWriter& value(unsigned v) { return value(static_cast<long long>(v)); }
-  JsonWriter& value(unsigned long v) { return value(static_cast<long long>(v)); }
-  JsonWriter& value(unsigned long long v) { return value(static_cast<long long>(v)); }
+  JsonWriter& value(unsigned long long v);  // uint64 seeds above 2^63 stay positive
+  JsonWriter& value(unsigned v) { return value(static_cast<unsigned long long>(v)); }
+  JsonWriter& value(unsigned long v) { return value(static_cast<unsigned long long>(v)); }
   JsonWriter& value(long v) { return value(static_cast<long long>(v)); }
   JsonWriter& value(bool v);
 

@@ -11,10 +11,14 @@ const char* action_name(int action) {
 
 const char* node_type_name(NodeType t) {
   switch (t) {
-    case NodeType::kAisle: return "aisle";
-    case NodeType::kPick: return "pick";
-    case NodeType::kStation: return "station";
-    case NodeType::kIntersection: return "intersection";
+    case NodeType::kAisle:
+      return "aisle";
+    case NodeType::kPick:
+      return "pick";
+    case NodeType::kStation:
+      return "station";
+    case NodeType::kIntersection:
+      return "intersection";
   }
   return "invalid";
 }

@@ -89,7 +89,8 @@ GridMap read_movingai_map(const std::string& path) {
 GridMap parse_movingai_map(std::istream& in, const std::string& source) {
   int line_no = 0;
   std::string line;
-  if (!read_line(in, line, line_no)) throw InputError(source, 1, "empty file, expected 'type octile'");
+  if (!read_line(in, line, line_no))
+    throw InputError(source, 1, "empty file, expected 'type octile'");
   {
     std::istringstream fields(line);
     std::string word, type, extra;
@@ -110,9 +111,9 @@ GridMap parse_movingai_map(std::istream& in, const std::string& source) {
   cells.reserve(static_cast<size_t>(width) * static_cast<size_t>(height));
   for (int y = 0; y < height; ++y) {
     if (!read_line(in, line, line_no)) {
-      throw InputError(source, line_no + 1,
-                       "map has " + std::to_string(y) + " rows, header says height " +
-                           std::to_string(height));
+      throw InputError(
+          source, line_no + 1,
+          "map has " + std::to_string(y) + " rows, header says height " + std::to_string(height));
     }
     if (static_cast<int>(line.size()) != width) {
       throw InputError(source, line_no,
@@ -121,20 +122,29 @@ GridMap parse_movingai_map(std::istream& in, const std::string& source) {
     }
     for (int x = 0; x < width; ++x) {
       switch (line[x]) {
-        case '.': case 'G': case 'S': cells.push_back(Cell::kFree); break;
-        case '@': case 'O': case 'T': case 'W': cells.push_back(Cell::kObstacle); break;
+        case '.':
+        case 'G':
+        case 'S':
+          cells.push_back(Cell::kFree);
+          break;
+        case '@':
+        case 'O':
+        case 'T':
+        case 'W':
+          cells.push_back(Cell::kObstacle);
+          break;
         default:
           throw InputError(source, line_no,
-                           "unknown map character " + printable(line[x]) + " at x=" +
-                               std::to_string(x) + " (allowed: . G S @ O T W)");
+                           "unknown map character " + printable(line[x]) +
+                               " at x=" + std::to_string(x) + " (allowed: . G S @ O T W)");
       }
     }
   }
   while (read_line(in, line, line_no)) {
     if (line.find_first_not_of(" \t") != std::string::npos) {
-      throw InputError(source, line_no,
-                       "extra content after the " + std::to_string(height) +
-                           " map rows the header declares");
+      throw InputError(
+          source, line_no,
+          "extra content after the " + std::to_string(height) + " map rows the header declares");
     }
   }
   return GridMap(width, height, std::move(cells), source);
@@ -165,7 +175,8 @@ Scenario parse_movingai_scen(std::istream& in, const std::string& source) {
   scen.path = source;
   int line_no = 0;
   std::string line;
-  if (!read_line(in, line, line_no)) throw InputError(source, 1, "empty file, expected 'version 1'");
+  if (!read_line(in, line, line_no))
+    throw InputError(source, 1, "empty file, expected 'version 1'");
   {
     std::istringstream fields(line);
     std::string word, version, extra;
@@ -195,8 +206,8 @@ Scenario parse_movingai_scen(std::istream& in, const std::string& source) {
     e.map_name = f[1];
     static const char* const kNames[] = {"bucket",  "map",     "map width", "map height",
                                          "start x", "start y", "goal x",    "goal y"};
-    int* const ints[] = {&e.bucket, nullptr, &e.map_width, &e.map_height,
-                         &e.start_x, &e.start_y, &e.goal_x, &e.goal_y};
+    int* const ints[] = {&e.bucket,  nullptr,    &e.map_width, &e.map_height,
+                         &e.start_x, &e.start_y, &e.goal_x,    &e.goal_y};
     for (int i = 0; i < 8; ++i) {
       if (ints[i] && !parse_int(f[i], *ints[i])) {
         throw InputError(source, line_no,
@@ -216,15 +227,17 @@ Scenario parse_movingai_scen(std::istream& in, const std::string& source) {
 void validate_scenario(const Scenario& scen, const GridMap& map) {
   std::unordered_map<int, int> start_line, goal_line;  // node -> line of first use
   for (const ScenarioEntry& e : scen.entries) {
-    const auto fail = [&](const std::string& reason) { throw InputError(scen.path, e.line, reason); };
+    const auto fail = [&](const std::string& reason) {
+      throw InputError(scen.path, e.line, reason);
+    };
     if (e.map_width != map.width() || e.map_height != map.height()) {
       fail("size mismatch: row says " + std::to_string(e.map_width) + "x" +
            std::to_string(e.map_height) + ", map " + map.name() + " is " +
            std::to_string(map.width()) + "x" + std::to_string(map.height()));
     }
     const auto check_cell = [&](const char* what, int x, int y) {
-      const std::string at = std::string(what) + " (" + std::to_string(x) + "," +
-                             std::to_string(y) + ")";
+      const std::string at =
+          std::string(what) + " (" + std::to_string(x) + "," + std::to_string(y) + ")";
       if (!map.in_bounds(x, y)) fail(at + " is off the map");
       if (!map.is_free(x, y)) fail(at + " is on an obstacle");
       return map.node_at(x, y);

@@ -17,15 +17,15 @@ void draw_into(std::vector<int32_t>& pool, int i, Rng& rng) {
 
 RandomTaskSource::RandomTaskSource(std::shared_ptr<const GridMap> map, int robots, uint64_t seed)
     : map_(std::move(map)), robots_(robots), seed_(seed) {
-  if (robots_ < 1) throw std::invalid_argument("need at least 1 robot, got " + std::to_string(robots_));
+  if (robots_ < 1)
+    throw std::invalid_argument("need at least 1 robot, got " + std::to_string(robots_));
   const int free = map_->largest_component() < 0
                        ? 0
                        : static_cast<int>(map_->component_nodes(map_->largest_component()).size());
   if (free < std::max(2, robots_)) {
-    throw std::invalid_argument(std::to_string(robots_) + " robots need " +
-                                std::to_string(std::max(2, robots_)) +
-                                " free cells in one connected component; the largest has " +
-                                std::to_string(free));
+    throw std::invalid_argument(
+        std::to_string(robots_) + " robots need " + std::to_string(std::max(2, robots_)) +
+        " free cells in one connected component; the largest has " + std::to_string(free));
   }
   pool_ = map_->component_nodes(map_->largest_component());
 }
@@ -70,15 +70,16 @@ std::unique_ptr<TaskSource> RandomTaskSource::clone() const {
   return std::make_unique<RandomTaskSource>(map_, robots_, seed_);
 }
 
-ScenarioTaskSource::ScenarioTaskSource(std::shared_ptr<const GridMap> map, Scenario scen, int robots,
-                                       uint64_t seed)
+ScenarioTaskSource::ScenarioTaskSource(std::shared_ptr<const GridMap> map, Scenario scen,
+                                       int robots, uint64_t seed)
     : map_(std::move(map)), scen_(std::move(scen)), robots_(robots), seed_(seed) {
   validate_scenario(scen_, *map_);
   const int rows = static_cast<int>(scen_.entries.size());
-  if (robots_ < 1) throw std::invalid_argument("need at least 1 robot, got " + std::to_string(robots_));
+  if (robots_ < 1)
+    throw std::invalid_argument("need at least 1 robot, got " + std::to_string(robots_));
   if (robots_ > rows) {
-    throw std::invalid_argument(std::to_string(robots_) + " robots but " + scen_.path + " has only " +
-                                std::to_string(rows) + " rows");
+    throw std::invalid_argument(std::to_string(robots_) + " robots but " + scen_.path +
+                                " has only " + std::to_string(rows) + " rows");
   }
   for (const ScenarioEntry& e : scen_.entries) {
     starts_.push_back(map_->node_at(e.start_x, e.start_y));

@@ -27,7 +27,8 @@ void drop_unreachable(int width, int height, std::vector<Cell>& cells) {
   const GridMap probe(width, height, cells, "probe");
   if (probe.num_components() <= 1) return;
   for (int v = 0; v < probe.num_nodes(); ++v) {
-    if (probe.component_of(v) != probe.largest_component()) cells[probe.cell_of(v)] = Cell::kObstacle;
+    if (probe.component_of(v) != probe.largest_component())
+      cells[probe.cell_of(v)] = Cell::kObstacle;
   }
 }
 
@@ -54,7 +55,8 @@ GridMap generate_warehouse(const WarehouseSpec& spec) {
   require(spec.shelf_length >= 1, "shelf_length must be >= 1");
   require(spec.border_width >= 1, "border_width must be >= 1");
   require(spec.station_spacing >= 1, "station_spacing must be >= 1");
-  require(spec.shelf_gap_prob >= 0.0 && spec.shelf_gap_prob < 1.0, "shelf_gap_prob must be in [0, 1)");
+  require(spec.shelf_gap_prob >= 0.0 && spec.shelf_gap_prob < 1.0,
+          "shelf_gap_prob must be in [0, 1)");
   require(spec.pillars >= 0, "pillars must be >= 0");
 
   const int W = spec.width, H = spec.height, b = spec.border_width;

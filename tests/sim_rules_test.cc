@@ -1,0 +1,213 @@
+// One test per rule of the simulator (DESIGN.md, "The simulator's rules").
+
+#include <gtest/gtest.h>
+
+#include "sim/warehouse_sim.h"
+#include "test_maps.h"
+
+namespace gp {
+namespace {
+
+struct Robot {
+  int sx, sy, gx, gy;
+};
+
+class SimRules : public ::testing::Test {
+ protected:
+  void start(const std::vector<std::string>& rows, const std::vector<Robot>& robots,
+             SimConfig cfg = SimConfig{}) {
+    map_ = test::map_from_rows(rows);
+    Task task;
+    for (const Robot& r : robots) {
+      task.starts.push_back(map_->node_at(r.sx, r.sy));
+      task.goals.push_back(map_->node_at(r.gx, r.gy));
+    }
+    sim_ = std::make_unique<WarehouseSim>(map_, cfg, static_cast<int>(robots.size()), 1);
+    sim_->reset(task);
+  }
+  void step(std::vector<uint8_t> actions) { sim_->step(actions.data()); }
+  std::pair<int, int> at(int robot) const {
+    const int v = sim_->positions()[robot];
+    return {map_->x_of(v), map_->y_of(v)};
+  }
+  std::shared_ptr<const GridMap> map_;
+  std::unique_ptr<WarehouseSim> sim_;
+};
+
+using P = std::pair<int, int>;
+
+TEST_F(SimRules, HeadOnSwapInACorridorIsAnEdgeConflictNeitherMoves) {
+  start({"....."}, {{1, 0, 4, 0}, {2, 0, 0, 0}});
+  step({kEast, kWest});
+  EXPECT_EQ(at(0), P(1, 0));
+  EXPECT_EQ(at(1), P(2, 0));
+  EXPECT_EQ(sim_->metrics().edge_collisions, 1);
+  EXPECT_EQ(sim_->metrics().vertex_collisions, 0);
+}
+
+TEST_F(SimRules, HeadOnIntoTheSameCellIsAVertexConflictNeitherMoves) {
+  start({"....."}, {{1, 0, 4, 0}, {3, 0, 0, 0}});
+  step({kEast, kWest});
+  EXPECT_EQ(at(0), P(1, 0));
+  EXPECT_EQ(at(1), P(3, 0));
+  EXPECT_EQ(sim_->metrics().vertex_collisions, 1);
+  EXPECT_EQ(sim_->metrics().edge_collisions, 0);
+}
+
+TEST_F(SimRules, ThreeRobotsContendingForACellAllStayAndCountTwo) {
+  start({"@.@", "...", "@@@"}, {{0, 1, 2, 1}, {1, 0, 0, 1}, {2, 1, 1, 0}});
+  step({kEast, kSouth, kWest});
+  EXPECT_EQ(at(0), P(0, 1));
+  EXPECT_EQ(at(1), P(1, 0));
+  EXPECT_EQ(at(2), P(2, 1));
+  EXPECT_EQ(sim_->robot_at(map_->node_at(1, 1)), -1);
+  EXPECT_EQ(sim_->metrics().vertex_collisions, 2);  // three intend one cell: 3 - 1
+}
+
+TEST_F(SimRules, AChainFollowsIntoVacatedCells) {
+  start({"......"}, {{0, 0, 5, 0}, {1, 0, 4, 0}, {2, 0, 3, 0}});
+  step({kEast, kEast, kEast});
+  EXPECT_EQ(at(0), P(1, 0));
+  EXPECT_EQ(at(1), P(2, 0));
+  EXPECT_EQ(at(2), P(3, 0));
+  EXPECT_EQ(sim_->metrics().collisions(), 0);
+}
+
+TEST_F(SimRules, AChainBehindAWaitingRobotStaysAndOnlyTheAttemptCounts) {
+  start({"......"}, {{0, 0, 5, 0}, {1, 0, 4, 0}, {2, 0, 3, 0}});
+  step({kEast, kEast, kWait});
+  EXPECT_EQ(at(0), P(0, 0));
+  EXPECT_EQ(at(1), P(1, 0));
+  EXPECT_EQ(at(2), P(2, 0));
+  // Robot 1 tried to enter the waiting robot's cell; robot 0 only followed.
+  EXPECT_EQ(sim_->metrics().vertex_collisions, 1);
+  EXPECT_EQ(sim_->metrics().edge_collisions, 0);
+}
+
+TEST_F(SimRules, CascadeBehindAConflictIsNotCountedAgain) {
+  start({"......"}, {{0, 0, 5, 0}, {1, 0, 4, 0}, {3, 0, 0, 0}});
+  step({kEast, kEast, kWest});  // 1 and 2 both want (2,0); 0 follows 1
+  EXPECT_EQ(at(0), P(0, 0));
+  EXPECT_EQ(at(1), P(1, 0));
+  EXPECT_EQ(at(2), P(3, 0));
+  EXPECT_EQ(sim_->metrics().vertex_collisions, 1);
+  EXPECT_EQ(sim_->metrics().edge_collisions, 0);
+}
+
+TEST_F(SimRules, ARotatingCycleOfFourMoves) {
+  start({"..", ".."}, {{0, 0, 1, 1}, {1, 0, 0, 1}, {1, 1, 0, 0}, {0, 1, 1, 0}});
+  step({kEast, kSouth, kWest, kNorth});
+  EXPECT_EQ(at(0), P(1, 0));
+  EXPECT_EQ(at(1), P(1, 1));
+  EXPECT_EQ(at(2), P(0, 1));
+  EXPECT_EQ(at(3), P(0, 0));
+  EXPECT_EQ(sim_->metrics().collisions(), 0);
+}
+
+TEST_F(SimRules, AMoveIntoARobotThatStaysIsBlockedAndCounted) {
+  start({"...."}, {{0, 0, 3, 0}, {1, 0, 1, 0}});  // robot 1 starts on its goal: done
+  EXPECT_TRUE(sim_->done()[1]);
+  step({kEast, kWest});  // robot 1's action is ignored: it stays on its goal
+  EXPECT_EQ(at(0), P(0, 0));
+  EXPECT_EQ(at(1), P(1, 0));
+  EXPECT_EQ(sim_->metrics().vertex_collisions, 1);
+}
+
+TEST_F(SimRules, IllegalMovesAreExecutedAsWaitAndCountedApartFromCollisions) {
+  start({".@.", "..."}, {{0, 0, 2, 1}});
+  uint8_t mask[kNumActions];
+  sim_->action_mask(mask);
+  EXPECT_EQ(std::vector<uint8_t>(mask, mask + kNumActions), (std::vector<uint8_t>{1, 0, 0, 1, 0}));
+  step({kNorth});
+  step({kEast});
+  EXPECT_EQ(at(0), P(0, 0));
+  EXPECT_EQ(sim_->metrics().illegal_actions, 2);
+  EXPECT_EQ(sim_->metrics().collisions(), 0);
+}
+
+TEST_F(SimRules, ARobotOnItsGoalIsDoneStaysAndMayOnlyWait) {
+  start({"...."}, {{0, 0, 1, 0}, {3, 0, 0, 0}});
+  step({kEast, kWait});
+  EXPECT_TRUE(sim_->done()[0]);
+  uint8_t mask[2 * kNumActions];
+  sim_->action_mask(mask);
+  EXPECT_EQ(std::vector<uint8_t>(mask, mask + kNumActions), (std::vector<uint8_t>{1, 0, 0, 0, 0}));
+  step({kEast, kWest});
+  EXPECT_EQ(at(0), P(1, 0));
+  EXPECT_EQ(at(1), P(2, 0));
+}
+
+TEST_F(SimRules, MetricsOfAnEpisodeEveryRobotFinishes) {
+  start({"....."}, {{0, 0, 2, 0}, {4, 0, 3, 0}});
+  step({kEast, kWest});  // robot 1 arrives at t=1
+  step({kEast, kWait});  // robot 0 arrives at t=2
+  ASSERT_TRUE(sim_->over());
+  const EpisodeMetrics& m = sim_->metrics();
+  EXPECT_EQ(m.arrived, 2);
+  EXPECT_TRUE(m.all_arrived());
+  EXPECT_EQ(m.makespan, 2);
+  EXPECT_EQ(m.sum_of_costs, 3);
+  EXPECT_DOUBLE_EQ(m.avg_path_length(), 1.5);
+  EXPECT_DOUBLE_EQ(m.success_rate(), 100.0);
+  EXPECT_THROW(step({kWait, kWait}), std::logic_error);
+}
+
+TEST_F(SimRules, TimeLimitEndsTheEpisodeAndChargesTheLimit) {
+  SimConfig cfg;
+  cfg.max_steps = 3;
+  start({"......"}, {{0, 0, 5, 0}, {2, 0, 3, 0}}, cfg);
+  step({kWait, kEast});  // robot 1 arrives at t=1
+  step({kEast, kWait});
+  EXPECT_FALSE(sim_->over());
+  step({kEast, kWait});
+  ASSERT_TRUE(sim_->over());
+  const EpisodeMetrics& m = sim_->metrics();
+  EXPECT_EQ(m.steps, 3);
+  EXPECT_EQ(m.arrived, 1);
+  EXPECT_EQ(m.makespan, 3);
+  EXPECT_EQ(m.sum_of_costs, 1 + 3);
+  EXPECT_DOUBLE_EQ(m.avg_path_length(), 1.0);
+  EXPECT_DOUBLE_EQ(m.success_rate(), 50.0);
+}
+
+TEST_F(SimRules, RewardsFollowTheWeights) {
+  SimConfig cfg;
+  cfg.reward = {-0.1f, 2.0f, -1.0f};
+  start({"....."}, {{0, 0, 1, 0}, {2, 0, 4, 0}, {3, 0, 0, 0}}, cfg);
+  step({kEast, kEast, kWest});  // 0 arrives; 1 and 2 swap
+  EXPECT_FLOAT_EQ(sim_->rewards()[0], 2.0f);
+  EXPECT_FLOAT_EQ(sim_->rewards()[1], -1.0f - 0.1f);
+  EXPECT_FLOAT_EQ(sim_->rewards()[2], -1.0f - 0.1f);
+  EXPECT_EQ(sim_->last_step_collisions(), 1);
+}
+
+TEST_F(SimRules, LifelongGoalsGiveANewGoalOnArrival) {
+  SimConfig cfg;
+  cfg.lifelong_goals = true;
+  cfg.max_steps = 2;
+  start({"....", "...."}, {{0, 0, 1, 0}, {3, 1, 2, 1}}, cfg);
+  step({kEast, kWest});
+  EXPECT_FALSE(sim_->over());
+  EXPECT_EQ(sim_->metrics().goals_reached, 2);
+  EXPECT_FALSE(sim_->done()[0]);
+  EXPECT_NE(sim_->goals()[0], sim_->positions()[0]);
+  EXPECT_NE(sim_->goals()[0], sim_->goals()[1]);
+  step({kWait, kWait});
+  EXPECT_TRUE(sim_->over());
+}
+
+TEST_F(SimRules, RejectsBadTasksAndActions) {
+  start({"...."}, {{0, 0, 3, 0}, {1, 0, 2, 0}});
+  Task shared{{0, 0}, {2, 3}};
+  EXPECT_THROW(sim_->reset(shared), std::invalid_argument);
+  Task off{{0, 99}, {2, 3}};
+  EXPECT_THROW(sim_->reset(off), std::invalid_argument);
+  Task same_goal{{0, 1}, {3, 3}};
+  EXPECT_THROW(sim_->reset(same_goal), std::invalid_argument);
+  Task good{{0, 1}, {3, 2}};
+  sim_->reset(good);
+  EXPECT_THROW(step({7, 0}), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace gp
