@@ -32,7 +32,8 @@ SimBenchResult bench_sim_case(const std::string& name, const WarehouseSpec& spec
   std::vector<uint8_t> actions(static_cast<size_t>(envs) * robots);
   Rng rng(7);
   const auto policy = [&] {
-    for (int k = 0; k < envs; ++k) random_walk_actions(sims.env(k), rng, actions.data() + k * robots);
+    for (int k = 0; k < envs; ++k)
+      random_walk_actions(sims.env(k), rng, actions.data() + k * robots);
   };
   for (int i = 0; i < 200; ++i) {  // warm up caches and branch predictors
     policy();
@@ -79,7 +80,8 @@ int run_bench_sim(bool json, double seconds) {
     w.key("agent_steps_per_s").value(results[0].agent_steps_per_s);
     w.key("cases").begin_array();
     for (const auto& r : results) {
-      w.begin_object().key("case").value(r.name).key("envs").value(r.envs).key("robots").value(r.robots);
+      w.begin_object().key("case").value(r.name).key("envs").value(r.envs).key("robots").value(
+          r.robots);
       w.key("agent_steps_per_s").value(r.agent_steps_per_s);
       w.key("sim_only_agent_steps_per_s").value(r.sim_agent_steps_per_s);
       w.key("episodes_finished").value(static_cast<unsigned long long>(r.episodes));
@@ -90,10 +92,11 @@ int run_bench_sim(bool json, double seconds) {
   } else {
     std::cout << "random-walk stepping, one thread, " << seconds << " s per case\n";
     for (const auto& r : results) {
-      std::printf("%-12s %3d envs x %3d robots: %8.2f M agent-steps/s (policy + step), %8.2f M "
-                  "(step only), %llu episodes\n",
-                  r.name.c_str(), r.envs, r.robots, r.agent_steps_per_s / 1e6,
-                  r.sim_agent_steps_per_s / 1e6, static_cast<unsigned long long>(r.episodes));
+      std::printf(
+          "%-12s %3d envs x %3d robots: %8.2f M agent-steps/s (policy + step), %8.2f M "
+          "(step only), %llu episodes\n",
+          r.name.c_str(), r.envs, r.robots, r.agent_steps_per_s / 1e6,
+          r.sim_agent_steps_per_s / 1e6, static_cast<unsigned long long>(r.episodes));
     }
   }
   return 0;
@@ -106,7 +109,8 @@ Action add_bench_command(CLI::App& app) {
   cmd->require_subcommand(1);
   auto json = std::make_shared<bool>(false);
   auto seconds = std::make_shared<double>(3.0);
-  CLI::App* sim = cmd->add_subcommand("sim", "Random-walk simulator stepping, agent-steps per second");
+  CLI::App* sim =
+      cmd->add_subcommand("sim", "Random-walk simulator stepping, agent-steps per second");
   sim->add_flag("--json", *json, "Print JSON");
   sim->add_option("--seconds", *seconds, "Measuring time per case")->check(CLI::Range(0.1, 600.0));
   return [sim, json, seconds]() -> int {

@@ -12,5 +12,6 @@ using Action = std::function<int()>;
 
 Action add_eval_command(CLI::App& app);
 Action add_bench_command(CLI::App& app);
+Action add_plan_command(CLI::App& app);
 
 }  // namespace gp::cli

@@ -32,12 +32,14 @@ RunSetup make_setup(const EvalArgs& a, CLI::App& cmd) {
     setup = load_run_config(a.config);
     if (cmd.count("--agents")) set_robots(setup, a.agents, "--agents", 0);
   } else {
-    if (a.map.empty() && a.scen.empty()) throw InputError("--map", 0, "give --config, or --map [--scen] --agents N");
+    if (a.map.empty() && a.scen.empty())
+      throw InputError("--map", 0, "give --config, or --map [--scen] --agents N");
     if (!cmd.count("--agents")) throw InputError("--agents", 0, "required with --map/--scen");
     setup = setup_from_files(a.map, a.scen, a.agents);
   }
   if (cmd.count("--max-steps")) {
-    if (a.max_steps < 1) throw InputError("--max-steps", 0, "must be at least 1, got " + std::to_string(a.max_steps));
+    if (a.max_steps < 1)
+      throw InputError("--max-steps", 0, "must be at least 1, got " + std::to_string(a.max_steps));
     setup.sim.max_steps = a.max_steps;
   }
   return setup;
@@ -82,7 +84,8 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
 
 Action add_eval_command(CLI::App& app) {
   auto args = std::make_shared<EvalArgs>();
-  CLI::App* cmd = app.add_subcommand("eval", "Run methods on the same seeded tasks and print a table");
+  CLI::App* cmd =
+      app.add_subcommand("eval", "Run methods on the same seeded tasks and print a table");
   cmd->add_option("--method", args->methods, "Methods, comma separated (" + known_methods() + ")")
       ->required()
       ->delimiter(',');

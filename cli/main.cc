@@ -1,4 +1,4 @@
-// graphprox: the user's command line (eval, bench; train, monitor, plan,
+// graphprox: the user's command line (eval, plan, bench; train, monitor,
 // render come with later parts).
 
 #include <spdlog/spdlog.h>
@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   const gp::cli::Action eval = gp::cli::add_eval_command(app);
+  const gp::cli::Action plan = gp::cli::add_plan_command(app);
   const gp::cli::Action bench = gp::cli::add_bench_command(app);
   try {
     app.parse(argc, argv);
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   try {
     gp::setup_logging("graphprox", log_level);
     if (app.got_subcommand("eval")) return eval();
+    if (app.got_subcommand("plan")) return plan();
     if (app.got_subcommand("bench")) return bench();
   } catch (const gp::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";

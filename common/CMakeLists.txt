@@ -1,5 +1,5 @@
 # Everything actors and learner share. Each subfolder is one library target;
-# dependencies point one way: util <- warehouse <- sim <- config <- eval.
+# dependencies point one way: util <- warehouse <- {sim, planners} <- config <- eval.
 function(graphprox_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
@@ -11,10 +11,11 @@ endfunction()
 add_subdirectory(util)
 add_subdirectory(warehouse)
 add_subdirectory(sim)
+add_subdirectory(planners)
 add_subdirectory(config)
 add_subdirectory(eval)
 
 # The whole of common/, for the services and the command line.
 add_library(graphprox_common INTERFACE)
-target_link_libraries(graphprox_common INTERFACE graphprox_eval graphprox_config graphprox_sim
+target_link_libraries(graphprox_common INTERFACE graphprox_eval graphprox_config graphprox_planners graphprox_sim
                                                  graphprox_warehouse graphprox_util)

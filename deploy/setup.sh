@@ -21,6 +21,7 @@ packages=(
   libspdlog-dev libfmt-dev
   libcli11-dev
   libgtest-dev libgmock-dev
+  clang-format
 )
 
 missing=()

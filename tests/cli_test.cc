@@ -1,1 +1,536 @@
-// written by the input-validation helper
+// The `graphprox` binary, run as a user would: exit statuses, messages and
+// the eval JSON of DESIGN.md.
+
+#include <gtest/gtest.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBinary = std::string(GRAPHPROX_BIN_DIR) + "/graphprox";
+const fs::path kDataDir = GRAPHPROX_DATA_DIR;
+const fs::path kSourceDir = GRAPHPROX_SOURCE_DIR;
+const std::string kMap = (kDataDir / "warehouse-10-20-10-2-1.map").string();
+const std::string kScen = (kDataDir / "warehouse-10-20-10-2-1-random-1.scen").string();
+
+// ---------------------------------------------------------------- a small JSON reader
+
+struct Json {
+  enum class Type { kNull, kBool, kNumber, kString, kArray, kObject };
+  Type type = Type::kNull;
+  bool boolean = false;
+  double number = 0.0;
+  std::string string;
+  std::vector<Json> array;
+  std::map<std::string, Json> object;
+
+  bool has(const std::string& k) const { return type == Type::kObject && object.count(k) > 0; }
+  const Json& operator[](const std::string& k) const {
+    const auto it = object.find(k);
+    if (type != Type::kObject || it == object.end()) throw std::runtime_error("no key '" + k + "'");
+    return it->second;
+  }
+};
+
+class JsonParser {
+ public:
+  explicit JsonParser(const std::string& text) : s_(text) {}
+
+  Json parse() {
+    Json v = value();
+    skip_space();
+    if (pos_ != s_.size()) fail("trailing characters");
+    return v;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("JSON: " + what + " at offset " + std::to_string(pos_));
+  }
+  void skip_space() {
+    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+  }
+  void expect(char c) {
+    skip_space();
+    if (pos_ >= s_.size() || s_[pos_] != c) fail(std::string("expected '") + c + "'");
+    ++pos_;
+  }
+  bool literal(const std::string& word) {
+    if (s_.compare(pos_, word.size(), word) != 0) return false;
+    pos_ += word.size();
+    return true;
+  }
+  std::string string_body() {
+    expect('"');
+    std::string out;
+    while (true) {
+      if (pos_ >= s_.size()) fail("unterminated string");
+      const char c = s_[pos_++];
+      if (c == '"') return out;
+      if (static_cast<unsigned char>(c) < 0x20) fail("control character in string");
+      if (c != '\\') {
+        out += c;
+        continue;
+      }
+      if (pos_ >= s_.size()) fail("unterminated escape");
+      const char e = s_[pos_++];
+      switch (e) {
+        case '"':
+          out += '"';
+          break;
+        case '\\':
+          out += '\\';
+          break;
+        case '/':
+          out += '/';
+          break;
+        case 'n':
+          out += '\n';
+          break;
+        case 't':
+          out += '\t';
+          break;
+        case 'r':
+          out += '\r';
+          break;
+        case 'b':
+          out += '\b';
+          break;
+        case 'f':
+          out += '\f';
+          break;
+        case 'u':
+          if (pos_ + 4 > s_.size()) fail("short \\u escape");
+          out += static_cast<char>(std::stoi(s_.substr(pos_, 4), nullptr, 16));
+          pos_ += 4;
+          break;
+        default:
+          fail("bad escape");
+      }
+    }
+  }
+  Json value() {
+    skip_space();
+    if (pos_ >= s_.size()) fail("unexpected end");
+    Json v;
+    const char c = s_[pos_];
+    if (c == '{') {
+      v.type = Json::Type::kObject;
+      ++pos_;
+      skip_space();
+      if (pos_ < s_.size() && s_[pos_] == '}') {
+        ++pos_;
+        return v;
+      }
+      while (true) {
+        skip_space();
+        const std::string k = string_body();
+        if (v.object.count(k)) fail("duplicate key '" + k + "'");
+        expect(':');
+        v.object[k] = value();
+        skip_space();
+        if (pos_ < s_.size() && s_[pos_] == ',') {
+          ++pos_;
+          continue;
+        }
+        expect('}');
+        return v;
+      }
+    }
+    if (c == '[') {
+      v.type = Json::Type::kArray;
+      ++pos_;
+      skip_space();
+      if (pos_ < s_.size() && s_[pos_] == ']') {
+        ++pos_;
+        return v;
+      }
+      while (true) {
+        v.array.push_back(value());
+        skip_space();
+        if (pos_ < s_.size() && s_[pos_] == ',') {
+          ++pos_;
+          continue;
+        }
+        expect(']');
+        return v;
+      }
+    }
+    if (c == '"') {
+      v.type = Json::Type::kString;
+      v.string = string_body();
+      return v;
+    }
+    if (literal("true")) {
+      v.type = Json::Type::kBool;
+      v.boolean = true;
+      return v;
+    }
+    if (literal("false")) {
+      v.type = Json::Type::kBool;
+      return v;
+    }
+    if (literal("null")) return v;
+    static const std::regex kNumber(R"(^-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?)");
+    std::smatch m;
+    const std::string rest = s_.substr(pos_, 64);
+    if (!std::regex_search(rest, m, kNumber)) fail("unexpected character");
+    v.type = Json::Type::kNumber;
+    v.number = std::stod(m.str());
+    pos_ += m.length();
+    return v;
+  }
+
+  const std::string& s_;
+  size_t pos_ = 0;
+};
+
+Json parse_json(const std::string& text) { return JsonParser(text).parse(); }
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+// ---------------------------------------------------------------- running the binary
+
+struct RunResult {
+  int status = -1;  // exit status; -1 if the process did not exit normally
+  std::string output;
+};
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+// Runs graphprox with `args`; stderr joins stdout unless `with_stderr` is false.
+RunResult run(const std::vector<std::string>& args, bool with_stderr = true) {
+  std::string cmd = shell_quote(kBinary);
+  for (const std::string& a : args) cmd += " " + shell_quote(a);
+  cmd += with_stderr ? " 2>&1" : " 2>/dev/null";
+  RunResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) {
+    ADD_FAILURE() << "popen failed for " << cmd;
+    return r;
+  }
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
+  const int status = pclose(pipe);
+  if (WIFEXITED(status)) r.status = WEXITSTATUS(status);
+  return r;
+}
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(kBinary)) << kBinary << " was not built";
+    std::string pattern = (fs::path(::testing::TempDir()) / "cli_test.XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // eval --method random on the MovingAI files with 30 robots; returns the JSON.
+  Json eval_movingai(int seed, const std::string& out_name) {
+    const std::string out = path(out_name);
+    const RunResult r =
+        run({"eval", "--method", "random", "--map", kMap, "--scen", kScen, "--agents", "30",
+             "--episodes", "10", "--seed", std::to_string(seed), "--json", out});
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(contains(r.output, "random")) << r.output;  // the table
+    return parse_json(read_file(out));
+  }
+
+  fs::path dir_;
+};
+
+// Checks {"mean": m, "std": s} with m, s numbers, std >= 0.
+void expect_mean_std(const Json& method, const std::string& key) {
+  SCOPED_TRACE(key);
+  ASSERT_TRUE(method.has(key));
+  const Json& v = method[key];
+  ASSERT_EQ(v.type, Json::Type::kObject);
+  ASSERT_TRUE(v.has("mean"));
+  ASSERT_TRUE(v.has("std"));
+  EXPECT_EQ(v["mean"].type, Json::Type::kNumber);
+  EXPECT_EQ(v["std"].type, Json::Type::kNumber);
+  EXPECT_GE(v["std"].number, 0.0);
+}
+
+const char* const kStatKeys[] = {"success_rate", "all_success_rate", "makespan",    "sum_of_costs",
+                                 "collisions",   "avg_path_length",  "decision_ms", "solve_s"};
+
+// ---------------------------------------------------------------- help, version, usage
+
+TEST_F(CliTest, HelpExitsZero) {
+  const RunResult r = run({"--help"});
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "eval")) << r.output;
+  EXPECT_TRUE(contains(r.output, "bench")) << r.output;
+  const RunResult sub = run({"eval", "--help"});
+  EXPECT_EQ(sub.status, 0) << sub.output;
+  EXPECT_TRUE(contains(sub.output, "--method")) << sub.output;
+  EXPECT_TRUE(contains(sub.output, "--agents")) << sub.output;
+}
+
+TEST_F(CliTest, VersionExitsZero) {
+  const RunResult r = run({"--version"});
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(graphprox [0-9]+\.[0-9]+\.[0-9]+)")))
+      << r.output;
+}
+
+TEST_F(CliTest, NoSubcommandIsBadInput) {
+  const RunResult r = run({});
+  EXPECT_EQ(r.status, 2) << r.output;
+}
+
+// ---------------------------------------------------------------- eval
+
+TEST_F(CliTest, EvalOnMovingAiFilesWritesTheDesignJson) {
+  const Json j = eval_movingai(1, "out.json");
+  ASSERT_EQ(j.type, Json::Type::kObject);
+  ASSERT_TRUE(j.has("tasks"));
+  ASSERT_TRUE(j.has("methods"));
+  const Json& tasks = j["tasks"];
+  ASSERT_EQ(tasks.type, Json::Type::kObject);
+  ASSERT_TRUE(tasks.has("robots"));
+  EXPECT_EQ(tasks["robots"].number, 30);
+  ASSERT_TRUE(tasks.has("episodes"));
+  EXPECT_EQ(tasks["episodes"].number, 10);
+  ASSERT_TRUE(tasks.has("seed"));
+  EXPECT_EQ(tasks["seed"].number, 1);
+
+  ASSERT_TRUE(j["methods"].has("random"));
+  const Json& random = j["methods"]["random"];
+  ASSERT_TRUE(random.has("episodes"));
+  EXPECT_EQ(random["episodes"].number, 10);
+  for (const char* key : kStatKeys) expect_mean_std(random, key);
+  ASSERT_TRUE(random.has("timeouts"));
+  EXPECT_EQ(random["timeouts"].type, Json::Type::kNumber);
+  EXPECT_EQ(random["timeouts"].number, 0);  // a random walk never times out
+
+  // Values within their meaning (percentages, step counts).
+  const double success = random["success_rate"]["mean"].number;
+  EXPECT_GE(success, 0.0);
+  EXPECT_LE(success, 100.0);
+  const double all_success = random["all_success_rate"]["mean"].number;
+  EXPECT_GE(all_success, 0.0);
+  EXPECT_LE(all_success, 100.0);
+  const double makespan = random["makespan"]["mean"].number;
+  EXPECT_GT(makespan, 0.0);
+  EXPECT_LE(makespan, 500.0);  // the default time limit
+  EXPECT_GE(random["collisions"]["mean"].number, 0.0);
+  EXPECT_GT(random["sum_of_costs"]["mean"].number, 0.0);
+}
+
+TEST_F(CliTest, EvalIsDeterministicForASeed) {
+  const Json a = eval_movingai(1, "a.json");
+  const Json b = eval_movingai(1, "b.json");
+  const Json c = eval_movingai(2, "c.json");
+  const Json& ra = a["methods"]["random"];
+  const Json& rb = b["methods"]["random"];
+  const Json& rc = c["methods"]["random"];
+  bool other_seed_differs = false;
+  for (const char* key : {"success_rate", "all_success_rate", "makespan", "sum_of_costs",
+                          "collisions", "avg_path_length"}) {
+    SCOPED_TRACE(key);
+    EXPECT_EQ(ra[key]["mean"].number, rb[key]["mean"].number);
+    EXPECT_EQ(ra[key]["std"].number, rb[key]["std"].number);
+    other_seed_differs |= ra[key]["mean"].number != rc[key]["mean"].number;
+  }
+  EXPECT_TRUE(other_seed_differs) << "seeds 1 and 2 gave identical results";
+}
+
+TEST_F(CliTest, EvalWithAShippedConfig) {
+  const std::string config = (kSourceDir / "configs" / "warehouse40-30.textproto").string();
+  const std::string out = path("config.json");
+  const RunResult r =
+      run({"eval", "--method", "random", "--config", config, "--episodes", "3", "--json", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Json j = parse_json(read_file(out));
+  EXPECT_EQ(j["tasks"]["robots"].number, 30);
+  EXPECT_EQ(j["tasks"]["episodes"].number, 3);
+  EXPECT_EQ(j["methods"]["random"]["episodes"].number, 3);
+  for (const char* key : kStatKeys) expect_mean_std(j["methods"]["random"], key);
+}
+
+TEST_F(CliTest, EvalWithAgentsOnTopOfAConfig) {
+  const std::string config = (kSourceDir / "configs" / "warehouse40-30.textproto").string();
+  const std::string out = path("agents.json");
+  const RunResult r = run({"eval", "--method", "random", "--config", config, "--agents", "7",
+                           "--episodes", "1", "--json", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(parse_json(read_file(out))["tasks"]["robots"].number, 7);
+}
+
+// ---------------------------------------------------------------- bad input: exit 2
+
+TEST_F(CliTest, MalformedMapNamesFileAndLine) {
+  const std::string map = write("bad.map", "type octile\nheight 2\nwidth 3\nmap\n...\n.X.\n");
+  const RunResult r =
+      run({"eval", "--method", "random", "--map", map, "--agents", "2", "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, map + ":6:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "unknown map character")) << r.output;
+}
+
+TEST_F(CliTest, RaggedMapNamesFileAndLine) {
+  const std::string map = write("ragged.map", "type octile\nheight 2\nwidth 3\nmap\n...\n..\n");
+  const RunResult r =
+      run({"eval", "--method", "random", "--map", map, "--agents", "2", "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, map + ":6:")) << r.output;
+}
+
+TEST_F(CliTest, MalformedScenarioNamesFileAndLine) {
+  const std::string scen = write("bad.scen", "version 1\n0\twarehouse.map\t161\t63\t1\n");
+  const RunResult r = run({"eval", "--method", "random", "--map", kMap, "--scen", scen, "--agents",
+                           "1", "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, scen + ":2:")) << r.output;
+}
+
+TEST_F(CliTest, ScenarioRowOnAnObstacleNamesFileAndLine) {
+  // (0,0) is a wall of the MovingAI warehouse map.
+  const std::string scen = write("wall.scen",
+                                 "version 1\n"
+                                 "0\twarehouse-10-20-10-2-1.map\t161\t63\t143\t57\t10\t16\t1\n"
+                                 "0\twarehouse-10-20-10-2-1.map\t161\t63\t0\t0\t10\t17\t1\n");
+  const RunResult r = run({"eval", "--method", "random", "--map", kMap, "--scen", scen, "--agents",
+                           "2", "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, scen + ":3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "obstacle")) << r.output;
+}
+
+TEST_F(CliTest, BadConfigNamesFileLineAndField) {
+  const std::string config = write("bad.textproto",
+                                   "run_id: \"x\"\n"
+                                   "map { warehouse { width: 40 height: 40 } }\n"
+                                   "robots: 0\n");
+  const RunResult r = run({"eval", "--method", "random", "--config", config, "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, config + ":3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "robots")) << r.output;
+}
+
+TEST_F(CliTest, ConfigWithUnknownFieldNamesFileLineAndField) {
+  const std::string config = write("unknown.textproto",
+                                   "map { warehouse { width: 40 height: 40 } }\n"
+                                   "robots: 3\n"
+                                   "episodes: 4\n");
+  const RunResult r = run({"eval", "--method", "random", "--config", config});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, config + ":3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "episodes")) << r.output;
+}
+
+TEST_F(CliTest, ConfigWithMalformedMapNamesTheMap) {
+  const std::string map = write("m.map", "type octile\nheight 1\nwidth 2\nmap\n..\n..\n");
+  const std::string config = write("m.textproto", "map { file: \"m.map\" }\nrobots: 1\n");
+  const RunResult r = run({"eval", "--method", "random", "--config", config, "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, map + ":6:")) << r.output;
+}
+
+TEST_F(CliTest, MissingConfigOrMapFile) {
+  const std::string config = path("absent.textproto");
+  RunResult r = run({"eval", "--method", "random", "--config", config});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, config)) << r.output;
+  const std::string map = path("absent.map");
+  r = run({"eval", "--method", "random", "--map", map, "--agents", "3"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, map)) << r.output;
+}
+
+TEST_F(CliTest, UnknownMethod) {
+  const RunResult r =
+      run({"eval", "--method", "teleport", "--map", kMap, "--agents", "3", "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "teleport")) << r.output;
+  EXPECT_TRUE(contains(r.output, "--method")) << r.output;
+}
+
+TEST_F(CliTest, UnknownFlag) {
+  const RunResult r = run({"eval", "--method", "random", "--map", kMap, "--agents", "3",
+                           "--no-such-flag", "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--no-such-flag")) << r.output;
+}
+
+TEST_F(CliTest, MissingAgents) {
+  const RunResult r = run({"eval", "--method", "random", "--map", kMap, "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--agents")) << r.output;
+}
+
+TEST_F(CliTest, TooManyAgentsForTheScenario) {
+  const std::string scen = (kDataDir / "random-32-32-20-random-1.scen").string();
+  const RunResult r =
+      run({"eval", "--method", "random", "--scen", scen, "--agents", "410", "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "409")) << r.output;
+}
+
+TEST_F(CliTest, BadNumbers) {
+  RunResult r =
+      run({"eval", "--method", "random", "--map", kMap, "--agents", "0", "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  r = run({"eval", "--method", "random", "--map", kMap, "--agents", "three"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  r = run({"eval", "--method", "random", "--map", kMap, "--agents", "3", "--episodes", "0"});
+  EXPECT_EQ(r.status, 2) << r.output;
+}
+
+// ---------------------------------------------------------------- bench
+
+TEST_F(CliTest, BenchSimPrintsJson) {
+  const RunResult r = run({"bench", "sim", "--seconds", "0.1", "--json"}, /*with_stderr=*/false);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Json j = parse_json(r.output);
+  ASSERT_TRUE(j.has("agent_steps_per_s")) << r.output;
+  EXPECT_EQ(j["agent_steps_per_s"].type, Json::Type::kNumber) << r.output;
+}
+
+}  // namespace

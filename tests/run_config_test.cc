@@ -1,1 +1,389 @@
-// written by the input-validation helper
+// Run configuration loading: good configs (generated warehouse, MovingAI
+// files), every shipped config, and bad configs that must name file, line and
+// field.
+
+#include "config/run_config.h"
+
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "util/input_error.h"
+
+namespace gp {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kDataDir = GRAPHPROX_DATA_DIR;
+const fs::path kSourceDir = GRAPHPROX_SOURCE_DIR;
+const std::string kWarehouseMap = (kDataDir / "warehouse-10-20-10-2-1.map").string();
+const std::string kWarehouseScen = (kDataDir / "warehouse-10-20-10-2-1-random-1.scen").string();
+const std::string kRandomMap = (kDataDir / "random-32-32-20.map").string();
+const std::string kRandomScen = (kDataDir / "random-32-32-20-random-1.scen").string();
+
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+InputError expect_input_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
+    return InputError("", 0, "wrong exception");
+  }
+  ADD_FAILURE() << "expected InputError, nothing was thrown";
+  return InputError("", 0, "nothing thrown");
+}
+
+// The message must start with "<file>:<line>: " (or "<file>: " for line 0)
+// and contain every one of `parts`.
+void expect_error_at(const InputError& e, const std::string& file, int line,
+                     const std::vector<std::string>& parts) {
+  const std::string what = e.what();
+  const std::string prefix = line > 0 ? file + ":" + std::to_string(line) + ": " : file + ": ";
+  EXPECT_EQ(what.rfind(prefix, 0), 0u)
+      << "message '" << what << "' should start with '" << prefix << "'";
+  EXPECT_EQ(e.file(), file) << what;
+  EXPECT_EQ(e.line(), line) << what;
+  for (const std::string& p : parts) {
+    EXPECT_NE(what.find(p), std::string::npos)
+        << "message '" << what << "' should mention '" << p << "'";
+  }
+}
+
+class RunConfigTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::path(::testing::TempDir()) / "run_config_test.XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  // Writes `text` as a config and expects load_run_config to reject it.
+  void expect_bad_config(const std::string& text, int line, const std::vector<std::string>& parts) {
+    const std::string path = write("bad.textproto", text);
+    expect_error_at(expect_input_error([&] { load_run_config(path); }), path, line, parts);
+  }
+  fs::path dir_;
+};
+
+// A small 40x40 generated warehouse; its robots line is line 4.
+std::string warehouse_config(const std::string& robots_line) {
+  return "# test config\n"
+         "run_id: \"unit-test\"\n"
+         "map { warehouse { width: 40 height: 40 } }\n" +
+         robots_line + "\n";
+}
+
+// ---------------------------------------------------------------- good configs
+
+TEST_F(RunConfigTest, GoodWarehouseConfig) {
+  const std::string path =
+      write("good.textproto",
+            "# The paper's floor.\n"
+            "run_id: \"wh-40_30\"\n"
+            "map {\n"
+            "  warehouse { width: 40 height: 40 aisle_width: 2 }\n"
+            "}\n"
+            "tasks { random {} }\n"
+            "robots: 30\n"
+            "sim { max_steps: 250 lifelong_goals: true reward { goal: 2.5 } }\n"
+            "eval { episodes: 7 seed: 9 }\n"
+            "seed: 123\n");
+  const RunSetup s = load_run_config(path);
+  EXPECT_EQ(s.config_path, path);
+  EXPECT_EQ(s.run_id, "wh-40_30");
+  ASSERT_NE(s.map, nullptr);
+  EXPECT_EQ(s.map->width(), 40);
+  EXPECT_EQ(s.map->height(), 40);
+  EXPECT_GT(s.map->num_nodes(), 30);
+  EXPECT_FALSE(s.scenario.has_value());
+  EXPECT_EQ(s.robots, 30);
+  EXPECT_EQ(s.sim.max_steps, 250);
+  EXPECT_TRUE(s.sim.lifelong_goals);
+  EXPECT_FLOAT_EQ(s.sim.reward.goal, 2.5f);
+  EXPECT_FLOAT_EQ(s.sim.reward.step, SimConfig{}.reward.step);  // untouched default
+  EXPECT_EQ(s.eval_episodes, 7);
+  EXPECT_EQ(s.eval_seed, 9u);
+  EXPECT_EQ(s.seed, 123u);
+
+  auto tasks = s.make_tasks(1);
+  ASSERT_NE(tasks, nullptr);
+  EXPECT_EQ(tasks->num_robots(), 30);
+  Task t;
+  tasks->make(0, t);
+  ASSERT_EQ(t.num_robots(), 30);
+  EXPECT_EQ(std::set<int32_t>(t.starts.begin(), t.starts.end()).size(), 30u);
+  EXPECT_EQ(std::set<int32_t>(t.goals.begin(), t.goals.end()).size(), 30u);
+}
+
+TEST_F(RunConfigTest, DefaultsWhenOptionalFieldsAreLeftOut) {
+  const RunSetup s = parse_run_config(warehouse_config("robots: 5"), "inline.textproto");
+  EXPECT_EQ(s.run_id, "unit-test");
+  EXPECT_EQ(s.robots, 5);
+  EXPECT_EQ(s.sim.max_steps, SimConfig{}.max_steps);
+  EXPECT_FALSE(s.sim.lifelong_goals);
+  EXPECT_EQ(s.eval_episodes, 100);
+  EXPECT_EQ(s.eval_seed, 1u);
+
+  const RunSetup no_id = parse_run_config("map { warehouse { width: 20 height: 20 } }\nrobots: 3\n",
+                                          "inline.textproto");
+  EXPECT_EQ(no_id.run_id, "graphprox");
+}
+
+TEST_F(RunConfigTest, GoodMovingAiConfigWithAbsolutePaths) {
+  const std::string path = write("movingai.textproto", "map { file: " + quoted(kWarehouseMap) +
+                                                           " }\n"
+                                                           "tasks { scenario { file: " +
+                                                           quoted(kWarehouseScen) +
+                                                           " } }\n"
+                                                           "robots: 100\n");
+  const RunSetup s = load_run_config(path);
+  ASSERT_NE(s.map, nullptr);
+  EXPECT_EQ(s.map->width(), 161);
+  EXPECT_EQ(s.map->height(), 63);
+  EXPECT_EQ(s.map->num_nodes(), 5699);
+  EXPECT_EQ(s.map_source, kWarehouseMap);
+  ASSERT_TRUE(s.scenario.has_value());
+  EXPECT_EQ(s.scenario->entries.size(), 1000u);
+  EXPECT_EQ(s.robots, 100);
+  EXPECT_EQ(max_robots(s), 1000);
+
+  auto tasks = s.make_tasks(1);
+  Task t;
+  tasks->make(0, t);  // episode 0: the first 100 rows
+  ASSERT_EQ(t.num_robots(), 100);
+  const ScenarioEntry& first = s.scenario->entries.front();
+  EXPECT_EQ(t.starts[0], s.map->node_at(first.start_x, first.start_y));
+  EXPECT_EQ(t.goals[0], s.map->node_at(first.goal_x, first.goal_y));
+}
+
+TEST_F(RunConfigTest, MapPathsAreRelativeToTheConfigFile) {
+  fs::create_directories(dir_ / "maps");
+  fs::copy_file(kRandomMap, dir_ / "maps" / "random-32-32-20.map");
+  fs::copy_file(kRandomScen, dir_ / "maps" / "random-32-32-20-random-1.scen");
+  const std::string path =
+      write("configs/rel.textproto",
+            "map { file: \"../maps/random-32-32-20.map\" }\n"
+            "tasks { scenario { file: \"../maps/random-32-32-20-random-1.scen\" } }\n"
+            "robots: 20\n");
+  // Load from a working folder where the relative paths would not resolve.
+  const fs::path cwd = fs::current_path();
+  fs::current_path(fs::temp_directory_path());
+  RunSetup s;
+  EXPECT_NO_THROW(s = load_run_config(path));
+  fs::current_path(cwd);
+  ASSERT_NE(s.map, nullptr);
+  EXPECT_EQ(s.map->width(), 32);
+  EXPECT_EQ(s.map->num_nodes(), 819);
+  EXPECT_EQ(fs::path(s.map_source), (dir_ / "maps" / "random-32-32-20.map").lexically_normal());
+  ASSERT_TRUE(s.scenario.has_value());
+  EXPECT_EQ(s.scenario->entries.size(), 409u);
+  EXPECT_EQ(s.robots, 20);
+}
+
+TEST(RunConfigShipped, EveryConfigInTheRepositoryLoads) {
+  const fs::path configs = kSourceDir / "configs";
+  ASSERT_TRUE(fs::is_directory(configs)) << configs;
+  int loaded = 0;
+  for (const auto& entry : fs::directory_iterator(configs)) {
+    if (entry.path().extension() != ".textproto") continue;
+    SCOPED_TRACE(entry.path().string());
+    RunSetup s;
+    ASSERT_NO_THROW(s = load_run_config(entry.path().string()));
+    ASSERT_NE(s.map, nullptr);
+    EXPECT_GE(s.robots, 1);
+    EXPECT_LE(s.robots, max_robots(s));
+    EXPECT_GE(s.sim.max_steps, 1);
+    EXPECT_GE(s.eval_episodes, 1);
+    Task t;
+    s.make_tasks(s.eval_seed)->make(0, t);
+    EXPECT_EQ(t.num_robots(), s.robots);
+    ++loaded;
+  }
+  EXPECT_GT(loaded, 0) << "no .textproto files in " << configs;
+}
+
+TEST(RunConfigFromFiles, ScenarioNamesItsMap) {
+  const RunSetup s = setup_from_files("", kRandomScen, 10);
+  ASSERT_NE(s.map, nullptr);
+  EXPECT_EQ(s.map->width(), 32);
+  EXPECT_EQ(s.robots, 10);
+  ASSERT_TRUE(s.scenario.has_value());
+  EXPECT_TRUE(s.config_path.empty());
+}
+
+TEST(RunConfigFromFiles, AgentsAreChecked) {
+  expect_error_at(expect_input_error([] { setup_from_files(kRandomMap, kRandomScen, 410); }),
+                  "--agents", 0, {"robots: 410 robots", "409 rows"});
+  expect_error_at(expect_input_error([] { setup_from_files(kRandomMap, "", 0); }), "--agents", 0,
+                  {"at least 1"});
+}
+
+TEST(RunConfigFromFiles, SetRobotsOverridesAndRechecks) {
+  RunSetup s = parse_run_config(warehouse_config("robots: 5"), "inline.textproto");
+  set_robots(s, 50, "--agents", 0);
+  EXPECT_EQ(s.robots, 50);
+  expect_error_at(expect_input_error([&] { set_robots(s, 100000, "--agents", 0); }), "--agents", 0,
+                  {"robots: 100000 robots", "usable free cells"});
+  EXPECT_EQ(s.robots, 50);
+}
+
+// ---------------------------------------------------------------- bad configs
+
+TEST_F(RunConfigTest, UnknownField) {
+  expect_bad_config(warehouse_config("robots: 3\nrobot_count: 4"), 5, {"robot_count"});
+  expect_bad_config(
+      "map {\n"
+      "  warehouse { width: 40 height: 40 }\n"
+      "  colour: \"red\"\n"
+      "}\n"
+      "robots: 3\n",
+      3, {"colour"});
+}
+
+TEST_F(RunConfigTest, WrongTypeForRobots) {
+  expect_bad_config(warehouse_config("robots: \"thirty\""), 4, {"robots"});
+  expect_bad_config(warehouse_config("robots: 2.5"), 4, {"robots"});
+  expect_bad_config(warehouse_config("robots: -3"), 4, {"robots"});
+}
+
+TEST_F(RunConfigTest, WrongTypeInsideOneLineBlocksNamesTheInnerField) {
+  expect_bad_config(
+      warehouse_config("robots: 3") + "sim { lifelong_goals: true max_steps: \"many\" }\n", 5,
+      {"max_steps"});
+  expect_bad_config("map { warehouse { width: 40 height: \"tall\" } }\nrobots: 3\n", 1, {"height"});
+}
+
+TEST_F(RunConfigTest, ZeroRobots) {
+  expect_bad_config(warehouse_config("robots: 0"), 4, {"robots", "at least 1", "got 0"});
+}
+
+TEST_F(RunConfigTest, RobotsMissing) {
+  expect_bad_config("run_id: \"x\"\nmap { warehouse { width: 40 height: 40 } }\n", 0,
+                    {"robots", "required"});
+}
+
+TEST_F(RunConfigTest, MoreRobotsThanFreeCells) {
+  expect_bad_config(warehouse_config("robots: 5000"), 4, {"robots", "5000", "usable free cells"});
+  const std::string map = write("tiny.map", "type octile\nheight 2\nwidth 3\nmap\n...\n.@@\n");
+  expect_bad_config(
+      "map { file: \"tiny.map\" }\n"
+      "\n"
+      "robots: 5\n",
+      3, {"robots: 5 robots", map, "has 4 usable free cells"});
+}
+
+TEST_F(RunConfigTest, MissingMapFile) {
+  expect_bad_config(
+      "run_id: \"x\"\n"
+      "map { file: \"no-such.map\" }\n"
+      "robots: 3\n",
+      2, {"map.file", "no such file", (dir_ / "no-such.map").string()});
+  expect_bad_config("map { file: \"\" }\nrobots: 3\n", 1, {"map.file", "empty"});
+}
+
+TEST_F(RunConfigTest, MissingScenarioFile) {
+  expect_bad_config("map { file: " + quoted(kRandomMap) +
+                        " }\n"
+                        "tasks {\n"
+                        "  scenario { file: \"nope.scen\" }\n"
+                        "}\n"
+                        "robots: 3\n",
+                    3, {"tasks.scenario.file", "no such file"});
+}
+
+TEST_F(RunConfigTest, MapMissingEntirely) {
+  expect_bad_config("run_id: \"x\"\nrobots: 3\n", 0, {"map", "required"});
+  expect_bad_config("run_id: \"x\"\nmap { }\nrobots: 3\n", 2, {"map", "either"});
+}
+
+TEST_F(RunConfigTest, ZeroMaxSteps) {
+  expect_bad_config(warehouse_config("robots: 3") +
+                        "sim {\n"
+                        "  lifelong_goals: false\n"
+                        "  max_steps: 0\n"
+                        "}\n",
+                    7, {"sim.max_steps", "got 0"});
+}
+
+TEST_F(RunConfigTest, BadRunId) {
+  expect_bad_config(
+      "map { warehouse { width: 40 height: 40 } }\n"
+      "run_id: \"has spaces/and slash\"\n"
+      "robots: 3\n",
+      2, {"run_id", "has spaces/and slash"});
+}
+
+TEST_F(RunConfigTest, BadWarehouseSettings) {
+  expect_bad_config("map {\n  warehouse {\n    width: 40\n    height: 4\n  }\n}\nrobots: 3\n", 4,
+                    {"map.warehouse.height", "got 4"});
+  expect_bad_config("map { warehouse { height: 40 } }\nrobots: 3\n", 1,
+                    {"map.warehouse.width", "required"});
+}
+
+TEST_F(RunConfigTest, MalformedMapFileNamesTheMapAndItsLine) {
+  const std::string map =
+      write("maps/bad.map", "type octile\nheight 3\nwidth 3\nmap\n...\n.?.\n...\n");
+  const std::string path = write("bad.textproto", "map { file: \"maps/bad.map\" }\nrobots: 2\n");
+  expect_error_at(expect_input_error([&] { load_run_config(path); }), map, 6,
+                  {"unknown map character '?'"});
+}
+
+TEST_F(RunConfigTest, MalformedScenarioNamesTheScenarioAndItsLine) {
+  const std::string scen = write("bad.scen",
+                                 "version 1\n"
+                                 "0\trandom-32-32-20.map\t32\t32\t0\t0\t1\t0\t1\n"
+                                 "0\trandom-32-32-20.map\t32\t32\t0\t0\t2\t0\t1\n");
+  const std::string path = write("bad.textproto", "map { file: " + quoted(kRandomMap) +
+                                                      " }\n"
+                                                      "tasks { scenario { file: \"bad.scen\" } }\n"
+                                                      "robots: 2\n");
+  expect_error_at(expect_input_error([&] { load_run_config(path); }), scen, 3,
+                  {"duplicate start (0,0)"});
+}
+
+TEST_F(RunConfigTest, ScenarioWithFewerRowsThanRobots) {
+  expect_bad_config("map { file: " + quoted(kRandomMap) +
+                        " }\n"
+                        "tasks { scenario { file: " +
+                        quoted(kRandomScen) +
+                        " } }\n"
+                        "robots: 410\n",
+                    3, {"robots: 410 robots", "409 rows"});
+}
+
+TEST_F(RunConfigTest, SyntaxErrorHasALine) {
+  // The unclosed map block makes "robots" a field of MapSource.
+  expect_bad_config("map { warehouse { width: 40 height: 40 }\nrobots: 3\n", 2,
+                    {"robots", "MapSource"});
+  expect_bad_config("run_id: \"x\"\nmap { warehouse { width: 40 height: 40 } }\nrobots 3\n", 3,
+                    {"robots"});
+  expect_bad_config("run_id: \"x\"\nmap { warehouse { width: 40 height: 40 } }\n}\nrobots: 3\n", 3,
+                    {});
+}
+
+TEST_F(RunConfigTest, MissingConfigFile) {
+  const std::string path = (dir_ / "absent.textproto").string();
+  expect_error_at(expect_input_error([&] { load_run_config(path); }), path, 0, {"cannot open"});
+}
+
+}  // namespace
+}  // namespace gp

@@ -3,6 +3,7 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -29,9 +30,26 @@ std::string line_text(const std::string& text, int line /* 1-based */) {
   return {};
 }
 
+// The field an error at `column` (0-based) of line `l` is about: the last
+// "name:" or "name {" before the column (so "sim { max_steps: x }" names
+// max_steps, not sim), else the line's first word ("robots 3"); empty if none.
+std::string field_before(const std::string& l, int column) {
+  static const std::regex kField(R"(([A-Za-z_][A-Za-z0-9_]*)\s*[:{])");
+  static const std::regex kFirstWord(R"(^\s*([A-Za-z_][A-Za-z0-9_]*))");
+  const std::string before =
+      l.substr(0, std::min(l.size(), static_cast<size_t>(std::max(column, 0))));
+  std::string name;
+  for (std::sregex_iterator it(before.begin(), before.end(), kField), end; it != end; ++it) {
+    name = (*it)[1];
+  }
+  std::smatch m;
+  if (name.empty() && std::regex_search(l, m, kFirstWord)) name = m[1];
+  return name;
+}
+
 // Collects the first syntax error with its location. Protobuf's messages do
 // not always name the field ("Expected integer, got: abc"), so the field
-// written on that line is added when there is one.
+// the error is about is added when there is one.
 class FirstErrorCollector : public google::protobuf::io::ErrorCollector {
  public:
   FirstErrorCollector(const std::string& text) : text_(text) {}
@@ -40,10 +58,8 @@ class FirstErrorCollector : public google::protobuf::io::ErrorCollector {
     if (line_ > 0) return;
     line_ = line + 1;
     message_ = message + " (column " + std::to_string(column + 1) + ")";
-    static const std::regex kField(R"(^\s*([A-Za-z_][A-Za-z0-9_]*)\s*[:{])");
-    std::smatch m;
-    const std::string l = line_text(text_, line_);
-    if (std::regex_search(l, m, kField)) message_ = std::string(m[1]) + ": " + message_;
+    const std::string field = field_before(line_text(text_, line_), column);
+    if (!field.empty()) message_ = field + ": " + message_;
   }
   int line() const { return line_; }
   const std::string& message() const { return message_; }

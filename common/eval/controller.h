@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "planners/planner.h"
 #include "sim/warehouse_sim.h"
 
 namespace gp {
@@ -32,9 +33,16 @@ class Controller {
   virtual bool timed_out() const { return false; }
 };
 
+// Settings of the methods, from the config's `planners` section and flags.
+struct MethodOptions {
+  PlannerLimits limits;         // CBS and other planners
+  double greedy_epsilon = 0.1;  // greedy: chance of a random legal move
+};
+
 // The controllers the command line knows, by method name ("random", ...).
 // Throws InputError("--method") for an unknown name.
-std::unique_ptr<Controller> make_controller(const std::string& method);
+std::unique_ptr<Controller> make_controller(const std::string& method,
+                                            const MethodOptions& options = {});
 
 // Method names make_controller accepts, comma separated, for --help.
 std::string known_methods();

@@ -104,9 +104,10 @@ GridMap parse_movingai_map(std::istream& in, const std::string& source) {
   }
   const int height = read_size_line(in, source, line_no, "height");
   const int width = read_size_line(in, source, line_no, "width");
-  if (!read_line(in, line, line_no) || line != "map") {
-    throw InputError(source, line_no, "expected 'map', got '" + line + "'");
+  if (!read_line(in, line, line_no)) {
+    throw InputError(source, line_no + 1, "missing 'map' line after the header");
   }
+  if (line != "map") throw InputError(source, line_no, "expected 'map', got '" + line + "'");
   std::vector<Cell> cells;
   cells.reserve(static_cast<size_t>(width) * static_cast<size_t>(height));
   for (int y = 0; y < height; ++y) {

@@ -1,0 +1,26 @@
+#include "eval/pibt_controller.h"
+
+#include <stdexcept>
+
+#include "planners/plan.h"
+
+namespace gp {
+
+void PibtController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
+  if (!pibt_ || &pibt_->map() != &sim.map() || pibt_->num_robots() != sim.num_robots()) {
+    pibt_ = std::make_unique<PibtStepper>(sim.map_ptr(), sim.num_robots());
+    next_.assign(sim.num_robots(), -1);
+  }
+  pibt_->reset(sim.goals(), seed);
+}
+
+void PibtController::act(const WarehouseSim& sim, uint8_t* actions) {
+  if (!pibt_) throw std::logic_error("PibtController::act before begin_episode");
+  pibt_->step(sim.positions(), sim.goals(), sim.done(), next_.data());
+  const int32_t* pos = sim.positions();
+  for (int i = 0, n = sim.num_robots(); i < n; ++i) {
+    actions[i] = static_cast<uint8_t>(action_between(sim.map(), pos[i], next_[i]));
+  }
+}
+
+}  // namespace gp

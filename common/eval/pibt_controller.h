@@ -1,0 +1,30 @@
+#pragma once
+// PIBT run online as a Controller (method "pibt"): each act() computes one
+// PIBT step from the simulator's current positions, goals and done flags, so
+// the decision time measured per step is PIBT's real per-step time. Its moves
+// never conflict, so the simulator counts zero collisions. See
+// planners/pibt.h for the algorithm and its paper.
+
+#include <memory>
+#include <vector>
+
+#include "eval/controller.h"
+#include "planners/pibt.h"
+
+namespace gp {
+
+class PibtController final : public Controller {
+ public:
+  PibtController() = default;
+  std::string name() const override { return "pibt"; }
+  // Seeds PIBT's tie-breaking; distance tables are kept across episodes on
+  // the same map.
+  void begin_episode(const WarehouseSim& sim, uint64_t seed) override;
+  void act(const WarehouseSim& sim, uint8_t* actions) override;
+
+ private:
+  std::unique_ptr<PibtStepper> pibt_;
+  std::vector<int32_t> next_;
+};
+
+}  // namespace gp

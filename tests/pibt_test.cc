@@ -1,0 +1,323 @@
+// PIBT: every plan is checked by the independent validator and executed in
+// the simulator; the flagship instance is 300 robots on the MovingAI
+// warehouse map. No wall-clock assertions.
+
+#include "planners/pibt.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "eval/pibt_controller.h"
+#include "planners/plan_validator.h"
+#include "sim/warehouse_sim.h"
+#include "test_maps.h"
+#include "warehouse/movingai.h"
+#include "warehouse/tasks.h"
+#include "warehouse/warehouse_generator.h"
+
+namespace gp {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kDataDir = GRAPHPROX_DATA_DIR;
+
+std::shared_ptr<const GridMap> benchmark_map() {
+  return std::make_shared<const GridMap>(
+      read_movingai_map(kDataDir + "/warehouse-10-20-10-2-1.map"));
+}
+
+// The first `robots` rows of the first random scenario.
+Task benchmark_task(const std::shared_ptr<const GridMap>& map, int robots) {
+  ScenarioTaskSource source(map, read_movingai_scen(kDataDir + "/warehouse-10-20-10-2-1-random-1.scen"),
+                            robots, 0);
+  Task task;
+  source.make(0, task);
+  return task;
+}
+
+std::shared_ptr<const GridMap> warehouse(int size, uint64_t seed = 0) {
+  WarehouseSpec spec;
+  spec.width = spec.height = size;
+  spec.seed = seed;
+  return std::make_shared<const GridMap>(generate_warehouse(spec));
+}
+
+Task random_task(const std::shared_ptr<const GridMap>& map, int robots, uint64_t seed) {
+  RandomTaskSource source(map, robots, seed);
+  Task task;
+  source.make(0, task);
+  return task;
+}
+
+Task task_of(const GridMap& map, const std::vector<std::array<int, 4>>& robots) {
+  Task task;
+  for (const auto& r : robots) {
+    task.starts.push_back(map.node_at(r[0], r[1]));
+    task.goals.push_back(map.node_at(r[2], r[3]));
+  }
+  return task;
+}
+
+PlannerLimits limits(int max_steps = 2000) {
+  PlannerLimits l;
+  l.max_steps = max_steps;
+  return l;
+}
+
+// Replays a plan in the simulator: every robot arrives when its path ends,
+// and nothing is blocked.
+void expect_executes_cleanly(const std::shared_ptr<const GridMap>& map, const Task& task,
+                             const Plan& plan) {
+  SimConfig cfg;
+  cfg.max_steps = plan.makespan() + 1;
+  WarehouseSim sim(map, cfg, task.num_robots(), 0);
+  sim.reset(task);
+  std::vector<uint8_t> actions(task.num_robots());
+  for (int t = 0; !sim.over(); ++t) {
+    for (int i = 0; i < task.num_robots(); ++i) {
+      const int a = action_between(*map, plan.at(i, t), plan.at(i, t + 1));
+      ASSERT_GE(a, 0) << "robot " << i << " t=" << t;
+      actions[i] = static_cast<uint8_t>(a);
+    }
+    sim.step(actions.data());
+    for (int i = 0; i < task.num_robots(); ++i) {
+      ASSERT_EQ(sim.positions()[i], plan.at(i, t + 1)) << "robot " << i << " t=" << t + 1;
+    }
+  }
+  const EpisodeMetrics& m = sim.metrics();
+  EXPECT_EQ(m.collisions(), 0);
+  EXPECT_EQ(m.illegal_actions, 0);
+  EXPECT_TRUE(m.all_arrived());
+  EXPECT_EQ(m.makespan, plan.makespan());
+  EXPECT_EQ(m.sum_of_costs, plan.sum_of_costs());
+}
+
+PlanResult solve_and_check(const std::shared_ptr<const GridMap>& map, const Task& task,
+                           uint64_t seed = 1, int max_steps = 2000) {
+  PibtPlanner pibt(seed);
+  PlanResult r = pibt.solve(map, task, limits(max_steps));
+  EXPECT_TRUE(r.solved) << r.message;
+  EXPECT_FALSE(r.timed_out);
+  const PlanCheck c = validate_plan(*map, task, r.plan);
+  EXPECT_TRUE(c.ok) << c.error;
+  EXPECT_EQ(r.nodes_expanded, r.plan.makespan());
+  return r;
+}
+
+TEST(Pibt, OneRobotTakesAShortestPath) {
+  const auto map = test::map_from_rows({"......", ".@@@@.", "......"});
+  const Task task = task_of(*map, {{0, 0, 5, 2}});
+  const PlanResult r = solve_and_check(map, task);
+  EXPECT_EQ(r.plan.makespan(), 7);
+}
+
+TEST(Pibt, TwoRobotsPassEachOtherUsingABay) {
+  // A corridor with one side bay: one robot must step aside.
+  const auto map = test::map_from_rows({".......", "@@@.@@@"});
+  const Task task = task_of(*map, {{0, 0, 6, 0}, {6, 0, 0, 0}});
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    const PlanResult r = solve_and_check(map, task, seed);
+    expect_executes_cleanly(map, task, r.plan);
+  }
+}
+
+TEST(Pibt, RobotsStartingOnTheirGoalsStayAndAreWalkedAround) {
+  // Robot 1 is done at t=0 in the middle of the top row; robot 0 must use the
+  // bottom row of the ring.
+  const auto map = test::map_from_rows({".....", ".@@@.", "....."});
+  const Task task = task_of(*map, {{0, 0, 4, 0}, {2, 0, 2, 0}});
+  const PlanResult r = solve_and_check(map, task);
+  EXPECT_EQ(r.plan.paths[1].size(), 1u);
+  EXPECT_EQ(r.plan.makespan(), 8);
+  expect_executes_cleanly(map, task, r.plan);
+}
+
+TEST(Pibt, ARobotBlockedByADoneRobotRecomputesItsDistancesAndDetours) {
+  // Robot 0 follows robot 1 along the top row; robot 1 stops on its goal
+  // (3,0) for good, so robot 0 must turn back and go round the ring.
+  const auto map = test::map_from_rows({".......", ".@@@@@.", "......."});
+  const Task task = task_of(*map, {{0, 0, 6, 0}, {1, 0, 3, 0}});
+  const PlanResult r = solve_and_check(map, task);
+  EXPECT_THAT(r.message, HasSubstr("1 distance tables recomputed"));
+  for (int t = 0; t <= r.plan.makespan(); ++t) EXPECT_NE(r.plan.at(0, t), task.goals[1]);
+  expect_executes_cleanly(map, task, r.plan);
+}
+
+TEST(Pibt, StepperNeverProducesConflictsOnACrowdedFloor) {
+  // Random positions, goals and done flags on a floor half full of robots:
+  // each step's moves are adjacent, done robots stay, and no two robots meet
+  // or swap.
+  const auto map = warehouse(20);
+  const int n = map->num_nodes() / 2;
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    Task task = random_task(map, n, seed);
+    std::vector<uint8_t> done(n);
+    Rng rng(seed);
+    for (int i = 0; i < n; ++i) done[i] = rng.below(5) == 0;
+    PibtStepper pibt(map, n);
+    pibt.reset(task.goals.data(), seed);
+    std::vector<int32_t> pos = task.starts, next(n);
+    std::vector<int> seen(map->num_nodes(), -1), before(map->num_nodes(), -1);
+    for (int step = 0; step < 30; ++step) {
+      pibt.step(pos.data(), task.goals.data(), done.data(), next.data());
+      std::fill(seen.begin(), seen.end(), -1);
+      std::fill(before.begin(), before.end(), -1);
+      for (int i = 0; i < n; ++i) before[pos[i]] = i;
+      for (int i = 0; i < n; ++i) {
+        ASSERT_GE(action_between(*map, pos[i], next[i]), 0) << "robot " << i;
+        if (done[i]) ASSERT_EQ(next[i], pos[i]) << "done robot " << i << " moved";
+        ASSERT_EQ(seen[next[i]], -1) << "robots " << seen[next[i]] << " and " << i << " meet";
+        seen[next[i]] = i;
+        const int j = before[next[i]];
+        if (j >= 0 && j != i) ASSERT_NE(next[j], pos[i]) << "robots " << i << " and " << j << " swap";
+      }
+      pos = next;
+    }
+  }
+}
+
+TEST(Pibt, GeneratedWarehousesAllRobotsArrive) {
+  struct Case {
+    int size, robots;
+  };
+  for (const Case c : {Case{20, 10}, Case{20, 30}, Case{40, 50}, Case{40, 150}}) {
+    for (uint64_t seed = 0; seed < 3; ++seed) {
+      SCOPED_TRACE(std::to_string(c.size) + "x" + std::to_string(c.size) + ", " +
+                   std::to_string(c.robots) + " robots, seed " + std::to_string(seed));
+      const auto map = warehouse(c.size, seed);
+      const Task task = random_task(map, c.robots, seed);
+      const PlanResult r = solve_and_check(map, task, seed);
+      expect_executes_cleanly(map, task, r.plan);
+    }
+  }
+}
+
+TEST(Pibt, ThreeHundredRobotsOnTheMovingAiWarehouse) {
+  const auto map = benchmark_map();
+  const Task task = benchmark_task(map, 300);
+  const PlanResult r = solve_and_check(map, task);
+  ASSERT_TRUE(r.solved) << r.message;
+  expect_executes_cleanly(map, task, r.plan);
+  // Every robot needs at least its shortest-path distance.
+  DistanceCache dist(map);
+  for (int i = 0; i < task.num_robots(); ++i) {
+    EXPECT_GE(static_cast<int>(r.plan.paths[i].size()) - 1,
+              dist.distance(task.starts[i], task.goals[i]));
+  }
+}
+
+TEST(Pibt, TheSeedDeterminesThePlan) {
+  const auto map = warehouse(40);
+  const Task task = random_task(map, 100, 3);
+  PibtPlanner a(7), b(7), c(8);
+  const Plan pa = a.solve(map, task, limits()).plan;
+  EXPECT_EQ(pa.paths, b.solve(map, task, limits()).plan.paths);
+  EXPECT_NE(pa.paths, c.solve(map, task, limits()).plan.paths);
+}
+
+TEST(Pibt, MaxStepsEndsTheRolloutAsAFailureNotATimeout) {
+  const auto map = warehouse(40);
+  const Task task = random_task(map, 50, 1);
+  PibtPlanner pibt(1);
+  const PlanResult r = pibt.solve(map, task, limits(5));
+  EXPECT_FALSE(r.solved);
+  EXPECT_FALSE(r.timed_out);
+  EXPECT_THAT(r.message, HasSubstr("max_steps 5 reached"));
+  EXPECT_EQ(r.plan.makespan(), 5);
+  const PlanCheck c = validate_plan(*map, task, r.plan, /*require_goals=*/false);
+  EXPECT_TRUE(c.ok) << c.error;
+}
+
+TEST(Pibt, TheTimeLimitEndsTheRolloutAsATimeout) {
+  const auto map = warehouse(40);
+  const Task task = random_task(map, 50, 1);
+  PlannerLimits l = limits();
+  l.time_limit_s = 0.0;
+  PibtPlanner pibt(1);
+  const PlanResult r = pibt.solve(map, task, l);
+  EXPECT_FALSE(r.solved);
+  EXPECT_TRUE(r.timed_out);
+  EXPECT_THAT(r.message, HasSubstr("time limit"));
+}
+
+TEST(Pibt, AnUnreachableGoalFailsAtOnce) {
+  const auto map = test::map_from_rows({"..@..", "..@.."});
+  const Task task = task_of(*map, {{0, 0, 1, 1}, {0, 1, 4, 0}});
+  PibtPlanner pibt;
+  const PlanResult r = pibt.solve(map, task, limits());
+  EXPECT_FALSE(r.solved);
+  EXPECT_THAT(r.message, HasSubstr("robot 1 cannot reach its goal (4,0) from (0,1)"));
+}
+
+TEST(Pibt, MalformedTasksAreRejected) {
+  const auto map = test::map_from_rows({"...."});
+  PibtPlanner pibt;
+  Task shared = task_of(*map, {{0, 0, 3, 0}, {1, 0, 3, 0}});
+  EXPECT_THROW(pibt.solve(map, shared, limits()), std::invalid_argument);
+  Task off = task_of(*map, {{0, 0, 3, 0}});
+  off.goals[0] = 99;
+  EXPECT_THROW(pibt.solve(map, off, limits()), std::invalid_argument);
+}
+
+// The controller, run online by the simulator.
+EpisodeMetrics run_controller(Controller& c, const std::shared_ptr<const GridMap>& map,
+                              const Task& task, SimConfig cfg, uint64_t seed) {
+  WarehouseSim sim(map, cfg, task.num_robots(), seed);
+  sim.reset(task);
+  c.begin_episode(sim, seed);
+  std::vector<uint8_t> actions(task.num_robots());
+  while (!sim.over()) {
+    c.act(sim, actions.data());
+    sim.step(actions.data());
+  }
+  return sim.metrics();
+}
+
+TEST(PibtController, ThreeHundredRobotsArriveWithoutCollisionsAndMatchThePlanner) {
+  const auto map = benchmark_map();
+  const Task task = benchmark_task(map, 300);
+  PibtController controller;
+  EXPECT_EQ(controller.name(), "pibt");
+  SimConfig cfg;
+  cfg.max_steps = 2000;
+  const EpisodeMetrics m = run_controller(controller, map, task, cfg, 1);
+  EXPECT_TRUE(m.all_arrived()) << m.arrived << " of " << m.robots;
+  EXPECT_EQ(m.collisions(), 0);
+  EXPECT_EQ(m.illegal_actions, 0);
+  // Same algorithm, same seed: the same costs as the offline planner.
+  PibtPlanner planner(1);
+  const PlanResult r = planner.solve(map, task, limits());
+  EXPECT_EQ(m.makespan, r.plan.makespan());
+  EXPECT_EQ(m.sum_of_costs, r.plan.sum_of_costs());
+}
+
+TEST(PibtController, ReusedAcrossEpisodesAndMaps) {
+  PibtController controller;
+  SimConfig cfg;
+  cfg.max_steps = 1000;
+  for (int size : {20, 40, 20}) {
+    const auto map = warehouse(size);
+    for (uint64_t e = 0; e < 3; ++e) {
+      const EpisodeMetrics m = run_controller(controller, map, random_task(map, 20, e), cfg, e);
+      EXPECT_TRUE(m.all_arrived());
+      EXPECT_EQ(m.collisions(), 0);
+    }
+  }
+}
+
+TEST(PibtController, LifelongGoalsRunWithoutCollisions) {
+  const auto map = warehouse(40);
+  SimConfig cfg;
+  cfg.max_steps = 300;
+  cfg.lifelong_goals = true;
+  PibtController controller;
+  const EpisodeMetrics m = run_controller(controller, map, random_task(map, 80, 2), cfg, 2);
+  EXPECT_EQ(m.collisions(), 0);
+  EXPECT_GT(m.goals_reached, 80);
+}
+
+}  // namespace
+}  // namespace gp
