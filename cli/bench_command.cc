@@ -3,6 +3,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "cli/bench_planners.h"
 #include "cli/commands.h"
 #include "sim/random_walk.h"
 #include "sim/vec_sim.h"
@@ -113,8 +114,22 @@ Action add_bench_command(CLI::App& app) {
       cmd->add_subcommand("sim", "Random-walk simulator stepping, agent-steps per second");
   sim->add_flag("--json", *json, "Print JSON");
   sim->add_option("--seconds", *seconds, "Measuring time per case")->check(CLI::Range(0.1, 600.0));
-  return [sim, json, seconds]() -> int {
+  auto planners_args = std::make_shared<BenchPlannersArgs>();
+  CLI::App* planners = cmd->add_subcommand(
+      "planners", "CBS success and solve time on 40x40 warehouses; PIBT ms per step");
+  planners->add_option("--cbs-robots", planners_args->cbs_robots, "Robot counts for CBS")
+      ->delimiter(',');
+  planners->add_option("--pibt-robots", planners_args->pibt_robots, "Robot counts for PIBT")
+      ->delimiter(',');
+  planners->add_option("--instances", planners_args->instances, "Instances per robot count")
+      ->check(CLI::Range(1, 1000));
+  planners->add_option("--time-limit", planners_args->time_limit_s, "CBS limit per instance, s")
+      ->check(CLI::Range(0.01, 3600.0));
+  planners->add_option("--seed", planners_args->seed, "Task seed");
+  planners->add_option("--json", planners_args->json_path, "Also write the figures as JSON");
+  return [sim, json, seconds, planners, planners_args]() -> int {
     if (sim->parsed()) return run_bench_sim(*json, *seconds);
+    if (planners->parsed()) return run_bench_planners(*planners_args);
     return 2;
   };
 }

@@ -7,10 +7,13 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 
 #include "cli/commands.h"
+#include "cli/setup_flags.h"
 #include "config/run_config.h"
 #include "eval/controller.h"
+#include "eval/evaluation.h"
 #include "planners/plan.h"
 #include "planners/plan_validator.h"
 #include "sim/warehouse_sim.h"
@@ -23,54 +26,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct PlanArgs {
-  std::string method, config, map, scen, out;
-  int agents = 0;
+  std::string method, out;
+  SetupFlags setup;
   long long seed = -1;
-  int max_steps = 0;
-  double time_limit = 0.0;
 };
-
-RunSetup make_setup(const PlanArgs& a, CLI::App& cmd) {
-  const bool from_config = !a.config.empty();
-  if (from_config && (!a.map.empty() || !a.scen.empty())) {
-    throw InputError("--config", 0, "give either --config or --map/--scen, not both");
-  }
-  RunSetup setup;
-  if (from_config) {
-    setup = load_run_config(a.config);
-    if (cmd.count("--agents")) set_robots(setup, a.agents, "--agents", 0);
-  } else {
-    if (a.map.empty() && a.scen.empty())
-      throw InputError("--map", 0, "give --config, or --map [--scen] --agents N");
-    if (!cmd.count("--agents")) throw InputError("--agents", 0, "required with --map/--scen");
-    setup = setup_from_files(a.map, a.scen, a.agents);
-  }
-  if (cmd.count("--max-steps")) {
-    if (a.max_steps < 1)
-      throw InputError("--max-steps", 0, "must be at least 1, got " + std::to_string(a.max_steps));
-    setup.sim.max_steps = a.max_steps;
-  }
-  if (setup.sim.lifelong_goals) {
-    throw InputError(setup.config_path.empty() ? "--config" : setup.config_path, 0,
-                     "plan: lifelong goals have no single joint plan; turn them off");
-  }
-  return setup;
-}
-
-MethodOptions method_options(const RunSetup& setup, const PlanArgs& a, CLI::App& cmd) {
-  MethodOptions o;
-  const auto& p = setup.config.planners();
-  if (p.has_time_limit_s()) o.limits.time_limit_s = p.time_limit_s();
-  if (p.has_max_nodes()) o.limits.max_nodes = static_cast<int64_t>(p.max_nodes());
-  if (p.has_greedy_epsilon()) o.greedy_epsilon = p.greedy_epsilon();
-  if (cmd.count("--time-limit")) {
-    if (!(a.time_limit > 0.0))
-      throw InputError("--time-limit", 0, "must be positive, got " + std::to_string(a.time_limit));
-    o.limits.time_limit_s = a.time_limit;
-  }
-  o.limits.max_steps = setup.sim.max_steps;
-  return o;
-}
 
 // Drops trailing waits: a robot stays on its last cell, so the plan means the
 // same, and an arrived robot's path ends on the step it reached its goal.
@@ -79,11 +38,15 @@ void trim(std::vector<int32_t>& path) {
 }
 
 int run_plan(const PlanArgs& a, CLI::App& cmd) {
-  const RunSetup setup = make_setup(a, cmd);
+  const RunSetup setup = make_setup(a.setup, cmd);
+  if (setup.sim.lifelong_goals) {
+    throw InputError(setup.config_path.empty() ? "--config" : setup.config_path, 0,
+                     "plan: lifelong goals have no single joint plan; turn them off");
+  }
   if (cmd.count("--seed") && a.seed < 0) throw InputError("--seed", 0, "must be >= 0");
   const uint64_t seed = cmd.count("--seed") ? static_cast<uint64_t>(a.seed) : setup.eval_seed;
   std::unique_ptr<Controller> controller =
-      make_controller(a.method, method_options(setup, a, cmd));
+      make_controller(a.method, method_options(setup, a.setup, cmd));
   std::ofstream out(a.out);
   if (!out) throw InputError(a.out, 0, "cannot create --out file");
 
@@ -96,12 +59,11 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   plan.paths.resize(n);
   for (int i = 0; i < n; ++i) plan.paths[i].push_back(sim.positions()[i]);
   std::vector<uint8_t> actions(n);
-  // The method's seed of episode 0, as evaluate() derives it, so `plan`
-  // reproduces episode 0 of `graphprox eval` with the same seed.
-  const uint64_t method_seed = derive_seed(seed ^ 0x5bd1e995ULL, 0);
   spdlog::info("{}: {} robots on {}", controller->name(), n, setup.map_source);
   const auto begin = Clock::now();
-  controller->begin_episode(sim, method_seed);
+  // Episode 0's method seed, as evaluate() gives it, so `plan` reproduces
+  // episode 0 of `graphprox eval --seed S`.
+  controller->begin_episode(sim, method_seed(seed, 0));
   while (!sim.over()) {
     controller->act(sim, actions.data());
     sim.step(actions.data());
@@ -133,17 +95,11 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
 
 Action add_plan_command(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "plan", "Solve or roll out one instance and write the joint plan as JSON");
+  CLI::App* cmd =
+      app.add_subcommand("plan", "Solve or roll out one instance and write the joint plan as JSON");
   cmd->add_option("--method", args->method, "Method (" + known_methods() + ")")->required();
-  cmd->add_option("--config", args->config, "Run configuration (.textproto)");
-  cmd->add_option("--map", args->map, "MovingAI .map file");
-  cmd->add_option("--scen", args->scen, "MovingAI .scen file (its first N rows are the task)");
-  cmd->add_option("--agents", args->agents, "Number of robots (overrides the config)");
+  add_setup_flags(*cmd, args->setup);
   cmd->add_option("--seed", args->seed, "Task and method seed (default: config, else 1)");
-  cmd->add_option("--max-steps", args->max_steps, "Episode time limit (default: config, else 500)");
-  cmd->add_option("--time-limit", args->time_limit,
-                  "Planner compute limit in seconds (default: config, else 300)");
   cmd->add_option("--out", args->out, "Where to write the plan JSON")->required();
   return [args, cmd] { return run_plan(*args, *cmd); };
 }

@@ -21,7 +21,7 @@ packages=(
   libspdlog-dev libfmt-dev
   libcli11-dev
   libgtest-dev libgmock-dev
-  clang-format
+  clang-format git
 )
 
 missing=()

@@ -30,3 +30,8 @@ graphprox_test(cli_test DEPS graphprox_util)
 add_dependencies(cli_test graphprox)
 
 graphprox_test(cbs_test DEPS graphprox_planners graphprox_sim)
+
+graphprox_test(plan_test DEPS graphprox_planners)
+graphprox_test(plan_validator_test DEPS graphprox_planners)
+graphprox_test(pibt_test DEPS graphprox_eval)
+graphprox_test(greedy_test DEPS graphprox_eval)

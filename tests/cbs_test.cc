@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "joint_search.h"
+#include "planners/distance_table.h"
+#include "planners/pibt.h"
 #include "planners/plan_validator.h"
 #include "sim/warehouse_sim.h"
 #include "test_maps.h"
@@ -129,6 +131,28 @@ TEST(Cbs, SolvesA40x40WarehouseWith20Robots) {
   const PlanResult r = solve(m, t, 60);
   ASSERT_TRUE(r.solved) << r.message;
   expect_executes_cleanly(m, t, r.plan);
+}
+
+TEST(Cbs, NeverWorseThanPibtsSumOfCosts) {
+  auto m = std::make_shared<const GridMap>(generate_warehouse(WarehouseSpec{}));
+  for (int robots : {10, 25, 40}) {
+    RandomTaskSource src(m, robots, 77);
+    for (uint64_t e = 0; e < 3; ++e) {
+      Task t;
+      src.make(e, t);
+      SCOPED_TRACE(std::to_string(robots) + " robots, task " + std::to_string(e));
+      const PlanResult pibt = PibtPlanner(e).solve(m, t, PlannerLimits{});
+      ASSERT_TRUE(pibt.solved) << pibt.message;
+      ASSERT_TRUE(validate_plan(*m, t, pibt.plan).ok);
+      const PlanResult cbs = solve(m, t, 60);
+      ASSERT_TRUE(cbs.solved) << cbs.message;
+      EXPECT_LE(cbs.plan.sum_of_costs(), pibt.plan.sum_of_costs());
+      // And no better than every robot alone on its shortest path.
+      int64_t lower = 0;
+      for (int i = 0; i < robots; ++i) lower += bfs_distances(*m, t.goals[i])[t.starts[i]];
+      EXPECT_GE(cbs.plan.sum_of_costs(), lower);
+    }
+  }
 }
 
 TEST(Cbs, StopsAtItsTimeLimitOnAHardInstanceAndSaysSo) {

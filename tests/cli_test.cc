@@ -10,8 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+
 #include <memory>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -524,6 +526,93 @@ TEST_F(CliTest, BadNumbers) {
 }
 
 // ---------------------------------------------------------------- bench
+
+// ---------------------------------------------------------------- plan and planners
+
+// Reads a plan JSON and checks it against the map independently: every path
+// starts on its start, ends on its goal, moves one free cell at a time, and
+// no two robots share a cell or swap (robots stay on their last cell).
+void expect_valid_plan_json(const Json& plan, const std::string& method, size_t robots) {
+  ASSERT_EQ(plan["method"].string, method);
+  ASSERT_TRUE(plan.has("map"));
+  const Json& agents = plan["agents"];
+  ASSERT_EQ(agents.array.size(), robots);
+  using Cell = std::pair<int, int>;
+  std::vector<std::vector<Cell>> paths;
+  size_t longest = 0;
+  for (const Json& a : agents.array) {
+    std::vector<Cell> p;
+    for (const Json& c : a["path"].array) {
+      p.emplace_back(static_cast<int>(c.array[0].number), static_cast<int>(c.array[1].number));
+    }
+    ASSERT_FALSE(p.empty());
+    EXPECT_EQ(p.front(), Cell(static_cast<int>(a["start"].array[0].number),
+                              static_cast<int>(a["start"].array[1].number)));
+    EXPECT_EQ(p.back(), Cell(static_cast<int>(a["goal"].array[0].number),
+                             static_cast<int>(a["goal"].array[1].number)));
+    for (size_t t = 1; t < p.size(); ++t) {
+      EXPECT_LE(std::abs(p[t].first - p[t - 1].first) + std::abs(p[t].second - p[t - 1].second), 1);
+    }
+    longest = std::max(longest, p.size());
+    paths.push_back(std::move(p));
+  }
+  const auto at = [&](size_t i, size_t t) { return paths[i][std::min(t, paths[i].size() - 1)]; };
+  for (size_t t = 0; t < longest; ++t) {
+    std::set<Cell> cells;
+    for (size_t i = 0; i < paths.size(); ++i) {
+      EXPECT_TRUE(cells.insert(at(i, t)).second) << "two robots on one cell at t=" << t;
+      for (size_t j = i + 1; j < paths.size() && t + 1 < longest; ++j) {
+        EXPECT_FALSE(at(i, t) == at(j, t + 1) && at(j, t) == at(i, t + 1) &&
+                     at(i, t) != at(i, t + 1))
+            << "robots " << i << " and " << j << " swap at t=" << t;
+      }
+    }
+  }
+}
+
+TEST_F(CliTest, PlanWritesAValidJointPlanForCbsAndPibt) {
+  for (const char* method : {"cbs", "pibt"}) {
+    SCOPED_TRACE(method);
+    const std::string out = path(std::string(method) + ".json");
+    const RunResult r = run({"plan", "--method", method, "--map", kMap, "--scen", kScen, "--agents",
+                             "25", "--out", out, "--time-limit", "60"});
+    ASSERT_EQ(r.status, 0) << r.output;
+    expect_valid_plan_json(parse_json(read_file(out)), method, 25);
+  }
+}
+
+TEST_F(CliTest, PlanRejectsBadInput) {
+  const RunResult no_out = run({"plan", "--method", "cbs", "--map", kMap, "--agents", "5"});
+  EXPECT_EQ(no_out.status, 2) << no_out.output;
+  const RunResult bad_method =
+      run({"plan", "--method", "oracle", "--map", kMap, "--agents", "5", "--out", path("x.json")});
+  EXPECT_EQ(bad_method.status, 2) << bad_method.output;
+  EXPECT_TRUE(contains(bad_method.output, "oracle")) << bad_method.output;
+  const std::string broken = write("broken.map", "type octile\nheight 2\nwidth 2\nmap\n..\n.x\n");
+  const RunResult bad_map =
+      run({"plan", "--method", "pibt", "--map", broken, "--agents", "1", "--out", path("y.json")});
+  EXPECT_EQ(bad_map.status, 2) << bad_map.output;
+  EXPECT_TRUE(contains(bad_map.output, broken + ":6:")) << bad_map.output;
+}
+
+TEST_F(CliTest, EvalRunsEveryBaselineAndPlannersCollideNever) {
+  const std::string out = path("baselines.json");
+  const RunResult r = run({"eval", "--method", "random,greedy,pibt,cbs", "--config",
+                           std::string(GRAPHPROX_SOURCE_DIR) + "/configs/warehouse40-30.textproto",
+                           "--episodes", "3", "--time-limit", "60", "--json", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Json j = parse_json(read_file(out));
+  for (const char* m : {"random", "greedy", "pibt", "cbs"}) {
+    ASSERT_TRUE(j["methods"].has(m)) << m;
+    for (const char* key : kStatKeys) expect_mean_std(j["methods"][m], key);
+  }
+  EXPECT_EQ(j["methods"]["cbs"]["collisions"]["mean"].number, 0.0);
+  EXPECT_EQ(j["methods"]["pibt"]["collisions"]["mean"].number, 0.0);
+  EXPECT_EQ(j["methods"]["cbs"]["success_rate"]["mean"].number, 100.0);
+  // CBS is optimal: its mean sum of costs is never above PIBT's on the same tasks.
+  EXPECT_LE(j["methods"]["cbs"]["sum_of_costs"]["mean"].number,
+            j["methods"]["pibt"]["sum_of_costs"]["mean"].number);
+}
 
 TEST_F(CliTest, BenchSimPrintsJson) {
   const RunResult r = run({"bench", "sim", "--seconds", "0.1", "--json"}, /*with_stderr=*/false);

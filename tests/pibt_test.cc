@@ -2,11 +2,23 @@
 // the simulator; the flagship instance is 300 robots on the MovingAI
 // warehouse map. No wall-clock assertions.
 
+// This file replaces the global operator new to count allocations. GCC then
+// warns that the matching operator delete frees with std::free memory it
+// believes came from new; both sides are ours, so the warning is false here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 #include "planners/pibt.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
+#include <atomic>
+#include <cstdlib>
+#include <iostream>
+#include <new>
 #include <string>
 
 #include "eval/pibt_controller.h"
@@ -16,6 +28,20 @@
 #include "warehouse/movingai.h"
 #include "warehouse/tasks.h"
 #include "warehouse/warehouse_generator.h"
+
+// Counts heap allocations while enabled, for the no-allocation test.
+namespace {
+std::atomic<bool> g_count_allocations{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_count_allocations) ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace gp {
 namespace {
@@ -31,8 +57,8 @@ std::shared_ptr<const GridMap> benchmark_map() {
 
 // The first `robots` rows of the first random scenario.
 Task benchmark_task(const std::shared_ptr<const GridMap>& map, int robots) {
-  ScenarioTaskSource source(map, read_movingai_scen(kDataDir + "/warehouse-10-20-10-2-1-random-1.scen"),
-                            robots, 0);
+  ScenarioTaskSource source(
+      map, read_movingai_scen(kDataDir + "/warehouse-10-20-10-2-1-random-1.scen"), robots, 0);
   Task task;
   source.make(0, task);
   return task;
@@ -96,14 +122,13 @@ void expect_executes_cleanly(const std::shared_ptr<const GridMap>& map, const Ta
 }
 
 PlanResult solve_and_check(const std::shared_ptr<const GridMap>& map, const Task& task,
-                           uint64_t seed = 1, int max_steps = 2000) {
-  PibtPlanner pibt(seed);
+                           uint64_t seed = 1, int attempts = 8, int max_steps = 2000) {
+  PibtPlanner pibt(seed, attempts);
   PlanResult r = pibt.solve(map, task, limits(max_steps));
   EXPECT_TRUE(r.solved) << r.message;
   EXPECT_FALSE(r.timed_out);
   const PlanCheck c = validate_plan(*map, task, r.plan);
   EXPECT_TRUE(c.ok) << c.error;
-  EXPECT_EQ(r.nodes_expanded, r.plan.makespan());
   return r;
 }
 
@@ -115,11 +140,26 @@ TEST(Pibt, OneRobotTakesAShortestPath) {
 }
 
 TEST(Pibt, TwoRobotsPassEachOtherUsingABay) {
-  // A corridor with one side bay: one robot must step aside.
+  // A corridor with one side bay: one robot must step aside. Plain PIBT
+  // fails here for some seeds; swap emulation backs off to the bay.
   const auto map = test::map_from_rows({".......", "@@@.@@@"});
   const Task task = task_of(*map, {{0, 0, 6, 0}, {6, 0, 0, 0}});
-  for (uint64_t seed = 0; seed < 5; ++seed) {
-    const PlanResult r = solve_and_check(map, task, seed);
+  for (uint64_t seed = 0; seed < 10; ++seed) {
+    const PlanResult r = solve_and_check(map, task, seed, /*attempts=*/1);
+    EXPECT_THAT(r.message, HasSubstr("solved by roll-out 1"));
+    expect_executes_cleanly(map, task, r.plan);
+  }
+}
+
+TEST(Pibt, ARobotWaitsOffItsGoalUntilTheRobotBehindHasPassed) {
+  // Robot 0's goal (2,0) is in a dead-end corridor on the way to robot 1's
+  // goal (0,0). Arriving first would wall robot 1 off, so robot 0 lets robot
+  // 1 overtake at the junction (4,2).
+  const auto map = test::map_from_rows({".....", "@@@@.", "@@@..", "@@@@."});
+  const Task task = task_of(*map, {{4, 2, 2, 0}, {4, 3, 0, 0}});
+  for (uint64_t seed = 0; seed < 10; ++seed) {
+    const PlanResult r = solve_and_check(map, task, seed, /*attempts=*/1);
+    EXPECT_LE(r.plan.paths[1].size(), r.plan.paths[0].size());  // robot 1 first (or together)
     expect_executes_cleanly(map, task, r.plan);
   }
 }
@@ -131,18 +171,18 @@ TEST(Pibt, RobotsStartingOnTheirGoalsStayAndAreWalkedAround) {
   const Task task = task_of(*map, {{0, 0, 4, 0}, {2, 0, 2, 0}});
   const PlanResult r = solve_and_check(map, task);
   EXPECT_EQ(r.plan.paths[1].size(), 1u);
-  EXPECT_EQ(r.plan.makespan(), 8);
+  EXPECT_EQ(r.plan.makespan(), 8);  // its table knows about robot 1 from the start
   expect_executes_cleanly(map, task, r.plan);
 }
 
-TEST(Pibt, ARobotBlockedByADoneRobotRecomputesItsDistancesAndDetours) {
+TEST(Pibt, ARobotBlockedByADoneRobotRepairsItsDistancesAndDetours) {
   // Robot 0 follows robot 1 along the top row; robot 1 stops on its goal
   // (3,0) for good, so robot 0 must turn back and go round the ring.
   const auto map = test::map_from_rows({".......", ".@@@@@.", "......."});
   const Task task = task_of(*map, {{0, 0, 6, 0}, {1, 0, 3, 0}});
   const PlanResult r = solve_and_check(map, task);
-  EXPECT_THAT(r.message, HasSubstr("1 distance tables recomputed"));
-  for (int t = 0; t <= r.plan.makespan(); ++t) EXPECT_NE(r.plan.at(0, t), task.goals[1]);
+  EXPECT_THAT(r.message, HasSubstr("1 distance-table repairs"));
+  EXPECT_EQ(r.plan.makespan(), 14);  // 2 steps in, 2 back, 10 round the ring
   expect_executes_cleanly(map, task, r.plan);
 }
 
@@ -168,15 +208,92 @@ TEST(Pibt, StepperNeverProducesConflictsOnACrowdedFloor) {
       for (int i = 0; i < n; ++i) before[pos[i]] = i;
       for (int i = 0; i < n; ++i) {
         ASSERT_GE(action_between(*map, pos[i], next[i]), 0) << "robot " << i;
-        if (done[i]) ASSERT_EQ(next[i], pos[i]) << "done robot " << i << " moved";
+        if (done[i]) {
+          ASSERT_EQ(next[i], pos[i]) << "done robot " << i << " moved";
+        }
         ASSERT_EQ(seen[next[i]], -1) << "robots " << seen[next[i]] << " and " << i << " meet";
         seen[next[i]] = i;
         const int j = before[next[i]];
-        if (j >= 0 && j != i) ASSERT_NE(next[j], pos[i]) << "robots " << i << " and " << j << " swap";
+        if (j >= 0 && j != i) {
+          ASSERT_NE(next[j], pos[i]) << "robots " << i << " and " << j << " swap";
+        }
       }
       pos = next;
     }
   }
+}
+
+// BFS distances to `goal` avoiding the nodes of done robots.
+std::vector<int32_t> distances_around(const GridMap& map, int goal, const std::vector<int32_t>& pos,
+                                      const std::vector<uint8_t>& done) {
+  std::vector<uint8_t> wall(map.num_nodes(), 0);
+  for (size_t i = 0; i < pos.size(); ++i) wall[pos[i]] = done[i];
+  std::vector<int32_t> d(map.num_nodes(), kUnreachable), queue{goal};
+  d[goal] = 0;
+  for (size_t h = 0; h < queue.size(); ++h) {
+    for (int a = 1; a < kNumActions; ++a) {
+      const int u = map.next(queue[h], a);
+      if (u >= 0 && !wall[u] && d[u] == kUnreachable) {
+        d[u] = d[queue[h]] + 1;
+        queue.push_back(u);
+      }
+    }
+  }
+  return d;
+}
+
+TEST(Pibt, DistanceTablesStayExactAroundDoneRobots) {
+  // The incremental repairs must agree with a fresh BFS after every step.
+  const auto map = warehouse(40, 2);
+  const int n = 120;
+  const Task task = random_task(map, n, 2);
+  PibtStepper pibt(map, n);
+  pibt.reset(task.goals.data(), 2);
+  std::vector<int32_t> pos = task.starts, next(n);
+  std::vector<uint8_t> done(n, 0);
+  for (int step = 0; step < 400 && pibt.repairs() < 2000; ++step) {
+    for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+    pibt.step(pos.data(), task.goals.data(), done.data(), next.data());
+    if (step % 7 == 0) {  // checking every step is slow; every 7th covers plenty
+      for (int i = 0; i < n; ++i) {
+        if (done[i]) continue;
+        const auto want = distances_around(*map, task.goals[i], pos, done);
+        for (int v = 0; v < map->num_nodes(); ++v) {
+          if (want[v] == kUnreachable && std::find(pos.begin(), pos.end(), v) != pos.end())
+            continue;  // a done robot's node
+          ASSERT_EQ(pibt.distances(i)[v], want[v])
+              << "robot " << i << " node " << v << " step " << step;
+        }
+      }
+    }
+    pos = next;
+  }
+  EXPECT_GT(pibt.repairs(), 0);
+}
+
+TEST(Pibt, StepAllocatesNothingOnceWarm) {
+  const auto map = warehouse(40, 1);
+  const int n = 150;
+  const Task task = random_task(map, n, 1);
+  PibtStepper pibt(map, n);
+  std::vector<int32_t> pos(n), next(n);
+  std::vector<uint8_t> done(n);
+  long during_steps = 0;
+  for (int episode = 0; episode < 2; ++episode) {  // the first one warms up
+    pibt.reset(task.goals.data(), 5);
+    pos = task.starts;
+    std::fill(done.begin(), done.end(), 0);
+    for (int step = 0; step < 300; ++step) {
+      for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+      g_allocations = 0;
+      g_count_allocations = true;
+      pibt.step(pos.data(), task.goals.data(), done.data(), next.data());
+      g_count_allocations = false;
+      if (episode == 1) during_steps += g_allocations;
+      std::copy(next.begin(), next.end(), pos.begin());
+    }
+  }
+  EXPECT_EQ(during_steps, 0);
 }
 
 TEST(Pibt, GeneratedWarehousesAllRobotsArrive) {
@@ -200,6 +317,8 @@ TEST(Pibt, ThreeHundredRobotsOnTheMovingAiWarehouse) {
   const Task task = benchmark_task(map, 300);
   const PlanResult r = solve_and_check(map, task);
   ASSERT_TRUE(r.solved) << r.message;
+  std::cout << "[ info ] " << r.message << "; makespan " << r.plan.makespan() << ", sum of costs "
+            << r.plan.sum_of_costs() << "\n";
   expect_executes_cleanly(map, task, r.plan);
   // Every robot needs at least its shortest-path distance.
   DistanceCache dist(map);
@@ -218,15 +337,16 @@ TEST(Pibt, TheSeedDeterminesThePlan) {
   EXPECT_NE(pa.paths, c.solve(map, task, limits()).plan.paths);
 }
 
-TEST(Pibt, MaxStepsEndsTheRolloutAsAFailureNotATimeout) {
+TEST(Pibt, MaxStepsEndsEveryRolloutAsAFailureNotATimeout) {
   const auto map = warehouse(40);
   const Task task = random_task(map, 50, 1);
-  PibtPlanner pibt(1);
+  PibtPlanner pibt(1, 3);
   const PlanResult r = pibt.solve(map, task, limits(5));
   EXPECT_FALSE(r.solved);
   EXPECT_FALSE(r.timed_out);
-  EXPECT_THAT(r.message, HasSubstr("max_steps 5 reached"));
+  EXPECT_THAT(r.message, HasSubstr("3 roll-outs failed (max_steps 5 reached"));
   EXPECT_EQ(r.plan.makespan(), 5);
+  EXPECT_EQ(r.nodes_expanded, 15);
   const PlanCheck c = validate_plan(*map, task, r.plan, /*require_goals=*/false);
   EXPECT_TRUE(c.ok) << c.error;
 }
@@ -241,6 +361,7 @@ TEST(Pibt, TheTimeLimitEndsTheRolloutAsATimeout) {
   EXPECT_FALSE(r.solved);
   EXPECT_TRUE(r.timed_out);
   EXPECT_THAT(r.message, HasSubstr("time limit"));
+  EXPECT_THAT(r.message, HasSubstr("1 roll-out failed"));  // no retry after the time is up
 }
 
 TEST(Pibt, AnUnreachableGoalFailsAtOnce) {
@@ -260,6 +381,7 @@ TEST(Pibt, MalformedTasksAreRejected) {
   Task off = task_of(*map, {{0, 0, 3, 0}});
   off.goals[0] = 99;
   EXPECT_THROW(pibt.solve(map, off, limits()), std::invalid_argument);
+  EXPECT_THROW(PibtPlanner(1, 0), std::invalid_argument);
 }
 
 // The controller, run online by the simulator.
@@ -287,8 +409,9 @@ TEST(PibtController, ThreeHundredRobotsArriveWithoutCollisionsAndMatchThePlanner
   EXPECT_TRUE(m.all_arrived()) << m.arrived << " of " << m.robots;
   EXPECT_EQ(m.collisions(), 0);
   EXPECT_EQ(m.illegal_actions, 0);
-  // Same algorithm, same seed: the same costs as the offline planner.
-  PibtPlanner planner(1);
+  // Same algorithm, same seed: the same costs as the offline planner's first
+  // roll-out. (Online there is no retry; this seed's roll-out succeeds.)
+  PibtPlanner planner(1, /*attempts=*/1);
   const PlanResult r = planner.solve(map, task, limits());
   EXPECT_EQ(m.makespan, r.plan.makespan());
   EXPECT_EQ(m.sum_of_costs, r.plan.sum_of_costs());

@@ -40,8 +40,7 @@ TEST(Plan, JsonUsesMovingAiCoordinates) {
   task.starts = {map->node_at(0, 0), map->node_at(2, 1)};
   task.goals = {map->node_at(1, 1), map->node_at(2, 1)};
   Plan plan;
-  plan.paths = {{map->node_at(0, 0), map->node_at(1, 0), map->node_at(1, 1)},
-                {map->node_at(2, 1)}};
+  plan.paths = {{map->node_at(0, 0), map->node_at(1, 0), map->node_at(1, 1)}, {map->node_at(2, 1)}};
   EXPECT_EQ(plan_json(*map, "maps/a \"b\".map", "pibt", task, plan),
             "{\"map\": \"maps/a \\\"b\\\".map\", \"method\": \"pibt\", \"agents\": [\n"
             "  {\"start\":[0,0],\"goal\":[1,1],\"path\":[[0,0],[1,0],[1,1]]},\n"

@@ -42,9 +42,9 @@ class PlanValidator : public ::testing::Test {
 };
 
 TEST_F(PlanValidator, AcceptsIndependentPathsWaitsAndFollowing) {
-  make({".....", "....."}, {{{0, 0}, {1, 0}, {2, 0}, {3, 0}},    // leads
-                            {{0, 1}, {0, 0}, {1, 0}, {2, 0}},    // follows into vacated cells
-                            {{4, 1}, {4, 1}, {3, 1}}});           // waits, then moves
+  make({".....", "....."}, {{{0, 0}, {1, 0}, {2, 0}, {3, 0}},  // leads
+                            {{0, 1}, {0, 0}, {1, 0}, {2, 0}},  // follows into vacated cells
+                            {{4, 1}, {4, 1}, {3, 1}}});        // waits, then moves
   const PlanCheck c = check();
   EXPECT_TRUE(c.ok) << c.error;
   EXPECT_TRUE(c.error.empty());
@@ -171,7 +171,8 @@ TEST_F(PlanValidator, WithGoalsRequiredAPathMayNotPassItsGoalEarly) {
   make({"...", "..."}, {{{0, 0}, {1, 0}, {2, 0}, {1, 0}}});
   PlanCheck c = check();
   EXPECT_FALSE(c.ok);
-  EXPECT_THAT(c.error, HasSubstr("robot 0 at t=1: reaches its goal (1,0) before its final step t=3"));
+  EXPECT_THAT(c.error,
+              HasSubstr("robot 0 at t=1: reaches its goal (1,0) before its final step t=3"));
   c = check(/*require_goals=*/false);
   EXPECT_TRUE(c.ok) << c.error;
 }

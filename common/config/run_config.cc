@@ -282,6 +282,28 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
       s.sim.reward.collision = checked_weight(loc, "sim.reward.collision", r.collision());
     }
   }
+  if (c.has_planners()) {
+    const proto::PlannerConfig& p = c.planners();
+    if (p.has_time_limit_s()) {
+      if (!(p.time_limit_s() > 0.0 && p.time_limit_s() <= 86400.0)) {
+        loc.fail("planners.time_limit_s",
+                 "must be in (0, 86400], got " + std::to_string(p.time_limit_s()));
+      }
+      s.planner_limits.time_limit_s = p.time_limit_s();
+    }
+    if (p.has_max_nodes()) {
+      s.planner_limits.max_nodes =
+          checked_uint(loc, "planners.max_nodes", p.max_nodes(), 1, 1000000000);
+    }
+    if (p.has_greedy_epsilon()) {
+      if (!(p.greedy_epsilon() >= 0.0 && p.greedy_epsilon() <= 1.0)) {
+        loc.fail("planners.greedy_epsilon",
+                 "must be in [0, 1], got " + std::to_string(p.greedy_epsilon()));
+      }
+      s.greedy_epsilon = p.greedy_epsilon();
+    }
+  }
+  s.planner_limits.max_steps = s.sim.max_steps;
   if (c.has_eval()) {
     if (c.eval().has_episodes()) {
       s.eval_episodes = checked_uint(loc, "eval.episodes", c.eval().episodes(), 1, 1000000);

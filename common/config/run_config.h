@@ -14,6 +14,7 @@
 #include <string>
 
 #include "graphprox.pb.h"
+#include "planners/planner.h"
 #include "sim/sim_config.h"
 #include "warehouse/grid_map.h"
 #include "warehouse/movingai.h"
@@ -32,6 +33,8 @@ struct RunSetup {
   std::optional<Scenario> scenario;  // set when tasks come from a .scen
   int robots = 0;
   SimConfig sim;
+  PlannerLimits planner_limits;  // planners.*; max_steps follows sim.max_steps
+  double greedy_epsilon = 0.1;
   int eval_episodes = 100;
   uint64_t eval_seed = 1;
   uint64_t seed = 0;

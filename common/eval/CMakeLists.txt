@@ -1,3 +1,4 @@
 graphprox_library(graphprox_eval
-  SOURCES controller.cc random_controller.cc evaluation.cc
+  SOURCES controller.cc random_controller.cc evaluation.cc planner_controller.cc
+          greedy_controller.cc pibt_controller.cc
   DEPS graphprox_config graphprox_planners graphprox_sim)

@@ -16,11 +16,6 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Seed of a method's own randomness in episode e; independent of the task's.
-uint64_t method_seed(uint64_t seed, uint64_t episode) {
-  return derive_seed(seed ^ 0x5bd1e995ULL, episode);
-}
-
 std::string pm(const MeanStd& v, int decimals) {
   if (std::isnan(v.mean)) return "n/a";
   char buf[64];
@@ -33,6 +28,10 @@ void write_mean_std(JsonWriter& w, const std::string& key, const MeanStd& v) {
 }
 
 }  // namespace
+
+uint64_t method_seed(uint64_t seed, uint64_t episode) {
+  return derive_seed(seed ^ 0x5bd1e995ULL, episode);
+}
 
 MethodSummary evaluate(const RunSetup& setup, Controller& controller, const EvalOptions& options) {
   auto tasks = setup.make_tasks(options.seed);

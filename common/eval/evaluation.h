@@ -41,6 +41,11 @@ struct EvalOptions {
   uint64_t seed = 1;  // seeds the tasks and each method's own randomness
 };
 
+// Seed of a method's own randomness in episode e of an evaluation with
+// `seed`; independent of the task's. Plan and render use it too, so their
+// episode 0 is the evaluation's.
+uint64_t method_seed(uint64_t seed, uint64_t episode);
+
 // Episode e of every method runs task e of setup.make_tasks(seed).
 MethodSummary evaluate(const RunSetup& setup, Controller& controller, const EvalOptions& options);
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <deque>
-#include <map>
+#include <unordered_map>
 
 #include "planners/cbs_conflicts.h"
 #include "planners/cbs_constraints.h"
@@ -67,6 +67,7 @@ class Search {
     return p;
   }
   bool evaluate(int id, const std::vector<const Path*>& paths);
+  int last_constrained(int id, int agent) const;
   void push(int id);
   int pop();
   bool over_budget() const {
@@ -80,6 +81,7 @@ class Search {
   }
 
   static constexpr int64_t kMemoryBudgetBytes = int64_t{6} << 30;
+  static constexpr size_t kMaxCachedMdds = 200000;
 
   std::shared_ptr<const GridMap> map_;
   const Task& task_;
@@ -93,6 +95,7 @@ class Search {
   std::vector<int32_t> open_;
   int64_t memory_bytes_ = 0;
   cbs::ConflictAvoidanceTable cat_;
+  std::unordered_map<uint64_t, cbs::Mdd> mdd_cache_;
 };
 
 void Search::collect_paths(int id, std::vector<const Path*>& paths) const {
@@ -146,15 +149,28 @@ int Search::pop() {
 
 // Classifies the node's conflicts with MDDs and sets h to the CG heuristic.
 // Returns false if the deadline passed.
+int Search::last_constrained(int id, int agent) const {
+  for (int x = id; x >= 0; x = nodes_[x].parent) {
+    const CtNode& node = nodes_[x];
+    if (node.has_constraint && node.constraint.agent == agent) return x;
+  }
+  return -1;
+}
+
 bool Search::evaluate(int id, const std::vector<const Path*>& paths) {
   CtNode& node = nodes_[id];
-  std::map<int, cbs::Mdd> mdds;
+  // A robot's MDD depends only on its constraints and its cost; both are
+  // fixed by the nearest ancestor that constrained it (a bypass keeps the
+  // cost), so MDDs are cached under that ancestor.
+  if (mdd_cache_.size() > kMaxCachedMdds) mdd_cache_.clear();
   const auto mdd_of = [&](int agent) -> const cbs::Mdd& {
-    auto it = mdds.find(agent);
-    if (it != mdds.end()) return it->second;
+    const int owner = last_constrained(id, agent);
+    const uint64_t key = (static_cast<uint64_t>(owner + 1) << 32) | static_cast<uint32_t>(agent);
+    auto it = mdd_cache_.find(key);
+    if (it != mdd_cache_.end()) return it->second;
     cbs::ConstraintTable ct;
     ct.build(map_->num_nodes(), task_.goals[agent], constraints_of(id, agent));
-    cbs::Mdd& mdd = mdds[agent];
+    cbs::Mdd& mdd = mdd_cache_[key];
     const int cost = static_cast<int>(paths[agent]->size()) - 1;
     cbs::build_mdd(*map_, problem(agent, ct, nullptr), cost, mdd);
     return mdd;
@@ -208,18 +224,19 @@ PlanResult Search::run() {
     ct.build(map_->num_nodes(), task_.goals[i], {});
     if (!astar_.search(problem(i, ct, &cat_), deadline_, root_paths_[i])) {
       result.timed_out = deadline_.expired_now();
-      return finish(fail(result, result.timed_out ? "time limit while planning the root"
-                                                  : "robot " + std::to_string(i) +
-                                                        " cannot reach its goal within " +
-                                                        std::to_string(limits_.max_steps) +
-                                                        " steps"));
+      return finish(fail(result, result.timed_out
+                                     ? "time limit while planning the root"
+                                     : "robot " + std::to_string(i) +
+                                           " cannot reach its goal within " +
+                                           std::to_string(limits_.max_steps) + " steps"));
     }
     cat_.add(root_paths_[i], task_.goals[i]);
     root.g += static_cast<int64_t>(root_paths_[i].size()) - 1;
   }
   for (int i = 0; i < n_; ++i) {
     for (int j = i + 1; j < n_; ++j) {
-      cbs::find_conflicts(i, root_paths_[i], j, root_paths_[j], kMaxConflictsPerPair, root.conflicts);
+      cbs::find_conflicts(i, root_paths_[i], j, root_paths_[j], kMaxConflictsPerPair,
+                          root.conflicts);
     }
   }
   nodes_.push_back(std::move(root));
@@ -255,11 +272,12 @@ PlanResult Search::run() {
     ++result.nodes_expanded;
     // Resolve the most constraining conflict: cardinal first, then earliest.
     const CtNode& parent = nodes_[id];
-    const Conflict chosen = *std::min_element(
-        parent.conflicts.begin(), parent.conflicts.end(), [](const Conflict& x, const Conflict& y) {
-          if (x.cardinality != y.cardinality) return x.cardinality < y.cardinality;
-          return x.t < y.t;
-        });
+    const Conflict chosen = *std::min_element(parent.conflicts.begin(), parent.conflicts.end(),
+                                              [](const Conflict& x, const Conflict& y) {
+                                                if (x.cardinality != y.cardinality)
+                                                  return x.cardinality < y.cardinality;
+                                                return x.t < y.t;
+                                              });
     Constraint split_constraints[2];
     cbs::split(chosen, split_constraints[0], split_constraints[1]);
 
@@ -293,7 +311,8 @@ PlanResult Search::run() {
         if (c.a != agent && c.b != agent) child.conflicts.push_back(c);
       }
       for (int j = 0; j < n_; ++j) {
-        if (j != agent) cbs::find_conflicts(agent, path, j, *paths[j], kMaxConflictsPerPair, child.conflicts);
+        if (j != agent)
+          cbs::find_conflicts(agent, path, j, *paths[j], kMaxConflictsPerPair, child.conflicts);
       }
       child.path = std::move(path);
       if (new_cost == old_cost && child.conflicts.size() < nodes_[id].conflicts.size()) {

@@ -16,7 +16,12 @@ enum class ConflictType : uint8_t {
 };
 
 // Ordered so that a smaller value is resolved first.
-enum class Cardinality : uint8_t { kCardinal = 0, kSemiCardinal = 1, kNonCardinal = 2, kUnknown = 3 };
+enum class Cardinality : uint8_t {
+  kCardinal = 0,
+  kSemiCardinal = 1,
+  kNonCardinal = 2,
+  kUnknown = 3
+};
 
 struct Conflict {
   ConflictType type;

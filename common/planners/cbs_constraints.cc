@@ -12,8 +12,10 @@ void ConstraintTable::build(int num_nodes, int goal, const std::vector<Constrain
   vertices_.clear();
   edges_.clear();
   avoid_from_.clear();
+  node_constrained_.assign(num_nodes, 0);
   for (const Constraint& c : constraints) {
     horizon_ = std::max(horizon_, c.t + 1);
+    if (c.kind != ConstraintKind::kEdge) node_constrained_[c.node] = 1;
     switch (c.kind) {
       case ConstraintKind::kVertex:
         vertices_.insert(vertex_key(c.node, c.t));
@@ -31,6 +33,7 @@ void ConstraintTable::build(int num_nodes, int goal, const std::vector<Constrain
 }
 
 bool ConstraintTable::vertex_blocked(int v, int t) const {
+  if (!node_constrained_[v]) return false;
   for (const auto& [node, from] : avoid_from_) {
     if (node == v && t >= from) return true;
   }
@@ -40,13 +43,14 @@ bool ConstraintTable::vertex_blocked(int v, int t) const {
 void ConflictAvoidanceTable::reset(int num_nodes) {
   num_nodes_ = num_nodes;
   horizon_ = 0;
-  occupancy_.clear();
+  std::fill(occupancy_.begin(), occupancy_.end(), 0);  // keeps the storage
   resting_from_.assign(num_nodes, std::numeric_limits<int32_t>::max());
 }
 
 void ConflictAvoidanceTable::grow(int horizon) {
   if (horizon <= horizon_) return;
-  occupancy_.resize(static_cast<size_t>(horizon) * num_nodes_, 0);
+  const size_t needed = static_cast<size_t>(horizon) * num_nodes_;
+  if (occupancy_.size() < needed) occupancy_.resize(needed, 0);
   horizon_ = horizon;
 }
 

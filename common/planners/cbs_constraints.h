@@ -49,6 +49,7 @@ class ConstraintTable {
     return (static_cast<uint64_t>(t) * num_nodes_ + from) * static_cast<uint64_t>(num_nodes_) + to;
   }
   int num_nodes_ = 0;
+  std::vector<uint8_t> node_constrained_;  // any vertex or avoid constraint on the node
   int last_goal_block_ = -1;
   int horizon_ = 0;
   std::unordered_set<uint64_t> vertices_, edges_;

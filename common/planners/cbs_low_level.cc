@@ -8,54 +8,58 @@ namespace gp::cbs {
 bool SpaceTimeAStar::search(const SearchProblem& p, Deadline& deadline, Path& out) {
   const std::vector<int32_t>& h = *p.h;
   const ConstraintTable& ct = *p.constraints;
+  const int num_nodes = map_.num_nodes();
   nodes_.clear();
   heap_.clear();
   if (h[p.start] >= kUnreachable) return false;
-  // Once past every constraint the search is time-independent, so states
-  // later than that are keyed by node alone (waiting longer cannot help).
-  const int freeze = std::max(ct.horizon(), ct.earliest_finish());
-  std::unordered_map<uint64_t, int32_t> seen;
-  seen.reserve(1024);
-  const auto key = [&](int v, int t) {
-    const int tt = std::min(t, freeze + 1);
-    return static_cast<uint64_t>(tt) * map_.num_nodes() + v;
-  };
-  const auto f_of = [&](const Node& n) { return n.t + h[n.v]; };
-  // Min-heap on (f, conflicts, -t).
-  const auto worse = [&](int32_t a, int32_t b) {
-    const Node &x = nodes_[a], &y = nodes_[b];
-    const int fx = f_of(x), fy = f_of(y);
-    if (fx != fy) return fx > fy;
-    if (x.conflicts != y.conflicts) return x.conflicts > y.conflicts;
-    return x.t < y.t;
-  };
-  const auto push = [&](int v, int t, int conflicts, int parent) {
-    const uint64_t k = key(v, t);
-    auto [it, fresh] = seen.emplace(k, static_cast<int32_t>(nodes_.size()));
-    if (!fresh) {
-      Node& old = nodes_[it->second];
-      // Same key: equal t before the freeze; after it, keep the earlier t.
-      if (old.t < t || (old.t == t && old.conflicts <= conflicts)) return;
-      it->second = static_cast<int32_t>(nodes_.size());
-    }
-    nodes_.push_back({v, t, conflicts, parent});
-    heap_.push_back(static_cast<int32_t>(nodes_.size()) - 1);
-    std::push_heap(heap_.begin(), heap_.end(), worse);
-  };
-
   if (p.start == p.goal) {
     if (!ct.may_finish_at(0)) return false;  // done on arrival: it can never leave
     out.assign(1, p.start);
     return true;
   }
+  // Once past every constraint the search is time-independent, so states
+  // later than that share one time slot (arriving earlier dominates).
+  const int freeze = std::min(std::max(ct.horizon(), ct.earliest_finish()), p.max_t);
+  const size_t table = static_cast<size_t>(freeze + 2) * num_nodes;
+  if (stamp_.size() < table) {
+    stamp_.assign(table, 0);
+    slot_.resize(table);
+    generation_ = 0;
+  }
+  if (++generation_ == 0) {  // wrapped: clear once every 2^32 searches
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    generation_ = 1;
+  }
+  const auto cell = [&](int v, int t) {
+    return static_cast<size_t>(std::min(t, freeze + 1)) * num_nodes + v;
+  };
+  constexpr uint64_t kField = (uint64_t{1} << 21) - 1;
+  const auto push = [&](int v, int t, int conflicts, int parent) {
+    const size_t c = cell(v, t);
+    if (stamp_[c] == generation_) {
+      const Node& old = nodes_[slot_[c]];
+      if (old.t < t || (old.t == t && old.conflicts <= conflicts)) return;
+    }
+    stamp_[c] = generation_;
+    slot_[c] = static_cast<int32_t>(nodes_.size());
+    nodes_.push_back({v, t, conflicts, parent});
+    const uint64_t f = static_cast<uint64_t>(t + h[v]);
+    const uint64_t key = (f << 42) | (std::min<uint64_t>(conflicts, kField) << 21) |
+                         (kField - static_cast<uint64_t>(t));
+    heap_.push_back({key, slot_[c]});
+    std::push_heap(heap_.begin(), heap_.end(),
+                   [](const Entry& a, const Entry& b) { return a.key > b.key; });
+  };
+
   push(p.start, 0, 0, -1);
   while (!heap_.empty()) {
     if (deadline.expired()) return false;
-    std::pop_heap(heap_.begin(), heap_.end(), worse);
-    const int32_t idx = heap_.back();
+    std::pop_heap(heap_.begin(), heap_.end(),
+                  [](const Entry& a, const Entry& b) { return a.key > b.key; });
+    const int32_t idx = heap_.back().node;
     heap_.pop_back();
     const Node cur = nodes_[idx];
-    if (seen[key(cur.v, cur.t)] != idx) continue;  // superseded
+    if (slot_[cell(cur.v, cur.t)] != idx) continue;  // superseded
     ++expanded_;
     if (cur.v == p.goal) {
       out.resize(cur.t + 1);
@@ -66,8 +70,7 @@ bool SpaceTimeAStar::search(const SearchProblem& p, Deadline& deadline, Path& ou
     if (nt > p.max_t) continue;
     for (int a = 0; a < kNumActions; ++a) {
       const int u = map_.next(cur.v, a);
-      if (u < 0 || h[u] >= kUnreachable) continue;
-      if (nt + h[u] > p.max_t) continue;
+      if (u < 0 || nt + h[u] > p.max_t) continue;
       if (ct.vertex_blocked(u, nt) || ct.edge_blocked(cur.v, u, nt)) continue;
       // Entering the goal ends the path (the robot is done there), which is
       // only allowed after the last constraint on the goal.

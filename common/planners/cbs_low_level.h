@@ -33,9 +33,18 @@ class SpaceTimeAStar {
   struct Node {
     int32_t v, t, conflicts, parent;
   };
+  // Heap entries: (f, conflicts, -t) packed into one key, smallest first.
+  struct Entry {
+    uint64_t key;
+    int32_t node;
+  };
   const GridMap& map_;
   std::vector<Node> nodes_;
-  std::vector<int32_t> heap_;
+  std::vector<Entry> heap_;
+  // Dense visited table over (capped time, node), cleared by a generation stamp.
+  std::vector<uint32_t> stamp_;
+  std::vector<int32_t> slot_;
+  uint32_t generation_ = 0;
   int64_t expanded_ = 0;
 };
 

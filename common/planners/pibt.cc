@@ -2,107 +2,205 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+
+#include "util/rng.h"
 
 namespace gp {
+
+// Robots this close to a goal that is not safe yet yield (see pibt.h); a few
+// steps of warning let a robot let others overtake it before it is deep in
+// its goal's corridor.
+constexpr int kYieldRadius = 3;
 
 PibtStepper::PibtStepper(std::shared_ptr<const GridMap> map, int num_robots)
     : map_(std::move(map)), n_(num_robots), cache_(map_) {
   if (n_ < 0) throw std::invalid_argument("PibtStepper: negative number of robots");
+  const int nodes = map_->num_nodes();
   goal_.assign(n_, -1);
   dist_.assign(n_, nullptr);
-  detour_.resize(n_);
-  stranded_.assign(n_, 0);
+  own_.resize(n_);
+  owns_.assign(n_, 0);
+  was_done_.assign(n_, 0);
+  newly_done_.reserve(n_);
+  new_goal_.assign(n_, 0);
+  yielding_.assign(n_, 0);
   elapsed_.assign(n_, 0);
   tie_.assign(n_, 0.0);
   priority_.assign(n_, 0.0);
   order_.reserve(n_);
-  occ_now_.assign(map_->num_nodes(), -1);
-  occ_next_.assign(map_->num_nodes(), -1);
-  blocked_.assign(map_->num_nodes(), 0);
-  queue_.reserve(map_->num_nodes());
+  safe_step_.assign(n_, -1);
+  safe_at_.assign(n_, -1);
+  safe_.assign(n_, 0);
+  occ_now_.assign(nodes, -1);
+  occ_next_.assign(nodes, -1);
+  blocked_.assign(nodes, 0);
+  arriving_.assign(nodes, 0);
+  arrivals_.reserve(n_);
+  affected_.assign(nodes, 0);
+  label_.assign(nodes, -1);
+  for (auto& f : fronts_) f.reserve(nodes);
+  stub_index_.assign(nodes, -1);
+  goal_owner_.assign(nodes, -1);
+  stub_.reserve(nodes);
+  queue_.reserve(nodes);
+  seeds_.reserve(nodes);
+  fifo_.reserve(nodes);
 }
 
 void PibtStepper::reset(const int32_t* goals, uint64_t seed) {
   rng_.reseed(seed);
-  detours_ = 0;
+  repairs_ = holds_ = 0;
+  step_ = 0;
+  for (int i = 0; i < n_; ++i) {
+    if (goal_[i] >= 0 && goal_owner_[goal_[i]] == i) goal_owner_[goal_[i]] = -1;
+  }
   for (int i = 0; i < n_; ++i) {
     goal_[i] = goals[i];
+    goal_owner_[goals[i]] = i;
     dist_[i] = cache_.to(goals[i]).data();
-    stranded_[i] = 0;
+    owns_[i] = 0;
+    was_done_[i] = 0;
+    yielding_[i] = 0;
     elapsed_[i] = 0;
     tie_[i] = rng_.uniform();
+    safe_step_[i] = -1;
   }
+  std::fill(blocked_.begin(), blocked_.end(), 0);
 }
 
-void PibtStepper::recompute_detour(int i) {
-  ++detours_;
-  std::vector<int32_t>& d = detour_[i];
-  d.assign(map_->num_nodes(), kUnreachable);  // allocates once per robot
+// ------------------------------------------------------------ PIBT
+
+// Swap emulation (after Okumura's PIBT with swaps in LaCAM3, AAMAS 2024):
+// would pushing k ahead of i end with k stuck where it wants to get back past
+// i? Walks the corridor ahead as long as i gets closer to its goal and k has
+// a single way on; a node with two ways on lets k step aside. Stuck means a
+// dead end while i still wants on, or i arriving on its goal (it is then
+// done for good) with k behind it and no way around.
+bool PibtStepper::swap_required(int i, int k) const {
   const int32_t* next = map_->next_table();
-  queue_.clear();
-  d[goal_[i]] = 0;
-  queue_.push_back(goal_[i]);
-  for (size_t head = 0; head < queue_.size(); ++head) {
-    const int v = queue_[head];
+  const int32_t *di = dist_[i], *dk = dist_[k];
+  const auto ways_on = [&](int from, int back, int* way) {
+    int ways = 0;
     for (int a = 1; a < kNumActions; ++a) {
-      const int u = next[v * kNumActions + a];
-      if (u >= 0 && !blocked_[u] && d[u] == kUnreachable) {
-        d[u] = d[v] + 1;
-        queue_.push_back(u);
+      const int u = next[from * kNumActions + a];
+      if (u >= 0 && u != back && !blocked_[u] && !arriving_[u]) {
+        ++ways;
+        *way = u;
       }
     }
+    return ways;
+  };
+  int pusher = pos_[i], puller = pos_[k];
+  for (int guard = 0; di[puller] < di[pusher] && guard < map_->num_nodes(); ++guard) {
+    int way = -1;
+    const int ways = ways_on(puller, pusher, &way);
+    if (ways >= 2) return false;
+    if (ways == 0) return dk[pusher] < dk[puller];  // a dead end; i still wants on
+    pusher = puller;
+    puller = way;
   }
-  if (d[pos_[i]] >= kUnreachable) {
-    stranded_[i] = 1;  // done robots wall it off for good; keep the static table
-    dist_[i] = cache_.to(goal_[i]).data();
-  } else {
-    dist_[i] = d.data();
-  }
+  int way = -1;
+  return di[pusher] == 0 && dk[pusher] < dk[puller] && ways_on(puller, pusher, &way) == 0;
 }
 
-void PibtStepper::update_distances(int i) {
-  const int p = pos_[i];
-  const int32_t* d = dist_[i];
-  if (stranded_[i] || p == goal_[i] || d[p] >= kUnreachable) return;
-  const int32_t* next = map_->next_table() + p * kNumActions;
-  for (int a = 1; a < kNumActions; ++a) {
-    const int u = next[a];
-    if (u >= 0 && d[u] < d[p] && !blocked_[u]) return;  // a way closer is open
+// Can i back away from k, pulling k along, until i reaches a node with a
+// side way where the two can pass?
+bool PibtStepper::swap_possible(int i, int k) const {
+  const int32_t* next = map_->next_table();
+  const int origin = pos_[k];
+  int pusher = pos_[k], puller = pos_[i];
+  for (int guard = 0; puller != origin && guard < map_->num_nodes(); ++guard) {
+    int ways = 0, way = -1;
+    for (int a = 1; a < kNumActions; ++a) {
+      const int u = next[puller * kNumActions + a];
+      if (u >= 0 && u != pusher && !blocked_[u] && !arriving_[u]) {
+        ++ways;
+        way = u;
+      }
+    }
+    if (ways >= 2) return true;
+    if (ways == 0) return false;
+    pusher = puller;
+    puller = way;
   }
-  recompute_detour(i);  // every closer neighbour is held by a done robot
+  return false;
 }
 
-bool PibtStepper::plan_robot(int i) {
+bool PibtStepper::plan_robot(int i, int parent) {
   const int p = pos_[i];
   const int32_t* d = dist_[i];
   const int32_t* row = map_->next_table() + p * kNumActions;
+  // A yielding robot that is pushed moves away from its goal, never closer.
+  const bool backs_off = yielding_[i] && parent >= 0;
   int cand[kNumActions];
   double key[kNumActions];
   int count = 0;
   for (int a = 0; a < kNumActions; ++a) {
     const int u = row[a];
     if (u < 0) continue;
-    const double k = static_cast<double>(d[u]) + rng_.uniform();
+    const double k = (backs_off ? -d[u] : d[u]) + rng_.uniform();
     int j = count++;
-    for (; j > 0 && key[j - 1] > k; --j) {  // insertion sort, nearest first
+    for (; j > 0 && key[j - 1] > k; --j) {  // insertion sort, best first
       key[j] = key[j - 1];
       cand[j] = cand[j - 1];
     }
     key[j] = k;
     cand[j] = u;
   }
-  for (int c = 0; c < count; ++c) {
-    const int u = cand[c];
+  // Swap emulation: if the robot on our best node would have to be pushed
+  // into a dead end, back away instead (worst candidate first) and pull it.
+  int partner = occ_now_[cand[0]];
+  if (partner < 0 || partner == i || next_[partner] >= 0 || blocked_[pos_[partner]] ||
+      !swap_required(i, partner) || !swap_possible(i, partner)) {
+    partner = -1;
+  } else {
+    std::reverse(cand, cand + count);
+  }
+  int stuck = -1;  // a yielding robot we failed to push
+  bool stay_deferred = false;
+  for (int c = 0; c <= count; ++c) {
+    if (c == count && !stay_deferred) break;
+    const int u = c < count ? cand[c] : p;  // a deferred stay comes last
+    if (u == p && stuck >= 0 && c < count) {
+      stay_deferred = true;  // back off rather than wait behind it
+      continue;
+    }
     if (occ_next_[u] >= 0) continue;  // reserved (done robots reserve their own node)
+    if (backs_off && d[u] < d[p]) continue;
     const int k = occ_now_[u];
     if (k >= 0 && k != i && next_[k] == p) continue;  // would swap with k
+    const bool arrives = u == goal_[i] && u != p;
+    if (arrives && !goal_is_safe(i)) continue;
     occ_next_[u] = i;
     next_[i] = u;
     // Priority inheritance: k must leave u; if it cannot, it stays on u
     // (reserving it) and we backtrack to our next candidate.
-    if (k >= 0 && k != i && next_[k] < 0 && !plan_robot(k)) continue;
+    if (k >= 0 && k != i && next_[k] < 0 && !plan_robot(k, i)) {
+      if (yielding_[k] && stuck < 0) stuck = k;
+      continue;
+    }
+    if (arrives) {
+      if (!goal_is_safe(i)) {  // arrivals decided meanwhile changed the answer
+        occ_next_[u] = -1;     // k has left u; it stays free
+        continue;
+      }
+      arriving_[u] = 1;
+      arrivals_.push_back(u);
+    }
+    if (partner >= 0 && u != p && next_[partner] < 0 && occ_next_[p] < 0) pull(partner, p);
+    if (partner < 0 && stuck >= 0 && u != p && occ_next_[p] < 0 && p != goal_[stuck] &&
+        next_[stuck] == pos_[stuck]) {
+      // We backed off: the yielding robot we could not push follows into our
+      // node. Its own node becomes free (nobody has moved into it: that would
+      // have made its push succeed).
+      occ_next_[pos_[stuck]] = -1;
+      next_[stuck] = p;
+      occ_next_[p] = stuck;
+    }
     return true;
   }
   occ_next_[p] = i;
@@ -110,11 +208,25 @@ bool PibtStepper::plan_robot(int i) {
   return false;
 }
 
+// Robot k, not decided yet, follows into node p, which its puller leaves.
+void PibtStepper::pull(int k, int p) {
+  if (p == goal_[k]) {
+    if (!goal_is_safe(k)) return;
+    arriving_[p] = 1;
+    arrivals_.push_back(p);
+  }
+  occ_next_[p] = k;
+  next_[k] = p;
+}
+
 void PibtStepper::step(const int32_t* positions, const int32_t* goals, const uint8_t* done,
                        int32_t* next) {
   pos_ = positions;
   next_ = next;
+  ++step_;
   order_.clear();
+  newly_done_.clear();
+  arrivals_.clear();
   for (int i = 0; i < n_; ++i) {
     const int p = positions[i];
     occ_now_[p] = i;
@@ -122,37 +234,56 @@ void PibtStepper::step(const int32_t* positions, const int32_t* goals, const uin
     if (done[i]) {
       next[i] = p;
       occ_next_[p] = i;
-      blocked_[p] = 1;
+      if (!was_done_[i]) newly_done_.push_back(i);
+      was_done_[i] = 1;
       continue;
     }
-    if (goals[i] != goal_[i]) {  // a new goal (lifelong): the old one was reached
+    if (was_done_[i]) {  // not done any more: free its node (tables stay pessimistic)
+      was_done_[i] = 0;
+      blocked_[p] = 0;
+    }
+    new_goal_[i] = goals[i] != goal_[i];
+    if (new_goal_[i]) {  // lifelong: the old goal was reached
+      if (goal_owner_[goal_[i]] == i) goal_owner_[goal_[i]] = -1;
+      goal_owner_[goals[i]] = i;
       goal_[i] = goals[i];
       dist_[i] = cache_.to(goals[i]).data();  // allocates only for a goal never seen
-      stranded_[i] = 0;
+      owns_[i] = 0;
+    }
+    order_.push_back(i);
+  }
+  for (const int j : newly_done_) add_obstacle(positions[j]);
+  for (const int i : order_) {
+    const int p = positions[i];
+    if (new_goal_[i] || p == goal_[i]) {
       elapsed_[i] = 0;
-    } else if (p == goal_[i]) {
-      elapsed_[i] = 0;
+      yielding_[i] = 0;
+    } else if ((yielding_[i] || dist_[i][p] <= kYieldRadius) && !goal_is_safe(i)) {
+      elapsed_[i] = 0;  // held back: yields like a robot resting on its goal
+      yielding_[i] = 1;
+      ++holds_;
     } else {
+      yielding_[i] = 0;
       ++elapsed_[i];
     }
     priority_[i] = elapsed_[i] + tie_[i];
-    order_.push_back(i);
   }
-  for (const int i : order_) update_distances(i);
   std::sort(order_.begin(), order_.end(), [this](int a, int b) {
     return priority_[a] != priority_[b] ? priority_[a] > priority_[b] : a < b;
   });
   for (const int i : order_) {
-    if (next[i] < 0) plan_robot(i);
+    if (next[i] < 0) plan_robot(i, -1);
   }
   for (int i = 0; i < n_; ++i) {
     occ_now_[positions[i]] = -1;
     occ_next_[next[i]] = -1;
-    blocked_[positions[i]] = 0;
   }
+  for (const int u : arrivals_) arriving_[u] = 0;
   pos_ = nullptr;
   next_ = nullptr;
 }
+
+// ------------------------------------------------------------ planner
 
 namespace {
 
@@ -181,69 +312,116 @@ void check_task(const GridMap& map, const Task& task) {
 
 }  // namespace
 
-PlanResult PibtPlanner::solve(std::shared_ptr<const GridMap> map, const Task& task,
-                              const PlannerLimits& limits) {
-  const auto begin = Clock::now();
-  const GridMap& m = *map;
-  check_task(m, task);
+PibtPlanner::PibtPlanner(uint64_t seed, int attempts) : seed_(seed), attempts_(attempts) {
+  if (attempts < 1) throw std::invalid_argument("PibtPlanner: attempts must be at least 1");
+}
+
+// One roll-out from the task's starts with `seed`; ends when every robot
+// arrived, at max_steps, at the deadline, or when no robot arrived for
+// `stall_steps` steps.
+PibtPlanner::Rollout PibtPlanner::roll_out(PibtStepper& pibt, const Task& task,
+                                           const PlannerLimits& limits, uint64_t seed,
+                                           const std::function<double()>& seconds) const {
   const int n = task.num_robots();
-  PlanResult r;
-  r.plan.paths.resize(n);
+  const GridMap& map = pibt.map();
+  const int stall_steps = std::max(100, 2 * (map.width() + map.height()));
+  Rollout r;
+  r.plan.paths.assign(n, {});
   std::vector<int32_t> pos = task.starts, next(n);
   std::vector<uint8_t> done(n, 0);
-  int remaining = n;
   for (int i = 0; i < n; ++i) {
     r.plan.paths[i].push_back(pos[i]);
     if (pos[i] == task.goals[i]) {
       done[i] = 1;
-      --remaining;
+      ++r.arrived;
     }
   }
-  for (int i = 0; i < n; ++i) {
-    if (m.component_of(task.starts[i]) != m.component_of(task.goals[i])) {
-      r.message = "robot " + std::to_string(i) + " cannot reach its goal " +
-                  at(m, task.goals[i]) + " from " + at(m, task.starts[i]);
-      r.solve_s = std::chrono::duration<double>(Clock::now() - begin).count();
-      return r;
-    }
-  }
-  PibtStepper pibt(map, n);
-  pibt.reset(task.goals.data(), seed_);
-  int steps = 0;
-  while (remaining > 0) {
-    if (steps >= limits.max_steps) {
-      r.message = "max_steps " + std::to_string(limits.max_steps) + " reached with " +
-                  std::to_string(n - remaining) + " of " + std::to_string(n) +
-                  " robots on their goals";
+  pibt.reset(task.goals.data(), seed);
+  int last_arrival = 0;
+  while (r.arrived < n) {
+    if (r.steps >= limits.max_steps) {
+      r.end = "max_steps " + std::to_string(limits.max_steps) + " reached";
       break;
     }
-    if (std::chrono::duration<double>(Clock::now() - begin).count() > limits.time_limit_s) {
+    if (r.steps - last_arrival >= stall_steps) {
+      r.end = "no robot arrived in " + std::to_string(stall_steps) + " steps";
+      break;
+    }
+    if (seconds() > limits.time_limit_s) {
       r.timed_out = true;
-      r.message = "time limit " + std::to_string(limits.time_limit_s) + " s reached after " +
-                  std::to_string(steps) + " steps with " + std::to_string(n - remaining) +
-                  " of " + std::to_string(n) + " robots on their goals";
+      r.end = "time limit " + std::to_string(limits.time_limit_s) + " s reached";
       break;
     }
     pibt.step(pos.data(), task.goals.data(), done.data(), next.data());
-    ++steps;
+    ++r.steps;
     for (int i = 0; i < n; ++i) {
       if (done[i]) continue;
       pos[i] = next[i];
       r.plan.paths[i].push_back(pos[i]);
       if (pos[i] == task.goals[i]) {
         done[i] = 1;
-        --remaining;
+        ++r.arrived;
+        last_arrival = r.steps;
       }
     }
   }
-  r.solved = remaining == 0;
-  r.nodes_expanded = steps;
-  r.nodes_generated = steps;
-  if (r.solved) {
-    r.message = std::to_string(steps) + " steps, " + std::to_string(pibt.detours()) +
-                " distance tables recomputed around done robots";
+  return r;
+}
+
+PlanResult PibtPlanner::solve(std::shared_ptr<const GridMap> map, const Task& task,
+                              const PlannerLimits& limits) {
+  const auto begin = Clock::now();
+  const std::function<double()> seconds = [&] {
+    return std::chrono::duration<double>(Clock::now() - begin).count();
+  };
+  const GridMap& m = *map;
+  check_task(m, task);
+  const int n = task.num_robots();
+  PlanResult r;
+  for (int i = 0; i < n; ++i) {
+    if (m.component_of(task.starts[i]) != m.component_of(task.goals[i])) {
+      r.plan.paths.assign(n, {});
+      for (int k = 0; k < n; ++k) r.plan.paths[k].push_back(task.starts[k]);
+      r.message = "robot " + std::to_string(i) + " cannot reach its goal " + at(m, task.goals[i]) +
+                  " from " + at(m, task.starts[i]);
+      r.solve_s = seconds();
+      return r;
+    }
   }
-  r.solve_s = std::chrono::duration<double>(Clock::now() - begin).count();
+  PibtStepper pibt(map, n);
+  Rollout best;
+  best.arrived = -1;
+  int attempt = 0;
+  bool time_up = false;
+  while (attempt < attempts_) {
+    const uint64_t seed = attempt == 0 ? seed_ : derive_seed(seed_, static_cast<uint64_t>(attempt));
+    Rollout run = roll_out(pibt, task, limits, seed, seconds);
+    ++attempt;
+    r.nodes_expanded += run.steps;
+    const bool solved = run.arrived == n, timed_out = run.timed_out;
+    if (solved || run.arrived > best.arrived) best = std::move(run);
+    if (solved) {
+      r.message = "solved by roll-out " + std::to_string(attempt) + " in " +
+                  std::to_string(best.steps) + " steps; " + std::to_string(pibt.repairs()) +
+                  " distance-table repairs around done robots, " + std::to_string(pibt.holds()) +
+                  " robot-steps held back from a goal";
+      break;
+    }
+    if (timed_out) {
+      time_up = true;
+      break;
+    }
+  }
+  r.solved = best.arrived == n;
+  r.timed_out = !r.solved && time_up;
+  r.nodes_generated = r.nodes_expanded;
+  if (!r.solved) {
+    r.message = std::to_string(attempt) + " roll-out" + (attempt == 1 ? "" : "s") + " failed (" +
+                best.end + " in the best); the best brought " + std::to_string(best.arrived) +
+                " of " + std::to_string(n) + " robots to their goals";
+  }
+  r.plan = std::move(best.plan);
+  r.solve_s = seconds();
   return r;
 }
 

@@ -13,17 +13,41 @@
 // candidate (backtracking). The result never has two robots on one node nor
 // two robots swapping along an edge.
 //
-// Difference from the textbook algorithm, forced by our simulator: a robot
-// that reaches its goal is done and never moves again, so done robots are
-// static obstacles (never pushed). Because they can cut shortest paths, a
-// robot whose every closer neighbour is held by a done robot switches to a
-// distance table recomputed around the done robots (at most one BFS per such
-// event; robots cut off from their goal keep the static table). Lifelong
-// goals (no done robots, goals that change) work too: a changed goal resets
-// the robot's elapsed time.
+// Our simulator differs from textbook MAPF in one rule: a robot that reaches
+// its goal is done and never moves again. Done robots wall off corridors and
+// make dead ends, and a robot can never pass its own goal. So, here:
+//  * Done robots are static obstacles, never pushed.
+//  * Every robot's distance table stays exact around the done robots: when a
+//    robot becomes done, each table in which its node carried shortest paths
+//    is repaired incrementally (only nodes whose distance grows are
+//    recomputed), so robots never head for a route a done robot has closed.
+//  * A robot does not step onto its goal while that would cut another robot
+//    off from its goal (its goal is a cut vertex of the floor minus done and
+//    arriving robots, and the components say so), nor while it would turn a
+//    corridor into a dead end whose robots could then no longer all finish
+//    (their order along it does not fit their goals). A robot within three
+//    steps of such a goal yields until the goal is safe: it counts as having
+//    reached a goal, so its priority drops (as textbook PIBT does with robots
+//    resting on their goals), and when pushed it only moves away from its
+//    goal. A robot whose push of a yielding robot failed backs off instead of
+//    waiting and pulls the yielding robot into its old node.
+//  * Swap emulation, after the PIBT of LaCAM3 (K. Okumura, "Engineering
+//    LaCAM*: Towards Real-Time, Large-Scale, and Near-Optimal Multi-Agent
+//    Pathfinding", AAMAS 2024): when pushing the robot on our best node would
+//    only shove it into a dead end, we back away along the corridor and pull
+//    it after us until a side way lets the two pass.
+// Like PIBT itself this is not complete: robots can still deadlock, mostly in
+// 1-wide corridors at high density. PibtPlanner therefore retries a failed
+// roll-out with other seeds; the online PibtController cannot.
+//
+// Lifelong goals (no done robots, goals that change) work as well: a changed
+// goal resets the robot's elapsed time.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "planners/distance_table.h"
@@ -34,8 +58,9 @@
 namespace gp {
 
 // Computes the next node of every robot for one step. Allocates in the
-// constructor, in reset(), and once per goal the first time it is seen (the
-// distance table); step() itself allocates nothing. Not thread-safe.
+// constructor, in reset() (tables of goals not seen before), once per robot
+// the first time its table needs a repair, and for a lifelong goal not seen
+// before; otherwise step() allocates nothing. Not thread-safe.
 class PibtStepper {
  public:
   PibtStepper(std::shared_ptr<const GridMap> map, int num_robots);
@@ -45,58 +70,111 @@ class PibtStepper {
   void reset(const int32_t* goals, uint64_t seed);
 
   // Writes next[i] for every robot: a node equal or adjacent to
-  // positions[i]; robots with done[i] != 0 stay. Positions must be distinct
-  // nodes. Goals may differ from the last call (lifelong goals).
+  // positions[i]; robots with done[i] != 0 stay. Positions must be distinct;
+  // a done robot must stay done. Goals may differ from the last call
+  // (lifelong goals).
   void step(const int32_t* positions, const int32_t* goals, const uint8_t* done, int32_t* next);
 
   int num_robots() const { return n_; }
   const GridMap& map() const { return *map_; }
-  // Distance tables recomputed around done robots so far (this episode).
-  int64_t detours() const { return detours_; }
+  // Robot i's distances to its goal around the done robots of the last step
+  // (kUnreachable where they wall it off; values on done robots' nodes are
+  // meaningless).
+  const int32_t* distances(int robot) const { return dist_[robot]; }
+  // True while robot i is held back from its goal (see above).
+  bool yielding(int robot) const { return yielding_[robot] != 0; }
+  // This episode: table repairs around new done robots, and robot-steps in
+  // which a robot was held back from its goal.
+  int64_t repairs() const { return repairs_; }
+  int64_t holds() const { return holds_; }
 
  private:
-  bool plan_robot(int i);
-  void update_distances(int i);
-  void recompute_detour(int i);
+  bool plan_robot(int i, int parent);
+  bool swap_required(int i, int k) const;
+  bool swap_possible(int i, int k) const;
+  void pull(int k, int p);
+  // pibt_rules.cc: the goal rule.
+  void add_obstacle(int node);
+  void repair(int i, int node);
+  bool goal_is_safe(int i);
+  bool stub_blocks(int i, int from);
+  int split_at(int cut, const int* nb, int m);
+  int piece_of(int u) const;
 
   std::shared_ptr<const GridMap> map_;
   int n_;
   DistanceCache cache_;
   Rng rng_;
-  int64_t detours_ = 0;
+  int64_t repairs_ = 0, holds_ = 0;
+  int step_ = 0;
 
   // Per robot.
-  std::vector<int32_t> goal_;               // goal of the current table
-  std::vector<const int32_t*> dist_;        // table in use (cache or detour_)
-  std::vector<std::vector<int32_t>> detour_;  // tables around done robots
-  std::vector<uint8_t> stranded_;           // done robots cut it off from its goal
-  std::vector<int32_t> elapsed_;            // steps since the last goal
-  std::vector<double> tie_;                 // tie-breaker in [0, 1)
-  std::vector<double> priority_;            // elapsed + tie-breaker
-  std::vector<int32_t> order_;              // robots not done, by priority
-  const int32_t* pos_ = nullptr;            // the current step's positions
-  int32_t* next_ = nullptr;                 // the current step's output
+  std::vector<int32_t> goal_;                 // goal of the current table
+  std::vector<const int32_t*> dist_;          // table in use: the cache's or own_
+  std::vector<std::vector<int32_t>> own_;     // repaired copies
+  std::vector<uint8_t> owns_;                 // dist_ points into own_
+  std::vector<uint8_t> was_done_;             // done in the previous step
+  std::vector<int32_t> newly_done_;           // done since the previous step
+  std::vector<uint8_t> new_goal_;             // the goal changed this step
+  std::vector<uint8_t> yielding_;             // held back: its goal is not safe yet
+  std::vector<int32_t> elapsed_;              // steps since the last goal
+  std::vector<double> tie_;                   // tie-breaker in [0, 1)
+  std::vector<double> priority_;              // elapsed + tie-breaker
+  std::vector<int32_t> order_;                // robots not done, by priority
+  std::vector<int32_t> safe_step_, safe_at_;  // goal_is_safe cache: step, arrivals
+  std::vector<uint8_t> safe_;
+  const int32_t* pos_ = nullptr;  // the current step's positions
+  int32_t* next_ = nullptr;       // the current step's output
   // Per node.
   std::vector<int32_t> occ_now_, occ_next_;
-  std::vector<uint8_t> blocked_;  // a done robot stands here
-  std::vector<int32_t> queue_;    // BFS scratch
+  std::vector<int32_t> goal_owner_;  // robot whose goal the node is, or -1
+  std::vector<uint8_t> blocked_;     // a done robot stands here
+  std::vector<uint8_t> arriving_;    // a robot steps onto its goal here this step
+  std::vector<int32_t> arrivals_;    // those nodes
+  std::vector<uint8_t> affected_;    // repair scratch
+  std::vector<int32_t> label_;       // split_at: front that reached the node
+  int32_t next_label_ = 0, label_base_ = 0;
+  int piece_[kNumActions] = {}, big_piece_ = -1;  // split_at: merged fronts
+  std::vector<int32_t> fronts_[kNumActions];      // split_at: BFS queues
+  size_t heads_[kNumActions] = {};
+  std::vector<int32_t> stub_index_, stub_;          // corridor scratch of stub_blocks
+  std::vector<int32_t> queue_;                      // BFS scratch
+  std::vector<std::pair<int32_t, int32_t>> seeds_;  // repair scratch (distance, node)
+  std::vector<int32_t> fifo_;                       // repair scratch
 };
 
-// PIBT rolled out step by step until every robot is on its goal. Fails
-// (solved = false, with the reason in message) when limits.max_steps steps
-// pass or the time limit is hit (then timed_out = true); the partial plan is
-// returned either way. nodes_expanded counts steps. Throws
+// PIBT rolled out step by step until every robot is on its goal. A roll-out
+// fails at limits.max_steps steps or when no robot arrived for
+// max(100, 2 * (width + height)) steps (a deadlock); it is then retried with
+// a seed derived from the planner's, up to `attempts` roll-outs in all.
+// solved = false, with the reason in message, when none succeeded or the time
+// limit ended the search (then timed_out = true); the plan is then the
+// partial plan of the roll-out that brought the most robots home.
+// nodes_expanded counts steps over all roll-outs. Throws
 // std::invalid_argument for a malformed task (sizes, nodes off the map,
 // shared starts or goals).
 class PibtPlanner final : public Planner {
  public:
-  explicit PibtPlanner(uint64_t seed = 0) : seed_(seed) {}
+  // `seed` drives the tie-breaking; `attempts` >= 1 roll-outs at most (1 is
+  // plain PIBT). Throws std::invalid_argument for attempts < 1.
+  explicit PibtPlanner(uint64_t seed = 0, int attempts = 8);
   std::string name() const override { return "pibt"; }
   PlanResult solve(std::shared_ptr<const GridMap> map, const Task& task,
                    const PlannerLimits& limits) override;
 
  private:
+  struct Rollout {
+    Plan plan;
+    int arrived = 0;
+    int steps = 0;
+    bool timed_out = false;
+    std::string end;  // why it stopped short
+  };
+  Rollout roll_out(PibtStepper& pibt, const Task& task, const PlannerLimits& limits, uint64_t seed,
+                   const std::function<double()>& seconds) const;
+
   uint64_t seed_;
+  int attempts_;
 };
 
 }  // namespace gp

@@ -41,8 +41,8 @@ PlanCheck check_path(const GridMap& map, const Task& task, const Plan& plan, int
     }
   }
   if (path[0] != task.starts[i]) {
-    return fail(robot(i) + " at t=0: path starts on " + cell(map, path[0]) +
-                ", its start is " + cell(map, task.starts[i]));
+    return fail(robot(i) + " at t=0: path starts on " + cell(map, path[0]) + ", its start is " +
+                cell(map, task.starts[i]));
   }
   for (size_t t = 1; t < path.size(); ++t) {
     const int u = path[t - 1], v = path[t];
@@ -55,8 +55,8 @@ PlanCheck check_path(const GridMap& map, const Task& task, const Plan& plan, int
   if (require_goals) {
     const int goal = task.goals[i];
     if (path.back() != goal) {
-      return fail(robot(i) + ": path ends on " + cell(map, path.back()) + " at t=" +
-                  std::to_string(path.size() - 1) + ", its goal is " + cell(map, goal));
+      return fail(robot(i) + ": path ends on " + cell(map, path.back()) +
+                  " at t=" + std::to_string(path.size() - 1) + ", its goal is " + cell(map, goal));
     }
     for (size_t t = 0; t + 1 < path.size(); ++t) {
       if (path[t] == goal) {
@@ -108,9 +108,9 @@ PlanCheck validate_plan(const GridMap& map, const Task& task, const Plan& plan,
       const int v = plan.at(i, t + 1);
       if (stamp_next[v] == t + 1) {
         const int j = who_next[v];
-        return fail("robots " + std::to_string(j) + " and " + std::to_string(i) +
-                    " are both on " + cell(map, v) + " at t=" + std::to_string(t + 1) +
-                    ended_note(plan, j, t + 1) + ended_note(plan, i, t + 1));
+        return fail("robots " + std::to_string(j) + " and " + std::to_string(i) + " are both on " +
+                    cell(map, v) + " at t=" + std::to_string(t + 1) + ended_note(plan, j, t + 1) +
+                    ended_note(plan, i, t + 1));
       }
       stamp_next[v] = t + 1;
       who_next[v] = i;

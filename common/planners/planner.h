@@ -28,7 +28,7 @@ struct PlanResult {
   double solve_s = 0.0;
   int64_t nodes_expanded = 0;  // high-level nodes (CBS) or steps (PIBT)
   int64_t nodes_generated = 0;
-  std::string message;         // why it failed, or statistics
+  std::string message;  // why it failed, or statistics
 };
 
 class Planner {

@@ -1,0 +1,20 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gp::cli {
+
+struct BenchPlannersArgs {
+  std::vector<int> cbs_robots = {10, 20, 30, 50, 100};
+  std::vector<int> pibt_robots = {100, 300, 1000};
+  int instances = 5;
+  double time_limit_s = 60.0;
+  uint64_t seed = 1;
+  std::string json_path;
+};
+
+int run_bench_planners(const BenchPlannersArgs& args);
+
+}  // namespace gp::cli

@@ -1,0 +1,58 @@
+#include "cli/setup_flags.h"
+
+#include "util/input_error.h"
+
+namespace gp::cli {
+
+void add_setup_flags(CLI::App& cmd, SetupFlags& f) {
+  cmd.add_option("--config", f.config, "Run configuration (.textproto)");
+  cmd.add_option("--map", f.map, "MovingAI .map file");
+  cmd.add_option("--scen", f.scen, "MovingAI .scen file (its first N rows are episode 0)");
+  cmd.add_option("--agents", f.agents, "Number of robots (overrides the config)");
+  cmd.add_option("--max-steps", f.max_steps, "Episode time limit (default: config, else 500)");
+  cmd.add_option("--time-limit", f.time_limit_s,
+                 "Planner compute limit per instance, s (default: config, else 300)");
+}
+
+RunSetup make_setup(const SetupFlags& f, const CLI::App& cmd) {
+  const bool from_config = !f.config.empty();
+  if (from_config && (!f.map.empty() || !f.scen.empty())) {
+    throw InputError("--config", 0, "give either --config or --map/--scen, not both");
+  }
+  RunSetup setup;
+  if (from_config) {
+    setup = load_run_config(f.config);
+    if (cmd.count("--agents")) set_robots(setup, f.agents, "--agents", 0);
+  } else {
+    if (f.map.empty() && f.scen.empty()) {
+      throw InputError("--map", 0, "give --config, or --map [--scen] --agents N");
+    }
+    if (!cmd.count("--agents")) throw InputError("--agents", 0, "required with --map/--scen");
+    setup = setup_from_files(f.map, f.scen, f.agents);
+  }
+  if (cmd.count("--max-steps")) {
+    if (f.max_steps < 1) {
+      throw InputError("--max-steps", 0, "must be at least 1, got " + std::to_string(f.max_steps));
+    }
+    setup.sim.max_steps = f.max_steps;
+  }
+  setup.planner_limits.max_steps = setup.sim.max_steps;
+  if (cmd.count("--time-limit")) {
+    if (!(f.time_limit_s > 0.0 && f.time_limit_s <= 86400.0)) {
+      throw InputError("--time-limit", 0,
+                       "must be in (0, 86400] seconds, got " + std::to_string(f.time_limit_s));
+    }
+    setup.planner_limits.time_limit_s = f.time_limit_s;
+  }
+  return setup;
+}
+
+MethodOptions method_options(const RunSetup& setup, const SetupFlags& /*flags*/,
+                             const CLI::App& /*cmd*/) {
+  MethodOptions o;
+  o.limits = setup.planner_limits;
+  o.greedy_epsilon = setup.greedy_epsilon;
+  return o;
+}
+
+}  // namespace gp::cli
