@@ -8,9 +8,12 @@
 #include <iostream>
 
 #include "cli/bench_planners.h"
+#include "config/run_config.h"
+#include "eval/evaluation.h"
+#include "eval/pibt_controller.h"
 #include "planners/cbs.h"
-#include "planners/pibt.h"
 #include "planners/plan_validator.h"
+#include "util/input_error.h"
 #include "util/json_writer.h"
 #include "warehouse/warehouse_generator.h"
 
@@ -31,6 +34,11 @@ struct CbsRow {
   int invalid = 0;
   std::vector<double> solved_s;  // solve times of the solved instances
   std::vector<double> nodes;     // high-level nodes expanded, solved instances
+};
+
+struct PibtRow {
+  int robots = 0;
+  MethodSummary summary;
 };
 
 }  // namespace
@@ -69,6 +77,33 @@ int run_bench_planners(const BenchPlannersArgs& a) {
     std::fflush(stdout);
     rows.push_back(row);
   }
+  // PIBT online on a large floor (1000 robots do not fit a 40x40 one).
+  WarehouseSpec large_spec;
+  large_spec.width = 160;
+  large_spec.height = 60;
+  RunSetup large;
+  large.map = std::make_shared<const GridMap>(generate_warehouse(large_spec));
+  large.map_source = large.map->name();
+  large.sim.max_steps = 1000;
+  std::vector<PibtRow> pibt_rows;
+  std::printf("PIBT online on %s (%d free cells), %d episodes each, %d-step limit\n",
+              large.map_source.c_str(), large.map->num_nodes(), a.instances, large.sim.max_steps);
+  for (int robots : a.pibt_robots) {
+    large.robots = robots;
+    PibtController pibt;
+    EvalOptions options;
+    options.episodes = a.instances;
+    options.seed = a.seed;
+    PibtRow row{robots, evaluate(large, pibt, options)};
+    std::printf(
+        "  %4d robots: %.3f ms per step (± %.3f), success %.1f%%, all arrived in %.0f%% of "
+        "episodes, collisions %.1f\n",
+        robots, row.summary.decision_ms.mean, row.summary.decision_ms.std,
+        row.summary.success_rate.mean, row.summary.all_success_rate.mean,
+        row.summary.collisions.mean);
+    std::fflush(stdout);
+    pibt_rows.push_back(std::move(row));
+  }
   if (!a.json_path.empty()) {
     JsonWriter w;
     w.begin_object().key("map").value(map->name()).key("time_limit_s").value(a.time_limit_s);
@@ -79,11 +114,19 @@ int run_bench_planners(const BenchPlannersArgs& a) {
       w.key("median_solve_s").value(median(r.solved_s)).key("median_nodes").value(median(r.nodes));
       w.end_object();
     }
+    w.end_array();
+    w.key("pibt").begin_array();
+    for (const PibtRow& r : pibt_rows) {
+      w.begin_object().key("robots").value(r.robots).key("map").value(large.map_source);
+      w.key("ms_per_step").value(r.summary.decision_ms.mean);
+      w.key("success_rate").value(r.summary.success_rate.mean);
+      w.key("all_success_rate").value(r.summary.all_success_rate.mean);
+      w.end_object();
+    }
     w.end_array().end_object();
     std::FILE* f = std::fopen(a.json_path.c_str(), "w");
-    if (f) {
-      std::fputs((w.str() + "\n").c_str(), f);
-      std::fclose(f);
+    if (!f || std::fputs((w.str() + "\n").c_str(), f) < 0 || std::fclose(f) != 0) {
+      throw InputError(a.json_path, 0, "cannot write --json output");
     }
   }
   return 0;

@@ -5,6 +5,11 @@ function(graphprox_warnings target)
   if(GRAPHPROX_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  if(GRAPHPROX_SANITIZE)
+    # GCC 12 reports false maybe-uninitialized warnings inside libstdc++'s
+    # <regex> when ASan instruments it; the Release build keeps the warning.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endfunction()
 
 if(GRAPHPROX_SANITIZE)
