@@ -2,8 +2,10 @@
 // the eval JSON of DESIGN.md.
 
 #include <gtest/gtest.h>
+
 #include <stdlib.h>
 #include <sys/wait.h>
+#include "test_support.h"
 
 #include <cctype>
 #include <cstdio>
@@ -252,24 +254,12 @@ bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
 }
 
-class CliTest : public ::testing::Test {
+class CliTest : public gp::test::TempDirTest {
  protected:
   void SetUp() override {
+    gp::test::TempDirTest::SetUp();
     ASSERT_TRUE(fs::exists(kBinary)) << kBinary << " was not built";
-    std::string pattern = (fs::path(::testing::TempDir()) / "cli_test.XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
   }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   // eval --method random on the MovingAI files with 30 robots; returns the JSON.
   Json eval_movingai(int seed, const std::string& out_name) {
@@ -281,8 +271,6 @@ class CliTest : public ::testing::Test {
     EXPECT_TRUE(contains(r.output, "random")) << r.output;  // the table
     return parse_json(read_file(out));
   }
-
-  fs::path dir_;
 };
 
 // Checks {"mean": m, "std": s} with m, s numbers, std >= 0.

@@ -4,7 +4,9 @@
 #include "warehouse/movingai.h"
 
 #include <gtest/gtest.h>
+
 #include <stdlib.h>
+#include "test_support.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -53,18 +55,6 @@ std::vector<fs::path> data_files(const std::string& extension) {
 }
 
 // Runs `f`, which must throw InputError; returns it (or fails the test).
-InputError expect_input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
-    return InputError("", 0, "wrong exception");
-  }
-  ADD_FAILURE() << "expected InputError, nothing was thrown";
-  return InputError("", 0, "nothing thrown");
-}
 
 // The error must read "<source>:<line>: ..." and mention `reason`.
 void expect_error_at(const InputError& e, const std::string& source, int line,
@@ -81,14 +71,14 @@ void expect_error_at(const InputError& e, const std::string& source, int line,
 
 void expect_map_error(const std::string& text, int line, const std::string& reason) {
   std::istringstream in(text);
-  expect_error_at(expect_input_error([&] { parse_movingai_map(in, "bad.map"); }), "bad.map", line,
-                  reason);
+  expect_error_at(test::expect_input_error([&] { parse_movingai_map(in, "bad.map"); }), "bad.map",
+                  line, reason);
 }
 
 void expect_scen_error(const std::string& text, int line, const std::string& reason) {
   std::istringstream in(text);
-  expect_error_at(expect_input_error([&] { parse_movingai_scen(in, "bad.scen"); }), "bad.scen",
-                  line, reason);
+  expect_error_at(test::expect_input_error([&] { parse_movingai_scen(in, "bad.scen"); }),
+                  "bad.scen", line, reason);
 }
 
 GridMap map_from_text(const std::string& text, const std::string& name = "test.map") {
@@ -107,7 +97,7 @@ void expect_validation_error(const std::string& map_text, const std::string& sce
                              const std::string& reason) {
   const GridMap map = map_from_text(map_text);
   const Scenario scen = scen_from_text(scen_text, "bad.scen");
-  expect_error_at(expect_input_error([&] { validate_scenario(scen, map); }), "bad.scen", line,
+  expect_error_at(test::expect_input_error([&] { validate_scenario(scen, map); }), "bad.scen", line,
                   reason);
 }
 
@@ -126,23 +116,8 @@ std::string row(int sx, int sy, int gx, int gy, int w = 4, int h = 3) {
 const std::string kSmallMap = "type octile\nheight 3\nwidth 4\nmap\n....\n.@..\n....\n";
 
 // A unique temporary folder per test, removed afterwards.
-class MovingAiFiles : public ::testing::Test {
+class MovingAiFiles : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::path(::testing::TempDir()) / "movingai_test.XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  fs::path dir_;
 };
 
 // ---------------------------------------------------------------- the benchmark files
@@ -388,10 +363,10 @@ TEST(MovingAiMapErrors, MoreRowsThanHeight) {
 
 TEST_F(MovingAiFiles, MapFileErrorsNameThePath) {
   const std::string path = write("ragged.map", "type octile\nheight 2\nwidth 2\nmap\n..\n.\n");
-  expect_error_at(expect_input_error([&] { read_movingai_map(path); }), path, 6,
+  expect_error_at(test::expect_input_error([&] { read_movingai_map(path); }), path, 6,
                   "row 1 has 1 characters");
   const std::string missing = (dir_ / "missing.map").string();
-  const InputError e = expect_input_error([&] { read_movingai_map(missing); });
+  const InputError e = test::expect_input_error([&] { read_movingai_map(missing); });
   EXPECT_EQ(e.file(), missing);
   EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos) << e.what();
 }
@@ -479,14 +454,14 @@ TEST(MovingAiScenValidation, UnreachableGoal) {
 
 TEST_F(MovingAiFiles, ScenarioFileErrorsNameThePath) {
   const std::string path = write("bad.scen", "version 1\n" + row(0, 0, 3, 2) + "0\tx\n");
-  expect_error_at(expect_input_error([&] { read_movingai_scen(path); }), path, 3,
+  expect_error_at(test::expect_input_error([&] { read_movingai_scen(path); }), path, 3,
                   "expected 9 tab-separated fields, got 2");
   const std::string map_path = write("test.map", kSmallMap);
   const std::string good = write("ok.scen", "version 1\n" + row(0, 0, 3, 2) + row(1, 1, 3, 0));
   const Scenario s = read_movingai_scen(good);
   EXPECT_EQ(scenario_map_path(s), map_path);
   const GridMap m = read_movingai_map(scenario_map_path(s));
-  expect_error_at(expect_input_error([&] { validate_scenario(s, m); }), good, 3,
+  expect_error_at(test::expect_input_error([&] { validate_scenario(s, m); }), good, 3,
                   "start (1,1) is on an obstacle");
 }
 

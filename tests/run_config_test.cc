@@ -5,7 +5,9 @@
 #include "config/run_config.h"
 
 #include <gtest/gtest.h>
+
 #include <stdlib.h>
+#include "test_support.h"
 
 #include <filesystem>
 #include <fstream>
@@ -30,19 +32,6 @@ const std::string kRandomScen = (kDataDir / "random-32-32-20-random-1.scen").str
 
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
-InputError expect_input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
-    return InputError("", 0, "wrong exception");
-  }
-  ADD_FAILURE() << "expected InputError, nothing was thrown";
-  return InputError("", 0, "nothing thrown");
-}
-
 // The message must start with "<file>:<line>: " (or "<file>: " for line 0)
 // and contain every one of `parts`.
 void expect_error_at(const InputError& e, const std::string& file, int line,
@@ -59,29 +48,13 @@ void expect_error_at(const InputError& e, const std::string& file, int line,
   }
 }
 
-class RunConfigTest : public ::testing::Test {
+class RunConfigTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::path(::testing::TempDir()) / "run_config_test.XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
-  }
   // Writes `text` as a config and expects load_run_config to reject it.
   void expect_bad_config(const std::string& text, int line, const std::vector<std::string>& parts) {
     const std::string path = write("bad.textproto", text);
-    expect_error_at(expect_input_error([&] { load_run_config(path); }), path, line, parts);
+    expect_error_at(test::expect_input_error([&] { load_run_config(path); }), path, line, parts);
   }
-  fs::path dir_;
 };
 
 // A small 40x40 generated warehouse; its robots line is line 4.
@@ -231,18 +204,18 @@ TEST(RunConfigFromFiles, ScenarioNamesItsMap) {
 }
 
 TEST(RunConfigFromFiles, AgentsAreChecked) {
-  expect_error_at(expect_input_error([] { setup_from_files(kRandomMap, kRandomScen, 410); }),
+  expect_error_at(test::expect_input_error([] { setup_from_files(kRandomMap, kRandomScen, 410); }),
                   "--agents", 0, {"robots: 410 robots", "409 rows"});
-  expect_error_at(expect_input_error([] { setup_from_files(kRandomMap, "", 0); }), "--agents", 0,
-                  {"at least 1"});
+  expect_error_at(test::expect_input_error([] { setup_from_files(kRandomMap, "", 0); }), "--agents",
+                  0, {"at least 1"});
 }
 
 TEST(RunConfigFromFiles, SetRobotsOverridesAndRechecks) {
   RunSetup s = parse_run_config(warehouse_config("robots: 5"), "inline.textproto");
   set_robots(s, 50, "--agents", 0);
   EXPECT_EQ(s.robots, 50);
-  expect_error_at(expect_input_error([&] { set_robots(s, 100000, "--agents", 0); }), "--agents", 0,
-                  {"robots: 100000 robots", "usable free cells"});
+  expect_error_at(test::expect_input_error([&] { set_robots(s, 100000, "--agents", 0); }),
+                  "--agents", 0, {"robots: 100000 robots", "usable free cells"});
   EXPECT_EQ(s.robots, 50);
 }
 
@@ -343,7 +316,7 @@ TEST_F(RunConfigTest, MalformedMapFileNamesTheMapAndItsLine) {
   const std::string map =
       write("maps/bad.map", "type octile\nheight 3\nwidth 3\nmap\n...\n.?.\n...\n");
   const std::string path = write("bad.textproto", "map { file: \"maps/bad.map\" }\nrobots: 2\n");
-  expect_error_at(expect_input_error([&] { load_run_config(path); }), map, 6,
+  expect_error_at(test::expect_input_error([&] { load_run_config(path); }), map, 6,
                   {"unknown map character '?'"});
 }
 
@@ -356,7 +329,7 @@ TEST_F(RunConfigTest, MalformedScenarioNamesTheScenarioAndItsLine) {
                                                       " }\n"
                                                       "tasks { scenario { file: \"bad.scen\" } }\n"
                                                       "robots: 2\n");
-  expect_error_at(expect_input_error([&] { load_run_config(path); }), scen, 3,
+  expect_error_at(test::expect_input_error([&] { load_run_config(path); }), scen, 3,
                   {"duplicate start (0,0)"});
 }
 
@@ -382,7 +355,8 @@ TEST_F(RunConfigTest, SyntaxErrorHasALine) {
 
 TEST_F(RunConfigTest, MissingConfigFile) {
   const std::string path = (dir_ / "absent.textproto").string();
-  expect_error_at(expect_input_error([&] { load_run_config(path); }), path, 0, {"cannot open"});
+  expect_error_at(test::expect_input_error([&] { load_run_config(path); }), path, 0,
+                  {"cannot open"});
 }
 
 }  // namespace

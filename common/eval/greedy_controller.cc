@@ -34,9 +34,7 @@ void GreedyController::act(const WarehouseSim& sim, uint8_t* actions) {
     uint8_t options[kNumActions];
     uint32_t count = 0;
     if (epsilon_ > 0.0 && rng_.uniform() < epsilon_) {
-      for (int a = 0; a < kNumActions; ++a) {
-        if (row[a] >= 0) options[count++] = static_cast<uint8_t>(a);
-      }
+      count = static_cast<uint32_t>(sim.map().legal_actions(pos[i], options));
     } else {
       const std::vector<int32_t>& d = cache_->to(goals[i]);  // new goals (lifelong) allocate
       for (int a = 1; a < kNumActions; ++a) {

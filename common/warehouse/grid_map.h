@@ -58,6 +58,15 @@ class GridMap {
   // The whole table, num_nodes * kNumActions entries, for hot loops.
   const int32_t* next_table() const { return next_.data(); }
 
+  // Writes the legal actions at `node` (wait first) and returns how many.
+  int legal_actions(int node, uint8_t out[kNumActions]) const {
+    int count = 0;
+    for (int a = 0; a < kNumActions; ++a) {
+      if (next_[node * kNumActions + a] >= 0) out[count++] = static_cast<uint8_t>(a);
+    }
+    return count;
+  }
+
   NodeType node_type(int node) const { return node_type_[node]; }
   int degree(int node) const { return degree_[node]; }
 
