@@ -2,12 +2,7 @@
 // the simulator; the flagship instance is 300 robots on the MovingAI
 // warehouse map. No wall-clock assertions.
 
-// This file replaces the global operator new to count allocations. GCC then
-// warns that the matching operator delete frees with std::free memory it
-// believes came from new; both sides are ours, so the warning is false here.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
+#include "allocation_counter.h"
 
 #include "planners/pibt.h"
 
@@ -15,10 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
-#include <atomic>
-#include <cstdlib>
 #include <iostream>
-#include <new>
 #include <string>
 
 #include "eval/pibt_controller.h"
@@ -28,20 +20,6 @@
 #include "warehouse/movingai.h"
 #include "warehouse/tasks.h"
 #include "warehouse/warehouse_generator.h"
-
-// Counts heap allocations while enabled, for the no-allocation test.
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_count_allocations) ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace gp {
 namespace {
@@ -285,11 +263,9 @@ TEST(Pibt, StepAllocatesNothingOnceWarm) {
     std::fill(done.begin(), done.end(), 0);
     for (int step = 0; step < 300; ++step) {
       for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
-      g_allocations = 0;
-      g_count_allocations = true;
-      pibt.step(pos.data(), task.goals.data(), done.data(), next.data());
-      g_count_allocations = false;
-      if (episode == 1) during_steps += g_allocations;
+      const long allocations = test::allocations_during(
+          [&] { pibt.step(pos.data(), task.goals.data(), done.data(), next.data()); });
+      if (episode == 1) during_steps += allocations;
       std::copy(next.begin(), next.end(), pos.begin());
     }
   }
