@@ -1,5 +1,6 @@
 # Everything actors and learner share. Each subfolder is one library target;
-# dependencies point one way: util <- warehouse <- {sim, planners} <- config <- eval.
+# dependencies point one way: util <- warehouse <- {sim, planners} <- config <- eval,
+# and {sim, planners} <- features (the model inputs).
 function(graphprox_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
@@ -12,10 +13,12 @@ add_subdirectory(util)
 add_subdirectory(warehouse)
 add_subdirectory(sim)
 add_subdirectory(planners)
+add_subdirectory(features)
 add_subdirectory(config)
 add_subdirectory(eval)
 
 # The whole of common/, for the services and the command line.
 add_library(graphprox_common INTERFACE)
-target_link_libraries(graphprox_common INTERFACE graphprox_eval graphprox_config graphprox_planners graphprox_sim
-                                                 graphprox_warehouse graphprox_util)
+target_link_libraries(graphprox_common INTERFACE graphprox_eval graphprox_config graphprox_features
+                                                 graphprox_planners graphprox_sim graphprox_warehouse
+                                                 graphprox_util)

@@ -1,0 +1,120 @@
+#pragma once
+// What the featuriser writes: one FeatureBatch per batch of B scenes (an
+// environment shard, or a learner minibatch) with N robots each. Every buffer
+// is contiguous, row-major and sized by the shape accessors below, so a model
+// can wrap it as a tensor without a copy (torch::from_blob(data, shape)).
+// Indices: b = scene, i = robot, c = channel, (x, y) = cell (x = column,
+// y = row, as in GridMap), cell = y * W + x.
+//
+//   node         float32 [B, C, H, W]  node features on the dense grid; every
+//                                      channel is 0 on obstacle cells
+//   robot        float32 [B, N, R]     per-robot features, R = kNumRobotFeatures
+//   robot_cell   int64   [B, N]        cell of robot i: y * W + x
+//   robot_node   int64   [B, N]        node id of robot i (GridMap numbering)
+//   action_mask  uint8   [B, N, 5]     1 where the action is legal
+//
+// Node channels (C = kNumBaseNodeChannels, or + kNumDirectionChannels with
+// FeatureSpec::direction_channels):
+//   kNodeFree            1 on free cells
+//   kNodeAisle..kNodeIntersection   node type one-hot (kNodeTypeBase + NodeType)
+//   kNodeDegree          free neighbours / 4
+//   kNodeRobot           1 where a robot stands
+//   kNodeGoal            1 on every robot's goal (done robots' too)
+//   kNodeDoneRobot       1 where a done robot rests on its goal
+//   kNodeDirectionBase + (a - 1), a = N, E, S, W (optional): 1 at the cell of
+//                        each robot that is not done, for each move a that is
+//                        legal and shortens its BFS distance to its goal
+//
+// Robot features (R = kNumRobotFeatures), for robot i at (x, y) with goal
+// (gx, gy) and BFS distance d from its cell to its goal:
+//   kRobotGoalDx, kRobotGoalDy   (gx - x) / W, (gy - y) / H
+//   kRobotDistance               d / max_distance (1 when the goal is unreachable)
+//   kRobotDistanceDelta + a      for a = wait, N, E, S, W: d(next(a)) - d, that
+//                                is -1, 0 or +1; 0 wherever the action is masked
+//                                (illegal, or any move of a done robot) and
+//                                when the goal is unreachable
+//   kRobotAtGoal                 1 if the robot is done or on its goal
+//   kRobotX, kRobotY             x / W, y / H
+//
+// The action mask follows WarehouseSim::action_mask: wait is always legal, a
+// move is legal when it stays on the map and off obstacles, and a done robot
+// may only wait.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "warehouse/grid_map.h"
+
+namespace gp {
+
+// Node channels.
+inline constexpr int kNodeFree = 0;
+inline constexpr int kNodeTypeBase = 1;  // + static_cast<int>(NodeType)
+inline constexpr int kNodeAisle = 1;
+inline constexpr int kNodePick = 2;
+inline constexpr int kNodeStation = 3;
+inline constexpr int kNodeIntersection = 4;
+inline constexpr int kNodeDegree = 5;
+inline constexpr int kNumStaticNodeChannels = 6;  // channels that depend on the map only
+inline constexpr int kNodeRobot = 6;
+inline constexpr int kNodeGoal = 7;
+inline constexpr int kNodeDoneRobot = 8;
+inline constexpr int kNumBaseNodeChannels = 9;
+inline constexpr int kNodeDirectionBase = 9;  // + (action - 1), optional
+inline constexpr int kNumDirectionChannels = 4;
+
+static_assert(kNodeAisle == kNodeTypeBase + static_cast<int>(NodeType::kAisle));
+static_assert(kNodePick == kNodeTypeBase + static_cast<int>(NodeType::kPick));
+static_assert(kNodeStation == kNodeTypeBase + static_cast<int>(NodeType::kStation));
+static_assert(kNodeIntersection == kNodeTypeBase + static_cast<int>(NodeType::kIntersection));
+static_assert(kNodeDegree == kNodeTypeBase + kNumNodeTypes);
+
+// Robot features.
+inline constexpr int kRobotGoalDx = 0;
+inline constexpr int kRobotGoalDy = 1;
+inline constexpr int kRobotDistance = 2;
+inline constexpr int kRobotDistanceDelta = 3;  // + action, kNumActions entries
+inline constexpr int kRobotAtGoal = kRobotDistanceDelta + kNumActions;
+inline constexpr int kRobotX = kRobotAtGoal + 1;
+inline constexpr int kRobotY = kRobotX + 1;
+inline constexpr int kNumRobotFeatures = kRobotY + 1;
+
+struct FeatureBatch {
+  int num_envs = 0;    // B
+  int num_robots = 0;  // N
+  int channels = 0;    // C
+  int height = 0;      // H
+  int width = 0;       // W
+
+  std::vector<float> node;
+  std::vector<float> robot;
+  std::vector<int64_t> robot_cell;
+  std::vector<int64_t> robot_node;
+  std::vector<uint8_t> action_mask;
+
+  std::array<int64_t, 4> node_shape() const { return {num_envs, channels, height, width}; }
+  std::array<int64_t, 3> robot_shape() const { return {num_envs, num_robots, kNumRobotFeatures}; }
+  std::array<int64_t, 2> robot_index_shape() const { return {num_envs, num_robots}; }
+  std::array<int64_t, 3> mask_shape() const { return {num_envs, num_robots, kNumActions}; }
+
+  // Sizes every buffer for the given shape. Buffers only grow, so with the
+  // same (or a smaller) shape nothing is allocated and data pointers stay put.
+  void resize(int envs, int robots, int node_channels, int h, int w) {
+    num_envs = envs;
+    num_robots = robots;
+    channels = node_channels;
+    height = h;
+    width = w;
+    const size_t bn = static_cast<size_t>(envs) * static_cast<size_t>(robots);
+    node.resize(static_cast<size_t>(envs) * static_cast<size_t>(node_channels) *
+                static_cast<size_t>(h) * static_cast<size_t>(w));
+    robot.resize(bn * kNumRobotFeatures);
+    robot_cell.resize(bn);
+    robot_node.resize(bn);
+    action_mask.resize(bn * kNumActions);
+  }
+};
+
+}  // namespace gp

@@ -1,0 +1,138 @@
+#include "features/featuriser.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace gp {
+
+Featuriser::Featuriser(std::shared_ptr<const GridMap> map, FeatureSpec spec)
+    : map_(std::move(map)),
+      spec_(spec),
+      tensors_(*map_),
+      channels_(kNumBaseNodeChannels + (spec.direction_channels ? kNumDirectionChannels : 0)),
+      max_distance_(spec.max_distance),
+      cache_(map_),
+      table_of_goal_(static_cast<size_t>(map_->num_nodes()), nullptr) {
+  if (spec.max_distance < 0) {
+    throw std::invalid_argument("FeatureSpec: max_distance must be >= 0, got " +
+                                std::to_string(spec.max_distance));
+  }
+  if (max_distance_ == 0) max_distance_ = std::max(1, map_diameter(*map_));
+  scene_template_.assign(static_cast<size_t>(channels_) * map_->num_cells(), 0.0f);
+  std::copy(tensors_.static_planes.begin(), tensors_.static_planes.end(), scene_template_.begin());
+}
+
+FeatureBatch Featuriser::make_batch(int num_envs, int num_robots) const {
+  FeatureBatch batch;
+  batch.resize(num_envs, num_robots, channels_, map_->height(), map_->width());
+  return batch;
+}
+
+void Featuriser::cache_all_goals() {
+  for (int g = 0; g < map_->num_nodes(); ++g) distances_to(g);
+}
+
+const int32_t* Featuriser::distances_to(int goal) {
+  const int32_t*& table = table_of_goal_[goal];
+  if (!table) table = cache_.to(goal).data();
+  return table;
+}
+
+void Featuriser::check_map(const GridMap& other) const {
+  if (other.width() != map_->width() || other.height() != map_->height() ||
+      other.num_nodes() != map_->num_nodes()) {
+    throw std::invalid_argument("Featuriser: the simulator's map (" + other.name() +
+                                ") is not the featuriser's (" + map_->name() + ")");
+  }
+}
+
+void Featuriser::featurise(const SceneView* scenes, int num_scenes, FeatureBatch& out) {
+  if (num_scenes < 1) throw std::invalid_argument("Featuriser: need at least one scene");
+  const int n = scenes[0].num_robots;
+  for (int b = 0; b < num_scenes; ++b) {
+    if (scenes[b].num_robots != n) {
+      throw std::invalid_argument("Featuriser: scene " + std::to_string(b) + " has " +
+                                  std::to_string(scenes[b].num_robots) + " robots, scene 0 has " +
+                                  std::to_string(n));
+    }
+  }
+  out.resize(num_scenes, n, channels_, map_->height(), map_->width());
+  for (int b = 0; b < num_scenes; ++b) featurise_scene(scenes[b], b, out);
+}
+
+void Featuriser::featurise(const VecSim& sims, FeatureBatch& out) {
+  scenes_.resize(static_cast<size_t>(sims.num_envs()));
+  for (int k = 0; k < sims.num_envs(); ++k) {
+    const WarehouseSim& env = sims.env(k);
+    check_map(env.map());
+    scenes_[k] = SceneView{env.positions(), env.goals(), env.done(), env.num_robots()};
+  }
+  featurise(scenes_.data(), sims.num_envs(), out);
+}
+
+void Featuriser::featurise(const WarehouseSim& sim, FeatureBatch& out) {
+  check_map(sim.map());
+  const SceneView scene{sim.positions(), sim.goals(), sim.done(), sim.num_robots()};
+  featurise(&scene, 1, out);
+}
+
+void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& out) {
+  const size_t hw = static_cast<size_t>(map_->num_cells());
+  float* node = out.node.data() + static_cast<size_t>(b) * channels_ * hw;
+  std::copy(scene_template_.begin(), scene_template_.end(), node);
+  float* direction = spec_.direction_channels ? node + kNodeDirectionBase * hw : nullptr;
+  const int num_nodes = map_->num_nodes();
+  for (int i = 0; i < scene.num_robots; ++i) {
+    const int pos = scene.positions[i], goal = scene.goals[i];
+    if (pos < 0 || pos >= num_nodes || goal < 0 || goal >= num_nodes) {
+      throw std::out_of_range("Featuriser: scene " + std::to_string(b) + " robot " +
+                              std::to_string(i) + ": position " + std::to_string(pos) +
+                              " or goal " + std::to_string(goal) + " is not a node (0.." +
+                              std::to_string(num_nodes - 1) + ")");
+    }
+    const bool done = scene.done && scene.done[i];
+    const size_t cell = static_cast<size_t>(map_->cell_of(pos));
+    node[kNodeRobot * hw + cell] = 1.0f;
+    node[kNodeGoal * hw + map_->cell_of(goal)] = 1.0f;
+    if (done) node[kNodeDoneRobot * hw + cell] = 1.0f;
+    const size_t row = static_cast<size_t>(b) * scene.num_robots + i;
+    out.robot_cell[row] = static_cast<int64_t>(cell);
+    out.robot_node[row] = pos;
+    write_robot(pos, goal, done, &out.robot[row * kNumRobotFeatures],
+                &out.action_mask[row * kNumActions], direction ? direction + cell : nullptr);
+  }
+}
+
+// `direction` points at the robot's cell in the first direction channel.
+void Featuriser::write_robot(int pos, int goal, bool done, float* feat, uint8_t* mask,
+                             float* direction) {
+  const GridMap& m = *map_;
+  const float w = static_cast<float>(m.width()), h = static_cast<float>(m.height());
+  const int x = m.x_of(pos), y = m.y_of(pos);
+  feat[kRobotGoalDx] = static_cast<float>(m.x_of(goal) - x) / w;
+  feat[kRobotGoalDy] = static_cast<float>(m.y_of(goal) - y) / h;
+  feat[kRobotAtGoal] = done || pos == goal ? 1.0f : 0.0f;
+  feat[kRobotX] = static_cast<float>(x) / w;
+  feat[kRobotY] = static_cast<float>(y) / h;
+
+  const int32_t* dist = distances_to(goal);
+  const int32_t d = dist[pos];
+  const bool reachable = d != kUnreachable;
+  feat[kRobotDistance] =
+      reachable ? static_cast<float>(d) / static_cast<float>(max_distance_) : 1.0f;
+  const int32_t* next = m.next_table() + static_cast<size_t>(pos) * kNumActions;
+  const size_t hw = static_cast<size_t>(m.num_cells());
+  mask[kWait] = 1;
+  feat[kRobotDistanceDelta + kWait] = 0.0f;
+  for (int a = 1; a < kNumActions; ++a) {
+    const int u = next[a];
+    const bool legal = !done && u >= 0;
+    const int32_t delta = legal && reachable ? dist[u] - d : 0;
+    mask[a] = legal ? 1 : 0;
+    feat[kRobotDistanceDelta + a] = static_cast<float>(delta);
+    if (direction && delta < 0) direction[(a - 1) * hw] = 1.0f;
+  }
+}
+
+}  // namespace gp

@@ -1,0 +1,98 @@
+#pragma once
+// The featuriser: scenes (robot nodes, goal nodes, done flags) on one map in,
+// model inputs out. Actors featurise their shard of simulators before
+// inference; the learner rebuilds the same tensors from the compact scenes a
+// trajectory chunk carries, so both must use the same map and FeatureSpec.
+// The output layout is documented in features/feature_batch.h, the per-map
+// buffers (free mask, cell_of_node, edge index) in features/map_tensors.h.
+//
+// Allocation: the first call for a given batch shape sizes the FeatureBatch,
+// and the first sight of a goal node computes its BFS distance table (kept
+// for the featuriser's lifetime). After that, featurise() allocates nothing;
+// for lifelong goals, cache_all_goals() computes every table up front.
+//
+// Not thread-safe (the distance tables are filled lazily): give each thread
+// its own Featuriser.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "features/feature_batch.h"
+#include "features/map_tensors.h"
+#include "planners/distance_table.h"
+#include "sim/vec_sim.h"
+#include "sim/warehouse_sim.h"
+#include "warehouse/grid_map.h"
+
+namespace gp {
+
+struct FeatureSpec {
+  // Adds the kNumDirectionChannels node channels (each robot's shortest-path
+  // moves, written on its cell), so message passing sees where neighbours
+  // want to go. Off by default: C = kNumBaseNodeChannels.
+  bool direction_channels = false;
+  // Normaliser of kRobotDistance. 0 (the default) means the map's diameter,
+  // computed at construction (see map_diameter); set it to keep the feature's
+  // scale fixed across maps or to skip that cost on very large maps. Values
+  // can exceed 1 when it is below the diameter.
+  int max_distance = 0;
+};
+
+// One scene, borrowed from the caller for the duration of a call. Node ids
+// follow GridMap; done may be null (no robot is done).
+struct SceneView {
+  const int32_t* positions = nullptr;
+  const int32_t* goals = nullptr;
+  const uint8_t* done = nullptr;
+  int num_robots = 0;
+};
+
+class Featuriser {
+ public:
+  // Throws std::invalid_argument for a negative max_distance.
+  explicit Featuriser(std::shared_ptr<const GridMap> map, FeatureSpec spec = {});
+
+  const GridMap& map() const { return *map_; }
+  const FeatureSpec& spec() const { return spec_; }
+  const MapTensors& map_tensors() const { return tensors_; }
+  int num_node_channels() const { return channels_; }
+  int max_distance() const { return max_distance_; }
+
+  // A batch sized for `num_envs` scenes of `num_robots` robots.
+  FeatureBatch make_batch(int num_envs, int num_robots) const;
+
+  // Fills `out` (resizing it when its shape differs) from `num_scenes` scenes
+  // that all have the same number of robots. Throws std::invalid_argument for
+  // no scenes or unequal robot counts, std::out_of_range for a position or
+  // goal that is not a node of the map; `out` is then unspecified.
+  void featurise(const SceneView* scenes, int num_scenes, FeatureBatch& out);
+  // The shard's environments, in order (B = num_envs()). These two also throw
+  // std::invalid_argument when the simulator's map has another size or node
+  // count than the featuriser's (maps are compared by shape, not cell by cell).
+  void featurise(const VecSim& sims, FeatureBatch& out);
+  // One environment (B = 1).
+  void featurise(const WarehouseSim& sim, FeatureBatch& out);
+
+  // Computes the distance table of every node: num_nodes BFS runs and
+  // num_nodes^2 int32 of memory (4 MB for 1,000 nodes).
+  void cache_all_goals();
+
+ private:
+  void check_map(const GridMap& other) const;
+  const int32_t* distances_to(int goal);
+  void featurise_scene(const SceneView& scene, int b, FeatureBatch& out);
+  void write_robot(int pos, int goal, bool done, float* feat, uint8_t* mask, float* direction);
+
+  std::shared_ptr<const GridMap> map_;
+  FeatureSpec spec_;
+  MapTensors tensors_;
+  int channels_;
+  int max_distance_;
+  std::vector<float> scene_template_;  // [C, H, W]: static channels, the rest 0
+  DistanceCache cache_;
+  std::vector<const int32_t*> table_of_goal_;  // by goal node; null until computed
+  std::vector<SceneView> scenes_;              // scratch for the simulator overloads
+};
+
+}  // namespace gp
