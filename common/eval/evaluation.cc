@@ -107,7 +107,7 @@ std::string format_table(const std::vector<MethodSummary>& summaries) {
       {"sum of costs", [](const MethodSummary& s) { return pm(s.sum_of_costs, 0); }},
       {"collisions", [](const MethodSummary& s) { return pm(s.collisions, 1); }},
       {"avg path", [](const MethodSummary& s) { return pm(s.avg_path_length, 1); }},
-      {"decision ms", [](const MethodSummary& s) { return pm(s.decision_ms, 3); }},
+      {"decision ms", [](const MethodSummary& s) { return pm(s.decision_ms, 4); }},
       {"solve s", [](const MethodSummary& s) { return pm(s.solve_s, 3); }},
       {"timeouts",
        [](const MethodSummary& s) {
