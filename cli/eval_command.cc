@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 
@@ -32,7 +33,13 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
 
   std::vector<std::unique_ptr<Controller>> controllers;
   const MethodOptions method = method_options(setup, a.setup, cmd);
-  for (const std::string& m : a.methods) controllers.push_back(make_controller(m, method));
+  for (size_t i = 0; i < a.methods.size(); ++i) {
+    const std::string& m = a.methods[i];
+    if (std::find(a.methods.begin(), a.methods.begin() + i, m) != a.methods.begin() + i) {
+      throw InputError("--method", 0, "method '" + m + "' is listed twice");
+    }
+    controllers.push_back(make_controller(m, method));
+  }
   std::ofstream json_out;
   if (!a.json.empty()) {
     json_out.open(a.json);

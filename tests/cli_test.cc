@@ -474,6 +474,12 @@ TEST_F(CliTest, MissingConfigOrMapFile) {
   EXPECT_TRUE(contains(r.output, map)) << r.output;
 }
 
+TEST_F(CliTest, MethodListedTwice) {
+  const RunResult r = run({"eval", "--method", "random,random", "--map", kMap, "--agents", "5"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "listed twice")) << r.output;
+}
+
 TEST_F(CliTest, UnknownMethod) {
   const RunResult r =
       run({"eval", "--method", "teleport", "--map", kMap, "--agents", "3", "--episodes", "1"});
