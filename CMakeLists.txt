@@ -12,6 +12,7 @@ endif()
 option(GRAPHPROX_WERROR "Treat compiler warnings as errors" OFF)
 option(GRAPHPROX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(GRAPHPROX_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GRAPHPROX_WITH_TORCH "Build the LibTorch models (common/model) and their tests" ON)
 set(GRAPHPROX_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/mapf-benchmark"
     CACHE PATH "MovingAI benchmark files used by tests and examples")
 
@@ -26,6 +27,12 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(proto)
 add_subdirectory(common)
+if(GRAPHPROX_WITH_TORCH)
+  # Torch adds -D_GLIBCXX_USE_CXX11_ABI=1 through its imported target; its
+  # headers are included as SYSTEM (common/model) so -Werror applies to ours only.
+  find_package(Torch REQUIRED)
+  add_subdirectory(common/model)
+endif()
 add_subdirectory(actor)
 add_subdirectory(learner)
 add_subdirectory(cli)

@@ -1,0 +1,38 @@
+#include "model/model_config.h"
+
+#include <stdexcept>
+
+namespace gp {
+
+void validate(const GraphProxConfig& config) {
+  if (config.layers < 0) throw std::invalid_argument("GraphProxConfig.layers must be >= 0");
+  if (config.width < 1) throw std::invalid_argument("GraphProxConfig.width must be >= 1");
+  if (config.actor_radius < 0)
+    throw std::invalid_argument("GraphProxConfig.actor_radius must be >= 0");
+  if (config.hidden < 1) throw std::invalid_argument("GraphProxConfig.hidden must be >= 1");
+  if (config.aggregation != "mean")
+    throw std::invalid_argument("GraphProxConfig.aggregation must be \"mean\", got \"" +
+                                config.aggregation + "\"");
+}
+
+const char* to_string(MessageUpdate update) {
+  return update == MessageUpdate::kGru ? "gru" : "linear";
+}
+
+const char* to_string(CriticKind critic) {
+  return critic == CriticKind::kTeam ? "team" : "per_robot";
+}
+
+MessageUpdate parse_message_update(const std::string& name) {
+  if (name == "linear") return MessageUpdate::kLinear;
+  if (name == "gru") return MessageUpdate::kGru;
+  throw std::invalid_argument("unknown message update \"" + name + "\" (linear, gru)");
+}
+
+CriticKind parse_critic_kind(const std::string& name) {
+  if (name == "per_robot") return CriticKind::kPerRobot;
+  if (name == "team") return CriticKind::kTeam;
+  throw std::invalid_argument("unknown critic \"" + name + "\" (per_robot, team)");
+}
+
+}  // namespace gp

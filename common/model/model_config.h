@@ -1,0 +1,42 @@
+#pragma once
+// The GraphProx network's hyper-parameters, as plain data (the config file and
+// the PolicyWeights message carry the same fields). Defaults next to the
+// component. See graphprox_net.h for the network these build.
+
+#include <string>
+
+namespace gp {
+
+// How a message-passing layer combines a node's embedding with the mean of its
+// neighbours' (m_i = mean_{j in N(i)} h_j):
+//   kLinear  h'_i = relu(W_self h_i + W_nbr m_i)
+//   kGru     h'_i = GRUCell(input = W_nbr m_i, hidden = h_i)
+enum class MessageUpdate { kLinear, kGru };
+
+// Critic output: kPerRobot gives one value per robot from the graph readout and
+// that robot's own embedding (MAPPO's agent-specific global state); kTeam one
+// value per scene from the readout alone, broadcast to every robot.
+enum class CriticKind { kPerRobot, kTeam };
+
+struct GraphProxConfig {
+  int layers = 3;        // K message-passing layers (>= 0)
+  int width = 32;        // embedding width of every node (>= 1)
+  int actor_radius = 2;  // r: the actor reads the (2r+1)^2 window around its cell (>= 0)
+  int hidden = 64;       // width of the actor and critic MLPs' hidden layers (>= 1)
+  MessageUpdate update = MessageUpdate::kLinear;
+  CriticKind critic = CriticKind::kPerRobot;
+  // Aggregation is the neighbour mean; no other is implemented.
+  std::string aggregation = "mean";
+};
+
+// Throws std::invalid_argument naming the offending field.
+void validate(const GraphProxConfig& config);
+
+// "linear" / "gru", "per_robot" / "team"; the parsers throw
+// std::invalid_argument for any other name.
+const char* to_string(MessageUpdate update);
+const char* to_string(CriticKind critic);
+MessageUpdate parse_message_update(const std::string& name);
+CriticKind parse_critic_kind(const std::string& name);
+
+}  // namespace gp
