@@ -36,3 +36,7 @@ graphprox_test(plan_validator_test DEPS graphprox_planners)
 graphprox_test(pibt_test DEPS graphprox_eval)
 graphprox_test(greedy_test DEPS graphprox_eval)
 graphprox_test(featuriser_test DEPS graphprox_features)
+
+if(GRAPHPROX_WITH_TORCH)
+  graphprox_test(graphprox_net_test DEPS graphprox_model)
+endif()

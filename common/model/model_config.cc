@@ -5,6 +5,8 @@
 namespace gp {
 
 void validate(const GraphProxConfig& config) {
+  if (config.node_channels < 1)
+    throw std::invalid_argument("GraphProxConfig.node_channels must be >= 1");
   if (config.layers < 0) throw std::invalid_argument("GraphProxConfig.layers must be >= 0");
   if (config.width < 1) throw std::invalid_argument("GraphProxConfig.width must be >= 1");
   if (config.actor_radius < 0)

@@ -5,12 +5,14 @@
 
 #include <string>
 
+#include "features/feature_batch.h"
+
 namespace gp {
 
 // How a message-passing layer combines a node's embedding with the mean of its
 // neighbours' (m_i = mean_{j in N(i)} h_j):
 //   kLinear  h'_i = relu(W_self h_i + W_nbr m_i)
-//   kGru     h'_i = GRUCell(input = W_nbr m_i, hidden = h_i)
+//   kGru     h'_i = GRUCell(input = m_i, hidden = h_i)
 enum class MessageUpdate { kLinear, kGru };
 
 // Critic output: kPerRobot gives one value per robot from the graph readout and
@@ -19,6 +21,9 @@ enum class MessageUpdate { kLinear, kGru };
 enum class CriticKind { kPerRobot, kTeam };
 
 struct GraphProxConfig {
+  // C of the FeatureBatch: kNumBaseNodeChannels, + kNumDirectionChannels with
+  // FeatureSpec::direction_channels.
+  int node_channels = kNumBaseNodeChannels;
   int layers = 3;        // K message-passing layers (>= 0)
   int width = 32;        // embedding width of every node (>= 1)
   int actor_radius = 2;  // r: the actor reads the (2r+1)^2 window around its cell (>= 0)

@@ -1,0 +1,122 @@
+#pragma once
+// The GraphProx actor-critic: a graph neural network over the warehouse's free
+// cells, one policy and one value per robot. Built from a GraphProxConfig;
+// reads the featuriser's tensors (features/feature_batch.h,
+// features/map_tensors.h) wrapped by wrap_inputs().
+//
+//   node [B,C,H,W] ─ encoder: relu(Linear C→F) per node ─ h⁰ [B,·,F]
+//        │
+//        ├─ K message-passing layers, m_i = mean_{j∈N(i)} h_j (4-neighbours):
+//        │    linear: h' = relu(W_self·h + W_nbr·m)      gru: h' = GRUCell(m, h)
+//        │  dense path:  [B,H,W,F] grid, neighbour sum by shifts, / degree,
+//        │               obstacle cells masked to 0 after every layer
+//        │  sparse path: [B,V,F] nodes, index_select on edge_index sources +
+//        │               index_add_ on targets, / degree
+//        ▼
+//   h^K ─┬─ actor, per robot i: the (2r+1)² window of h^K around its cell
+//        │  (0 outside the map and on obstacles) ⊕ robot[i] (R = 11)
+//        │    → Linear→H→relu→Linear→H→relu→Linear→5 → logits, illegal = -1e9
+//        └─ critic: readout = mean ⊕ max over all free nodes of h^K
+//             per_robot: readout ⊕ h^K at robot i ⊕ robot[i] → MLP → value_i
+//             team:      readout → MLP → one value, broadcast to every robot
+//
+// Why a per-robot value: MAPPO (Yu et al. 2022, "The Surprising Effectiveness
+// of PPO in Cooperative Multi-Agent Games") found an agent-specific global
+// state — the global readout plus the agent's own features — gave better
+// value estimates than one shared team value; each robot's advantage then
+// reflects its own situation (distance to its goal, local congestion) and not
+// only the team's average. The team critic is kept for comparison.
+//
+// Dense and sparse paths share every parameter and agree to floating-point
+// tolerance (graphprox_net_test). The dense one is the fast one on grids; the
+// sparse one serves graphs given only by an edge index. On the sparse path the
+// actor's window still uses the grid (nodes are scattered into the padded grid
+// through cell_of_node), so a non-grid graph needs another actor neighbourhood.
+//
+// Initialisation: orthogonal, gain √2 for hidden layers (encoder, W_self,
+// W_nbr, MLP hidden layers), 0.01 for the policy head, 1 for the value head
+// and for the GRU's matrices; every bias 0.
+
+#include <torch/torch.h>
+
+#include <cstdint>
+
+#include "features/feature_batch.h"
+#include "features/map_tensors.h"
+#include "model/model_config.h"
+
+namespace gp {
+
+// The logit given to illegal actions: softmax gives them exactly 0 in float32
+// while log-probabilities stay finite.
+inline constexpr float kMaskedLogit = -1e9f;
+
+// One batch of model inputs. Dense path: node, free_mask, robot, robot_cell,
+// action_mask. Sparse path: node, cell_of_node, edge_index, robot, robot_node,
+// robot_cell, action_mask.
+//   node          float32 [B, C, H, W]   obstacle cells 0
+//   free_mask     float32 [H, W]
+//   cell_of_node  int64   [V]
+//   edge_index    int64   [2, E]          row 0 sources, row 1 targets
+//   robot         float32 [B, N, 11]
+//   robot_cell    int64   [B, N]
+//   robot_node    int64   [B, N]
+//   action_mask   uint8   [B, N, 5]       1 = legal; at least one per robot
+struct GraphProxInputs {
+  torch::Tensor node, free_mask, cell_of_node, edge_index;
+  torch::Tensor robot, robot_cell, robot_node, action_mask;
+};
+
+// Wraps the buffers without a copy (torch::from_blob). The tensors alias
+// `batch` and `map`: valid while both live and are not resized; treat them as
+// read-only (the model never writes to its inputs).
+GraphProxInputs wrap_inputs(const FeatureBatch& batch, const MapTensors& map);
+
+struct GraphProxOutput {
+  torch::Tensor logits;  // float32 [B, N, 5], kMaskedLogit on illegal actions
+  torch::Tensor values;  // float32 [B, N]
+};
+
+enum class MessagePassing { kDense, kSparse };
+
+class GraphProxNetImpl : public torch::nn::Module {
+ public:
+  // Throws std::invalid_argument for an invalid config (see validate()).
+  explicit GraphProxNetImpl(const GraphProxConfig& config);
+
+  // Throws c10::Error when the inputs' shapes disagree with each other or
+  // with the config (node channels).
+  GraphProxOutput forward(const GraphProxInputs& in);
+
+  const GraphProxConfig& config() const { return config_; }
+  // Selects the message-passing implementation; parameters are unaffected.
+  void set_message_passing(MessagePassing mode) { mode_ = mode; }
+  MessagePassing message_passing() const { return mode_; }
+
+ private:
+  // Each returns embeddings [B, H, W, F] (dense) or [B, V, F] (sparse).
+  torch::Tensor layer(int k, const torch::Tensor& h, const torch::Tensor& m);
+  torch::Tensor encode_dense(const GraphProxInputs& in, const torch::Tensor& mask4);
+  torch::Tensor encode_sparse(const GraphProxInputs& in);
+  // Actor and critic from the final embeddings: `padded` [B, (H+2r)(W+2r), F]
+  // (grid padded by r), `own` [B, N, F], `mean`/`max` [B, F].
+  GraphProxOutput heads(const GraphProxInputs& in, const torch::Tensor& padded,
+                        const torch::Tensor& own, const torch::Tensor& mean,
+                        const torch::Tensor& max);
+  GraphProxOutput forward_dense(const GraphProxInputs& in);
+  GraphProxOutput forward_sparse(const GraphProxInputs& in);
+
+  GraphProxConfig config_;
+  MessagePassing mode_ = MessagePassing::kDense;
+  torch::nn::Linear encoder_{nullptr};
+  std::vector<torch::nn::Linear> self_, nbr_;  // linear update, one per layer
+  std::vector<torch::nn::GRUCell> gru_;        // gru update, one per layer
+  torch::nn::Sequential actor_{nullptr};
+  torch::nn::Sequential critic_{nullptr};
+};
+TORCH_MODULE(GraphProxNet);
+
+// Number of scalar parameters.
+int64_t parameter_count(torch::nn::Module& module);
+
+}  // namespace gp
