@@ -294,8 +294,12 @@ TEST_F(GraphProxNetTest, DISABLED_Bench) {
         in.refeaturise();
         net->forward(in.tensors);
       }
-      std::printf("%s infer 40x40, %d robots, B=1: %.3f ms per step (featurise + forward)\n", name,
-                  robots, 1e3 * seconds_since(t0) / iters);
+      const double both = seconds_since(t0) / iters;
+      const auto t1 = std::chrono::steady_clock::now();
+      for (int i = 0; i < iters; ++i) in.refeaturise();
+      const double feat = seconds_since(t1) / iters;
+      std::printf("%s infer 40x40, %d robots, B=1: %.3f ms per step (of which featurise %.3f)\n",
+                  name, robots, 1e3 * both, 1e3 * feat);
     }
     Inputs mb(map, 64, 30, 2);
     const int iters = 5;

@@ -125,7 +125,7 @@ GraphProxOutput GraphProxNetImpl::forward_dense(const GraphProxInputs& in) {
   const torch::Tensor mask4 = in.free_mask.view({1, h, w, 1});
   const torch::Tensor degree = neighbour_sum(in.free_mask, true).clamp_min(1).view({1, h, w, 1});
 
-  torch::Tensor x = torch::relu(encoder_(in.node.permute({0, 2, 3, 1}))) * mask4;
+  torch::Tensor x = torch::relu(encoder_(in.node.permute({0, 2, 3, 1}).contiguous())) * mask4;
   for (int k = 0; k < config_.layers; ++k)
     x = layer(k, x, neighbour_sum(x, false) / degree) * mask4;
 
