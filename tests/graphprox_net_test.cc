@@ -7,6 +7,7 @@
 #include "model/graphprox_net.h"
 
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
@@ -277,7 +278,13 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Without the mallopt calls glibc serves every tensor above 128 KB (a 40x40x32
+// float embedding is 200 KB) with a fresh mmap and returns it with munmap, and
+// the page faults made B=1 inference about 3x slower here. Actors and the
+// learner should do the same at startup (or set MALLOC_MMAP_THRESHOLD_).
 TEST_F(GraphProxNetTest, DISABLED_Bench) {
+  ASSERT_EQ(mallopt(M_MMAP_THRESHOLD, 32 << 20), 1);
+  ASSERT_EQ(mallopt(M_TRIM_THRESHOLD, 256 << 20), 1);
   const auto map = warehouse(40, 40);
   GraphProxNet net = make_net({}, 1);
   std::printf("default model: %lld parameters\n", static_cast<long long>(parameter_count(*net)));
