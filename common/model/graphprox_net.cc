@@ -18,8 +18,8 @@ torch::nn::Linear make_linear(int64_t in, int64_t out, double gain, bool bias = 
   return linear;
 }
 
-// Linear→hidden→relu→Linear→hidden→relu→Linear→out, orthogonal init with
-// gain √2 on the hidden layers and `head_gain` on the last.
+// Linear->hidden->relu->Linear->hidden->relu->Linear->out, orthogonal init with
+// gain sqrt(2) on the hidden layers and `head_gain` on the last.
 torch::nn::Sequential make_mlp(int64_t in, int64_t hidden, int64_t out, double head_gain) {
   const double g = std::sqrt(2.0);
   return torch::nn::Sequential(make_linear(in, hidden, g), torch::nn::ReLU(),

@@ -4,36 +4,41 @@
 // reads the featuriser's tensors (features/feature_batch.h,
 // features/map_tensors.h) wrapped by wrap_inputs().
 //
-//   node [B,C,H,W] ─ encoder: relu(Linear C→F) per node ─ h⁰ [B,·,F]
-//        │
-//        ├─ K message-passing layers, m_i = mean_{j∈N(i)} h_j (4-neighbours):
-//        │    linear: h' = relu(W_self·h + W_nbr·m)      gru: h' = GRUCell(m, h)
-//        │  dense path:  [B,H,W,F] grid, neighbour sum by shifts, / degree,
-//        │               obstacle cells masked to 0 after every layer
-//        │  sparse path: [B,V,F] nodes, index_select on edge_index sources +
-//        │               index_add_ on targets, / degree
-//        ▼
-//   h^K ─┬─ actor, per robot i: the (2r+1)² window of h^K around its cell
-//        │  (0 outside the map and on obstacles) ⊕ robot[i] (R = 11)
-//        │    → Linear→H→relu→Linear→H→relu→Linear→5 → logits, illegal = -1e9
-//        └─ critic: readout = mean ⊕ max over all free nodes of h^K
-//             per_robot: readout ⊕ h^K at robot i ⊕ robot[i] → MLP → value_i
-//             team:      readout → MLP → one value, broadcast to every robot
+//   node [B,C,H,W] - encoder: relu(Linear C->F) per node - h^0 [B,*,F]
+//        |
+//        +- K message-passing layers, m_i = mean_{j in N(i)} h_j (4-neighbours):
+//        |    linear: h' = relu(W_self*h + W_nbr*m)      gru: h' = GRUCell(m, h)
+//        |  dense path:  [B,H,W,F] grid, neighbour sum by a depthwise 3x3 cross
+//        |               convolution (fixed kernel), / degree,
+//        |               obstacle cells masked to 0 after every layer
+//        |  sparse path: [B,V,F] nodes, index_select on edge_index sources +
+//        |               index_add_ on targets, / degree
+//        v
+//   h^K -+- actor, per robot i: the (2r+1)^2 window of h^K around its cell
+//        |  (0 outside the map and on obstacles) (+) robot[i] (R = 11)
+//        |    -> Linear->H->relu->Linear->H->relu->Linear->5 -> logits, illegal = -1e9
+//        +- critic: readout = mean (+) max over all free nodes of h^K
+//             per_robot: readout (+) h^K at robot i (+) robot[i] -> MLP -> value_i
+//             team:      readout -> MLP -> one value, broadcast to every robot
 //
 // Why a per-robot value: MAPPO (Yu et al. 2022, "The Surprising Effectiveness
 // of PPO in Cooperative Multi-Agent Games") found an agent-specific global
-// state — the global readout plus the agent's own features — gave better
+// state - the global readout plus the agent's own features - gave better
 // value estimates than one shared team value; each robot's advantage then
 // reflects its own situation (distance to its goal, local congestion) and not
 // only the team's average. The team critic is kept for comparison.
 //
 // Dense and sparse paths share every parameter and agree to floating-point
-// tolerance (graphprox_net_test). The dense one is the fast one on grids; the
-// sparse one serves graphs given only by an edge index. On the sparse path the
+// tolerance (graphprox_net_test). (+) is concatenation. Speed on the 40x40
+// warehouse (1,600 cells, 1,168 free), one thread (DISABLED_Bench): dense was
+// slightly faster for B = 1 inference, sparse about 25% faster for a B = 64
+// forward + backward, since the grid carries 37% obstacle cells; measure on
+// the target map before picking one. The sparse one also serves graphs given
+// only by an edge index. On the sparse path the
 // actor's window still uses the grid (nodes are scattered into the padded grid
 // through cell_of_node), so a non-grid graph needs another actor neighbourhood.
 //
-// Initialisation: orthogonal, gain √2 for hidden layers (encoder, W_self,
+// Initialisation: orthogonal, gain sqrt(2) for hidden layers (encoder, W_self,
 // W_nbr, MLP hidden layers), 0.01 for the policy head, 1 for the value head
 // and for the GRU's matrices; every bias 0.
 
