@@ -39,4 +39,5 @@ graphprox_test(featuriser_test DEPS graphprox_features)
 
 if(GRAPHPROX_WITH_TORCH)
   graphprox_test(graphprox_net_test DEPS graphprox_model)
+  graphprox_test(policy_weights_test DEPS graphprox_model)
 endif()
