@@ -68,6 +68,7 @@ class Search {
   }
   bool evaluate(int id, const std::vector<const Path*>& paths);
   int last_constrained(int id, int agent) const;
+  bool worse(int32_t a, int32_t b) const;  // for the open list's heap
   void push(int id);
   int pop();
   bool over_budget() const {
@@ -123,25 +124,20 @@ std::vector<Constraint> Search::constraints_of(int id, int agent) const {
 }
 
 // Open list order: lowest f, then fewest conflicts, then deepest.
+bool Search::worse(int32_t a, int32_t b) const {
+  const CtNode &x = nodes_[a], &y = nodes_[b];
+  if (f(x) != f(y)) return f(x) > f(y);
+  if (x.conflicts.size() != y.conflicts.size()) return x.conflicts.size() > y.conflicts.size();
+  return x.depth < y.depth;
+}
+
 void Search::push(int id) {
-  const auto worse = [this](int32_t a, int32_t b) {
-    const CtNode &x = nodes_[a], &y = nodes_[b];
-    if (f(x) != f(y)) return f(x) > f(y);
-    if (x.conflicts.size() != y.conflicts.size()) return x.conflicts.size() > y.conflicts.size();
-    return x.depth < y.depth;
-  };
   open_.push_back(id);
-  std::push_heap(open_.begin(), open_.end(), worse);
+  std::push_heap(open_.begin(), open_.end(), [this](int32_t a, int32_t b) { return worse(a, b); });
 }
 
 int Search::pop() {
-  const auto worse = [this](int32_t a, int32_t b) {
-    const CtNode &x = nodes_[a], &y = nodes_[b];
-    if (f(x) != f(y)) return f(x) > f(y);
-    if (x.conflicts.size() != y.conflicts.size()) return x.conflicts.size() > y.conflicts.size();
-    return x.depth < y.depth;
-  };
-  std::pop_heap(open_.begin(), open_.end(), worse);
+  std::pop_heap(open_.begin(), open_.end(), [this](int32_t a, int32_t b) { return worse(a, b); });
   const int id = open_.back();
   open_.pop_back();
   return id;

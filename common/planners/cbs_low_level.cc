@@ -1,7 +1,6 @@
 #include "planners/cbs_low_level.h"
 
 #include <algorithm>
-#include <unordered_map>
 
 namespace gp::cbs {
 
