@@ -57,5 +57,16 @@ TEST(GridMap, RejectsInconsistentSizes) {
   EXPECT_THROW(GridMap(0, 2, {}, "x"), std::invalid_argument);
 }
 
+TEST(GridMap, FingerprintDependsOnCellsAndShapeNotName) {
+  auto a = test::map_from_rows({"...", ".@.", "..."});
+  auto same = test::map_from_rows({"...", ".@.", "..."});
+  auto moved = test::map_from_rows({"...", "@..", "..."});
+  EXPECT_EQ(a->fingerprint(), same->fingerprint());
+  EXPECT_NE(a->fingerprint(), moved->fingerprint());
+  // The same nine free cells as 3x3 and as 9x1.
+  EXPECT_NE(test::map_from_rows({"...", "...", "..."})->fingerprint(),
+            test::map_from_rows({"........."})->fingerprint());
+}
+
 }  // namespace
 }  // namespace gp

@@ -29,6 +29,13 @@ GridMap::GridMap(int width, int height, std::vector<Cell> cells, std::string nam
   if (cells_.size() != static_cast<size_t>(width) * static_cast<size_t>(height)) {
     throw std::invalid_argument("GridMap: cell count does not match width * height");
   }
+  fingerprint_ = 14695981039346656037ull;
+  auto mix = [this](uint64_t byte) { fingerprint_ = (fingerprint_ ^ byte) * 1099511628211ull; };
+  for (int shift = 0; shift < 32; shift += 8) {
+    mix((static_cast<uint32_t>(width) >> shift) & 0xff);
+    mix((static_cast<uint32_t>(height) >> shift) & 0xff);
+  }
+  for (Cell c : cells_) mix(static_cast<uint8_t>(c));
   node_of_cell_.assign(cells_.size(), -1);
   for (int c = 0; c < num_cells(); ++c) {
     if (cells_[c] != Cell::kObstacle) {

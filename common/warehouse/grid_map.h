@@ -79,6 +79,11 @@ class GridMap {
   // The component with the most nodes (lowest id on ties).
   int largest_component() const { return largest_component_; }
 
+  // FNV-1a over the size and every cell: equal for maps with the same cells
+  // whatever their names, so an actor and the learner can check that they
+  // simulate the same floor (TrajectoryChunk.map_hash).
+  uint64_t fingerprint() const { return fingerprint_; }
+
  private:
   int width_;
   int height_;
@@ -92,6 +97,7 @@ class GridMap {
   std::vector<int32_t> component_;
   std::vector<std::vector<int32_t>> component_nodes_;
   int largest_component_ = -1;
+  uint64_t fingerprint_ = 0;
 };
 
 }  // namespace gp
