@@ -76,7 +76,7 @@ struct Inputs {
   Featuriser featuriser;
   std::vector<Scene> scenes;
   FeatureBatch batch;
-  GraphProxInputs tensors;
+  ModelInputs tensors;
 };
 
 GraphProxNet make_net(const GraphProxConfig& config, uint64_t seed) {
@@ -86,7 +86,7 @@ GraphProxNet make_net(const GraphProxConfig& config, uint64_t seed) {
 
 // A loss that reaches every output: a random combination of the legal logits
 // and of the values, averaged over robots as PPO's losses are.
-torch::Tensor some_loss(const GraphProxOutput& out, const torch::Tensor& mask) {
+torch::Tensor some_loss(const ModelOutput& out, const torch::Tensor& mask) {
   torch::manual_seed(99);
   const torch::Tensor legal = mask.to(torch::kFloat32);
   const torch::Tensor wl = torch::randn(out.logits.sizes()) * legal;
@@ -132,7 +132,7 @@ TEST_F(GraphProxNetTest, OutputShapes) {
     GraphProxNet net = make_net(config, 1);
     for (MessagePassing mode : {MessagePassing::kDense, MessagePassing::kSparse}) {
       net->set_message_passing(mode);
-      const GraphProxOutput out = net->forward(in.tensors);
+      const ModelOutput out = net->forward(in.tensors);
       EXPECT_EQ(out.logits.sizes(), torch::IntArrayRef({3, 7, kNumActions}));
       EXPECT_EQ(out.values.sizes(), torch::IntArrayRef({3, 7}));
       EXPECT_TRUE(torch::isfinite(out.logits).all().item<bool>());
@@ -153,7 +153,7 @@ TEST_F(GraphProxNetTest, IllegalActionsHaveProbabilityZeroAndAreNeverSampled) {
   Inputs in(warehouse(20, 20), 4, 20, 3);
   GraphProxNet net = make_net({}, 3);
   torch::NoGradGuard no_grad;
-  const GraphProxOutput out = net->forward(in.tensors);
+  const ModelOutput out = net->forward(in.tensors);
   const torch::Tensor probs = torch::softmax(out.logits, -1).reshape({-1, kNumActions});
   const torch::Tensor illegal = (in.tensors.action_mask == 0).reshape({-1, kNumActions});
   ASSERT_GT(illegal.sum().item<int64_t>(), 0) << "the scenes should have illegal moves";
@@ -170,8 +170,8 @@ TEST_F(GraphProxNetTest, DeterministicUnderSeed) {
   Inputs in(warehouse(20, 20), 2, 10, 4);
   for (const auto& config : all_configs()) {
     GraphProxNet a = make_net(config, 11), b = make_net(config, 11), c = make_net(config, 12);
-    const GraphProxOutput oa = a->forward(in.tensors), ob = b->forward(in.tensors),
-                          oc = c->forward(in.tensors);
+    const ModelOutput oa = a->forward(in.tensors), ob = b->forward(in.tensors),
+                      oc = c->forward(in.tensors);
     EXPECT_TRUE(torch::equal(oa.logits, ob.logits));
     EXPECT_TRUE(torch::equal(oa.values, ob.values));
     EXPECT_FALSE(torch::equal(oa.values, oc.values));
@@ -200,7 +200,7 @@ TEST_F(GraphProxNetTest, RenumberingRobotsPermutesTheirOutputs) {
   Inputs in(map, 2, 12, 6);
   GraphProxNet net = make_net({}, 6);
   torch::NoGradGuard no_grad;
-  const GraphProxOutput before = net->forward(in.tensors);
+  const ModelOutput before = net->forward(in.tensors);
   const torch::Tensor node_before = in.tensors.node.clone();
 
   std::vector<int64_t> perm(12);
@@ -216,7 +216,7 @@ TEST_F(GraphProxNetTest, RenumberingRobotsPermutesTheirOutputs) {
       permuted.scenes[b].done[i] = in.scenes[b].done[j];
     }
   permuted.refeaturise();
-  const GraphProxOutput after = net->forward(permuted.tensors);
+  const ModelOutput after = net->forward(permuted.tensors);
   const torch::Tensor index = torch::tensor(perm);
   EXPECT_TRUE(torch::equal(permuted.tensors.node, node_before));
   EXPECT_TRUE(torch::allclose(after.logits, before.logits.index_select(1, index), 0, 1e-6));
@@ -233,7 +233,7 @@ TEST_F(GraphProxNetTest, DenseAndSparseAgreeOnOutputsAndGradients) {
   for (const auto& config : all_configs()) {
     SCOPED_TRACE(std::string(to_string(config.update)) + ", " + to_string(config.critic));
     GraphProxNet net = make_net(config, 7);
-    std::vector<GraphProxOutput> outs;
+    std::vector<ModelOutput> outs;
     std::vector<std::vector<torch::Tensor>> grads;
     for (MessagePassing mode : {MessagePassing::kDense, MessagePassing::kSparse}) {
       net->set_message_passing(mode);
@@ -266,7 +266,7 @@ TEST_F(GraphProxNetSaveTest, SaveLoadRoundTripGivesIdenticalOutputs) {
     const std::string file = path("net.pt");
     torch::save(saved, file);
     torch::load(loaded, file);
-    const GraphProxOutput a = saved->forward(in.tensors), b = loaded->forward(in.tensors);
+    const ModelOutput a = saved->forward(in.tensors), b = loaded->forward(in.tensors);
     EXPECT_TRUE(torch::equal(a.logits, b.logits));
     EXPECT_TRUE(torch::equal(a.values, b.values));
   }

@@ -52,10 +52,10 @@ torch::Tensor neighbour_sum_grid(const torch::Tensor& x) {
 
 }  // namespace
 
-GraphProxInputs wrap_inputs(const FeatureBatch& batch, const MapTensors& map) {
+ModelInputs wrap_inputs(const FeatureBatch& batch, const MapTensors& map) {
   const auto f32 = torch::TensorOptions().dtype(torch::kFloat32);
   const auto i64 = torch::TensorOptions().dtype(torch::kInt64);
-  GraphProxInputs in;
+  ModelInputs in;
   in.node = torch::from_blob(const_cast<float*>(batch.node.data()), batch.node_shape(), f32);
   in.robot = torch::from_blob(const_cast<float*>(batch.robot.data()), batch.robot_shape(), f32);
   in.robot_cell = torch::from_blob(const_cast<int64_t*>(batch.robot_cell.data()),
@@ -109,7 +109,7 @@ torch::Tensor GraphProxNetImpl::layer(int k, const torch::Tensor& h, const torch
   return gru_[static_cast<size_t>(k)](m.reshape({-1, f}), h.reshape({-1, f})).view(h.sizes());
 }
 
-GraphProxOutput GraphProxNetImpl::forward(const GraphProxInputs& in) {
+ModelOutput GraphProxNetImpl::forward(const ModelInputs& in) {
   TORCH_CHECK(in.node.dim() == 4 && in.node.size(1) == config_.node_channels, "node must be [B, ",
               config_.node_channels, ", H, W], got ", in.node.sizes());
   const int64_t b = in.node.size(0);
@@ -123,7 +123,7 @@ GraphProxOutput GraphProxNetImpl::forward(const GraphProxInputs& in) {
   return mode_ == MessagePassing::kDense ? forward_dense(in) : forward_sparse(in);
 }
 
-GraphProxOutput GraphProxNetImpl::forward_dense(const GraphProxInputs& in) {
+ModelOutput GraphProxNetImpl::forward_dense(const ModelInputs& in) {
   const int64_t b = in.node.size(0), h = in.node.size(2), w = in.node.size(3);
   const int64_t f = config_.width, r = config_.actor_radius;
   TORCH_CHECK(in.free_mask.sizes() == torch::IntArrayRef({h, w}), "free_mask must be [H, W]");
@@ -143,7 +143,7 @@ GraphProxOutput GraphProxNetImpl::forward_dense(const GraphProxInputs& in) {
   return heads(in, padded, own, mean, max);
 }
 
-GraphProxOutput GraphProxNetImpl::forward_sparse(const GraphProxInputs& in) {
+ModelOutput GraphProxNetImpl::forward_sparse(const ModelInputs& in) {
   const int64_t b = in.node.size(0), c = in.node.size(1), h = in.node.size(2), w = in.node.size(3);
   const int64_t f = config_.width, r = config_.actor_radius;
   const int64_t v = in.cell_of_node.size(0);
@@ -175,9 +175,9 @@ GraphProxOutput GraphProxNetImpl::forward_sparse(const GraphProxInputs& in) {
   return heads(in, padded, own, mean, max);
 }
 
-GraphProxOutput GraphProxNetImpl::heads(const GraphProxInputs& in, const torch::Tensor& padded,
-                                        const torch::Tensor& own, const torch::Tensor& mean,
-                                        const torch::Tensor& max) {
+ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& padded,
+                                    const torch::Tensor& own, const torch::Tensor& mean,
+                                    const torch::Tensor& max) {
   const int64_t b = in.robot.size(0), n = in.robot.size(1), w = in.node.size(3);
   const int64_t f = config_.width, r = config_.actor_radius, side = 2 * r + 1, wp = w + 2 * r;
   // Window of robot i: padded rows y..y+2r, columns x..x+2r, row-major.
@@ -189,7 +189,7 @@ GraphProxOutput GraphProxNetImpl::heads(const GraphProxInputs& in, const torch::
   const torch::Tensor window =
       padded.gather(1, index.unsqueeze(-1).expand({-1, -1, f})).reshape({b, n, side * side * f});
 
-  GraphProxOutput out;
+  ModelOutput out;
   out.logits = actor_->forward(torch::cat({window, in.robot}, -1))
                    .masked_fill(in.action_mask == 0, kMaskedLogit);
   const torch::Tensor readout = torch::cat({mean, max}, -1);  // [B, 2F]

@@ -46,52 +46,21 @@
 
 #include <cstdint>
 
-#include "features/feature_batch.h"
-#include "features/map_tensors.h"
+#include "model/actor_critic.h"
 #include "model/model_config.h"
 
 namespace gp {
 
-// The logit given to illegal actions: softmax gives them exactly 0 in float32
-// while log-probabilities stay finite.
-inline constexpr float kMaskedLogit = -1e9f;
-
-// One batch of model inputs. Dense path: node, free_mask, robot, robot_cell,
-// action_mask. Sparse path: node, cell_of_node, edge_index, robot, robot_node,
-// robot_cell, action_mask.
-//   node          float32 [B, C, H, W]   obstacle cells 0
-//   free_mask     float32 [H, W]
-//   cell_of_node  int64   [V]
-//   edge_index    int64   [2, E]          row 0 sources, row 1 targets
-//   robot         float32 [B, N, 11]
-//   robot_cell    int64   [B, N]
-//   robot_node    int64   [B, N]
-//   action_mask   uint8   [B, N, 5]       1 = legal; at least one per robot
-struct GraphProxInputs {
-  torch::Tensor node, free_mask, cell_of_node, edge_index;
-  torch::Tensor robot, robot_cell, robot_node, action_mask;
-};
-
-// Wraps the buffers without a copy (torch::from_blob). The tensors alias
-// `batch` and `map`: valid while both live and are not resized; treat them as
-// read-only (the model never writes to its inputs).
-GraphProxInputs wrap_inputs(const FeatureBatch& batch, const MapTensors& map);
-
-struct GraphProxOutput {
-  torch::Tensor logits;  // float32 [B, N, 5], kMaskedLogit on illegal actions
-  torch::Tensor values;  // float32 [B, N]
-};
-
 enum class MessagePassing { kDense, kSparse };
 
-class GraphProxNetImpl : public torch::nn::Module {
+class GraphProxNetImpl : public ActorCriticImpl {
  public:
   // Throws std::invalid_argument for an invalid config (see validate()).
   explicit GraphProxNetImpl(const GraphProxConfig& config);
 
   // Throws c10::Error when the inputs' shapes disagree with each other or
   // with the config (node channels).
-  GraphProxOutput forward(const GraphProxInputs& in);
+  ModelOutput forward(const ModelInputs& in) override;
 
   const GraphProxConfig& config() const { return config_; }
   // Selects the message-passing implementation; parameters are unaffected.
@@ -101,15 +70,14 @@ class GraphProxNetImpl : public torch::nn::Module {
  private:
   // Each returns embeddings [B, H, W, F] (dense) or [B, V, F] (sparse).
   torch::Tensor layer(int k, const torch::Tensor& h, const torch::Tensor& m);
-  torch::Tensor encode_dense(const GraphProxInputs& in, const torch::Tensor& mask4);
-  torch::Tensor encode_sparse(const GraphProxInputs& in);
+  torch::Tensor encode_dense(const ModelInputs& in, const torch::Tensor& mask4);
+  torch::Tensor encode_sparse(const ModelInputs& in);
   // Actor and critic from the final embeddings: `padded` [B, (H+2r)(W+2r), F]
   // (grid padded by r), `own` [B, N, F], `mean`/`max` [B, F].
-  GraphProxOutput heads(const GraphProxInputs& in, const torch::Tensor& padded,
-                        const torch::Tensor& own, const torch::Tensor& mean,
-                        const torch::Tensor& max);
-  GraphProxOutput forward_dense(const GraphProxInputs& in);
-  GraphProxOutput forward_sparse(const GraphProxInputs& in);
+  ModelOutput heads(const ModelInputs& in, const torch::Tensor& padded, const torch::Tensor& own,
+                    const torch::Tensor& mean, const torch::Tensor& max);
+  ModelOutput forward_dense(const ModelInputs& in);
+  ModelOutput forward_sparse(const ModelInputs& in);
 
   GraphProxConfig config_;
   MessagePassing mode_ = MessagePassing::kDense;
