@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   const gp::cli::Action eval = gp::cli::add_eval_command(app);
   const gp::cli::Action plan = gp::cli::add_plan_command(app);
   const gp::cli::Action bench = gp::cli::add_bench_command(app);
+#ifdef GRAPHPROX_WITH_TORCH
+  const gp::cli::Action export_policy = gp::cli::add_export_command(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -31,6 +34,9 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("eval")) return eval();
     if (app.got_subcommand("plan")) return plan();
     if (app.got_subcommand("bench")) return bench();
+#ifdef GRAPHPROX_WITH_TORCH
+    if (app.got_subcommand("export")) return export_policy();
+#endif
   } catch (const gp::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return gp::kExitBadInput;

@@ -18,6 +18,7 @@ packages=(
   libprotobuf-dev protobuf-compiler
   libeigen3-dev
   libtorch-dev libopenblas0-pthread
+  python3 python3-torch
   libspdlog-dev libfmt-dev
   libcli11-dev
   libgtest-dev libgmock-dev

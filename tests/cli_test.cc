@@ -5,6 +5,8 @@
 
 #include <stdlib.h>
 #include <sys/wait.h>
+#include "json_reader.h"
+#include "run_command.h"
 #include "test_support.h"
 
 #include <cctype>
@@ -31,223 +33,22 @@ const fs::path kSourceDir = GRAPHPROX_SOURCE_DIR;
 const std::string kMap = (kDataDir / "warehouse-10-20-10-2-1.map").string();
 const std::string kScen = (kDataDir / "warehouse-10-20-10-2-1-random-1.scen").string();
 
-// ---------------------------------------------------------------- a small JSON reader
+using gp::test::Json;
+using gp::test::parse_json;
+using gp::test::RunResult;
 
-struct Json {
-  enum class Type { kNull, kBool, kNumber, kString, kArray, kObject };
-  Type type = Type::kNull;
-  bool boolean = false;
-  double number = 0.0;
-  std::string string;
-  std::vector<Json> array;
-  std::map<std::string, Json> object;
-
-  bool has(const std::string& k) const { return type == Type::kObject && object.count(k) > 0; }
-  const Json& operator[](const std::string& k) const {
-    const auto it = object.find(k);
-    if (type != Type::kObject || it == object.end()) throw std::runtime_error("no key '" + k + "'");
-    return it->second;
-  }
-};
-
-class JsonParser {
- public:
-  explicit JsonParser(const std::string& text) : s_(text) {}
-
-  Json parse() {
-    Json v = value();
-    skip_space();
-    if (pos_ != s_.size()) fail("trailing characters");
-    return v;
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error("JSON: " + what + " at offset " + std::to_string(pos_));
-  }
-  void skip_space() {
-    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
-  }
-  void expect(char c) {
-    skip_space();
-    if (pos_ >= s_.size() || s_[pos_] != c) fail(std::string("expected '") + c + "'");
-    ++pos_;
-  }
-  bool literal(const std::string& word) {
-    if (s_.compare(pos_, word.size(), word) != 0) return false;
-    pos_ += word.size();
-    return true;
-  }
-  std::string string_body() {
-    expect('"');
-    std::string out;
-    while (true) {
-      if (pos_ >= s_.size()) fail("unterminated string");
-      const char c = s_[pos_++];
-      if (c == '"') return out;
-      if (static_cast<unsigned char>(c) < 0x20) fail("control character in string");
-      if (c != '\\') {
-        out += c;
-        continue;
-      }
-      if (pos_ >= s_.size()) fail("unterminated escape");
-      const char e = s_[pos_++];
-      switch (e) {
-        case '"':
-          out += '"';
-          break;
-        case '\\':
-          out += '\\';
-          break;
-        case '/':
-          out += '/';
-          break;
-        case 'n':
-          out += '\n';
-          break;
-        case 't':
-          out += '\t';
-          break;
-        case 'r':
-          out += '\r';
-          break;
-        case 'b':
-          out += '\b';
-          break;
-        case 'f':
-          out += '\f';
-          break;
-        case 'u':
-          if (pos_ + 4 > s_.size()) fail("short \\u escape");
-          out += static_cast<char>(std::stoi(s_.substr(pos_, 4), nullptr, 16));
-          pos_ += 4;
-          break;
-        default:
-          fail("bad escape");
-      }
-    }
-  }
-  Json value() {
-    skip_space();
-    if (pos_ >= s_.size()) fail("unexpected end");
-    Json v;
-    const char c = s_[pos_];
-    if (c == '{') {
-      v.type = Json::Type::kObject;
-      ++pos_;
-      skip_space();
-      if (pos_ < s_.size() && s_[pos_] == '}') {
-        ++pos_;
-        return v;
-      }
-      while (true) {
-        skip_space();
-        const std::string k = string_body();
-        if (v.object.count(k)) fail("duplicate key '" + k + "'");
-        expect(':');
-        v.object[k] = value();
-        skip_space();
-        if (pos_ < s_.size() && s_[pos_] == ',') {
-          ++pos_;
-          continue;
-        }
-        expect('}');
-        return v;
-      }
-    }
-    if (c == '[') {
-      v.type = Json::Type::kArray;
-      ++pos_;
-      skip_space();
-      if (pos_ < s_.size() && s_[pos_] == ']') {
-        ++pos_;
-        return v;
-      }
-      while (true) {
-        v.array.push_back(value());
-        skip_space();
-        if (pos_ < s_.size() && s_[pos_] == ',') {
-          ++pos_;
-          continue;
-        }
-        expect(']');
-        return v;
-      }
-    }
-    if (c == '"') {
-      v.type = Json::Type::kString;
-      v.string = string_body();
-      return v;
-    }
-    if (literal("true")) {
-      v.type = Json::Type::kBool;
-      v.boolean = true;
-      return v;
-    }
-    if (literal("false")) {
-      v.type = Json::Type::kBool;
-      return v;
-    }
-    if (literal("null")) return v;
-    static const std::regex kNumber(R"(^-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?)");
-    std::smatch m;
-    const std::string rest = s_.substr(pos_, 64);
-    if (!std::regex_search(rest, m, kNumber)) fail("unexpected character");
-    v.type = Json::Type::kNumber;
-    v.number = std::stod(m.str());
-    pos_ += m.length();
-    return v;
-  }
-
-  const std::string& s_;
-  size_t pos_ = 0;
-};
-
-Json parse_json(const std::string& text) { return JsonParser(text).parse(); }
+// Runs graphprox with `args`; stderr joins stdout unless `with_stderr` is false.
+RunResult run(const std::vector<std::string>& args, bool with_stderr = true) {
+  std::vector<std::string> argv{kBinary};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return gp::test::run_command(argv, with_stderr);
+}
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream buf;
   buf << in.rdbuf();
   return buf.str();
-}
-
-// ---------------------------------------------------------------- running the binary
-
-struct RunResult {
-  int status = -1;  // exit status; -1 if the process did not exit normally
-  std::string output;
-};
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
-// Runs graphprox with `args`; stderr joins stdout unless `with_stderr` is false.
-RunResult run(const std::vector<std::string>& args, bool with_stderr = true) {
-  std::string cmd = shell_quote(kBinary);
-  for (const std::string& a : args) cmd += " " + shell_quote(a);
-  cmd += with_stderr ? " 2>&1" : " 2>/dev/null";
-  RunResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) {
-    ADD_FAILURE() << "popen failed for " << cmd;
-    return r;
-  }
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  if (WIFEXITED(status)) r.status = WEXITSTATUS(status);
-  return r;
 }
 
 bool contains(const std::string& haystack, const std::string& needle) {

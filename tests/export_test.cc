@@ -1,0 +1,79 @@
+// `graphprox export` as a user runs it, and the exported file checked by the
+// Python loader with Debian's python3-torch.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "run_command.h"
+#include "test_support.h"
+
+namespace gp {
+namespace {
+
+const std::string kBinary = std::string(GRAPHPROX_BIN_DIR) + "/graphprox";
+const std::string kConfig = std::string(GRAPHPROX_SOURCE_DIR) + "/configs/warehouse40-30.textproto";
+const std::string kScript = std::string(GRAPHPROX_SOURCE_DIR) + "/deploy/python/load_policy.py";
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+class ExportTest : public test::TempDirTest {
+ protected:
+  test::RunResult graphprox(std::vector<std::string> args) {
+    args.insert(args.begin(), kBinary);
+    return test::run_command(args);
+  }
+};
+
+TEST_F(ExportTest, FreshNetworkExportsAndPassesThePythonCheck) {
+  const std::string out = path("policy.pt");
+  const test::RunResult r = graphprox({"export", "--config", kConfig, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "30 robots")) << r.output;
+  const test::RunResult check = test::run_command({"/usr/bin/python3", kScript, out, "--check"});
+  EXPECT_EQ(check.status, 0) << check.output;
+  EXPECT_TRUE(contains(check.output, "graphprox model")) << check.output;
+}
+
+TEST_F(ExportTest, ReExportingAPolicyFileGivesTheSameFile) {
+  const std::string first = path("a.pt"), second = path("b.pt");
+  ASSERT_EQ(graphprox({"export", "--config", kConfig, "--out", first}).status, 0);
+  const test::RunResult r =
+      graphprox({"export", "--config", kConfig, "--from", first, "--out", second});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(slurp(first), slurp(second));
+}
+
+TEST_F(ExportTest, BadInputExitsTwoNamingTheProblem) {
+  const std::string garbage = write("garbage.pt", "no policy here");
+  test::RunResult r =
+      graphprox({"export", "--config", kConfig, "--from", garbage, "--out", path("x.pt")});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, garbage)) << r.output;
+
+  r = graphprox({"export", "--config", path("missing.textproto"), "--out", path("x.pt")});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "missing.textproto")) << r.output;
+
+  r = graphprox({"export", "--config", kConfig, "--out", path("no/such/dir/x.pt")});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "no/such/dir/x.pt")) << r.output;
+
+  r = graphprox({"export", "--out", path("x.pt")});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(path("x.pt")));
+}
+
+}  // namespace
+}  // namespace gp

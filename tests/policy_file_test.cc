@@ -1,0 +1,144 @@
+// The exported policy file: C++ round trip, bad files, and the Python
+// re-implementation (deploy/python/load_policy.py) agreeing with the probe.
+
+#include "model/policy_file.h"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "features/featuriser.h"
+#include "model/graphprox_net.h"
+#include "model/policy_weights.h"
+#include "run_command.h"
+#include "test_maps.h"
+#include "test_support.h"
+#include "warehouse/warehouse_generator.h"
+
+namespace gp {
+namespace {
+
+const std::string kPython = "/usr/bin/python3";
+const std::string kScript = std::string(GRAPHPROX_SOURCE_DIR) + "/deploy/python/load_policy.py";
+
+class PolicyFileTest : public test::TempDirTest {
+ protected:
+  void SetUp() override {
+    test::TempDirTest::SetUp();
+    torch::set_num_threads(1);
+    map_ = test::map_from_rows(
+        {"..........", ".@@.@@.@@.", "..........", ".@@.@@.@@.", "..........", "...@......"});
+  }
+
+  // A policy file for `config` with a probe of two scenes of four robots.
+  std::string save(GraphProxConfig config, const std::string& name, uint64_t version = 3) {
+    Featuriser featuriser(map_);
+    config.node_channels = featuriser.num_node_channels();
+    torch::manual_seed(7);
+    GraphProxNet net(config);
+    const std::vector<int32_t> pos_a = {0, 5, 12, 30}, goal_a = {9, 20, 40, 2};
+    const std::vector<int32_t> pos_b = {3, 8, 25, 41}, goal_b = {0, 1, 2, 3};
+    const std::vector<uint8_t> done_b = {0, 0, 1, 0};
+    SceneView scenes[2] = {{pos_a.data(), goal_a.data(), nullptr, 4},
+                           {pos_b.data(), goal_b.data(), done_b.data(), 4}};
+    FeatureBatch batch;
+    featuriser.featurise(scenes, 2, batch);
+    const PolicyProbe probe = make_probe(*net, wrap_inputs(batch, featuriser.map_tensors()));
+    const std::string file = path(name);
+    save_policy_file(file, to_weights(net, version), probe);
+    return file;
+  }
+
+  test::RunResult check(const std::string& file) {
+    return test::run_command({kPython, kScript, file, "--check"});
+  }
+
+  std::shared_ptr<const GridMap> map_;
+};
+
+TEST_F(PolicyFileTest, RoundTripKeepsWeightsAndProbe) {
+  const std::string file = save(GraphProxConfig{}, "p.pt", 42);
+  const PolicyFile back = load_policy_file(file);
+  EXPECT_EQ(back.weights.version(), 42u);
+  Featuriser featuriser(map_);
+  GraphProxConfig config;
+  config.node_channels = featuriser.num_node_channels();
+  torch::manual_seed(7);
+  GraphProxNet original(config);
+  EXPECT_EQ(back.weights.SerializeAsString(), to_weights(original, 42).SerializeAsString());
+
+  GraphProxNet reloaded(from_proto(back.weights.model()));
+  load_weights(back.weights, reloaded);
+  torch::NoGradGuard no_grad;
+  const ModelOutput out = reloaded->forward(back.probe.inputs);
+  EXPECT_TRUE(torch::equal(out.logits, back.probe.outputs.logits));
+  EXPECT_TRUE(torch::equal(out.values, back.probe.outputs.values));
+  EXPECT_EQ(back.probe.inputs.robot.size(0), 2);
+  EXPECT_EQ(back.probe.inputs.robot.size(1), 4);
+}
+
+TEST_F(PolicyFileTest, WritingLeavesNoTemporaryFile) {
+  save(GraphProxConfig{}, "p.pt");
+  EXPECT_FALSE(std::filesystem::exists(path("p.pt.tmp")));
+}
+
+TEST_F(PolicyFileTest, BadFilesAreInputErrorsNamingThePath) {
+  const InputError missing = test::expect_input_error([&] { load_policy_file(path("nope.pt")); });
+  EXPECT_EQ(missing.file(), path("nope.pt"));
+  const std::string garbage = write("garbage.pt", "not a zip archive");
+  test::expect_input_error([&] { load_policy_file(garbage); });
+
+  // A valid torch archive that is not a policy file.
+  c10::Dict<std::string, torch::Tensor> other;
+  other.insert("w", torch::ones({2}));
+  const std::vector<char> bytes = torch::pickle_save(other);
+  std::ofstream(path("other.pt"), std::ios::binary).write(bytes.data(), bytes.size());
+  const InputError e = test::expect_input_error([&] { load_policy_file(path("other.pt")); });
+  EXPECT_NE(e.reason().find("policy file"), std::string::npos) << e.what();
+}
+
+TEST_F(PolicyFileTest, PythonRebuildMatchesTheProbe) {
+  GraphProxConfig gru;
+  gru.update = MessageUpdate::kGru;
+  gru.critic = CriticKind::kTeam;
+  gru.actor_radius = 1;
+  gru.layers = 2;
+  GraphProxConfig deep;
+  deep.layers = 5;
+  deep.width = 16;
+  deep.actor_radius = 3;
+  int i = 0;
+  for (const GraphProxConfig& config : {GraphProxConfig{}, gru, deep}) {
+    const test::RunResult r = check(save(config, "p" + std::to_string(i++) + ".pt"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("max |diff|"), std::string::npos) << r.output;
+  }
+}
+
+TEST_F(PolicyFileTest, PythonCheckFailsWhenTheProbeDisagrees) {
+  Featuriser featuriser(map_);
+  GraphProxConfig config;
+  config.node_channels = featuriser.num_node_channels();
+  GraphProxNet net(config);
+  const std::vector<int32_t> pos = {0, 5}, goal = {9, 20};
+  SceneView scene{pos.data(), goal.data(), nullptr, 2};
+  FeatureBatch batch;
+  featuriser.featurise(&scene, 1, batch);
+  PolicyProbe probe = make_probe(*net, wrap_inputs(batch, featuriser.map_tensors()));
+  probe.outputs.values = probe.outputs.values + 1e-3;
+  save_policy_file(path("off.pt"), to_weights(net, 0), probe);
+  const test::RunResult r = check(path("off.pt"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("differs"), std::string::npos) << r.output;
+}
+
+TEST_F(PolicyFileTest, PythonRejectsAFileThatIsNotAPolicy) {
+  const test::RunResult r = check(write("garbage.pt", "not a zip archive"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("garbage.pt"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace gp
