@@ -32,6 +32,7 @@ if(GRAPHPROX_WITH_TORCH)
   # headers are included as SYSTEM (common/model) so -Werror applies to ours only.
   find_package(Torch REQUIRED)
   add_subdirectory(common/model)
+  add_subdirectory(common/policy)
 endif()
 add_subdirectory(actor)
 add_subdirectory(learner)

@@ -32,13 +32,12 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
   if (cmd.count("--seed") && a.seed < 0) throw InputError("--seed", 0, "must be >= 0");
 
   std::vector<std::unique_ptr<Controller>> controllers;
-  const MethodOptions method = method_options(setup, a.setup, cmd);
   for (size_t i = 0; i < a.methods.size(); ++i) {
     const std::string& m = a.methods[i];
     if (std::find(a.methods.begin(), a.methods.begin() + i, m) != a.methods.begin() + i) {
       throw InputError("--method", 0, "method '" + m + "' is listed twice");
     }
-    controllers.push_back(make_controller(m, method));
+    controllers.push_back(make_method(m, setup, a.setup, cmd));
   }
   std::ofstream json_out;
   if (!a.json.empty()) {
@@ -71,7 +70,7 @@ Action add_eval_command(CLI::App& app) {
   auto args = std::make_shared<EvalArgs>();
   CLI::App* cmd =
       app.add_subcommand("eval", "Run methods on the same seeded tasks and print a table");
-  cmd->add_option("--method", args->methods, "Methods, comma separated (" + known_methods() + ")")
+  cmd->add_option("--method", args->methods, "Methods, comma separated (" + method_names() + ")")
       ->required()
       ->delimiter(',');
   add_setup_flags(*cmd, args->setup);

@@ -10,6 +10,10 @@
 #include "util/logging.h"
 #include "util/version.h"
 
+#ifdef GRAPHPROX_WITH_TORCH
+#include "model/torch_runtime.h"
+#endif
+
 int main(int argc, char** argv) {
   CLI::App app{"GraphProx: graph reinforcement learning for warehouse robot fleets"};
   app.set_version_flag("--version", std::string("graphprox ") + gp::kVersion);
@@ -31,6 +35,9 @@ int main(int argc, char** argv) {
   }
   try {
     gp::setup_logging("graphprox", log_level);
+#ifdef GRAPHPROX_WITH_TORCH
+    gp::configure_torch_runtime();
+#endif
     if (app.got_subcommand("eval")) return eval();
     if (app.got_subcommand("plan")) return plan();
     if (app.got_subcommand("bench")) return bench();

@@ -45,8 +45,7 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   }
   if (cmd.count("--seed") && a.seed < 0) throw InputError("--seed", 0, "must be >= 0");
   const uint64_t seed = cmd.count("--seed") ? static_cast<uint64_t>(a.seed) : setup.eval_seed;
-  std::unique_ptr<Controller> controller =
-      make_controller(a.method, method_options(setup, a.setup, cmd));
+  std::unique_ptr<Controller> controller = make_method(a.method, setup, a.setup, cmd);
   std::ofstream out(a.out);
   if (!out) throw InputError(a.out, 0, "cannot create --out file");
 
@@ -97,7 +96,7 @@ Action add_plan_command(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd =
       app.add_subcommand("plan", "Solve or roll out one instance and write the joint plan as JSON");
-  cmd->add_option("--method", args->method, "Method (" + known_methods() + ")")->required();
+  cmd->add_option("--method", args->method, "Method (" + method_names() + ")")->required();
   add_setup_flags(*cmd, args->setup);
   cmd->add_option("--seed", args->seed, "Task and method seed (default: config, else 1)");
   cmd->add_option("--out", args->out, "Where to write the plan JSON")->required();

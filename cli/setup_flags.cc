@@ -1,5 +1,6 @@
 #include "cli/setup_flags.h"
 
+#include "cli/learned_methods.h"
 #include "util/input_error.h"
 
 namespace gp::cli {
@@ -12,6 +13,11 @@ void add_setup_flags(CLI::App& cmd, SetupFlags& f) {
   cmd.add_option("--max-steps", f.max_steps, "Episode time limit (default: config, else 500)");
   cmd.add_option("--time-limit", f.time_limit_s,
                  "Planner compute limit per instance, s (default: config, else 300)");
+  cmd.add_option("--policy", f.policies,
+                 "Exported policy for a learned method: FILE, or METHOD=FILE (repeatable)");
+  cmd.add_option("--policy-mode", f.policy_mode,
+                 "Learned methods: sample from the policy (default) or take its argmax")
+      ->check(CLI::IsMember({"sample", "argmax"}));
 }
 
 RunSetup make_setup(const SetupFlags& f, const CLI::App& cmd) {
@@ -53,6 +59,34 @@ MethodOptions method_options(const RunSetup& setup, const SetupFlags& /*flags*/,
   o.limits = setup.planner_limits;
   o.greedy_epsilon = setup.greedy_epsilon;
   return o;
+}
+
+std::string method_names() { return known_methods() + ", " + learned_method_names(); }
+
+std::unique_ptr<Controller> make_method(const std::string& method, const RunSetup& setup,
+                                        const SetupFlags& flags, const CLI::App& cmd) {
+  if (!is_learned_method(method)) return make_controller(method, method_options(setup, flags, cmd));
+  // METHOD=FILE entries name their method; a bare FILE serves the method its
+  // policy was trained as.
+  std::vector<std::string> candidates;
+  for (const std::string& p : flags.policies) {
+    const size_t eq = p.find('=');
+    if (eq != std::string::npos && is_learned_method(p.substr(0, eq))) {
+      if (p.substr(0, eq) == method) candidates.push_back(p.substr(eq + 1));
+    } else if (policy_kind(p) == method) {
+      candidates.push_back(p);
+    }
+  }
+  if (candidates.empty())
+    throw InputError(
+        "--policy", 0,
+        "method " + method + " needs --policy FILE (an exported " + method + " policy)");
+  if (candidates.size() > 1)
+    throw InputError("--policy", 0,
+                     "several policies for method " + method + "; give one, or name it with " +
+                         method + "=FILE");
+  const PolicyMode mode = flags.policy_mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample;
+  return make_learned_controller(method, candidates.front(), mode);
 }
 
 }  // namespace gp::cli

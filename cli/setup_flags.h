@@ -4,7 +4,9 @@
 // by eval, plan and render.
 
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "config/run_config.h"
 #include "eval/controller.h"
@@ -16,6 +18,9 @@ struct SetupFlags {
   int agents = 0;
   int max_steps = 0;
   double time_limit_s = 0.0;
+  // Learned methods: --policy [METHOD=]FILE (repeatable), --policy-mode.
+  std::vector<std::string> policies;
+  std::string policy_mode = "sample";
 };
 
 void add_setup_flags(CLI::App& cmd, SetupFlags& flags);
@@ -25,5 +30,14 @@ RunSetup make_setup(const SetupFlags& flags, const CLI::App& cmd);
 
 // Method settings from the config's `planners` section and --time-limit.
 MethodOptions method_options(const RunSetup& setup, const SetupFlags& flags, const CLI::App& cmd);
+
+// The controller for `method`: a classical one from eval/controller.h, or a
+// learned one ("graphprox", "mappo") run from its --policy file. InputError
+// naming the flag or file otherwise.
+std::unique_ptr<Controller> make_method(const std::string& method, const RunSetup& setup,
+                                        const SetupFlags& flags, const CLI::App& cmd);
+
+// Every method name make_method accepts, comma separated, for --help.
+std::string method_names();
 
 }  // namespace gp::cli

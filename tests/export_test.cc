@@ -75,5 +75,24 @@ TEST_F(ExportTest, BadInputExitsTwoNamingTheProblem) {
   EXPECT_FALSE(std::filesystem::exists(path("x.pt")));
 }
 
+TEST_F(ExportTest, EvalRunsTheExportedPolicy) {
+  const std::string policy = path("policy.pt"), json = path("eval.json");
+  ASSERT_EQ(graphprox({"export", "--config", kConfig, "--out", policy}).status, 0);
+  test::RunResult r =
+      graphprox({"eval", "--method", "graphprox,greedy", "--policy", policy, "--config", kConfig,
+                 "--episodes", "2", "--max-steps", "20", "--json", json});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(contains(slurp(json), "\"graphprox\"")) << slurp(json);
+
+  r = graphprox({"eval", "--method", "graphprox", "--config", kConfig, "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--policy")) << r.output;
+
+  r = graphprox({"eval", "--method", "mappo", "--policy", "mappo=" + policy, "--config", kConfig,
+                 "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, policy)) << r.output;
+}
+
 }  // namespace
 }  // namespace gp

@@ -33,6 +33,12 @@ class Controller {
   virtual bool timed_out() const { return false; }
 };
 
+// How a learned policy picks actions in evaluation.
+enum class PolicyMode {
+  kSample,  // draw from the policy with the episode's seed (as in training)
+  kArgmax,  // the most likely action (ties: the lowest action index)
+};
+
 // Settings of the methods, from the config's `planners` section and flags.
 struct MethodOptions {
   PlannerLimits limits;         // CBS and other planners

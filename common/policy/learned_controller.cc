@@ -1,0 +1,73 @@
+#include "policy/learned_controller.h"
+
+#include <torch/torch.h>
+
+#include "model/graphprox_net.h"
+#include "model/policy_file.h"
+#include "model/policy_weights.h"
+#include "util/input_error.h"
+
+namespace gp {
+
+LoadedPolicy load_policy(const std::string& path) {
+  const PolicyFile file = load_policy_file(path);
+  LoadedPolicy out;
+  out.version = file.weights.version();
+  try {
+    out.kind = "graphprox";
+    GraphProxNet net(from_proto(file.weights.model()));
+    load_weights(file.weights, net);
+    out.model = net.ptr();
+  } catch (const WeightsError& e) {
+    throw InputError(path, 0, e.what());
+  }
+  out.model->eval();
+  return out;
+}
+
+LearnedController::LearnedController(const std::string& method, const std::string& policy_path,
+                                     PolicyMode mode)
+    : name_(method), mode_(mode), policy_(load_policy(policy_path)) {
+  if (policy_.kind != method) {
+    throw InputError(policy_path, 0,
+                     "holds a " + policy_.kind + " policy, not one for --method " + method);
+  }
+}
+
+void LearnedController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
+  rng_.reseed(seed);
+  if (featurised_map_ != &sim.map()) {
+    featuriser_ = std::make_unique<Featuriser>(sim.map_ptr(), policy_.features);
+    featurised_map_ = &sim.map();
+  }
+}
+
+void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
+  if (!featuriser_) throw std::logic_error("LearnedController::act before begin_episode");
+  featuriser_->featurise(sim, batch_);
+  torch::NoGradGuard no_grad;
+  const ModelOutput out = policy_.model->forward(wrap_inputs(batch_, featuriser_->map_tensors()));
+  const torch::Tensor probs = torch::softmax(out.logits[0], -1).contiguous();
+  const float* p = probs.data_ptr<float>();
+  const uint8_t* mask = batch_.action_mask.data();
+  for (int i = 0, n = sim.num_robots(); i < n; ++i) {
+    const float* row = p + i * kNumActions;
+    const uint8_t* legal = mask + i * kNumActions;
+    int choice = kWait;
+    if (mode_ == PolicyMode::kArgmax) {
+      for (int a = 1; a < kNumActions; ++a)
+        if (legal[a] && row[a] > row[choice]) choice = a;
+    } else {
+      double u = rng_.uniform(), acc = 0.0;
+      for (int a = 0; a < kNumActions; ++a) {
+        if (!legal[a]) continue;
+        choice = a;
+        acc += row[a];
+        if (u < acc) break;
+      }
+    }
+    actions[i] = static_cast<uint8_t>(choice);
+  }
+}
+
+}  // namespace gp

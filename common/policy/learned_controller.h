@@ -1,0 +1,48 @@
+#pragma once
+// An exported policy (model/policy_file.h) as a Controller: every step it
+// featurises the scene, runs the network (no grad, one scene) and picks each
+// robot's action from the masked policy. Illegal actions have probability 0,
+// so they are never chosen.
+
+#include <memory>
+#include <string>
+
+#include "eval/controller.h"
+#include "features/featuriser.h"
+#include "model/actor_critic.h"
+#include "util/rng.h"
+
+namespace gp {
+
+struct LoadedPolicy {
+  std::string kind;  // "graphprox" or "mappo"
+  uint64_t version = 0;
+  FeatureSpec features;
+  ActorCritic model;
+};
+
+// Reads a policy file; InputError naming the path when it is not one or its
+// weights do not fit the network they name.
+LoadedPolicy load_policy(const std::string& path);
+
+class LearnedController final : public Controller {
+ public:
+  // `method` is the name the user asked for ("graphprox" or "mappo"); an
+  // InputError names `policy_path` when the file holds the other kind.
+  LearnedController(const std::string& method, const std::string& policy_path, PolicyMode mode);
+
+  std::string name() const override { return name_; }
+  void begin_episode(const WarehouseSim& sim, uint64_t seed) override;
+  void act(const WarehouseSim& sim, uint8_t* actions) override;
+
+ private:
+  std::string name_;
+  PolicyMode mode_;
+  LoadedPolicy policy_;
+  std::unique_ptr<Featuriser> featuriser_;  // per map, built on first use
+  const GridMap* featurised_map_ = nullptr;
+  FeatureBatch batch_;
+  Rng rng_;
+};
+
+}  // namespace gp

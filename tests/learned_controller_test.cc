@@ -1,0 +1,105 @@
+// An exported policy driving episodes: never an illegal action, seeded
+// sampling replays, argmax is deterministic, and the wrong kind is refused.
+
+#include "policy/learned_controller.h"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "eval/evaluation.h"
+#include "features/featuriser.h"
+#include "model/graphprox_net.h"
+#include "model/policy_file.h"
+#include "model/policy_weights.h"
+#include "test_maps.h"
+#include "test_support.h"
+#include "warehouse/tasks.h"
+
+namespace gp {
+namespace {
+
+class LearnedControllerTest : public test::TempDirTest {
+ protected:
+  void SetUp() override {
+    test::TempDirTest::SetUp();
+    torch::set_num_threads(1);
+    map_ = test::map_from_rows({"........", ".@@.@@..", "........", ".@@.@@..", "........"});
+    Featuriser featuriser(map_);
+    GraphProxConfig config;
+    config.node_channels = featuriser.num_node_channels();
+    config.layers = 2;
+    config.width = 8;
+    torch::manual_seed(3);
+    GraphProxNet net(config);
+    // A policy head with large weights, so argmax and sampling differ and
+    // illegal moves would be attractive if the mask did not hold.
+    {
+      torch::NoGradGuard no_grad;
+      for (auto& p : net->named_parameters())
+        if (p.key().rfind("actor.4", 0) == 0) p.value().normal_(0.0, 3.0);
+    }
+    const std::vector<int32_t> pos = {0, 7}, goal = {10, 20};
+    SceneView scene{pos.data(), goal.data(), nullptr, 2};
+    FeatureBatch batch;
+    featuriser.featurise(&scene, 1, batch);
+    policy_ = path("policy.pt");
+    save_policy_file(policy_, to_weights(net, 5),
+                     make_probe(*net, wrap_inputs(batch, featuriser.map_tensors())));
+  }
+
+  // Runs one episode of `robots` robots and returns its metrics and actions.
+  EpisodeMetrics episode(Controller& c, uint64_t seed, std::vector<uint8_t>* trace = nullptr) {
+    SimConfig sim_config;
+    sim_config.max_steps = 60;
+    WarehouseSim sim(map_, sim_config, 4, seed);
+    RandomTaskSource tasks(map_, 4, seed);
+    Task task;
+    tasks.make(0, task);
+    sim.reset(task);
+    c.begin_episode(sim, seed);
+    std::vector<uint8_t> actions(4);
+    while (!sim.over()) {
+      c.act(sim, actions.data());
+      if (trace) trace->insert(trace->end(), actions.begin(), actions.end());
+      sim.step(actions.data());
+    }
+    return sim.metrics();
+  }
+
+  std::shared_ptr<const GridMap> map_;
+  std::string policy_;
+};
+
+TEST_F(LearnedControllerTest, NeverTakesAnIllegalAction) {
+  for (PolicyMode mode : {PolicyMode::kSample, PolicyMode::kArgmax}) {
+    LearnedController c("graphprox", policy_, mode);
+    for (uint64_t seed = 0; seed < 5; ++seed) EXPECT_EQ(episode(c, seed).illegal_actions, 0);
+  }
+}
+
+TEST_F(LearnedControllerTest, SamplingReplaysFromTheSeedAndDiffersAcrossSeeds) {
+  LearnedController c("graphprox", policy_, PolicyMode::kSample);
+  std::vector<uint8_t> a, b, other;
+  episode(c, 11, &a);
+  episode(c, 11, &b);
+  episode(c, 12, &other);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, other);
+}
+
+TEST_F(LearnedControllerTest, ArgmaxIsDeterministic) {
+  LearnedController c("graphprox", policy_, PolicyMode::kArgmax);
+  std::vector<uint8_t> a, b;
+  episode(c, 11, &a);
+  episode(c, 11, &b);
+  EXPECT_EQ(a, b);
+}
+
+TEST_F(LearnedControllerTest, RefusesAPolicyOfAnotherKind) {
+  const InputError e =
+      test::expect_input_error([&] { LearnedController("mappo", policy_, PolicyMode::kSample); });
+  EXPECT_EQ(e.file(), policy_);
+}
+
+}  // namespace
+}  // namespace gp
