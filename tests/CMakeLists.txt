@@ -17,6 +17,8 @@ function(graphprox_test name)
 endfunction()
 
 graphprox_test(util_test DEPS graphprox_util)
+graphprox_test(atomic_file_test DEPS graphprox_util)
+graphprox_test(child_process_test DEPS graphprox_util)
 graphprox_test(grid_map_test DEPS graphprox_warehouse)
 graphprox_test(movingai_test DEPS graphprox_warehouse)
 graphprox_test(warehouse_generator_test DEPS graphprox_warehouse)

@@ -81,7 +81,12 @@ TEST_F(PolicyFileTest, RoundTripKeepsWeightsAndProbe) {
 
 TEST_F(PolicyFileTest, WritingLeavesNoTemporaryFile) {
   save(GraphProxConfig{}, "p.pt");
-  EXPECT_FALSE(std::filesystem::exists(path("p.pt.tmp")));
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename(), "p.pt");
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
 }
 
 TEST_F(PolicyFileTest, BadFilesAreInputErrorsNamingThePath) {

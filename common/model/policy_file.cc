@@ -3,11 +3,9 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/reflection.h>
 
-#include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <vector>
 
+#include "util/atomic_file.h"
 #include "util/input_error.h"
 
 namespace gp {
@@ -78,14 +76,6 @@ Dict inputs_to_dict(const ModelInputs& in) {
   return d;
 }
 
-std::vector<char> read_bytes(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path, 0, "cannot open the policy file");
-  std::vector<char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (file.bad()) throw InputError(path, 0, "cannot read the policy file");
-  return bytes;
-}
-
 }  // namespace
 
 PolicyProbe make_probe(ActorCriticImpl& net, const ModelInputs& in) {
@@ -128,24 +118,17 @@ void save_policy_file(const std::string& path, const graphprox::proto::PolicyWei
                                    .clone());
 
   const std::vector<char> data = torch::pickle_save(root);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": cannot write the policy file");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the policy file into place");
-  }
+  write_file_atomically(path, std::string_view(data.data(), data.size()));
 }
 
 PolicyFile load_policy_file(const std::string& path) {
-  const std::vector<char> bytes = read_bytes(path);
+  std::vector<char> bytes;
+  try {
+    const std::string text = read_file(path);
+    bytes.assign(text.begin(), text.end());
+  } catch (const std::runtime_error& e) {
+    throw InputError(path, 0, std::string("cannot read the policy file (") + e.what() + ")");
+  }
   Dict root = make_dict();
   try {
     c10::IValue value = torch::pickle_load(bytes);

@@ -34,8 +34,8 @@ struct PolicyProbe {
 // Runs `net` (no grad) on a deep copy of `inputs`.
 PolicyProbe make_probe(ActorCriticImpl& net, const ModelInputs& inputs);
 
-// Writes atomically (a temporary file beside `path`, then rename). Throws
-// std::runtime_error naming the path when it cannot be written.
+// Writes atomically (util/atomic_file.h). Throws std::runtime_error naming
+// the path when it cannot be written.
 void save_policy_file(const std::string& path, const graphprox::proto::PolicyWeights& weights,
                       const PolicyProbe& probe);
 

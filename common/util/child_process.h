@@ -1,0 +1,63 @@
+#pragma once
+// A child process the caller owns: `graphprox train` runs the learner and
+// its actors this way, and end-to-end tests start real services with it. The
+// destructor kills (SIGKILL) and reaps a child that is still running, so no
+// test or launcher leaves a stray process or a zombie behind.
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace gp {
+
+struct ChildOptions {
+  // Extra environment entries ("NAME=value") on top of this process's own.
+  std::vector<std::string> env;
+  // stdout and stderr go to this file (appended) when set, else are inherited.
+  std::string log_file;
+};
+
+// How a child ended: exit status, or the signal that killed it.
+struct ChildExit {
+  bool exited = false;  // exited normally with `status`
+  int status = -1;
+  int signal = 0;  // the terminating signal when !exited
+  std::string describe() const;
+};
+
+class ChildProcess {
+ public:
+  ChildProcess() = default;
+  // Starts argv[0] (looked up in PATH when it has no '/'). Throws
+  // std::runtime_error naming the program when it cannot be started.
+  ChildProcess(const std::vector<std::string>& argv, const ChildOptions& options = {});
+  ~ChildProcess();
+  ChildProcess(ChildProcess&& other) noexcept { *this = std::move(other); }
+  ChildProcess& operator=(ChildProcess&& other) noexcept;
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  pid_t pid() const { return pid_; }
+  bool started() const { return pid_ > 0; }
+  // Non-blocking: true while the child has not exited.
+  bool running();
+  void signal(int sig) const;
+  // Waits up to `timeout` for the child to end; nullopt if it is still running.
+  std::optional<ChildExit> wait_for(std::chrono::milliseconds timeout);
+  // SIGTERM, then SIGKILL after `grace`; returns how it ended.
+  ChildExit stop(std::chrono::milliseconds grace);
+  // How it ended, once it has.
+  const std::optional<ChildExit>& exit() const { return exit_; }
+
+ private:
+  bool reap(int options);
+
+  pid_t pid_ = -1;
+  std::optional<ChildExit> exit_;
+};
+
+}  // namespace gp
