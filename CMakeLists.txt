@@ -24,6 +24,7 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(CycloneDDS REQUIRED)  # also brings idlc_generate (proto/)
 
 add_subdirectory(proto)
 add_subdirectory(common)

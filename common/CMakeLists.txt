@@ -1,6 +1,7 @@
 # Everything actors and learner share. Each subfolder is one library target;
 # dependencies point one way: util <- warehouse <- {sim, planners} <- config <- eval,
-# and {sim, planners} <- features (the model inputs).
+# {sim, planners} <- features (the model inputs), and util <- transport (DDS,
+# used by config for its settings).
 function(graphprox_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
@@ -10,6 +11,7 @@ function(graphprox_library name)
 endfunction()
 
 add_subdirectory(util)
+add_subdirectory(transport)
 add_subdirectory(warehouse)
 add_subdirectory(sim)
 add_subdirectory(planners)
@@ -21,4 +23,4 @@ add_subdirectory(eval)
 add_library(graphprox_common INTERFACE)
 target_link_libraries(graphprox_common INTERFACE graphprox_eval graphprox_config graphprox_features
                                                  graphprox_planners graphprox_sim graphprox_warehouse
-                                                 graphprox_util)
+                                                 graphprox_transport graphprox_util)

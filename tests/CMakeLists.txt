@@ -37,6 +37,16 @@ graphprox_test(pibt_test DEPS graphprox_eval)
 graphprox_test(greedy_test DEPS graphprox_eval)
 graphprox_test(featuriser_test DEPS graphprox_features)
 
+# Transport: the validator alone, then real DDS with a peer process.
+graphprox_test(envelope_validator_test DEPS graphprox_transport)
+add_executable(transport_peer transport_peer.cc)
+target_link_libraries(transport_peer PRIVATE graphprox_transport CLI11::CLI11)
+set_target_properties(transport_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+graphprox_warnings(transport_peer)
+graphprox_test(transport_test DEPS graphprox_transport)
+target_compile_definitions(transport_test PRIVATE TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
+add_dependencies(transport_test transport_peer)
+
 if(GRAPHPROX_WITH_TORCH)
   graphprox_test(graphprox_net_test DEPS graphprox_model)
   graphprox_test(policy_weights_test DEPS graphprox_model)

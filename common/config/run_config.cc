@@ -121,6 +121,12 @@ void require_file(const Locator& loc, const std::string& field, const std::strin
   }
 }
 
+std::string fmt_number(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
 int checked_uint(const Locator& loc, const std::string& field, uint64_t value, uint64_t lo,
                  uint64_t hi) {
   if (value < lo || value > hi) {
@@ -172,6 +178,55 @@ float checked_weight(const Locator& loc, const std::string& field, double v) {
     loc.fail(field, "must be a finite number of magnitude at most 1e6, got " + std::to_string(v));
   }
   return static_cast<float>(v);
+}
+
+double checked_seconds(const Locator& loc, const std::string& field, double v, double lo,
+                       double hi) {
+  if (!(v >= lo && v <= hi)) {
+    loc.fail(field, "must be in [" + fmt_number(lo) + ", " + fmt_number(hi) + "] seconds, got " +
+                        std::to_string(v));
+  }
+  return v;
+}
+
+void load_transport(RunSetup& s, const Locator& loc) {
+  const proto::TransportConfig& t = s.config.transport();
+  transport::TransportSettings& out = s.transport;
+  const std::string p = "transport.";
+  if (t.has_domain_id()) {
+    out.domain_id = checked_uint(loc, p + "domain_id", t.domain_id(), 0,
+                                 transport::TransportSettings::kMaxDomainId);
+  }
+  if (t.has_max_blocking_time_s()) {
+    out.max_blocking_time_s =
+        checked_seconds(loc, p + "max_blocking_time_s", t.max_blocking_time_s(), 0.001, 3600.0);
+  }
+  if (t.has_heartbeat_period_s()) {
+    out.heartbeat_period_s =
+        checked_seconds(loc, p + "heartbeat_period_s", t.heartbeat_period_s(), 0.01, 3600.0);
+  }
+  if (t.has_trajectory_queue()) {
+    out.trajectory_queue =
+        checked_uint(loc, p + "trajectory_queue", t.trajectory_queue(), 1, 65536);
+  }
+  if (t.has_heartbeat_queue()) {
+    out.heartbeat_queue = checked_uint(loc, p + "heartbeat_queue", t.heartbeat_queue(), 1, 65536);
+  }
+  // One sample must fit Cyclone's 32-bit sizes; 1 GiB is far above what is sensible.
+  const uint64_t kMaxBytes = 1ull << 30;
+  const auto bytes = [&](const std::string& field, uint64_t v) {
+    if (v < 64 || v > kMaxBytes) {
+      loc.fail(field,
+               "must be in 64.." + std::to_string(kMaxBytes) + " bytes, got " + std::to_string(v));
+    }
+    return v;
+  };
+  if (t.has_max_chunk_bytes())
+    out.max_chunk_bytes = bytes(p + "max_chunk_bytes", t.max_chunk_bytes());
+  if (t.has_max_weights_bytes())
+    out.max_weights_bytes = bytes(p + "max_weights_bytes", t.max_weights_bytes());
+  if (t.has_max_message_bytes())
+    out.max_message_bytes = bytes(p + "max_message_bytes", t.max_message_bytes());
 }
 
 void load_map(RunSetup& s, const Locator& loc) {
@@ -310,6 +365,7 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
     }
     if (c.eval().has_seed()) s.eval_seed = c.eval().seed();
   }
+  if (c.has_transport()) load_transport(s, loc);
   if (loc.line("robots") == 0 && c.robots() == 0) {
     throw InputError(path, 0, "robots: required (the number of robots, at least 1)");
   }

@@ -16,6 +16,7 @@
 #include "graphprox.pb.h"
 #include "planners/planner.h"
 #include "sim/sim_config.h"
+#include "transport/transport_settings.h"
 #include "warehouse/grid_map.h"
 #include "warehouse/movingai.h"
 #include "warehouse/tasks.h"
@@ -38,6 +39,8 @@ struct RunSetup {
   int eval_episodes = 100;
   uint64_t eval_seed = 1;
   uint64_t seed = 0;
+  transport::TransportSettings
+      transport;  // transport.*; GRAPHPROX_DDS_DOMAIN is applied by the node's owner
 
   // Tasks for this setup, seeded. Robots and map are already validated.
   std::unique_ptr<TaskSource> make_tasks(uint64_t task_seed) const;

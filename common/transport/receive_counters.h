@@ -1,0 +1,47 @@
+#pragma once
+// What a reader did with the samples it took, by reason. Thread-safe: the
+// reader's thread counts, anyone (the learner's status) reads.
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace gp::transport {
+
+enum class ReceiveEvent {
+  kAccepted,     // parsed and handed to the caller
+  kOversize,     // payload above the kind's limit: dropped
+  kRunId,        // envelope of another run: dropped
+  kUnknownKind,  // kind is not a PayloadKind: dropped
+  kWrongKind,    // a PayloadKind, but not the one this topic carries: dropped
+  kMalformed,    // payload does not parse, or sequence number 0: dropped
+  kDuplicate,    // sequence number not above the sender's last: dropped
+  kGap,          // sequence numbers skipped (counts the missing ones); the sample is kept
+};
+inline constexpr int kReceiveEvents = 8;
+
+// "accepted", "oversize", "run_id", "unknown_kind", "wrong_kind", "malformed",
+// "duplicate", "gap".
+const char* receive_event_name(ReceiveEvent event);
+
+class ReceiveCounters {
+ public:
+  void add(ReceiveEvent event, uint64_t n = 1) {
+    counts_[static_cast<int>(event)].fetch_add(n, std::memory_order_relaxed);
+  }
+  uint64_t get(ReceiveEvent event) const {
+    return counts_[static_cast<int>(event)].load(std::memory_order_relaxed);
+  }
+  // Every event by name, zeros included.
+  std::map<std::string, uint64_t> snapshot() const;
+
+ private:
+  std::array<std::atomic<uint64_t>, kReceiveEvents> counts_{};
+};
+
+// Adds b's counts into a.
+void add_counts(std::map<std::string, uint64_t>& a, const std::map<std::string, uint64_t>& b);
+
+}  // namespace gp::transport

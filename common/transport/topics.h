@@ -1,0 +1,64 @@
+#pragma once
+// The five GraphProx topics, what each carries and its QoS (DESIGN.md,
+// "Processes and data flow"). Every topic's sample type is the Envelope of
+// proto/envelope.idl; the payload kind says which Protobuf message is inside.
+
+#include <dds/dds.h>
+
+#include <memory>
+
+#include "graphprox.pb.h"
+#include "transport/transport_settings.h"
+
+namespace gp::transport {
+
+enum class Topic { kTrajectory, kWeights, kStatus, kHeartbeat, kControl };
+
+struct TopicSpec {
+  Topic topic;
+  const char* name;  // the DDS topic name; the run id's partition scopes it
+  proto::PayloadKind kind;
+};
+
+const TopicSpec& topic_spec(Topic topic);
+
+// Which topic a wire message travels on.
+template <class Msg>
+struct TopicOf;
+template <>
+struct TopicOf<proto::TrajectoryChunk> {
+  static constexpr Topic value = Topic::kTrajectory;
+};
+template <>
+struct TopicOf<proto::PolicyWeights> {
+  static constexpr Topic value = Topic::kWeights;
+};
+template <>
+struct TopicOf<proto::Status> {
+  static constexpr Topic value = Topic::kStatus;
+};
+template <>
+struct TopicOf<proto::Heartbeat> {
+  static constexpr Topic value = Topic::kHeartbeat;
+};
+template <>
+struct TopicOf<proto::Control> {
+  static constexpr Topic value = Topic::kControl;
+};
+
+struct QosDeleter {
+  void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
+};
+using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
+
+// Writer and reader QoS of a topic:
+//   trajectory  reliable, keep-all, volatile; trajectory_queue samples at most
+//               (a full writer blocks up to max_blocking_time: back-pressure)
+//   weights     reliable, transient-local, keep-last 1 (late joiners get the newest)
+//   status      reliable, transient-local, keep-last 1
+//   heartbeat   best-effort, keep-last 1 per writer, heartbeat_queue per reader
+//   control     reliable, transient-local, keep-last 1 (a late actor still sees stop)
+QosPtr writer_qos(Topic topic, const TransportSettings& settings);
+QosPtr reader_qos(Topic topic, const TransportSettings& settings);
+
+}  // namespace gp::transport

@@ -1,0 +1,37 @@
+#include "transport/transport_settings.h"
+
+#include <cstdlib>
+
+#include "util/input_error.h"
+
+namespace gp::transport {
+
+uint64_t TransportSettings::max_payload_bytes(proto::PayloadKind kind) const {
+  switch (kind) {
+    case proto::PAYLOAD_TRAJECTORY:
+      return max_chunk_bytes;
+    case proto::PAYLOAD_WEIGHTS:
+      return max_weights_bytes;
+    case proto::PAYLOAD_STATUS:
+    case proto::PAYLOAD_HEARTBEAT:
+    case proto::PAYLOAD_CONTROL:
+      return max_message_bytes;
+    default:
+      return 0;
+  }
+}
+
+void apply_domain_override(TransportSettings& settings) {
+  const char* env = std::getenv("GRAPHPROX_DDS_DOMAIN");
+  if (env == nullptr || *env == '\0') return;
+  char* end = nullptr;
+  const unsigned long id = std::strtoul(env, &end, 10);
+  if (*end != '\0' || id > TransportSettings::kMaxDomainId) {
+    throw InputError("GRAPHPROX_DDS_DOMAIN", 0,
+                     "must be a number in 0.." + std::to_string(TransportSettings::kMaxDomainId) +
+                         ", got '" + env + "'");
+  }
+  settings.domain_id = static_cast<uint32_t>(id);
+}
+
+}  // namespace gp::transport
