@@ -297,6 +297,41 @@ TEST_F(RunConfigTest, ZeroMaxSteps) {
                     7, {"sim.max_steps", "got 0"});
 }
 
+TEST_F(RunConfigTest, TransportSettings) {
+  const RunSetup d = parse_run_config(warehouse_config("robots: 3"), "inline.textproto");
+  EXPECT_EQ(d.transport.domain_id, transport::TransportSettings{}.domain_id);
+  EXPECT_EQ(d.transport.max_blocking_time_s, transport::TransportSettings{}.max_blocking_time_s);
+  const RunSetup s = parse_run_config(
+      warehouse_config("robots: 3") +
+          "transport { domain_id: 42 max_blocking_time_s: 2.5 heartbeat_period_s: 0.5\n"
+          "  trajectory_queue: 16 heartbeat_queue: 8 max_chunk_bytes: 100000\n"
+          "  max_weights_bytes: 2000000 max_message_bytes: 4096 }\n",
+      "inline.textproto");
+  EXPECT_EQ(s.transport.domain_id, 42u);
+  EXPECT_EQ(s.transport.max_blocking_time_s, 2.5);
+  EXPECT_EQ(s.transport.heartbeat_period_s, 0.5);
+  EXPECT_EQ(s.transport.trajectory_queue, 16u);
+  EXPECT_EQ(s.transport.heartbeat_queue, 8u);
+  EXPECT_EQ(s.transport.max_chunk_bytes, 100000u);
+  EXPECT_EQ(s.transport.max_weights_bytes, 2000000u);
+  EXPECT_EQ(s.transport.max_message_bytes, 4096u);
+}
+
+TEST_F(RunConfigTest, BadTransportSettings) {
+  const std::string base = warehouse_config("robots: 3");  // 4 lines
+  expect_bad_config(base + "transport {\n  domain_id: 231\n}\n", 6,
+                    {"transport.domain_id", "0..230", "got 231"});
+  expect_bad_config(base + "transport { max_blocking_time_s: 0 }\n", 5,
+                    {"transport.max_blocking_time_s", "got 0"});
+  expect_bad_config(base + "transport { heartbeat_period_s: -1 }\n", 5,
+                    {"transport.heartbeat_period_s"});
+  expect_bad_config(base + "transport { trajectory_queue: 0 }\n", 5,
+                    {"transport.trajectory_queue", "got 0"});
+  expect_bad_config(base + "transport { max_weights_bytes: 2000000000 }\n", 5,
+                    {"transport.max_weights_bytes", "bytes"});
+  expect_bad_config(base + "transport { domain: 3 }\n", 5, {"domain"});
+}
+
 TEST_F(RunConfigTest, BadRunId) {
   expect_bad_config(
       "map { warehouse { width: 40 height: 40 } }\n"

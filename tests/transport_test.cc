@@ -8,6 +8,9 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <fstream>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -249,6 +252,43 @@ TEST(TransportConfig, LoopbackConfigPinsLoAndTurnsMulticastOff) {
   EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
   EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos);
   EXPECT_NE(xml.find("<MaxAutoParticipantIndex>64</MaxAutoParticipantIndex>"), std::string::npos);
+}
+
+std::string read_source_file(const std::string& relative) {
+  std::ifstream in(std::string(GRAPHPROX_SOURCE_DIR) + "/" + relative);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The XML without comments and without whitespace between tags.
+std::string compact_xml(const std::string& xml) {
+  static const std::regex kComment("<!--[\\s\\S]*?-->");
+  static const std::regex kBetweenTags(">\\s+<");
+  std::string s = std::regex_replace(xml, kComment, "");
+  s = std::regex_replace(s, kBetweenTags, "><");
+  const size_t first = s.find_first_not_of(" \n");
+  const size_t last = s.find_last_not_of(" \n");
+  return first == std::string::npos ? "" : s.substr(first, last - first + 1);
+}
+
+TEST(TransportConfig, DeployedLoopbackFileIsTheBuiltInConfig) {
+  EXPECT_EQ(compact_xml(read_source_file("deploy/cyclonedds/loopback.xml")), loopback_config_xml());
+}
+
+// Filled with lo and 127.0.0.1 so that checking it sends nothing off the host.
+TEST(TransportConfig, MultiHostTemplateIsAConfigCycloneAccepts) {
+  std::string xml = read_source_file("deploy/cyclonedds/multihost.xml.in");
+  ASSERT_FALSE(xml.empty());
+  xml = std::regex_replace(xml, std::regex("@INTERFACE@"), "lo");
+  xml = std::regex_replace(xml, std::regex("@MULTICAST@"), "false");
+  xml = std::regex_replace(xml, std::regex("@PEERS@"), "<Peer address=\"127.0.0.1\"/>");
+  const dds_domainid_t domain = 20 + static_cast<uint32_t>(getpid()) % 200;
+  const dds_entity_t d = dds_create_domain(domain, compact_xml(xml).c_str());
+  ASSERT_GT(d, 0) << dds_strretcode(d);
+  const dds_entity_t p = dds_create_participant(domain, nullptr, nullptr);
+  EXPECT_GT(p, 0) << dds_strretcode(p);
+  EXPECT_EQ(dds_delete(d), DDS_RETCODE_OK);
 }
 
 TEST(TransportConfig, DomainOverrideFromTheEnvironment) {
