@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/bench_planners.h"
+#include "cli/bench_transport.h"
 #include "cli/commands.h"
 #include "sim/random_walk.h"
 #include "sim/vec_sim.h"
@@ -127,9 +128,20 @@ Action add_bench_command(CLI::App& app) {
       ->check(CLI::Range(0.01, 3600.0));
   planners->add_option("--seed", planners_args->seed, "Task seed");
   planners->add_option("--json", planners_args->json_path, "Also write the figures as JSON");
-  return [sim, json, seconds, planners, planners_args]() -> int {
+  auto transport_args = std::make_shared<BenchTransportArgs>();
+  CLI::App* transport =
+      cmd->add_subcommand("transport", "Reliable DDS throughput between two processes on loopback");
+  transport->add_option("--seconds", transport_args->seconds, "Writing time per case")
+      ->check(CLI::Range(0.1, 600.0));
+  transport->add_flag("--json", transport_args->json, "Print JSON");
+  // The reading child process (started by the command itself).
+  transport->add_flag("--receive", transport_args->receive)->group("");
+  transport->add_option("--run-id", transport_args->run_id)->group("");
+  transport->add_option("--domain", transport_args->domain_id)->group("");
+  return [sim, json, seconds, planners, planners_args, transport, transport_args]() -> int {
     if (sim->parsed()) return run_bench_sim(*json, *seconds);
     if (planners->parsed()) return run_bench_planners(*planners_args);
+    if (transport->parsed()) return run_bench_transport(*transport_args);
     return 2;
   };
 }

@@ -1,0 +1,240 @@
+// graphprox bench transport. Both cases use the trajectory topic's QoS
+// (reliable, keep-all, bounded queue), so the writer can only run as fast as
+// the reader takes and parses: samples written over the time until every one
+// was acknowledged is the delivered rate. Prints, asserts nothing.
+
+#include "cli/bench_transport.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+#include <vector>
+
+#include "transport/dds_node.h"
+#include "util/json_writer.h"
+
+extern char** environ;
+
+namespace gp::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace tp = gp::transport;
+namespace proto = ::graphprox::proto;
+
+constexpr uint32_t kEndOfCase = 0xffffffffu;  // env_id of the chunk that closes a case
+constexpr double kTimeout = 30.0;
+
+struct BenchCase {
+  const char* name;
+  size_t payload_bytes;
+};
+const BenchCase kCases[] = {{"chunk", 50000}, {"weights", 1000000}};
+
+struct CaseResult {
+  BenchCase spec;
+  uint64_t samples = 0;
+  uint64_t received = 0;
+  double seconds = 0;
+};
+
+tp::TransportSettings bench_settings(uint32_t domain_id) {
+  tp::TransportSettings s;
+  s.domain_id = domain_id;
+  s.max_chunk_bytes = 2 << 20;
+  return s;
+}
+
+proto::TrajectoryChunk payload(uint32_t env_id, size_t bytes) {
+  proto::TrajectoryChunk c;
+  c.set_env_id(env_id);
+  c.set_actions(std::string(bytes, 'x'));
+  return c;
+}
+
+// The reading process: counts the chunks of each case and reports the count
+// when the case's end marker arrives.
+int receive(const BenchTransportArgs& a) {
+  tp::DdsNode node(a.run_id, "bench-reader", bench_settings(a.domain_id));
+  tp::TrajectoryReader reader = node.reader<proto::TrajectoryChunk>();
+  std::cout << "ready" << std::endl;
+  size_t cases_done = 0;
+  uint64_t received = 0;
+  auto last = Clock::now();
+  while (cases_done < std::size(kCases)) {
+    auto c = reader.take(1.0);
+    if (!c) {
+      if (std::chrono::duration<double>(Clock::now() - last).count() > kTimeout) return 1;
+      continue;
+    }
+    last = Clock::now();
+    if (c->message.env_id() == kEndOfCase) {
+      std::cout << "received " << received << std::endl;
+      received = 0;
+      ++cases_done;
+    } else {
+      ++received;
+    }
+  }
+  node.shutdown();
+  return 0;
+}
+
+// The reader as a child process: a copy of this executable.
+class ReaderProcess {
+ public:
+  explicit ReaderProcess(const BenchTransportArgs& a) {
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+    const std::string domain = std::to_string(a.domain_id);
+    std::vector<std::string> argv = {"/proc/self/exe", "bench",  "transport", "--receive",
+                                     "--run-id",       a.run_id, "--domain",  domain};
+    std::vector<char*> args;
+    for (std::string& s : argv) args.push_back(s.data());
+    args.push_back(nullptr);
+    const int err = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    close(fds[1]);
+    out_ = fds[0];
+    if (err != 0)
+      throw std::runtime_error("cannot start the reader process: error " + std::to_string(err));
+  }
+  ~ReaderProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      int status = 0;
+      for (int i = 0; i < 500 && waitpid(pid_, &status, WNOHANG) == 0; ++i) usleep(10000);
+      if (waitpid(pid_, &status, WNOHANG) == 0) {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &status, 0);
+      }
+    }
+    close(out_);
+  }
+  ReaderProcess(const ReaderProcess&) = delete;
+  ReaderProcess& operator=(const ReaderProcess&) = delete;
+
+  // The next stdout line, or throws after the timeout.
+  std::string read_line() {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(kTimeout);
+    for (;;) {
+      const size_t nl = buffer_.find('\n');
+      if (nl != std::string::npos) {
+        std::string line = buffer_.substr(0, nl);
+        buffer_.erase(0, nl + 1);
+        return line;
+      }
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+      pollfd p{out_, POLLIN, 0};
+      char chunk[256];
+      ssize_t n = 0;
+      if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0 ||
+          (n = read(out_, chunk, sizeof chunk)) <= 0) {
+        throw std::runtime_error("the reader process did not answer");
+      }
+      buffer_.append(chunk, static_cast<size_t>(n));
+    }
+  }
+
+  void wait_exit() {
+    int status = 0;
+    for (int i = 0; i < 3000 && pid_ > 0; ++i) {
+      if (waitpid(pid_, &status, WNOHANG) == pid_)
+        pid_ = -1;
+      else
+        usleep(10000);
+    }
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int out_ = -1;
+  std::string buffer_;
+};
+
+CaseResult run_case(tp::TrajectoryWriter& writer, const BenchCase& spec, double seconds,
+                    ReaderProcess& reader) {
+  const proto::TrajectoryChunk sample = payload(0, spec.payload_bytes);
+  for (int i = 0; i < 20; ++i) writer.write(sample);  // warm up: buffers, discovery of the path
+  if (!writer.wait_for_acks(kTimeout)) throw std::runtime_error("warm-up not acknowledged");
+  CaseResult r;
+  r.spec = spec;
+  const auto start = Clock::now();
+  while (std::chrono::duration<double>(Clock::now() - start).count() < seconds) {
+    writer.write(sample);
+    ++r.samples;
+  }
+  if (!writer.wait_for_acks(kTimeout)) throw std::runtime_error("samples not acknowledged");
+  r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  writer.write(payload(kEndOfCase, 0));
+  const std::string line = reader.read_line();
+  if (line.rfind("received ", 0) != 0) throw std::runtime_error("reader said: " + line);
+  r.received = std::stoull(line.substr(9)) - 20;  // without the warm-up
+  return r;
+}
+
+int write_side(const BenchTransportArgs& args) {
+  BenchTransportArgs a = args;
+  a.run_id = "bench-" + std::to_string(getpid());
+  tp::TransportSettings settings = bench_settings(0);
+  tp::apply_domain_override(settings);
+  a.domain_id = settings.domain_id;
+  ReaderProcess reader(a);
+  if (reader.read_line() != "ready") throw std::runtime_error("the reader process did not start");
+  tp::DdsNode node(a.run_id, "bench-writer", settings);
+  tp::TrajectoryWriter writer = node.writer<proto::TrajectoryChunk>();
+  if (!writer.wait_for_readers(1, kTimeout)) throw std::runtime_error("the reader did not match");
+  std::vector<CaseResult> results;
+  for (const BenchCase& c : kCases) results.push_back(run_case(writer, c, a.seconds, reader));
+  node.shutdown();
+  reader.wait_exit();
+
+  if (args.json) {
+    JsonWriter w;
+    w.begin_object().key("cases").begin_array();
+    for (const CaseResult& r : results) {
+      w.begin_object().key("case").value(r.spec.name);
+      w.key("payload_bytes").value(static_cast<unsigned long long>(r.spec.payload_bytes));
+      w.key("samples").value(static_cast<unsigned long long>(r.samples));
+      w.key("received").value(static_cast<unsigned long long>(r.received));
+      w.key("seconds").value(r.seconds);
+      w.key("samples_per_s").value(r.samples / r.seconds);
+      w.key("mb_per_s").value(r.samples * r.spec.payload_bytes / r.seconds / 1e6);
+      w.end_object();
+    }
+    w.end_array().end_object();
+    std::cout << w.str() << "\n";
+  } else {
+    std::printf("DDS reliable keep-all, two processes on %s, domain %u, %.1f s per case\n",
+                tp::user_config_given() ? "CYCLONEDDS_URI's config" : "loopback",
+                settings.domain_id, args.seconds);
+    for (const CaseResult& r : results) {
+      std::printf("%-8s %8zu B: %9.0f samples/s  %8.1f MB/s  (%llu sent, %llu received)\n",
+                  r.spec.name, r.spec.payload_bytes, r.samples / r.seconds,
+                  r.samples * r.spec.payload_bytes / r.seconds / 1e6,
+                  static_cast<unsigned long long>(r.samples),
+                  static_cast<unsigned long long>(r.received));
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run_bench_transport(const BenchTransportArgs& args) {
+  return args.receive ? receive(args) : write_side(args);
+}
+
+}  // namespace gp::cli
