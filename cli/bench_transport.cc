@@ -37,7 +37,9 @@ struct BenchCase {
   const char* name;
   size_t payload_bytes;
 };
-const BenchCase kCases[] = {{"chunk", 50000}, {"weights", 1000000}};
+// 900 kB against 1 MB shows Cyclone 0.10's cliff: a sample that does not
+// fit its 1 MiB receive buffer takes a much slower path.
+const BenchCase kCases[] = {{"chunk", 50000}, {"weights_900k", 900000}, {"weights_1m", 1000000}};
 
 struct CaseResult {
   BenchCase spec;
@@ -221,7 +223,7 @@ int write_side(const BenchTransportArgs& args) {
                 tp::user_config_given() ? "CYCLONEDDS_URI's config" : "loopback",
                 settings.domain_id, args.seconds);
     for (const CaseResult& r : results) {
-      std::printf("%-8s %8zu B: %9.0f samples/s  %8.1f MB/s  (%llu sent, %llu received)\n",
+      std::printf("%-12s %8zu B: %9.0f samples/s  %8.1f MB/s  (%llu sent, %llu received)\n",
                   r.spec.name, r.spec.payload_bytes, r.samples / r.seconds,
                   r.samples * r.spec.payload_bytes / r.seconds / 1e6,
                   static_cast<unsigned long long>(r.samples),
