@@ -9,6 +9,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -65,6 +66,7 @@ proto::TrajectoryChunk payload(uint32_t env_id, size_t bytes) {
 // The reading process: counts the chunks of each case and reports the count
 // when the case's end marker arrives.
 int receive(const BenchTransportArgs& a) {
+  prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive the writing side
   tp::DdsNode node(a.run_id, "bench-reader", bench_settings(a.domain_id));
   tp::TrajectoryReader reader = node.reader<proto::TrajectoryChunk>();
   std::cout << "ready" << std::endl;

@@ -616,4 +616,19 @@ TEST_F(CliTest, BenchSimPrintsJson) {
   EXPECT_EQ(j["agent_steps_per_s"].type, Json::Type::kNumber) << r.output;
 }
 
+// Two real processes on loopback (a unique run id, so a unique partition).
+TEST_F(CliTest, BenchTransportPrintsJson) {
+  const RunResult r =
+      run({"bench", "transport", "--seconds", "0.1", "--json"}, /*with_stderr=*/false);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Json j = parse_json(r.output);
+  ASSERT_TRUE(j.has("cases")) << r.output;
+  ASSERT_EQ(j["cases"].array.size(), 3u) << r.output;
+  for (const Json& c : j["cases"].array) {
+    EXPECT_EQ(c["samples_per_s"].type, Json::Type::kNumber) << r.output;
+    EXPECT_EQ(c["mb_per_s"].type, Json::Type::kNumber) << r.output;
+    EXPECT_EQ(c["received"].number, c["samples"].number) << r.output;
+  }
+}
+
 }  // namespace

@@ -16,6 +16,13 @@
 // reliable writers for the lease duration (10 s): call shutdown() on every
 // exit path, signals included (stop_signals.h turns SIGINT/SIGTERM into a
 // flag the main loop polls).
+//
+// Sample sizes (Cyclone 0.10.2 on loopback, graphprox bench transport):
+// every payload goes as one sample. Up to about 900 kB that runs at hundreds
+// of MB/s; a sample that no longer fits Cyclone's 1 MiB receive buffer (a
+// 1 MB payload already) takes a slow path at about 100-150 samples/s, still
+// ample for weights sent once per update, but split anything sent often.
+// The receive limits are transport.max_*_bytes (transport_settings.h).
 
 #include <map>
 #include <memory>
