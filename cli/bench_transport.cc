@@ -38,8 +38,8 @@ struct BenchCase {
   const char* name;
   size_t payload_bytes;
 };
-// 900 kB against 1 MB shows Cyclone 0.10's cliff: a sample that does not
-// fit its 1 MiB receive buffer takes a much slower path.
+// 900 kB against 1 MB shows Cyclone 0.10's cliff: from about 1 MB per
+// sample (most likely past its default 1 MiB receive buffer) it is ~10x slower.
 const BenchCase kCases[] = {{"chunk", 50000}, {"weights_900k", 900000}, {"weights_1m", 1000000}};
 
 struct CaseResult {

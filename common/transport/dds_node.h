@@ -19,9 +19,9 @@
 //
 // Sample sizes (Cyclone 0.10.2 on loopback, graphprox bench transport):
 // every payload goes as one sample. Up to about 900 kB that runs at hundreds
-// of MB/s; a sample that no longer fits Cyclone's 1 MiB receive buffer (a
-// 1 MB payload already) takes a slow path at about 100-150 samples/s, still
-// ample for weights sent once per update, but split anything sent often.
+// of MB/s; from 1 MB on (most likely once a sample stops fitting Cyclone's
+// default 1 MiB receive buffer) only about 100-150 samples/s, still ample
+// for weights sent once per update, but split anything sent often.
 // The receive limits are transport.max_*_bytes (transport_settings.h).
 
 #include <map>
