@@ -1,5 +1,12 @@
-# The actor service (graphprox-actor) arrives with the distributed-training
-# issue; the target exists now so the dependency rule is fixed from the start:
-# actor depends on common, never on learner.
-add_library(graphprox_actor INTERFACE)
-target_link_libraries(graphprox_actor INTERFACE graphprox_common)
+# The actor: a rollout worker over a shard of simulators with batched LibTorch
+# inference. Depends on common, never on learner. Without LibTorch only the
+# interface target remains.
+if(GRAPHPROX_WITH_TORCH)
+  add_library(graphprox_actor STATIC rollout_worker.cc)
+  target_include_directories(graphprox_actor PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(graphprox_actor PUBLIC graphprox_common graphprox_model)
+  graphprox_warnings(graphprox_actor)
+else()
+  add_library(graphprox_actor INTERFACE)
+  target_link_libraries(graphprox_actor INTERFACE graphprox_common)
+endif()

@@ -1,4 +1,13 @@
-# The learner service (graphprox-learner) arrives with the distributed-training
-# issue; learner depends on common, never on actor.
-add_library(graphprox_learner INTERFACE)
-target_link_libraries(graphprox_learner INTERFACE graphprox_common)
+# The learner: chunk validation, batches rebuilt from chunks, GAE, value
+# normalisation (torch-free) and the PPO trainer (LibTorch, only with
+# GRAPHPROX_WITH_TORCH). Depends on common, never on actor.
+set(GRAPHPROX_LEARNER_SOURCES chunk_validator.cc rollout_batch.cc gae.cc value_norm.cc)
+set(GRAPHPROX_LEARNER_DEPS graphprox_common)
+if(GRAPHPROX_WITH_TORCH)
+  list(APPEND GRAPHPROX_LEARNER_SOURCES ppo_trainer.cc)
+  list(APPEND GRAPHPROX_LEARNER_DEPS graphprox_model)
+endif()
+add_library(graphprox_learner STATIC ${GRAPHPROX_LEARNER_SOURCES})
+target_include_directories(graphprox_learner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(graphprox_learner PUBLIC ${GRAPHPROX_LEARNER_DEPS})
+graphprox_warnings(graphprox_learner)

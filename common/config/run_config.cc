@@ -213,6 +213,77 @@ void load_tasks(RunSetup& s, const Locator& loc) {
   s.scenario = std::move(scen);
 }
 
+// A number as written in a config ("2", "0.0003"), not std::to_string's "2.000000".
+std::string number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+// Checks lo <= v <= hi (or lo < v when open_lo, v < hi when open_hi).
+double checked_real(const Locator& loc, const std::string& field, double v, double lo, double hi,
+                    bool open_lo, bool open_hi) {
+  const bool ok = std::isfinite(v) && (open_lo ? v > lo : v >= lo) && (open_hi ? v < hi : v <= hi);
+  if (!ok) {
+    loc.fail(field, "must be in " + std::string(open_lo ? "(" : "[") + number(lo) + ", " +
+                        number(hi) + (open_hi ? ")" : "]") + ", got " + number(v));
+  }
+  return v;
+}
+
+void load_ppo(RunSetup& s, const Locator& loc) {
+  const proto::PpoConfig& p = s.config.ppo();
+  PpoConfig& o = s.ppo;
+  const std::string f = "ppo.";
+  if (p.has_learning_rate())
+    o.learning_rate = checked_real(loc, f + "learning_rate", p.learning_rate(), 0, 1, true, false);
+  if (p.has_lr_schedule()) {
+    if (p.lr_schedule() == "constant") {
+      o.lr_schedule = LrSchedule::kConstant;
+    } else if (p.lr_schedule() == "linear") {
+      o.lr_schedule = LrSchedule::kLinear;
+    } else {
+      loc.fail(f + "lr_schedule",
+               "must be \"constant\" or \"linear\", got \"" + p.lr_schedule() + "\"");
+    }
+  }
+  if (p.has_env_step_budget()) o.env_step_budget = p.env_step_budget();
+  if (o.lr_schedule == LrSchedule::kLinear && o.env_step_budget == 0) {
+    loc.fail(f + "lr_schedule", "\"linear\" needs ppo.env_step_budget > 0");
+  }
+  if (p.has_gamma()) o.gamma = checked_real(loc, f + "gamma", p.gamma(), 0, 1, false, false);
+  if (p.has_gae_lambda())
+    o.gae_lambda = checked_real(loc, f + "gae_lambda", p.gae_lambda(), 0, 1, false, false);
+  if (p.has_clip()) o.clip = checked_real(loc, f + "clip", p.clip(), 0, 1, true, true);
+  if (p.has_value_clip())
+    o.value_clip = checked_real(loc, f + "value_clip", p.value_clip(), 0, 1e6, false, false);
+  if (p.has_value_coef())
+    o.value_coef = checked_real(loc, f + "value_coef", p.value_coef(), 0, 1e3, false, false);
+  if (p.has_entropy_coef())
+    o.entropy_coef = checked_real(loc, f + "entropy_coef", p.entropy_coef(), 0, 1, false, false);
+  if (p.has_epochs()) o.epochs = checked_uint(loc, f + "epochs", p.epochs(), 1, 1000);
+  if (p.has_minibatches())
+    o.minibatches = checked_uint(loc, f + "minibatches", p.minibatches(), 1, 4096);
+  if (p.has_max_grad_norm()) {
+    o.max_grad_norm =
+        checked_real(loc, f + "max_grad_norm", p.max_grad_norm(), 0, 1e6, false, false);
+  }
+  if (p.has_value_norm()) o.value_norm = p.value_norm();
+  if (p.has_adam_eps())
+    o.adam_eps = checked_real(loc, f + "adam_eps", p.adam_eps(), 0, 1, true, true);
+  if (p.has_batch_chunks())
+    o.batch_chunks = checked_uint(loc, f + "batch_chunks", p.batch_chunks(), 1, 1000000);
+  if (p.has_max_policy_lag())
+    o.max_policy_lag = checked_uint(loc, f + "max_policy_lag", p.max_policy_lag(), 0, 1000000);
+}
+
+void load_actor(RunSetup& s, const Locator& loc) {
+  const proto::ActorConfig& a = s.config.actor();
+  if (a.has_envs()) s.actor.envs = checked_uint(loc, "actor.envs", a.envs(), 1, 4096);
+  if (a.has_chunk_steps())
+    s.actor.chunk_steps = checked_uint(loc, "actor.chunk_steps", a.chunk_steps(), 1, 100000);
+}
+
 }  // namespace
 
 std::unique_ptr<TaskSource> RunSetup::make_tasks(uint64_t task_seed) const {
@@ -310,6 +381,8 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
     }
     if (c.eval().has_seed()) s.eval_seed = c.eval().seed();
   }
+  load_ppo(s, loc);
+  load_actor(s, loc);
   if (loc.line("robots") == 0 && c.robots() == 0) {
     throw InputError(path, 0, "robots: required (the number of robots, at least 1)");
   }

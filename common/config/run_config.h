@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 
+#include "config/training_config.h"
 #include "graphprox.pb.h"
 #include "planners/planner.h"
 #include "sim/sim_config.h"
@@ -38,6 +39,8 @@ struct RunSetup {
   int eval_episodes = 100;
   uint64_t eval_seed = 1;
   uint64_t seed = 0;
+  PpoConfig ppo;
+  ActorConfig actor;
 
   // Tasks for this setup, seeded. Robots and map are already validated.
   std::unique_ptr<TaskSource> make_tasks(uint64_t task_seed) const;

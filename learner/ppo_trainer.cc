@@ -1,0 +1,250 @@
+#include "learner/ppo_trainer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "learner/gae.h"
+#include "learner/learning_rate.h"
+
+namespace gp {
+namespace {
+
+constexpr int kPrepareScenes = 256;  // scenes per no-grad critic pass
+
+torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& mask,
+                          const torch::Tensor& count) {
+  return (x * mask).sum() / count;
+}
+
+// Explained variance of `target` by `pred` over the active entries.
+double explained_variance(const std::vector<float>& pred, const std::vector<float>& target,
+                          const std::vector<uint8_t>& active) {
+  double n = 0, sum_t = 0, sum_t2 = 0, sum_e = 0, sum_e2 = 0;
+  for (size_t k = 0; k < target.size(); ++k) {
+    if (!active[k]) continue;
+    const double e = target[k] - pred[k];
+    n += 1;
+    sum_t += target[k];
+    sum_t2 += static_cast<double>(target[k]) * target[k];
+    sum_e += e;
+    sum_e2 += e * e;
+  }
+  if (n < 2) return 0.0;
+  const double var_t = sum_t2 / n - (sum_t / n) * (sum_t / n);
+  const double var_e = sum_e2 / n - (sum_e / n) * (sum_e / n);
+  return var_t > 1e-12 ? 1.0 - var_e / var_t : 0.0;
+}
+
+}  // namespace
+
+PpoTrainer::PpoTrainer(ActorCritic model, std::shared_ptr<const GridMap> map,
+                       const PpoConfig& config, uint64_t seed, FeatureSpec features)
+    : model_(std::move(model)),
+      config_(config),
+      featuriser_(std::move(map), features),
+      optimizer_(model_->parameters(),
+                 torch::optim::AdamOptions(config.learning_rate).eps(config.adam_eps)),
+      rng_(seed) {}
+
+double PpoTrainer::learning_rate() const { return scheduled_learning_rate(config_, env_steps_); }
+
+float PpoTrainer::to_model_units(float v) const {
+  return config_.value_norm ? value_norm_.normalise(v) : v;
+}
+float PpoTrainer::from_model_units(float v) const {
+  return config_.value_norm ? value_norm_.denormalise(v) : v;
+}
+
+ModelOutput PpoTrainer::forward_scenes(const RolloutBatch& b, const int32_t* scenes, int count) {
+  views_.resize(static_cast<size_t>(count));
+  for (int k = 0; k < count; ++k) views_[k] = b.scene(scenes[k]);
+  featuriser_.featurise(views_.data(), count, features_);
+  return model_->forward(wrap_inputs(features_, featuriser_.map_tensors()));
+}
+
+PreparedBatch PpoTrainer::prepare(const RolloutBatch& b) {
+  const int n = b.num_robots();
+  const size_t jn = static_cast<size_t>(b.num_transitions()) * n;
+  // Values of every scene, in reward units.
+  std::vector<float> scene_values(static_cast<size_t>(b.num_scenes()) * n);
+  {
+    torch::NoGradGuard no_grad;
+    std::vector<int32_t> ids(static_cast<size_t>(b.num_scenes()));
+    std::iota(ids.begin(), ids.end(), 0);
+    for (int s = 0; s < b.num_scenes(); s += kPrepareScenes) {
+      const int count = std::min(kPrepareScenes, b.num_scenes() - s);
+      const torch::Tensor v = forward_scenes(b, ids.data() + s, count).values.contiguous();
+      const float* data = v.data_ptr<float>();
+      for (size_t k = 0; k < static_cast<size_t>(count) * n; ++k) {
+        scene_values[static_cast<size_t>(s) * n + k] = from_model_units(data[k]);
+      }
+    }
+  }
+  PreparedBatch p;
+  p.batch = &b;
+  p.old_values.resize(jn);
+  std::vector<float> next_values(jn);
+  for (int j = 0; j < b.num_transitions(); ++j) {
+    const float* v = scene_values.data() + static_cast<size_t>(b.state_scene[j]) * n;
+    const float* nv = scene_values.data() + static_cast<size_t>(b.next_scene[j]) * n;
+    std::copy(v, v + n, p.old_values.begin() + static_cast<ptrdiff_t>(j) * n);
+    std::copy(nv, nv + n, next_values.begin() + static_cast<ptrdiff_t>(j) * n);
+  }
+  p.advantages.resize(jn);
+  p.returns.resize(jn);
+  GaeInputs in;
+  in.transitions = b.num_transitions();
+  in.robots = n;
+  in.rewards = b.rewards.data();
+  in.values = p.old_values.data();
+  in.next_values = next_values.data();
+  in.active = b.active.data();
+  in.terminal = b.terminal.data();
+  in.breaks = b.breaks.data();
+  compute_gae(in, static_cast<float>(config_.gamma), static_cast<float>(config_.gae_lambda),
+              p.advantages.data(), p.returns.data());
+  p.explained_variance = explained_variance(p.old_values, p.returns, b.active);
+  if (config_.value_norm) value_norm_.update(p.returns.data(), b.active.data(), jn);
+  return p;
+}
+
+PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
+                                      const std::vector<int32_t>& transitions) {
+  const RolloutBatch& b = *p.batch;
+  const int n = b.num_robots();
+  const int m = static_cast<int>(transitions.size());
+  const size_t mn = static_cast<size_t>(m) * n;
+  std::vector<int32_t> scenes(static_cast<size_t>(m));
+  std::vector<int64_t> actions(mn);
+  std::vector<float> old_logp(mn), adv(mn), target(mn), old_value(mn), mask(mn);
+  for (int r = 0; r < m; ++r) {
+    const int j = transitions[r];
+    scenes[r] = b.state_scene[j];
+    for (int i = 0; i < n; ++i) {
+      const size_t src = static_cast<size_t>(j) * n + i, dst = static_cast<size_t>(r) * n + i;
+      actions[dst] = b.actions[src];
+      old_logp[dst] = b.log_probs[src];
+      adv[dst] = p.advantages[src];
+      target[dst] = to_model_units(p.returns[src]);
+      old_value[dst] = to_model_units(p.old_values[src]);
+      mask[dst] = b.active[src] ? 1.0f : 0.0f;
+    }
+  }
+  // Autograd keeps some of these for backward(), after the locals are gone:
+  // copy them into tensors that own their memory.
+  const auto f32 = torch::TensorOptions().dtype(torch::kFloat32);
+  const std::vector<int64_t> shape = {m, n};
+  const auto tensor = [&](std::vector<float>& v) {
+    return torch::from_blob(v.data(), shape, f32).clone();
+  };
+  const torch::Tensor t_mask = tensor(mask);
+  const torch::Tensor count = t_mask.sum().clamp_min(1.0);
+  torch::Tensor t_adv = tensor(adv);
+  {
+    const torch::Tensor mean = masked_mean(t_adv, t_mask, count);
+    const torch::Tensor var = masked_mean((t_adv - mean).pow(2), t_mask, count);
+    t_adv = (t_adv - mean) / (var.sqrt() + 1e-8);
+  }
+  const ModelOutput out = forward_scenes(b, scenes.data(), m);
+  const torch::Tensor logp_all = torch::log_softmax(out.logits, -1);
+  const torch::Tensor t_actions =
+      torch::from_blob(actions.data(), {m, n, 1}, torch::TensorOptions().dtype(torch::kInt64))
+          .clone();
+  const torch::Tensor logp = logp_all.gather(2, t_actions).squeeze(2);
+  const torch::Tensor log_ratio = logp - tensor(old_logp);
+  const torch::Tensor ratio = log_ratio.exp();
+  const double c = config_.clip;
+  const torch::Tensor surrogate = torch::min(ratio * t_adv, ratio.clamp(1.0 - c, 1.0 + c) * t_adv);
+  Losses l;
+  l.policy = -masked_mean(surrogate, t_mask, count);
+  const torch::Tensor t_target = tensor(target);
+  torch::Tensor value_err = (out.values - t_target).pow(2);
+  if (config_.value_clip > 0.0) {
+    const torch::Tensor old = tensor(old_value);
+    const torch::Tensor clipped =
+        old + (out.values - old).clamp(-config_.value_clip, config_.value_clip);
+    value_err = torch::max(value_err, (clipped - t_target).pow(2));
+  }
+  l.value = 0.5 * masked_mean(value_err, t_mask, count);
+  l.entropy = masked_mean(-(logp_all.exp() * logp_all).sum(-1), t_mask, count);
+  l.total = l.policy + config_.value_coef * l.value - config_.entropy_coef * l.entropy;
+  {
+    torch::NoGradGuard no_grad;
+    l.approx_kl = masked_mean((ratio - 1.0) - log_ratio, t_mask, count);
+    l.clip_fraction = masked_mean(((ratio - 1.0).abs() > c).to(torch::kFloat32), t_mask, count);
+  }
+  return l;
+}
+
+PpoStats PpoTrainer::optimise(const PreparedBatch& p) {
+  const RolloutBatch& b = *p.batch;
+  PpoStats stats;
+  stats.learning_rate = learning_rate();
+  stats.explained_variance = p.explained_variance;
+  stats.samples = b.active_samples();
+  const int j_count = b.num_transitions();
+  if (j_count == 0) return stats;
+  for (auto& group : optimizer_.param_groups()) {
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(stats.learning_rate);
+  }
+  const int parts = std::min(config_.minibatches, j_count);
+  const double max_norm =
+      config_.max_grad_norm > 0.0 ? config_.max_grad_norm : std::numeric_limits<double>::infinity();
+  std::vector<int32_t> order(static_cast<size_t>(j_count));
+  std::vector<int32_t> part;
+  for (int epoch = 0; epoch < config_.epochs; ++epoch) {
+    std::iota(order.begin(), order.end(), 0);
+    for (int k = j_count - 1; k > 0; --k) {
+      std::swap(order[k], order[rng_.below(static_cast<uint32_t>(k + 1))]);
+    }
+    const bool last = epoch + 1 == config_.epochs;
+    for (int q = 0; q < parts; ++q) {
+      const int lo = static_cast<int>(static_cast<int64_t>(j_count) * q / parts);
+      const int hi = static_cast<int>(static_cast<int64_t>(j_count) * (q + 1) / parts);
+      part.assign(order.begin() + lo, order.begin() + hi);
+      Losses l = losses(p, part);
+      optimizer_.zero_grad();
+      l.total.backward();
+      const double norm = torch::nn::utils::clip_grad_norm_(model_->parameters(), max_norm);
+      optimizer_.step();
+      if (!last) continue;
+      stats.policy_loss += l.policy.item<double>() / parts;
+      stats.value_loss += l.value.item<double>() / parts;
+      stats.entropy += l.entropy.item<double>() / parts;
+      stats.approx_kl += l.approx_kl.item<double>() / parts;
+      stats.clip_fraction += l.clip_fraction.item<double>() / parts;
+      stats.grad_norm += norm / parts;
+    }
+  }
+  return stats;
+}
+
+PpoStats PpoTrainer::evaluate(const PreparedBatch& p) {
+  torch::NoGradGuard no_grad;
+  std::vector<int32_t> all(static_cast<size_t>(p.batch->num_transitions()));
+  std::iota(all.begin(), all.end(), 0);
+  PpoStats stats;
+  stats.learning_rate = learning_rate();
+  stats.explained_variance = p.explained_variance;
+  stats.samples = p.batch->active_samples();
+  if (all.empty()) return stats;
+  const Losses l = losses(p, all);
+  stats.policy_loss = l.policy.item<double>();
+  stats.value_loss = l.value.item<double>();
+  stats.entropy = l.entropy.item<double>();
+  stats.approx_kl = l.approx_kl.item<double>();
+  stats.clip_fraction = l.clip_fraction.item<double>();
+  return stats;
+}
+
+PpoStats PpoTrainer::update(const RolloutBatch& batch) {
+  const PreparedBatch p = prepare(batch);
+  const PpoStats stats = optimise(p);
+  env_steps_ += static_cast<uint64_t>(batch.num_transitions());
+  return stats;
+}
+
+}  // namespace gp

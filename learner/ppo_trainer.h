@@ -1,0 +1,104 @@
+#pragma once
+// Multi-agent PPO (MAPPO, Yu et al. 2022) on batches of trajectory chunks.
+// Every robot is one agent sharing the policy; its advantage comes from its
+// own rewards and its own value (per-robot critic output).
+//
+// One update:
+//  1. prepare: featurise every scene of the batch and evaluate the learner's
+//     critic on it (no grad), so GAE, bootstraps (chunk ends, time-limit
+//     ends) and value clipping all use the learner's current critic and value
+//     normaliser - consistent even when chunks lag behind the learner's
+//     policy. GAE(gamma, lambda) per robot (learner/gae.h); the ValueNorm
+//     statistics then take in the new returns.
+//  2. optimise: `epochs` passes, each over `minibatches` shuffled minibatches
+//     of transitions (a transition is one scene with all its robots);
+//     advantages normalised per minibatch over the robots that acted.
+//     loss = clipped surrogate + value_coef * value loss - entropy_coef *
+//     entropy, each a mean over the robots that acted (done robots are masked
+//     out); value loss = 0.5 * max((v - R)^2, (v_clipped - R)^2) in
+//     normalised units (value_clip = 0: plain squared error). Adam, global
+//     gradient-norm clipping, learning rate from the schedule at the env
+//     steps trained so far.
+//
+// The model's value output is in normalised units when ppo.value_norm is on
+// (actors ship it as is; the learner recomputes what it needs).
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "config/training_config.h"
+#include "features/featuriser.h"
+#include "learner/rollout_batch.h"
+#include "learner/value_norm.h"
+#include "model/actor_critic.h"
+#include "util/rng.h"
+
+namespace gp {
+
+// Means over the minibatches of the last epoch (grad_norm: before clipping).
+struct PpoStats {
+  double policy_loss = 0.0;  // clipped surrogate, to minimise
+  double value_loss = 0.0;
+  double entropy = 0.0;
+  double approx_kl = 0.0;  // E[(r - 1) - log r], r the probability ratio
+  double clip_fraction = 0.0;
+  double explained_variance = 0.0;  // of the returns by the values before the update
+  double grad_norm = 0.0;
+  double learning_rate = 0.0;
+  int64_t samples = 0;  // robot transitions that acted
+};
+
+// A batch with its advantages fixed, [transition * N + robot]; returns and
+// old values in reward units.
+struct PreparedBatch {
+  const RolloutBatch* batch = nullptr;
+  std::vector<float> advantages, returns, old_values;
+  double explained_variance = 0.0;
+};
+
+class PpoTrainer {
+ public:
+  // `model` is trained in place; `map` and `features` must be the actors'.
+  PpoTrainer(ActorCritic model, std::shared_ptr<const GridMap> map, const PpoConfig& config,
+             uint64_t seed, FeatureSpec features = {});
+
+  // prepare + optimise, then counts the batch's transitions as env steps.
+  PpoStats update(const RolloutBatch& batch);
+
+  PreparedBatch prepare(const RolloutBatch& batch);
+  PpoStats optimise(const PreparedBatch& prepared);
+  // The losses on the whole batch as one minibatch, without a step.
+  PpoStats evaluate(const PreparedBatch& prepared);
+
+  const ActorCritic& model() const { return model_; }
+  const PpoConfig& config() const { return config_; }
+  const ValueNorm& value_norm() const { return value_norm_; }
+  uint64_t env_steps() const { return env_steps_; }
+  void set_env_steps(uint64_t steps) { env_steps_ = steps; }  // on resume
+  double learning_rate() const;
+  torch::optim::Adam& optimizer() { return optimizer_; }
+
+ private:
+  struct Losses {
+    torch::Tensor total, policy, value, entropy, approx_kl, clip_fraction;
+  };
+  Losses losses(const PreparedBatch& p, const std::vector<int32_t>& transitions);
+  ModelOutput forward_scenes(const RolloutBatch& b, const int32_t* scenes, int count);
+  float to_model_units(float v) const;
+  float from_model_units(float v) const;
+
+  ActorCritic model_;
+  PpoConfig config_;
+  Featuriser featuriser_;
+  FeatureBatch features_;
+  std::vector<SceneView> views_;
+  torch::optim::Adam optimizer_;
+  ValueNorm value_norm_;
+  Rng rng_;
+  uint64_t env_steps_ = 0;
+};
+
+}  // namespace gp
