@@ -297,6 +297,60 @@ TEST_F(RunConfigTest, ZeroMaxSteps) {
                     7, {"sim.max_steps", "got 0"});
 }
 
+TEST_F(RunConfigTest, PpoAndActorSettings) {
+  const RunSetup d = parse_run_config(warehouse_config("robots: 5"), "inline.textproto");
+  EXPECT_EQ(d.ppo.clip, PpoConfig{}.clip);
+  EXPECT_EQ(d.ppo.lr_schedule, LrSchedule::kConstant);
+  EXPECT_TRUE(d.ppo.value_norm);
+  EXPECT_EQ(d.actor.envs, ActorConfig{}.envs);
+  EXPECT_EQ(d.actor.chunk_steps, ActorConfig{}.chunk_steps);
+
+  const RunSetup s = parse_run_config(
+      warehouse_config("robots: 5") +
+          "ppo { learning_rate: 0.001 lr_schedule: \"linear\" env_step_budget: 100000\n"
+          "      gamma: 0.95 gae_lambda: 0.9 clip: 0.1 value_clip: 0 value_coef: 0.5\n"
+          "      entropy_coef: 0.02 epochs: 3 minibatches: 8 max_grad_norm: 0.5\n"
+          "      value_norm: false adam_eps: 1e-8 batch_chunks: 4 max_policy_lag: 0 }\n"
+          "actor { envs: 16 chunk_steps: 32 }\n",
+      "inline.textproto");
+  EXPECT_DOUBLE_EQ(s.ppo.learning_rate, 0.001);
+  EXPECT_EQ(s.ppo.lr_schedule, LrSchedule::kLinear);
+  EXPECT_EQ(s.ppo.env_step_budget, 100000u);
+  EXPECT_DOUBLE_EQ(s.ppo.gamma, 0.95);
+  EXPECT_DOUBLE_EQ(s.ppo.gae_lambda, 0.9);
+  EXPECT_DOUBLE_EQ(s.ppo.clip, 0.1);
+  EXPECT_DOUBLE_EQ(s.ppo.value_clip, 0.0);
+  EXPECT_DOUBLE_EQ(s.ppo.value_coef, 0.5);
+  EXPECT_DOUBLE_EQ(s.ppo.entropy_coef, 0.02);
+  EXPECT_EQ(s.ppo.epochs, 3);
+  EXPECT_EQ(s.ppo.minibatches, 8);
+  EXPECT_DOUBLE_EQ(s.ppo.max_grad_norm, 0.5);
+  EXPECT_FALSE(s.ppo.value_norm);
+  EXPECT_DOUBLE_EQ(s.ppo.adam_eps, 1e-8);
+  EXPECT_EQ(s.ppo.batch_chunks, 4);
+  EXPECT_EQ(s.ppo.max_policy_lag, 0);
+  EXPECT_EQ(s.actor.envs, 16);
+  EXPECT_EQ(s.actor.chunk_steps, 32);
+}
+
+TEST_F(RunConfigTest, BadPpoAndActorSettings) {
+  const std::string base = warehouse_config("robots: 3");  // 4 lines
+  expect_bad_config(base + "ppo {\n  clip: 2\n}\n", 6, {"ppo.clip: must be in (0, 1), got 2"});
+  expect_bad_config(base + "ppo { gamma: 1.5 }\n", 5, {"ppo.gamma", "[0, 1]", "got 1.5"});
+  expect_bad_config(base + "ppo { learning_rate: 0 }\n", 5, {"ppo.learning_rate", "got 0"});
+  expect_bad_config(base + "ppo { entropy_coef: nan }\n", 5, {"ppo.entropy_coef", "got nan"});
+  expect_bad_config(base + "ppo { lr_schedule: \"cosine\" }\n", 5,
+                    {"ppo.lr_schedule", "\"cosine\""});
+  expect_bad_config(base + "ppo { lr_schedule: \"linear\" }\n", 5,
+                    {"ppo.lr_schedule", "env_step_budget"});
+  expect_bad_config(base + "ppo { epochs: 0 }\n", 5, {"ppo.epochs", "got 0"});
+  expect_bad_config(base + "ppo { minibatches: 0 }\n", 5, {"ppo.minibatches", "got 0"});
+  expect_bad_config(base + "ppo { max_grad_norm: -1 }\n", 5, {"ppo.max_grad_norm", "got -1"});
+  expect_bad_config(base + "ppo { batch_chunks: 0 }\n", 5, {"ppo.batch_chunks", "got 0"});
+  expect_bad_config(base + "actor {\n  chunk_steps: 0\n}\n", 6, {"actor.chunk_steps", "got 0"});
+  expect_bad_config(base + "actor { envs: 0 }\n", 5, {"actor.envs", "got 0"});
+}
+
 TEST_F(RunConfigTest, BadRunId) {
   expect_bad_config(
       "map { warehouse { width: 40 height: 40 } }\n"

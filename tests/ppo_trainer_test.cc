@@ -1,0 +1,208 @@
+// PpoTrainer on fixed batches from a real rollout: an update lowers the
+// clipped surrogate and raises the probability of positive-advantage actions;
+// robots already done contribute nothing to any loss; the learning-rate
+// schedule follows the env steps trained; ValueNorm takes in the returns.
+// DISABLED_Bench prints the update throughput on the 40x40 warehouse.
+
+#include "learner/ppo_trainer.h"
+
+#include <gtest/gtest.h>
+#include <malloc.h>
+
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "actor/rollout_worker.h"
+#include "model/graphprox_net.h"
+#include "test_maps.h"
+
+namespace gp {
+namespace {
+
+constexpr int kRobots = 4;
+
+std::shared_ptr<const GridMap> small_map() {
+  return test::map_from_rows({"........", "..@@....", "........", "....@@..", "........",
+                              "..@.....", "........", "........"});
+}
+
+GraphProxConfig small_config() {
+  GraphProxConfig c;
+  c.layers = 2;
+  c.width = 8;
+  c.hidden = 16;
+  c.actor_radius = 1;
+  return c;
+}
+
+// Two collects of 4 envs x 16 steps by a fresh model seeded with `seed`.
+RolloutBatch rollout(const ActorCritic& model, uint64_t seed) {
+  const auto map = small_map();
+  SimConfig sim;
+  sim.max_steps = 12;
+  RolloutOptions o;
+  o.num_envs = 4;
+  o.chunk_steps = 16;
+  o.seed = seed;
+  RolloutWorker w(map, sim, std::make_unique<RandomTaskSource>(map, kRobots, seed), o);
+  w.set_policy(model, 1);
+  RolloutBatch b(kRobots);
+  for (int r = 0; r < 2; ++r) {
+    for (const auto& c : w.collect()) b.add(c);
+  }
+  return b;
+}
+
+// log pi(a | s) of every transition and robot by the model.
+std::vector<float> log_probs(const ActorCritic& model, const RolloutBatch& b) {
+  torch::NoGradGuard no_grad;
+  Featuriser f(small_map());
+  std::vector<SceneView> scenes;
+  for (int j = 0; j < b.num_transitions(); ++j) scenes.push_back(b.scene(b.state_scene[j]));
+  FeatureBatch fb;
+  f.featurise(scenes.data(), static_cast<int>(scenes.size()), fb);
+  const ModelOutput out = model->forward(wrap_inputs(fb, f.map_tensors()));
+  std::vector<int64_t> acts(b.actions.begin(), b.actions.end());
+  const torch::Tensor a = torch::tensor(acts).view({b.num_transitions(), kRobots, 1});
+  const torch::Tensor lp = torch::log_softmax(out.logits, -1).gather(2, a).contiguous();
+  return std::vector<float>(lp.data_ptr<float>(), lp.data_ptr<float>() + lp.numel());
+}
+
+class PpoTrainerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    torch::set_num_threads(1);
+    torch::manual_seed(3);
+    model = GraphProxNet(small_config()).ptr();
+  }
+  ActorCritic model;
+};
+
+TEST_F(PpoTrainerTest, UpdateLowersTheSurrogateAndFavoursPositiveAdvantages) {
+  const RolloutBatch batch = rollout(model, 21);
+  PpoConfig config;
+  config.learning_rate = 1e-3;
+  config.epochs = 4;
+  config.minibatches = 2;
+  PpoTrainer trainer(model, small_map(), config, 1);
+  const PreparedBatch p = trainer.prepare(batch);
+  const PpoStats before = trainer.evaluate(p);
+  // The batch came from this very model: ratio 1, nothing clipped.
+  EXPECT_NEAR(before.approx_kl, 0.0, 1e-6);
+  EXPECT_EQ(before.clip_fraction, 0.0);
+  const std::vector<float> lp0 = log_probs(model, batch);
+  const PpoStats trained = trainer.optimise(p);
+  const PpoStats after = trainer.evaluate(p);
+  EXPECT_LT(after.policy_loss, before.policy_loss - 1e-3);
+  EXPECT_LT(after.value_loss, before.value_loss);
+  EXPECT_GT(after.approx_kl, 0.0);
+  EXPECT_GT(trained.grad_norm, 0.0);
+  EXPECT_DOUBLE_EQ(trained.learning_rate, 1e-3);
+  EXPECT_EQ(trained.samples, batch.active_samples());
+
+  const std::vector<float> lp1 = log_probs(model, batch);
+  double up = 0, down = 0;
+  int n_up = 0, n_down = 0;
+  for (size_t k = 0; k < lp0.size(); ++k) {
+    if (!batch.active[k] || batch.actions[k] == kWait) continue;
+    // Compare robots whose action had a choice (wait-only robots have lp 0).
+    if (p.advantages[k] > 0.1f) up += lp1[k] - lp0[k], ++n_up;
+    if (p.advantages[k] < -0.1f) down += lp1[k] - lp0[k], ++n_down;
+  }
+  ASSERT_GT(n_up, 10);
+  ASSERT_GT(n_down, 10);
+  EXPECT_GT(up / n_up, 0.0) << "positive-advantage actions became more likely";
+  EXPECT_LT(down / n_down, 0.0) << "negative-advantage actions became less likely";
+}
+
+TEST_F(PpoTrainerTest, DoneRobotsContributeNoLoss) {
+  const RolloutBatch batch = rollout(model, 22);
+  RolloutBatch scrambled = batch;
+  int done = 0;
+  for (size_t k = 0; k < batch.active.size(); ++k) {
+    if (batch.active[k]) continue;
+    ++done;
+    scrambled.actions[k] = kSouth;
+    scrambled.log_probs[k] = -7.0f;
+    scrambled.rewards[k] = 100.0f;
+  }
+  ASSERT_GT(done, 20) << "the rollout should have robots resting on their goals";
+  PpoTrainer a(model, small_map(), PpoConfig{}, 1), b(model, small_map(), PpoConfig{}, 1);
+  const PreparedBatch pa = a.prepare(batch), pb = b.prepare(scrambled);
+  for (size_t k = 0; k < batch.active.size(); ++k) {
+    if (!batch.active[k]) {
+      ASSERT_EQ(pa.advantages[k], 0.0f);
+    }
+  }
+  EXPECT_EQ(pa.advantages, pb.advantages);
+  const PpoStats sa = a.evaluate(pa), sb = b.evaluate(pb);
+  EXPECT_DOUBLE_EQ(sa.policy_loss, sb.policy_loss);
+  EXPECT_DOUBLE_EQ(sa.value_loss, sb.value_loss);
+  EXPECT_DOUBLE_EQ(sa.entropy, sb.entropy);
+  EXPECT_DOUBLE_EQ(sa.approx_kl, sb.approx_kl);
+  // A done robot may only wait, so its entropy is 0; the mean is over actors only.
+  EXPECT_GT(sa.entropy, 0.3);
+}
+
+TEST_F(PpoTrainerTest, LinearScheduleFollowsEnvSteps) {
+  const RolloutBatch batch = rollout(model, 23);
+  PpoConfig config;
+  config.learning_rate = 2e-3;
+  config.lr_schedule = LrSchedule::kLinear;
+  config.env_step_budget = 2 * static_cast<uint64_t>(batch.num_transitions());
+  config.epochs = 1;
+  PpoTrainer trainer(model, small_map(), config, 1);
+  EXPECT_DOUBLE_EQ(trainer.update(batch).learning_rate, 2e-3);
+  EXPECT_EQ(trainer.env_steps(), static_cast<uint64_t>(batch.num_transitions()));
+  EXPECT_DOUBLE_EQ(trainer.update(batch).learning_rate, 1e-3);
+  for (auto& g : trainer.optimizer().param_groups()) {
+    EXPECT_DOUBLE_EQ(static_cast<torch::optim::AdamOptions&>(g.options()).lr(), 1e-3);
+  }
+  EXPECT_DOUBLE_EQ(trainer.learning_rate(), 0.0);
+}
+
+TEST_F(PpoTrainerTest, ValueNormTakesInTheReturns) {
+  const RolloutBatch batch = rollout(model, 24);
+  PpoTrainer trainer(model, small_map(), PpoConfig{}, 1);
+  const PreparedBatch p = trainer.prepare(batch);
+  ASSERT_TRUE(trainer.value_norm().initialised());
+  double sum = 0;
+  int count = 0;
+  for (size_t k = 0; k < p.returns.size(); ++k) {
+    if (batch.active[k]) sum += p.returns[k], ++count;
+  }
+  EXPECT_NEAR(trainer.value_norm().mean(), sum / count, 1e-4);
+  for (float r : p.returns) EXPECT_TRUE(std::isfinite(r));
+}
+
+TEST_F(PpoTrainerTest, DISABLED_Bench) {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  const RunSetup setup =
+      load_run_config(std::string(GRAPHPROX_SOURCE_DIR) + "/configs/warehouse40-30.textproto");
+  torch::manual_seed(0);
+  const ActorCritic net = GraphProxNet(GraphProxConfig{}).ptr();
+  RolloutWorker w(setup, 0);
+  w.set_policy(net, 1);
+  RolloutBatch batch(setup.robots);
+  while (batch.num_chunks() < setup.ppo.batch_chunks) {
+    for (const auto& c : w.collect()) batch.add(c);
+  }
+  PpoTrainer trainer(net, setup.map, setup.ppo, 1);
+  trainer.update(batch);  // warm-up
+  const auto t0 = std::chrono::steady_clock::now();
+  const int updates = 2;
+  for (int u = 0; u < updates; ++u) trainer.update(batch);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double robot_transitions = static_cast<double>(batch.num_transitions()) * setup.robots;
+  std::printf(
+      "PPO update %s: %d chunks x %d steps x %d robots, %d epochs x %d minibatches, "
+      "GraphProxNet defaults, 1 thread: %.2f s per update, %.0f robot-transitions/s "
+      "(batch / update time), %.0f per epoch pass\n",
+      setup.map_source.c_str(), batch.num_chunks(), setup.actor.chunk_steps, setup.robots,
+      setup.ppo.epochs, setup.ppo.minibatches, s / updates, robot_transitions * updates / s,
+      robot_transitions * updates * setup.ppo.epochs / s);
+}
+
+}  // namespace
+}  // namespace gp

@@ -1,0 +1,271 @@
+// RolloutWorker: chunks agree with an independent replay of the simulator
+// (positions follow the actions under the sim's rules, rewards, episode ends
+// with their final states and metrics), log-probabilities and values agree
+// with the model, chunks pass the learner's validator, runs replay from the
+// seed, and a policy swap - also from another thread mid-run - labels every
+// chunk with the version that produced it. DISABLED_Bench prints rollout
+// throughput on the 40x40 warehouse (--gtest_also_run_disabled_tests).
+
+#include "actor/rollout_worker.h"
+
+#include <gtest/gtest.h>
+#include <malloc.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+#include "learner/chunk_validator.h"
+#include "model/graphprox_net.h"
+#include "test_maps.h"
+
+namespace gp {
+namespace {
+
+using graphprox::proto::TrajectoryChunk;
+
+constexpr int kRobots = 4, kEnvs = 3, kSteps = 10;
+
+std::shared_ptr<const GridMap> small_map() {
+  return test::map_from_rows({"........", "..@@....", "........", "....@@..", "........",
+                              "..@.....", "........", "........"});
+}
+
+ActorCritic small_model(uint64_t seed) {
+  torch::manual_seed(seed);
+  GraphProxConfig c;
+  c.layers = 2;
+  c.width = 8;
+  c.hidden = 16;
+  c.actor_radius = 1;
+  return GraphProxNet(c).ptr();
+}
+
+SimConfig short_episodes() {
+  SimConfig s;
+  s.max_steps = 12;  // some episodes end inside a chunk, some cross chunk boundaries
+  return s;
+}
+
+RolloutWorker make_worker(uint64_t seed) {
+  const auto map = small_map();
+  RolloutOptions o;
+  o.actor_id = 5;
+  o.num_envs = kEnvs;
+  o.chunk_steps = kSteps;
+  o.seed = seed;
+  return RolloutWorker(map, short_episodes(),
+                       std::make_unique<RandomTaskSource>(map, kRobots, seed), o);
+}
+
+// log pi(a_t | s_t) and V(s_t) of every step of `c` by `model`, recomputed.
+void model_outputs(const ActorCritic& model, const GridMap& map_ref, const TrajectoryChunk& c,
+                   std::vector<float>& log_probs, std::vector<float>& values) {
+  torch::NoGradGuard no_grad;
+  Featuriser f(std::make_shared<const GridMap>(map_ref));
+  std::vector<SceneView> scenes;
+  const int n = static_cast<int>(c.num_robots());
+  for (uint32_t t = 0; t < c.steps(); ++t) {
+    scenes.push_back(SceneView{c.positions().data() + t * n, c.goals().data() + t * n,
+                               reinterpret_cast<const uint8_t*>(c.done().data()) + t * n, n});
+  }
+  FeatureBatch batch;
+  f.featurise(scenes.data(), static_cast<int>(scenes.size()), batch);
+  const ModelOutput out = model->forward(wrap_inputs(batch, f.map_tensors()));
+  std::vector<int64_t> acts(c.actions().begin(), c.actions().end());
+  const torch::Tensor a = torch::tensor(acts).view({static_cast<int64_t>(c.steps()), n, 1});
+  const torch::Tensor lp = torch::log_softmax(out.logits, -1).gather(2, a).contiguous();
+  log_probs.assign(lp.data_ptr<float>(), lp.data_ptr<float>() + lp.numel());
+  const torch::Tensor v = out.values.contiguous();
+  values.assign(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
+}
+
+void expect_chunk_from(const ActorCritic& model, const GridMap& map, const TrajectoryChunk& c) {
+  std::vector<float> lp, v;
+  model_outputs(model, map, c, lp, v);
+  ASSERT_EQ(lp.size(), static_cast<size_t>(c.log_probs_size()));
+  for (size_t k = 0; k < lp.size(); ++k) {
+    ASSERT_NEAR(c.log_probs(static_cast<int>(k)), lp[k], 1e-4) << "entry " << k;
+    ASSERT_NEAR(c.values(static_cast<int>(k)), v[k], 1e-4) << "entry " << k;
+    ASSERT_GT(lp[k], -50.0f) << "a masked action was sampled";
+  }
+}
+
+class RolloutWorkerTest : public ::testing::Test {
+ protected:
+  void SetUp() override { torch::set_num_threads(1); }
+};
+
+TEST_F(RolloutWorkerTest, ChunksReplayTheSimulatorAndTheModel) {
+  RolloutWorker worker = make_worker(11);
+  const ActorCritic model = small_model(1);
+  worker.set_policy(model, 4);
+  const auto map = small_map();
+  const ChunkValidator validator(*map, kRobots, kSteps);
+  std::vector<std::vector<TrajectoryChunk>> per_env(kEnvs);
+  for (int round = 0; round < 4; ++round) {
+    const auto& chunks = worker.collect();
+    ASSERT_EQ(chunks.size(), static_cast<size_t>(kEnvs));
+    for (int k = 0; k < kEnvs; ++k) {
+      const TrajectoryChunk& c = chunks[k];
+      EXPECT_EQ(c.env_id(), static_cast<uint32_t>(k));
+      EXPECT_EQ(c.actor_id(), 5u);
+      EXPECT_EQ(c.policy_version(), 4u);
+      const auto bad = validator.check(c);
+      EXPECT_FALSE(bad.has_value()) << bad->reason << ": " << bad->detail;
+      expect_chunk_from(model, *map, c);
+      per_env[k].push_back(c);
+    }
+  }
+  EXPECT_EQ(worker.env_steps(), static_cast<uint64_t>(4 * kSteps * kEnvs));
+
+  int episodes_seen = 0, truncated_seen = 0;
+  const int n = kRobots;
+  for (int k = 0; k < kEnvs; ++k) {
+    WarehouseSim sim(map, short_episodes(), kRobots, 0);
+    const auto start = [&](const TrajectoryChunk& c, int t) {
+      Task task;
+      task.starts.assign(c.positions().begin() + t * n, c.positions().begin() + (t + 1) * n);
+      task.goals.assign(c.goals().begin() + t * n, c.goals().begin() + (t + 1) * n);
+      sim.reset(task);
+    };
+    ASSERT_EQ(per_env[k][0].first_episode_step(), 0u);
+    start(per_env[k][0], 0);
+    for (const TrajectoryChunk& c : per_env[k]) {
+      EXPECT_EQ(c.first_episode_step(), static_cast<uint32_t>(sim.t()));
+      for (int i = 0; i < n; ++i) ASSERT_EQ(c.positions(i), sim.positions()[i]);
+      int e = 0;
+      for (int t = 0; t < kSteps; ++t) {
+        const auto* a = reinterpret_cast<const uint8_t*>(c.actions().data()) + t * n;
+        for (int i = 0; i < n; ++i) {
+          if (sim.done()[i]) {
+            EXPECT_EQ(a[i], kWait) << "a done robot may only wait";
+          }
+        }
+        sim.step(a);
+        for (int i = 0; i < n; ++i) ASSERT_FLOAT_EQ(c.rewards(t * n + i), sim.rewards()[i]);
+        const bool ends = e < c.episode_ends_size() && c.episode_ends(e).step() == uint32_t(t);
+        ASSERT_EQ(ends, sim.over()) << "env " << k << " step " << t;
+        if (ends) {
+          const auto& end = c.episode_ends(e++);
+          ++episodes_seen;
+          truncated_seen += end.truncated();
+          for (int i = 0; i < n; ++i) {
+            EXPECT_EQ(end.final_positions(i), sim.positions()[i]);
+            EXPECT_EQ(static_cast<uint8_t>(end.final_done()[i]), sim.done()[i]);
+          }
+          EXPECT_EQ(end.truncated(), sim.metrics().arrived < n);
+          EXPECT_EQ(end.metrics().arrived(), static_cast<uint32_t>(sim.metrics().arrived));
+          EXPECT_EQ(end.metrics().steps(), static_cast<uint32_t>(sim.metrics().steps));
+          EXPECT_EQ(end.metrics().collisions(), static_cast<uint64_t>(sim.metrics().collisions()));
+          start(c, t + 1);  // the next state is the new episode's first
+        } else {
+          for (int i = 0; i < n; ++i) {
+            ASSERT_EQ(c.positions((t + 1) * n + i), sim.positions()[i]) << "step " << t;
+            ASSERT_EQ(static_cast<uint8_t>(c.done()[(t + 1) * n + i]), sim.done()[i]);
+          }
+        }
+      }
+      EXPECT_EQ(e, c.episode_ends_size());
+    }
+  }
+  EXPECT_GT(episodes_seen, 0);
+  EXPECT_GT(truncated_seen, 0);
+  EXPECT_EQ(worker.episodes_finished(), static_cast<uint64_t>(episodes_seen));
+}
+
+TEST_F(RolloutWorkerTest, ReplaysFromItsSeed) {
+  const ActorCritic model = small_model(2);
+  RolloutWorker a = make_worker(3), b = make_worker(3), c = make_worker(4);
+  for (auto* w : {&a, &b, &c}) w->set_policy(model, 1);
+  for (int round = 0; round < 2; ++round) {
+    const auto& ca = a.collect();
+    const auto& cb = b.collect();
+    const auto& cc = c.collect();
+    for (int k = 0; k < kEnvs; ++k) {
+      EXPECT_EQ(ca[k].SerializeAsString(), cb[k].SerializeAsString());
+      EXPECT_NE(ca[k].SerializeAsString(), cc[k].SerializeAsString());
+    }
+  }
+}
+
+TEST_F(RolloutWorkerTest, NeedsAPolicy) {
+  RolloutWorker w = make_worker(1);
+  EXPECT_FALSE(w.has_policy());
+  EXPECT_EQ(w.policy_version(), 0u);
+  EXPECT_THROW(w.collect(), std::logic_error);
+}
+
+TEST_F(RolloutWorkerTest, PolicySwapLabelsChunksWithTheirVersion) {
+  const auto map = small_map();
+  const ActorCritic m1 = small_model(7), m2 = small_model(8);
+  RolloutWorker w = make_worker(9);
+  w.set_policy(m1, 1);
+  for (const auto& c : w.collect()) {
+    EXPECT_EQ(c.policy_version(), 1u);
+    expect_chunk_from(m1, *map, c);
+  }
+  w.set_policy(m2, 2);
+  EXPECT_EQ(w.policy_version(), 2u);
+  for (const auto& c : w.collect()) {
+    EXPECT_EQ(c.policy_version(), 2u);
+    expect_chunk_from(m2, *map, c);
+  }
+}
+
+TEST_F(RolloutWorkerTest, SwapFromAnotherThreadTakesEffectBetweenChunks) {
+  const auto map = small_map();
+  const std::vector<ActorCritic> models = {small_model(7), small_model(8)};
+  RolloutWorker w = make_worker(10);
+  w.set_policy(models[0], 100);
+  std::atomic<bool> stop{false};
+  std::thread swapper([&] {
+    for (uint64_t v = 101; !stop; ++v) {
+      w.set_policy(models[v % 2], v);
+      std::this_thread::sleep_for(std::chrono::microseconds(300));
+    }
+  });
+  std::vector<uint64_t> versions;
+  for (int round = 0; round < 8; ++round) {
+    const auto& chunks = w.collect();
+    for (const auto& c : chunks) {
+      EXPECT_EQ(c.policy_version(), chunks[0].policy_version()) << "one policy per collect";
+      expect_chunk_from(models[c.policy_version() % 2], *map, c);
+    }
+    versions.push_back(chunks[0].policy_version());
+  }
+  stop = true;
+  swapper.join();
+  for (size_t r = 1; r < versions.size(); ++r) EXPECT_GE(versions[r], versions[r - 1]);
+  EXPECT_GT(versions.back(), versions.front());
+}
+
+TEST_F(RolloutWorkerTest, DISABLED_Bench) {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  const RunSetup setup =
+      load_run_config(std::string(GRAPHPROX_SOURCE_DIR) + "/configs/warehouse40-30.textproto");
+  RolloutWorker w(setup, 0);
+  torch::manual_seed(0);
+  w.set_policy(GraphProxNet(GraphProxConfig{}).ptr(), 1);
+  w.collect();  // warm-up: sizes buffers, fills distance tables
+  const auto t0 = std::chrono::steady_clock::now();
+  const uint64_t s0 = w.env_steps();
+  int rounds = 0;
+  double seconds = 0;
+  while (seconds < 10.0) {
+    w.collect();
+    ++rounds;
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const double steps = static_cast<double>(w.env_steps() - s0);
+  std::printf(
+      "rollout %s: K=%d, %d robots, T=%d, GraphProxNet defaults, 1 thread: %.0f env-steps/s "
+      "(%.0f robot-steps/s), %d chunks of %d in %.1f s\n",
+      setup.map_source.c_str(), setup.actor.envs, setup.robots, setup.actor.chunk_steps,
+      steps / seconds, steps * setup.robots / seconds, rounds, setup.actor.envs, seconds);
+}
+
+}  // namespace
+}  // namespace gp
