@@ -10,6 +10,7 @@
 #include <malloc.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -79,7 +80,7 @@ class PpoTrainerTest : public ::testing::Test {
   ActorCritic model;
 };
 
-TEST_F(PpoTrainerTest, UpdateLowersTheSurrogateAndFavoursPositiveAdvantages) {
+TEST_F(PpoTrainerTest, UpdateLowersTheSurrogateOnARolloutBatch) {
   const RolloutBatch batch = rollout(model, 21);
   PpoConfig config;
   config.learning_rate = 1e-3;
@@ -91,7 +92,6 @@ TEST_F(PpoTrainerTest, UpdateLowersTheSurrogateAndFavoursPositiveAdvantages) {
   // The batch came from this very model: ratio 1, nothing clipped.
   EXPECT_NEAR(before.approx_kl, 0.0, 1e-6);
   EXPECT_EQ(before.clip_fraction, 0.0);
-  const std::vector<float> lp0 = log_probs(model, batch);
   const PpoStats trained = trainer.optimise(p);
   const PpoStats after = trainer.evaluate(p);
   EXPECT_LT(after.policy_loss, before.policy_loss - 1e-3);
@@ -100,20 +100,44 @@ TEST_F(PpoTrainerTest, UpdateLowersTheSurrogateAndFavoursPositiveAdvantages) {
   EXPECT_GT(trained.grad_norm, 0.0);
   EXPECT_DOUBLE_EQ(trained.learning_rate, 1e-3);
   EXPECT_EQ(trained.samples, batch.active_samples());
+}
 
-  const std::vector<float> lp1 = log_probs(model, batch);
-  double up = 0, down = 0;
-  int n_up = 0, n_down = 0;
-  for (size_t k = 0; k < lp0.size(); ++k) {
-    if (!batch.active[k] || batch.actions[k] == kWait) continue;
-    // Compare robots whose action had a choice (wait-only robots have lp 0).
-    if (p.advantages[k] > 0.1f) up += lp1[k] - lp0[k], ++n_up;
-    if (p.advantages[k] < -0.1f) down += lp1[k] - lp0[k], ++n_down;
+TEST_F(PpoTrainerTest, UpdateRaisesTheProbabilityOfPositiveAdvantageActions) {
+  // Rewards rewritten so that moving east is the one good action: with
+  // gamma = 0 the advantage is r - V(s), positive exactly for east moves.
+  RolloutBatch batch = rollout(model, 25);
+  for (size_t k = 0; k < batch.rewards.size(); ++k) {
+    batch.rewards[k] = batch.active[k] && batch.actions[k] == kEast ? 1.0f : 0.0f;
   }
-  ASSERT_GT(n_up, 10);
-  ASSERT_GT(n_down, 10);
-  EXPECT_GT(up / n_up, 0.0) << "positive-advantage actions became more likely";
-  EXPECT_LT(down / n_down, 0.0) << "negative-advantage actions became less likely";
+  PpoConfig config;
+  config.gamma = 0.0;
+  config.gae_lambda = 0.0;
+  config.entropy_coef = 0.0;
+  config.learning_rate = 1e-3;
+  config.epochs = 4;
+  config.minibatches = 2;
+  PpoTrainer trainer(model, small_map(), config, 1);
+  const PreparedBatch p = trainer.prepare(batch);
+  const std::vector<float> lp0 = log_probs(model, batch);
+  const double loss0 = trainer.evaluate(p).policy_loss;
+  trainer.optimise(p);
+  EXPECT_LT(trainer.evaluate(p).policy_loss, loss0);
+  const std::vector<float> lp1 = log_probs(model, batch);
+  double east = 0, other = 0;
+  int n_east = 0, n_other = 0;
+  for (size_t k = 0; k < lp0.size(); ++k) {
+    if (!batch.active[k]) continue;
+    if (batch.actions[k] == kEast) {
+      EXPECT_GT(p.advantages[k], 0.0f);
+      east += lp1[k] - lp0[k], ++n_east;
+    } else if (batch.actions[k] != kWait) {
+      other += lp1[k] - lp0[k], ++n_other;
+    }
+  }
+  ASSERT_GT(n_east, 10);
+  ASSERT_GT(n_other, 10);
+  EXPECT_GT(east / n_east, 0.05) << "east moves (positive advantage) became more likely";
+  EXPECT_LT(other / n_other, 0.0) << "other moves (negative advantage) became less likely";
 }
 
 TEST_F(PpoTrainerTest, DoneRobotsContributeNoLoss) {
