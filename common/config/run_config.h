@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 
+#include "config/training_config.h"
 #include "graphprox.pb.h"
 #include "planners/planner.h"
 #include "sim/sim_config.h"
@@ -41,6 +42,8 @@ struct RunSetup {
   uint64_t seed = 0;
   transport::TransportSettings
       transport;  // transport.*; GRAPHPROX_DDS_DOMAIN is applied by the node's owner
+  PpoConfig ppo;
+  ActorConfig actor;
 
   // Tasks for this setup, seeded. Robots and map are already validated.
   std::unique_ptr<TaskSource> make_tasks(uint64_t task_seed) const;
