@@ -1,6 +1,7 @@
 # Everything actors and learner share. Each subfolder is one library target;
 # dependencies point one way: util <- warehouse <- {sim, planners} <- config <- eval,
-# and {sim, planners} <- features (the model inputs).
+# {sim, planners} <- features (the model inputs) <- modelspec (which model, its
+# settings) <- config, and modelspec <- model (LibTorch, top-level CMakeLists).
 function(graphprox_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
@@ -14,11 +15,12 @@ add_subdirectory(warehouse)
 add_subdirectory(sim)
 add_subdirectory(planners)
 add_subdirectory(features)
+add_subdirectory(modelspec)
 add_subdirectory(config)
 add_subdirectory(eval)
 
 # The whole of common/, for the services and the command line.
 add_library(graphprox_common INTERFACE)
-target_link_libraries(graphprox_common INTERFACE graphprox_eval graphprox_config graphprox_features
-                                                 graphprox_planners graphprox_sim graphprox_warehouse
-                                                 graphprox_util)
+target_link_libraries(graphprox_common INTERFACE graphprox_eval graphprox_config graphprox_modelspec
+                                                 graphprox_features graphprox_planners graphprox_sim
+                                                 graphprox_warehouse graphprox_util)

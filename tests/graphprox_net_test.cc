@@ -18,81 +18,20 @@
 #include <string>
 #include <vector>
 
-#include "features/featuriser.h"
+#include "model_test_inputs.h"
 #include "test_support.h"
-#include "warehouse/warehouse_generator.h"
 
 namespace gp {
 namespace {
 
-std::shared_ptr<const GridMap> warehouse(int width, int height) {
-  WarehouseSpec spec;
-  spec.width = width;
-  spec.height = height;
-  return std::make_shared<const GridMap>(generate_warehouse(spec));
-}
-
-struct Scene {
-  std::vector<int32_t> positions, goals;
-  std::vector<uint8_t> done;
-  SceneView view() const {
-    return SceneView{positions.data(), goals.data(), done.data(),
-                     static_cast<int>(positions.size())};
-  }
-};
-
-// Robots on distinct random nodes with random goals; about one in eight done
-// (resting on its goal).
-Scene random_scene(const GridMap& map, int robots, std::mt19937& rng) {
-  std::vector<int32_t> nodes(static_cast<size_t>(map.num_nodes()));
-  std::iota(nodes.begin(), nodes.end(), 0);
-  std::shuffle(nodes.begin(), nodes.end(), rng);
-  std::uniform_int_distribution<int32_t> node(0, map.num_nodes() - 1);
-  Scene s;
-  for (int i = 0; i < robots; ++i) {
-    const int32_t pos = nodes[static_cast<size_t>(i)];
-    const bool done = rng() % 8 == 0;
-    s.positions.push_back(pos);
-    s.goals.push_back(done ? pos : node(rng));
-    s.done.push_back(static_cast<uint8_t>(done));
-  }
-  return s;
-}
-
-// A featurised batch of random scenes and the tensors over it.
-struct Inputs {
-  Inputs(std::shared_ptr<const GridMap> map, int envs, int robots, uint32_t seed)
-      : featuriser(std::move(map)) {
-    std::mt19937 rng(seed);
-    for (int b = 0; b < envs; ++b) scenes.push_back(random_scene(featuriser.map(), robots, rng));
-    refeaturise();
-  }
-  void refeaturise() {
-    std::vector<SceneView> views;
-    for (const auto& s : scenes) views.push_back(s.view());
-    featuriser.featurise(views.data(), static_cast<int>(views.size()), batch);
-    tensors = wrap_inputs(batch, featuriser.map_tensors());
-  }
-  Featuriser featuriser;
-  std::vector<Scene> scenes;
-  FeatureBatch batch;
-  ModelInputs tensors;
-};
+using test::Inputs;
+using test::seconds_since;
+using test::some_loss;
+using test::warehouse;
 
 GraphProxNet make_net(const GraphProxConfig& config, uint64_t seed) {
   torch::manual_seed(seed);
   return GraphProxNet(config);
-}
-
-// A loss that reaches every output: a random combination of the legal logits
-// and of the values, averaged over robots as PPO's losses are.
-torch::Tensor some_loss(const ModelOutput& out, const torch::Tensor& mask) {
-  torch::manual_seed(99);
-  const torch::Tensor legal = mask.to(torch::kFloat32);
-  const torch::Tensor wl = torch::randn(out.logits.sizes()) * legal;
-  const torch::Tensor wv = torch::randn(out.values.sizes());
-  return ((out.logits * wl).sum() + (out.values * wv).sum() + out.values.pow(2).sum()) /
-         static_cast<double>(out.values.numel());
 }
 
 GraphProxConfig config_with(MessageUpdate update, CriticKind critic) {
@@ -203,19 +142,8 @@ TEST_F(GraphProxNetTest, RenumberingRobotsPermutesTheirOutputs) {
   const ModelOutput before = net->forward(in.tensors);
   const torch::Tensor node_before = in.tensors.node.clone();
 
-  std::vector<int64_t> perm(12);
-  std::iota(perm.begin(), perm.end(), 0);
-  std::mt19937 rng(6);
-  std::shuffle(perm.begin(), perm.end(), rng);
-  Inputs permuted(map, 2, 12, 6);  // the same scenes, renumbered below
-  for (size_t b = 0; b < in.scenes.size(); ++b)
-    for (size_t i = 0; i < perm.size(); ++i) {
-      const auto j = static_cast<size_t>(perm[i]);
-      permuted.scenes[b].positions[i] = in.scenes[b].positions[j];
-      permuted.scenes[b].goals[i] = in.scenes[b].goals[j];
-      permuted.scenes[b].done[i] = in.scenes[b].done[j];
-    }
-  permuted.refeaturise();
+  const std::vector<int64_t> perm = test::random_permutation(12, 6);
+  Inputs permuted(in, perm);
   const ModelOutput after = net->forward(permuted.tensors);
   const torch::Tensor index = torch::tensor(perm);
   EXPECT_TRUE(torch::equal(permuted.tensors.node, node_before));
@@ -273,10 +201,6 @@ TEST_F(GraphProxNetSaveTest, SaveLoadRoundTripGivesIdenticalOutputs) {
 }
 
 // ------------------------------------------------------------------ figures
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Without the mallopt calls glibc serves every tensor above 128 KB (a 40x40x32
 // float embedding is 200 KB) with a fresh mmap and returns it with munmap, and

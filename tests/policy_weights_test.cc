@@ -1,3 +1,7 @@
+// PolicyWeights: bit-exact round trips of both networks (load_weights into an
+// existing network, model_from_weights building one), the model spec carried
+// with them, and every kind of bad message rejected with the target untouched.
+
 #include "model/policy_weights.h"
 
 #include <gtest/gtest.h>
@@ -7,27 +11,46 @@
 #include <cstring>
 #include <limits>
 
+#include "model/graphprox_net.h"
+#include "model/make_model.h"
+#include "model/mappo_cnn.h"
+#include "model_test_inputs.h"
+#include "modelspec/model_proto.h"
+
 namespace gp {
 namespace {
 
-GraphProxConfig small_config() {
-  GraphProxConfig c;
-  c.layers = 2;
-  c.width = 8;
-  c.hidden = 16;
-  return c;
+ModelSpec graphprox_spec() {
+  ModelSpec s;
+  s.graphprox.layers = 2;
+  s.graphprox.width = 8;
+  s.graphprox.hidden = 16;
+  return s;
 }
 
-GraphProxNet make_net(uint64_t seed, const GraphProxConfig& c = small_config()) {
+ModelSpec mappo_spec() {
+  ModelSpec s;
+  s.kind = ModelKind::kMappoCnn;
+  s.features.direction_channels = true;
+  s.features.max_distance = 50;
+  s.mappo_cnn.node_channels = node_channels_for(s.features);
+  s.mappo_cnn.window_radius = 3;
+  s.mappo_cnn.channels = 8;
+  s.mappo_cnn.hidden = 16;
+  return s;
+}
+
+ActorCritic make_net(uint64_t seed, const ModelSpec& spec) {
   torch::manual_seed(seed);
-  return GraphProxNet(c);
+  return make_model(spec);
 }
 
 // Bitwise equality of every parameter and buffer.
-bool bit_equal(GraphProxNet& a, GraphProxNet& b) {
-  auto pa = a->named_parameters(), pb = b->named_parameters();
+bool bit_equal(ActorCriticImpl& a, ActorCriticImpl& b) {
+  auto pa = a.named_parameters(), pb = b.named_parameters();
   if (pa.size() != pb.size()) return false;
   for (const auto& p : pa) {
+    if (!pb.contains(p.key())) return false;
     const torch::Tensor x = p.value().contiguous(), y = pb[p.key()].contiguous();
     if (x.sizes() != y.sizes()) return false;
     if (std::memcmp(x.data_ptr(), y.data_ptr(), x.numel() * sizeof(float)) != 0) return false;
@@ -35,52 +58,103 @@ bool bit_equal(GraphProxNet& a, GraphProxNet& b) {
   return true;
 }
 
-TEST(PolicyWeights, RoundTripThroughTheWireIsBitExact) {
-  GraphProxNet a = make_net(1), b = make_net(2);
-  ASSERT_FALSE(bit_equal(a, b));
-  const graphprox::proto::PolicyWeights w = to_weights(a, 17);
+graphprox::proto::PolicyWeights through_the_wire(const graphprox::proto::PolicyWeights& w) {
   std::string wire;
-  ASSERT_TRUE(w.SerializeToString(&wire));
+  EXPECT_TRUE(w.SerializeToString(&wire));
   graphprox::proto::PolicyWeights back;
-  ASSERT_TRUE(back.ParseFromString(wire));
+  EXPECT_TRUE(back.ParseFromString(wire));
+  return back;
+}
+
+class PolicyWeightsTest : public ::testing::TestWithParam<ModelSpec> {};
+
+TEST_P(PolicyWeightsTest, RoundTripThroughTheWireIsBitExact) {
+  const ModelSpec spec = GetParam();
+  ActorCritic a = make_net(1, spec), b = make_net(2, spec);
+  ASSERT_FALSE(bit_equal(*a, *b));
+  const auto back = through_the_wire(to_weights(*a, spec, 17));
   EXPECT_EQ(back.version(), 17u);
-  EXPECT_EQ(back.model().update(), "linear");
-  load_weights(back, b);
-  EXPECT_TRUE(bit_equal(a, b));
   EXPECT_GT(back.tensors_size(), 0);
+  EXPECT_EQ(weights_spec(back), spec);
+  load_weights(back, spec, *b);
+  EXPECT_TRUE(bit_equal(*a, *b));
 }
 
-TEST(PolicyWeights, ModelSettingsRoundTrip) {
-  GraphProxConfig c = small_config();
-  c.update = MessageUpdate::kGru;
-  c.critic = CriticKind::kTeam;
-  c.actor_radius = 3;
-  const GraphProxConfig back = from_proto(to_proto(c));
-  EXPECT_EQ(back.update, MessageUpdate::kGru);
-  EXPECT_EQ(back.critic, CriticKind::kTeam);
-  EXPECT_EQ(back.actor_radius, 3);
-  EXPECT_EQ(back.width, c.width);
-  graphprox::proto::GraphProxModel bad = to_proto(c);
-  bad.set_update("transformer");
-  EXPECT_THROW(from_proto(bad), WeightsError);
+TEST_P(PolicyWeightsTest, ModelFromWeightsBuildsTheSameNetwork) {
+  const ModelSpec spec = GetParam();
+  ActorCritic a = make_net(1, spec);
+  const LoadedModel loaded = model_from_weights(through_the_wire(to_weights(*a, spec, 3)));
+  EXPECT_EQ(loaded.spec, spec);
+  ASSERT_NE(loaded.net, nullptr);
+  EXPECT_TRUE(bit_equal(*a, *loaded.net));
+
+  torch::set_num_threads(1);
+  test::Inputs in(test::warehouse(20, 20), 2, 6, 1, spec.features);
+  torch::NoGradGuard no_grad;
+  const ModelOutput x = a->forward(in.tensors), y = loaded.net->forward(in.tensors);
+  EXPECT_TRUE(torch::equal(x.logits, y.logits));
+  EXPECT_TRUE(torch::equal(x.values, y.values));
 }
 
+std::string kind_name(const ::testing::TestParamInfo<ModelSpec>& param) {
+  return to_string(param.param.kind);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothModels, PolicyWeightsTest,
+                         ::testing::Values(graphprox_spec(), mappo_spec()), kind_name);
+
+TEST(PolicyWeights, GraphProxSettingsStayInFieldTwo) {
+  ModelSpec spec = graphprox_spec();
+  spec.graphprox.update = MessageUpdate::kGru;
+  spec.graphprox.critic = CriticKind::kTeam;
+  spec.graphprox.actor_radius = 3;
+  const auto w = to_weights(*make_net(1, spec), spec, 1);
+  ASSERT_EQ(w.network_case(), graphprox::proto::PolicyWeights::kModel);
+  EXPECT_EQ(w.model().update(), "gru");
+  EXPECT_EQ(w.model().critic(), "team");
+  EXPECT_EQ(w.model().actor_radius(), 3u);
+  EXPECT_EQ(weights_spec(w), spec);
+}
+
+TEST(PolicyWeights, ToWeightsChecksTheNetworkAgainstTheSpec) {
+  const ModelSpec spec = mappo_spec();
+  ActorCritic mappo = make_net(1, spec);
+  EXPECT_THROW(to_weights(*mappo, graphprox_spec(), 1), WeightsError);
+  ModelSpec wider = spec;
+  wider.mappo_cnn.channels *= 2;
+  EXPECT_THROW(to_weights(*mappo, wider, 1), WeightsError);
+}
+
+// load_weights must reject a message and leave the target untouched.
 class BadWeights : public ::testing::Test {
  protected:
-  void SetUp() override { good_ = to_weights(source_, 3); }
-  // load_weights must reject `w` and leave the target untouched.
+  void SetUp() override { good_ = to_weights(*source_, spec_, 3); }
+  // A message bad in itself: model_from_weights rejects it as well.
   void expect_rejected(const graphprox::proto::PolicyWeights& w, const std::string& reason) {
-    GraphProxNet before = make_net(2);
+    expect_not_loaded(w, spec_, *target_, reason);
+    EXPECT_THROW(model_from_weights(w), WeightsError) << reason;
+  }
+  // A good message that does not fit `target`.
+  void expect_mismatch(const graphprox::proto::PolicyWeights& w, const ModelSpec& spec,
+                       ActorCriticImpl& target, const std::string& reason) {
+    expect_not_loaded(w, spec, target, reason);
+    EXPECT_NO_THROW(model_from_weights(w)) << reason;
+  }
+  void expect_not_loaded(const graphprox::proto::PolicyWeights& w, const ModelSpec& spec,
+                         ActorCriticImpl& target, const std::string& reason) {
+    ActorCritic before = make_net(2, spec);
+    ASSERT_TRUE(bit_equal(target, *before));
     try {
-      load_weights(w, target_);
+      load_weights(w, spec, target);
       ADD_FAILURE() << "accepted weights with " << reason;
     } catch (const WeightsError& e) {
       EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
     }
-    EXPECT_TRUE(bit_equal(target_, before));
+    EXPECT_TRUE(bit_equal(target, *before));
   }
-  GraphProxNet source_ = make_net(1);
-  GraphProxNet target_ = make_net(2);
+  ModelSpec spec_ = graphprox_spec();
+  ActorCritic source_ = make_net(1, spec_);
+  ActorCritic target_ = make_net(2, spec_);
   graphprox::proto::PolicyWeights good_;
 };
 
@@ -116,9 +190,58 @@ TEST_F(BadWeights, MissingAndDuplicatedTensors) {
 }
 
 TEST_F(BadWeights, DifferentModelSettings) {
-  auto w = good_;
-  w.mutable_model()->set_width(w.model().width() * 2);
-  expect_rejected(w, "model settings");
+  auto tampered = good_;  // the tensors no longer fit the settings either
+  tampered.mutable_model()->set_width(good_.model().width() * 2);
+  expect_rejected(tampered, "model settings differ");
+  ModelSpec wider = spec_;
+  wider.graphprox.width *= 2;
+  expect_mismatch(to_weights(*make_net(1, wider), wider, 1), spec_, *target_,
+                  "model settings differ");
+}
+
+TEST_F(BadWeights, OutOfRangeOrMissingSettings) {
+  auto zero = good_;
+  zero.mutable_model()->set_width(0);
+  expect_rejected(zero, "model.width: must be >= 1, got 0");
+  auto huge = good_;
+  huge.mutable_model()->set_hidden(1u << 30);
+  expect_rejected(huge, "model.hidden: must be <= 4096");
+  auto unknown = good_;
+  unknown.mutable_model()->set_update("transformer");
+  expect_rejected(unknown, "model.update: unknown message update");
+  auto absent = good_;
+  absent.mutable_model()->clear_layers();
+  expect_rejected(absent, "model.layers: required");
+  auto channels = good_;
+  channels.mutable_model()->set_node_channels(13);
+  expect_rejected(channels, "model.node_channels: must be 9");
+}
+
+TEST_F(BadWeights, NoNetworkOrNoFeatures) {
+  auto none = good_;
+  none.clear_model();
+  expect_rejected(none, "names no network");
+  auto no_features = good_;
+  no_features.clear_features();
+  expect_rejected(no_features, "features: required");
+}
+
+TEST_F(BadWeights, OtherKindOrOtherFeatures) {
+  const ModelSpec mappo = mappo_spec();
+  const auto mappo_weights = to_weights(*make_net(1, mappo), mappo, 1);
+  expect_mismatch(mappo_weights, spec_, *target_,
+                  "holds a mappo_cnn network, this one is graphprox");
+
+  ActorCritic mappo_target = make_net(2, mappo);
+  auto other_distance = mappo_weights;
+  other_distance.mutable_features()->set_max_distance(51);
+  expect_mismatch(other_distance, mappo, *mappo_target, "model settings differ");
+  auto mismatched = mappo_weights;
+  mismatched.mutable_features()->set_direction_channels(false);  // 9 channels, the model says 13
+  expect_not_loaded(mismatched, mappo, *mappo_target, "mappo_cnn.node_channels: must be 9");
+  EXPECT_THROW(model_from_weights(mismatched), WeightsError);
+  // The spec the caller passes must describe the target, too.
+  EXPECT_THROW(load_weights(mappo_weights, mappo, *target_), WeightsError);
 }
 
 }  // namespace

@@ -219,6 +219,56 @@ TEST(RunConfigFromFiles, SetRobotsOverridesAndRechecks) {
   EXPECT_EQ(s.robots, 50);
 }
 
+TEST_F(RunConfigTest, ModelDefaultsToGraphProx) {
+  const RunSetup s = parse_run_config(warehouse_config("robots: 5"), "inline.textproto");
+  EXPECT_EQ(s.model.kind, ModelKind::kGraphProx);
+  EXPECT_EQ(s.model.graphprox, GraphProxConfig{});
+  EXPECT_FALSE(s.model.features.direction_channels);
+  EXPECT_EQ(s.model.features.max_distance, 0);
+  // A section without a kind is graphprox too.
+  const RunSetup empty =
+      parse_run_config(warehouse_config("robots: 5") + "model { }\n", "inline.textproto");
+  EXPECT_EQ(empty.model, s.model);
+}
+
+TEST_F(RunConfigTest, GraphProxModelSection) {
+  const RunSetup s =
+      parse_run_config(warehouse_config("robots: 5") +
+                           "model {\n"
+                           "  graphprox { layers: 4 width: 16 update: \"gru\" critic: \"team\" }\n"
+                           "  features { direction_channels: true max_distance: 80 }\n"
+                           "}\n",
+                       "inline.textproto");
+  ASSERT_EQ(s.model.kind, ModelKind::kGraphProx);
+  EXPECT_EQ(s.model.graphprox.layers, 4);
+  EXPECT_EQ(s.model.graphprox.width, 16);
+  EXPECT_EQ(s.model.graphprox.update, MessageUpdate::kGru);
+  EXPECT_EQ(s.model.graphprox.critic, CriticKind::kTeam);
+  EXPECT_EQ(s.model.graphprox.hidden, GraphProxConfig{}.hidden);  // untouched default
+  EXPECT_EQ(s.model.graphprox.node_channels, kNumBaseNodeChannels + kNumDirectionChannels);
+  EXPECT_TRUE(s.model.features.direction_channels);
+  EXPECT_EQ(s.model.features.max_distance, 80);
+}
+
+TEST_F(RunConfigTest, MappoCnnModelSection) {
+  const RunSetup s = parse_run_config(
+      warehouse_config("robots: 5") +
+          "model { mappo_cnn { window_radius: 4 channels: 16 conv_layers: 3 hidden: 128 } }\n",
+      "inline.textproto");
+  ASSERT_EQ(s.model.kind, ModelKind::kMappoCnn);
+  EXPECT_EQ(s.model.mappo_cnn.window_radius, 4);
+  EXPECT_EQ(s.model.mappo_cnn.channels, 16);
+  EXPECT_EQ(s.model.mappo_cnn.conv_layers, 3);
+  EXPECT_EQ(s.model.mappo_cnn.hidden, 128);
+  EXPECT_EQ(s.model.mappo_cnn.critic_conv_layers, MappoCnnConfig{}.critic_conv_layers);
+  EXPECT_EQ(s.model.mappo_cnn.node_channels, kNumBaseNodeChannels);
+
+  const RunSetup defaults =
+      parse_run_config(warehouse_config("robots: 5") + "model { mappo_cnn { } }\n", "x.textproto");
+  EXPECT_EQ(defaults.model.kind, ModelKind::kMappoCnn);
+  EXPECT_EQ(defaults.model.mappo_cnn, MappoCnnConfig{});
+}
+
 // ---------------------------------------------------------------- bad configs
 
 TEST_F(RunConfigTest, UnknownField) {
@@ -286,6 +336,43 @@ TEST_F(RunConfigTest, MissingScenarioFile) {
 TEST_F(RunConfigTest, MapMissingEntirely) {
   expect_bad_config("run_id: \"x\"\nrobots: 3\n", 0, {"map", "required"});
   expect_bad_config("run_id: \"x\"\nmap { }\nrobots: 3\n", 2, {"map", "either"});
+}
+
+TEST_F(RunConfigTest, BadModelSettings) {
+  const std::string base = warehouse_config("robots: 3");  // 4 lines
+  expect_bad_config(base + "model {\n  graphprox {\n    width: 0\n  }\n}\n", 7,
+                    {"model.graphprox.width: must be >= 1, got 0"});
+  expect_bad_config(base + "model { graphprox { hidden: 100000 } }\n", 5,
+                    {"model.graphprox.hidden: must be <= 4096, got 100000"});
+  expect_bad_config(base + "model {\n  graphprox { update: \"lstm\" }\n}\n", 6,
+                    {"model.graphprox.update", "lstm", "linear, gru"});
+  expect_bad_config(base + "model {\n  graphprox { aggregation: \"max\" }\n}\n", 6,
+                    {"model.graphprox.aggregation", "mean"});
+  expect_bad_config(base + "model {\n  mappo_cnn {\n    channels: 0\n  }\n}\n", 7,
+                    {"model.mappo_cnn.channels: must be >= 1, got 0"});
+  expect_bad_config(base + "model {\n  mappo_cnn { window_radius: 2 conv_layers: 3 }\n}\n", 6,
+                    {"model.mappo_cnn.conv_layers", "window_radius (2)", "got 3"});
+  expect_bad_config(base + "model {\n  mappo_cnn { window_radius: 40 }\n}\n", 6,
+                    {"model.mappo_cnn.window_radius: must be <= 32, got 40"});
+}
+
+TEST_F(RunConfigTest, ModelNodeChannelsMustMatchTheFeatures) {
+  const std::string base = warehouse_config("robots: 3");
+  expect_bad_config(base + "model {\n  mappo_cnn { node_channels: 13 }\n}\n", 6,
+                    {"model.mappo_cnn.node_channels: must be 9", "got 13"});
+  const RunSetup ok = parse_run_config(
+      base + "model { mappo_cnn { node_channels: 13 } features { direction_channels: true } }\n",
+      "inline.textproto");
+  EXPECT_EQ(ok.model.mappo_cnn.node_channels, 13);
+}
+
+TEST_F(RunConfigTest, UnknownModelFieldOrTwoKinds) {
+  expect_bad_config(warehouse_config("robots: 3") + "model {\n  mappo_cnn { layers: 2 }\n}\n", 6,
+                    {"layers"});
+  // The oneof takes one kind; protobuf text format rejects the second.
+  expect_bad_config(
+      warehouse_config("robots: 3") + "model {\n  graphprox { }\n  mappo_cnn { }\n}\n", 7,
+      {"mappo_cnn"});
 }
 
 TEST_F(RunConfigTest, ZeroMaxSteps) {

@@ -1,2 +1,2 @@
-graphprox_library(graphprox_config SOURCES run_config.cc DEPS graphprox_sim graphprox_planners
-                      graphprox_warehouse graphprox_proto)
+graphprox_library(graphprox_config SOURCES run_config.cc DEPS graphprox_modelspec graphprox_sim
+                      graphprox_planners graphprox_warehouse graphprox_proto)

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <vector>
 
+#include "modelspec/model_proto.h"
 #include "util/input_error.h"
 #include "warehouse/warehouse_generator.h"
 
@@ -213,6 +214,14 @@ void load_tasks(RunSetup& s, const Locator& loc) {
   s.scenario = std::move(scen);
 }
 
+void load_model(RunSetup& s, const Locator& loc) {
+  try {
+    s.model = model_spec_from_proto(s.config.model(), MissingFields::kUseDefaults);
+  } catch (const ModelSpecError& e) {
+    loc.fail("model." + e.field(), e.reason());
+  }
+}
+
 }  // namespace
 
 std::unique_ptr<TaskSource> RunSetup::make_tasks(uint64_t task_seed) const {
@@ -310,6 +319,7 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
     }
     if (c.eval().has_seed()) s.eval_seed = c.eval().seed();
   }
+  load_model(s, loc);
   if (loc.line("robots") == 0 && c.robots() == 0) {
     throw InputError(path, 0, "robots: required (the number of robots, at least 1)");
   }

@@ -1,8 +1,8 @@
 #pragma once
 // Loads a run configuration (proto RunConfig in Protobuf text format) and
 // resolves it into the objects the rest of GraphProx uses: the map, the task
-// source and the simulator settings. Paths inside a config are relative to
-// the config file's folder.
+// source, the simulator settings and the model spec. Paths inside a config
+// are relative to the config file's folder.
 //
 // Every problem is an InputError naming the file, the line and the field,
 // for example "configs/x.textproto:7: robots: must be at least 1, got 0".
@@ -14,6 +14,7 @@
 #include <string>
 
 #include "graphprox.pb.h"
+#include "modelspec/model_spec.h"
 #include "planners/planner.h"
 #include "sim/sim_config.h"
 #include "warehouse/grid_map.h"
@@ -38,6 +39,7 @@ struct RunSetup {
   int eval_episodes = 100;
   uint64_t eval_seed = 1;
   uint64_t seed = 0;
+  ModelSpec model;  // model.*: the network to train and its features, validated
 
   // Tasks for this setup, seeded. Robots and map are already validated.
   std::unique_ptr<TaskSource> make_tasks(uint64_t task_seed) const;

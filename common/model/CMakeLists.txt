@@ -1,6 +1,7 @@
 # The LibTorch models. Only built with GRAPHPROX_WITH_TORCH. LibTorch headers
-# compile slowly (~30 s per file): keep the files that include them few.
+# compile slowly (~30 s per file): keep the files that include them few. Their
+# torch-free settings live in common/modelspec.
 graphprox_library(graphprox_model
-  SOURCES model_config.cc graphprox_net.cc policy_weights.cc
-  DEPS graphprox_features graphprox_proto ${TORCH_LIBRARIES})
+  SOURCES graphprox_net.cc mappo_cnn.cc policy_weights.cc
+  DEPS graphprox_modelspec graphprox_features graphprox_proto ${TORCH_LIBRARIES})
 target_include_directories(graphprox_model SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})

@@ -5,27 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "model/layers.h"
+
 namespace gp {
 namespace {
 
 namespace tf = torch::nn::functional;
-
-torch::nn::Linear make_linear(int64_t in, int64_t out, double gain, bool bias = true) {
-  torch::nn::Linear linear(torch::nn::LinearOptions(in, out).bias(bias));
-  torch::NoGradGuard no_grad;
-  torch::nn::init::orthogonal_(linear->weight, gain);
-  if (bias) linear->bias.zero_();
-  return linear;
-}
-
-// Linear->hidden->relu->Linear->hidden->relu->Linear->out, orthogonal init with
-// gain sqrt(2) on the hidden layers and `head_gain` on the last.
-torch::nn::Sequential make_mlp(int64_t in, int64_t hidden, int64_t out, double head_gain) {
-  const double g = std::sqrt(2.0);
-  return torch::nn::Sequential(make_linear(in, hidden, g), torch::nn::ReLU(),
-                               make_linear(hidden, hidden, g), torch::nn::ReLU(),
-                               make_linear(hidden, out, head_gain));
-}
+using model_detail::make_linear;
+using model_detail::make_mlp;
 
 // Sum of the 4-neighbours (N, E, S, W) of every cell of a [H, W] plane, zero
 // outside the grid.
@@ -110,16 +97,7 @@ torch::Tensor GraphProxNetImpl::layer(int k, const torch::Tensor& h, const torch
 }
 
 ModelOutput GraphProxNetImpl::forward(const ModelInputs& in) {
-  TORCH_CHECK(in.node.dim() == 4 && in.node.size(1) == config_.node_channels, "node must be [B, ",
-              config_.node_channels, ", H, W], got ", in.node.sizes());
-  const int64_t b = in.node.size(0);
-  TORCH_CHECK(in.robot.dim() == 3 && in.robot.size(0) == b && in.robot.size(2) == kNumRobotFeatures,
-              "robot must be [B, N, ", kNumRobotFeatures, "], got ", in.robot.sizes());
-  const int64_t n = in.robot.size(1);
-  TORCH_CHECK(in.action_mask.sizes() == torch::IntArrayRef({b, n, kNumActions}),
-              "action_mask must be [B, N, 5], got ", in.action_mask.sizes());
-  TORCH_CHECK(in.robot_cell.sizes() == torch::IntArrayRef({b, n}),
-              "robot_cell must be [B, N], got ", in.robot_cell.sizes());
+  model_detail::check_inputs(in, config_.node_channels);
   return mode_ == MessagePassing::kDense ? forward_dense(in) : forward_sparse(in);
 }
 

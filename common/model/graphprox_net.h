@@ -47,7 +47,7 @@
 #include <cstdint>
 
 #include "model/actor_critic.h"
-#include "model/model_config.h"
+#include "modelspec/graphprox_config.h"
 
 namespace gp {
 

@@ -6,18 +6,23 @@
 #include <string>
 #include <vector>
 
+#include "model/graphprox_net.h"
+#include "model/make_model.h"
+#include "model/mappo_cnn.h"
+#include "modelspec/model_proto.h"
+
 namespace gp {
 namespace {
 
-using graphprox::proto::GraphProxModel;
+using graphprox::proto::ModelConfig;
 using graphprox::proto::NamedTensor;
 using graphprox::proto::PolicyWeights;
 
 // Parameters and buffers by name, in the module's order.
-std::vector<std::pair<std::string, torch::Tensor>> named_state(GraphProxNet& net) {
+std::vector<std::pair<std::string, torch::Tensor>> named_state(torch::nn::Module& net) {
   std::vector<std::pair<std::string, torch::Tensor>> out;
-  for (const auto& p : net->named_parameters()) out.emplace_back(p.key(), p.value());
-  for (const auto& b : net->named_buffers()) out.emplace_back(b.key(), b.value());
+  for (const auto& p : net.named_parameters()) out.emplace_back(p.key(), p.value());
+  for (const auto& b : net.named_buffers()) out.emplace_back(b.key(), b.value());
   return out;
 }
 
@@ -27,54 +32,52 @@ std::string shape_string(const std::vector<int64_t>& shape) {
   return s + "]";
 }
 
-bool same_config(const GraphProxConfig& a, const GraphProxConfig& b) {
-  return a.node_channels == b.node_channels && a.layers == b.layers && a.width == b.width &&
-         a.actor_radius == b.actor_radius && a.hidden == b.hidden && a.update == b.update &&
-         a.critic == b.critic && a.aggregation == b.aggregation;
+// Throws WeightsError unless `net` is the network `spec` describes.
+void check_network(ActorCriticImpl& net, const ModelSpec& spec) {
+  bool same = false;
+  if (spec.kind == ModelKind::kGraphProx) {
+    const auto* g = dynamic_cast<const GraphProxNetImpl*>(&net);
+    same = g && g->config() == spec.graphprox;
+  } else {
+    const auto* m = dynamic_cast<const MappoCnnImpl*>(&net);
+    same = m && m->config() == spec.mappo_cnn;
+  }
+  if (!same) {
+    throw WeightsError(std::string("the network is not the ") + to_string(spec.kind) +
+                       " network its spec describes");
+  }
+}
+
+// The message's network and features as a ModelConfig, the form
+// model_spec_from_proto reads.
+ModelConfig model_config_of(const PolicyWeights& w) {
+  ModelConfig m;
+  switch (w.network_case()) {
+    case PolicyWeights::kModel:
+      *m.mutable_graphprox() = w.model();
+      break;
+    case PolicyWeights::kMappoCnn:
+      *m.mutable_mappo_cnn() = w.mappo_cnn();
+      break;
+    case PolicyWeights::NETWORK_NOT_SET:
+      throw WeightsError("the message names no network (model or mappo_cnn)");
+  }
+  if (w.has_features()) *m.mutable_features() = w.features();
+  return m;
 }
 
 }  // namespace
 
-GraphProxModel to_proto(const GraphProxConfig& c) {
-  GraphProxModel m;
-  m.set_node_channels(static_cast<uint32_t>(c.node_channels));
-  m.set_layers(static_cast<uint32_t>(c.layers));
-  m.set_width(static_cast<uint32_t>(c.width));
-  m.set_actor_radius(static_cast<uint32_t>(c.actor_radius));
-  m.set_hidden(static_cast<uint32_t>(c.hidden));
-  m.set_update(to_string(c.update));
-  m.set_critic(to_string(c.critic));
-  m.set_aggregation(c.aggregation);
-  return m;
-}
-
-GraphProxConfig from_proto(const GraphProxModel& m) {
-  const auto bounded = [](uint32_t v, const char* field) {
-    if (v > 4096)
-      throw WeightsError(std::string("model.") + field + " out of range: " + std::to_string(v));
-    return static_cast<int>(v);
-  };
-  GraphProxConfig c;
-  c.node_channels = bounded(m.node_channels(), "node_channels");
-  c.layers = bounded(m.layers(), "layers");
-  c.width = bounded(m.width(), "width");
-  c.actor_radius = bounded(m.actor_radius(), "actor_radius");
-  c.hidden = bounded(m.hidden(), "hidden");
-  c.aggregation = m.aggregation();
-  try {
-    c.update = parse_message_update(m.update());
-    c.critic = parse_critic_kind(m.critic());
-    validate(c);
-  } catch (const std::invalid_argument& e) {
-    throw WeightsError(std::string("model: ") + e.what());
-  }
-  return c;
-}
-
-PolicyWeights to_weights(GraphProxNet& net, uint64_t version) {
+PolicyWeights to_weights(ActorCriticImpl& net, const ModelSpec& spec, uint64_t version) {
+  check_network(net, spec);
   PolicyWeights w;
   w.set_version(version);
-  *w.mutable_model() = to_proto(net->config());
+  if (spec.kind == ModelKind::kGraphProx) {
+    *w.mutable_model() = to_proto(spec.graphprox);
+  } else {
+    *w.mutable_mappo_cnn() = to_proto(spec.mappo_cnn);
+  }
+  *w.mutable_features() = to_proto(spec.features);
   for (const auto& [name, value] : named_state(net)) {
     const torch::Tensor t = value.detach().to(torch::kFloat32).contiguous().cpu();
     NamedTensor* out = w.add_tensors();
@@ -85,10 +88,25 @@ PolicyWeights to_weights(GraphProxNet& net, uint64_t version) {
   return w;
 }
 
-void load_weights(const PolicyWeights& w, GraphProxNet& net) {
-  if (!same_config(from_proto(w.model()), net->config())) {
-    throw WeightsError("model settings differ from this network's");
+ModelSpec weights_spec(const PolicyWeights& w) {
+  try {
+    return model_spec_from_proto(model_config_of(w), MissingFields::kReject);
+  } catch (const ModelSpecError& e) {
+    // Field 2 of PolicyWeights, the GraphProx settings, is named `model`.
+    std::string field = e.field();
+    if (field.rfind("graphprox.", 0) == 0) field.replace(0, 9, "model");
+    throw WeightsError("model settings: " + field + ": " + e.reason());
   }
+}
+
+void load_weights(const PolicyWeights& w, const ModelSpec& spec, ActorCriticImpl& net) {
+  const ModelSpec theirs = weights_spec(w);
+  if (theirs.kind != spec.kind) {
+    throw WeightsError(std::string("the message holds a ") + to_string(theirs.kind) +
+                       " network, this one is " + to_string(spec.kind));
+  }
+  if (theirs != spec) throw WeightsError("model settings differ from this network's");
+  check_network(net, spec);
   std::map<std::string, const NamedTensor*> by_name;
   for (const NamedTensor& t : w.tensors()) {
     if (!by_name.emplace(t.name(), &t).second)
@@ -127,6 +145,14 @@ void load_weights(const PolicyWeights& w, GraphProxNet& net) {
     std::memcpy(dst.data_ptr(), bytes.data(), bytes.size());
     if (!dst.is_same(value)) value.copy_(dst);
   }
+}
+
+LoadedModel model_from_weights(const PolicyWeights& w) {
+  LoadedModel out;
+  out.spec = weights_spec(w);
+  out.net = make_model(out.spec);
+  load_weights(w, out.spec, *out.net);
+  return out;
 }
 
 }  // namespace gp

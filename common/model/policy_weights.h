@@ -1,15 +1,18 @@
 #pragma once
-// A GraphProxNet to and from the PolicyWeights message: the form the learner
-// broadcasts and export writes. The round trip is bit-exact. Decoding checks
-// everything a message off the wire could get wrong (model settings, names,
-// shapes, byte counts, non-finite values) and throws WeightsError naming the
-// problem, leaving the network untouched.
+// A network to and from the PolicyWeights message: the form the learner
+// broadcasts and export writes. The message names the network (GraphProx or
+// MAPPO CNN) with all its settings and the features it reads. The round trip
+// is bit-exact. Decoding checks everything a message off the wire could get
+// wrong (network kind, settings, features, names, shapes, byte counts,
+// non-finite values) and throws WeightsError naming the problem, leaving the
+// network untouched.
 
 #include <cstdint>
 #include <stdexcept>
 
 #include "graphprox.pb.h"
-#include "model/graphprox_net.h"
+#include "model/actor_critic.h"
+#include "modelspec/model_spec.h"
 
 namespace gp {
 
@@ -18,14 +21,28 @@ class WeightsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-graphprox::proto::GraphProxModel to_proto(const GraphProxConfig& config);
-// Throws WeightsError for unknown names or out-of-range values.
-GraphProxConfig from_proto(const graphprox::proto::GraphProxModel& model);
+// Every parameter and buffer of `net`, with `spec` and `version`. Throws
+// WeightsError when `net` is not the network `spec` describes.
+graphprox::proto::PolicyWeights to_weights(ActorCriticImpl& net, const ModelSpec& spec,
+                                           uint64_t version);
 
-// Every parameter and buffer of `net`, with its config and `version`.
-graphprox::proto::PolicyWeights to_weights(GraphProxNet& net, uint64_t version);
+// The spec the message describes. Throws WeightsError when it names no
+// network, or a setting is missing or out of range.
+ModelSpec weights_spec(const graphprox::proto::PolicyWeights& weights);
 
-// Copies the weights into `net`, whose config must equal the message's.
-void load_weights(const graphprox::proto::PolicyWeights& weights, GraphProxNet& net);
+// Copies the weights into `net`. The message's spec must equal `spec` and
+// `net` must be the network `spec` describes.
+void load_weights(const graphprox::proto::PolicyWeights& weights, const ModelSpec& spec,
+                  ActorCriticImpl& net);
+
+struct LoadedModel {
+  ModelSpec spec;
+  ActorCritic net;
+};
+
+// A new network of the kind and settings the message names, holding its
+// weights. Draws the discarded initial parameters from LibTorch's global
+// generator.
+LoadedModel model_from_weights(const graphprox::proto::PolicyWeights& weights);
 
 }  // namespace gp

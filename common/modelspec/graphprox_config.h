@@ -1,7 +1,7 @@
 #pragma once
-// The GraphProx network's hyper-parameters, as plain data (the config file and
-// the PolicyWeights message carry the same fields). Defaults next to the
-// component. See graphprox_net.h for the network these build.
+// The GraphProx network's hyper-parameters, as plain data without LibTorch (the
+// config file and the PolicyWeights message carry the same fields). Defaults
+// next to the component. See model/graphprox_net.h for the network these build.
 
 #include <string>
 
@@ -36,6 +36,9 @@ struct GraphProxConfig {
 
 // Throws std::invalid_argument naming the offending field.
 void validate(const GraphProxConfig& config);
+
+bool operator==(const GraphProxConfig& a, const GraphProxConfig& b);
+inline bool operator!=(const GraphProxConfig& a, const GraphProxConfig& b) { return !(a == b); }
 
 // "linear" / "gru", "per_robot" / "team"; the parsers throw
 // std::invalid_argument for any other name.

@@ -1,4 +1,4 @@
-#include "model/model_config.h"
+#include "modelspec/graphprox_config.h"
 
 #include <stdexcept>
 
@@ -15,6 +15,12 @@ void validate(const GraphProxConfig& config) {
   if (config.aggregation != "mean")
     throw std::invalid_argument("GraphProxConfig.aggregation must be \"mean\", got \"" +
                                 config.aggregation + "\"");
+}
+
+bool operator==(const GraphProxConfig& a, const GraphProxConfig& b) {
+  return a.node_channels == b.node_channels && a.layers == b.layers && a.width == b.width &&
+         a.actor_radius == b.actor_radius && a.hidden == b.hidden && a.update == b.update &&
+         a.critic == b.critic && a.aggregation == b.aggregation;
 }
 
 const char* to_string(MessageUpdate update) {

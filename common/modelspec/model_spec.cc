@@ -1,0 +1,42 @@
+#include "modelspec/model_spec.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace gp {
+
+int node_channels_for(const FeatureSpec& features) {
+  return kNumBaseNodeChannels + (features.direction_channels ? kNumDirectionChannels : 0);
+}
+
+void validate(const ModelSpec& spec) {
+  if (spec.kind == ModelKind::kGraphProx) {
+    validate(spec.graphprox);
+  } else {
+    validate(spec.mappo_cnn);
+  }
+  if (spec.features.max_distance < 0) {
+    throw std::invalid_argument("FeatureSpec.max_distance must be >= 0, got " +
+                                std::to_string(spec.features.max_distance));
+  }
+  const int expected = node_channels_for(spec.features);
+  if (spec.node_channels() != expected) {
+    throw std::invalid_argument(std::string(to_string(spec.kind)) + " node_channels must be " +
+                                std::to_string(expected) + " (the featuriser's), got " +
+                                std::to_string(spec.node_channels()));
+  }
+}
+
+bool operator==(const ModelSpec& a, const ModelSpec& b) {
+  if (a.kind != b.kind) return false;
+  if (a.features.direction_channels != b.features.direction_channels ||
+      a.features.max_distance != b.features.max_distance)
+    return false;
+  return a.kind == ModelKind::kGraphProx ? a.graphprox == b.graphprox : a.mappo_cnn == b.mappo_cnn;
+}
+
+const char* to_string(ModelKind kind) {
+  return kind == ModelKind::kMappoCnn ? "mappo_cnn" : "graphprox";
+}
+
+}  // namespace gp

@@ -1,0 +1,312 @@
+// MappoCnn (the vanilla MAPPO CNN baseline): config validation, shapes, the
+// actor's windows (the grid around each robot and its own goal), locality of
+// the actor, exact-zero probability of illegal actions (never sampled),
+// determinism under a seed, gradient flow to every parameter,
+// robot-permutation equivariance, and make_model. DISABLED_Bench prints the
+// inference and training figures (run with --gtest_also_run_disabled_tests).
+
+#include "model/mappo_cnn.h"
+
+#include <gtest/gtest.h>
+#include <malloc.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "config/run_config.h"
+#include "model/graphprox_net.h"
+#include "model/make_model.h"
+#include "model_test_inputs.h"
+
+namespace gp {
+namespace {
+
+using test::Inputs;
+using test::seconds_since;
+using test::some_loss;
+using test::warehouse;
+
+MappoCnn make_net(const MappoCnnConfig& config, uint64_t seed) {
+  torch::manual_seed(seed);
+  return MappoCnn(config);
+}
+
+// The default, a small one, and one reading the direction channels.
+std::vector<MappoCnnConfig> some_configs() {
+  MappoCnnConfig small;
+  small.window_radius = 2;
+  small.conv_layers = 1;
+  small.critic_conv_layers = 1;
+  small.channels = 8;
+  small.hidden = 16;
+  MappoCnnConfig directions;
+  directions.node_channels = kNumBaseNodeChannels + kNumDirectionChannels;
+  return {MappoCnnConfig{}, small, directions};
+}
+
+FeatureSpec features_for(const MappoCnnConfig& config) {
+  FeatureSpec spec;
+  spec.direction_channels = config.node_channels != kNumBaseNodeChannels;
+  return spec;
+}
+
+class MappoCnnTest : public ::testing::Test {
+ protected:
+  void SetUp() override { torch::set_num_threads(1); }
+};
+
+TEST_F(MappoCnnTest, ConfigIsValidated) {
+  MappoCnnConfig c;
+  c.channels = 0;
+  EXPECT_THROW(MappoCnn{c}, std::invalid_argument);
+  c = {};
+  c.window_radius = 2;
+  c.conv_layers = 3;  // would shrink the 5x5 window below one cell
+  EXPECT_THROW(MappoCnn{c}, std::invalid_argument);
+  c.conv_layers = 2;
+  EXPECT_NO_THROW(MappoCnn{c});
+  c.critic_conv_layers = 0;
+  EXPECT_THROW(MappoCnn{c}, std::invalid_argument);
+}
+
+TEST_F(MappoCnnTest, OutputShapes) {
+  for (const auto& config : some_configs()) {
+    Inputs in(warehouse(20, 20), 3, 7, 1, features_for(config));
+    MappoCnn net = make_net(config, 1);
+    const ModelOutput out = net->forward(in.tensors);
+    EXPECT_EQ(out.logits.sizes(), torch::IntArrayRef({3, 7, kNumActions}));
+    EXPECT_EQ(out.values.sizes(), torch::IntArrayRef({3, 7}));
+    EXPECT_TRUE(torch::isfinite(out.logits).all().item<bool>());
+    EXPECT_TRUE(torch::isfinite(out.values).all().item<bool>());
+    const int64_t side = 2 * config.window_radius + 1;
+    EXPECT_EQ(net->actor_windows(in.tensors).sizes(),
+              torch::IntArrayRef({3, 7, config.node_channels + 1, side, side}));
+  }
+}
+
+TEST_F(MappoCnnTest, WrongInputShapesThrow) {
+  Inputs in(warehouse(20, 20), 1, 4, 2);
+  MappoCnnConfig c;
+  c.node_channels = kNumBaseNodeChannels + kNumDirectionChannels;
+  MappoCnn net = make_net(c, 1);
+  EXPECT_THROW(net->forward(in.tensors), c10::Error);
+}
+
+// Checked cell by cell against the featuriser's grid, with positions and
+// goals taken from the scenes (not from the features the model reads).
+TEST_F(MappoCnnTest, ActorWindowIsTheGridAroundTheRobotPlusItsOwnGoal) {
+  Inputs in(warehouse(20, 20), 2, 40, 3);
+  MappoCnnConfig config;
+  config.window_radius = 3;
+  MappoCnn net = make_net(config, 3);
+  const torch::Tensor windows = net->actor_windows(in.tensors);
+  const auto win = windows.accessor<float, 5>();
+  const auto node = in.tensors.node.accessor<float, 4>();
+  const GridMap& map = *in.map;
+  const int r = config.window_radius, c = config.node_channels;
+  int goals_inside = 0, goals_outside = 0, cells_outside_map = 0;
+  for (int b = 0; b < 2; ++b)
+    for (int i = 0; i < 40; ++i) {
+      const test::Scene& s = in.scenes[static_cast<size_t>(b)];
+      const int x = map.x_of(s.positions[static_cast<size_t>(i)]);
+      const int y = map.y_of(s.positions[static_cast<size_t>(i)]);
+      const int gx = map.x_of(s.goals[static_cast<size_t>(i)]);
+      const int gy = map.y_of(s.goals[static_cast<size_t>(i)]);
+      const bool goal_inside = std::abs(gx - x) <= r && std::abs(gy - y) <= r;
+      (goal_inside ? goals_inside : goals_outside)++;
+      for (int wy = 0; wy <= 2 * r; ++wy)
+        for (int wx = 0; wx <= 2 * r; ++wx) {
+          const int cx = x - r + wx, cy = y - r + wy;
+          const bool on_map = cx >= 0 && cy >= 0 && cx < map.width() && cy < map.height();
+          cells_outside_map += on_map ? 0 : 1;
+          for (int ch = 0; ch < c; ++ch) {
+            const float expected = on_map ? node[b][ch][cy][cx] : 0.0f;
+            ASSERT_EQ(win[b][i][ch][wy][wx], expected)
+                << "scene " << b << " robot " << i << " channel " << ch << " at " << wx << ","
+                << wy;
+          }
+          const float own_goal = goal_inside && cx == gx && cy == gy ? 1.0f : 0.0f;
+          ASSERT_EQ(win[b][i][c][wy][wx], own_goal) << "robot " << i << " at " << wx << "," << wy;
+        }
+      EXPECT_EQ(win[b][i][kNodeRobot][r][r], 1.0f);  // the robot itself at the centre
+    }
+  EXPECT_GT(goals_inside, 0);
+  EXPECT_GT(goals_outside, 0);
+  EXPECT_GT(cells_outside_map, 0);
+}
+
+// A change to the grid moves the logits of exactly the robots whose window
+// holds the changed cell; every value moves (the critic sees the whole grid).
+TEST_F(MappoCnnTest, ActorSeesOnlyItsWindow) {
+  Inputs in(warehouse(40, 40), 1, 30, 4);
+  MappoCnnConfig config;
+  config.window_radius = 2;
+  config.conv_layers = 2;
+  MappoCnn net = make_net(config, 4);
+  torch::NoGradGuard no_grad;
+  const ModelOutput before = net->forward(in.tensors);
+
+  // Mark a robot's goal on a free cell next to robot 0.
+  const GridMap& map = *in.map;
+  const int x0 = map.x_of(in.scenes[0].positions[0]), y0 = map.y_of(in.scenes[0].positions[0]);
+  int cx = -1, cy = -1;
+  for (int a = 1; a < kNumActions && cx < 0; ++a) {
+    const int u = map.next_table()[static_cast<size_t>(in.scenes[0].positions[0]) * kNumActions +
+                                   static_cast<size_t>(a)];
+    if (u >= 0) cx = map.x_of(u), cy = map.y_of(u);
+  }
+  ASSERT_GE(cx, 0);
+  ModelInputs changed = in.tensors;
+  changed.node = in.tensors.node.clone();
+  changed.node[0][kNodeGoal][cy][cx] = 1.0f - changed.node[0][kNodeGoal][cy][cx].item<float>();
+  const ModelOutput after = net->forward(changed);
+
+  int sees = 0, blind = 0;
+  for (int i = 0; i < 30; ++i) {
+    const int x = map.x_of(in.scenes[0].positions[static_cast<size_t>(i)]);
+    const int y = map.y_of(in.scenes[0].positions[static_cast<size_t>(i)]);
+    const bool in_window = std::abs(cx - x) <= 2 && std::abs(cy - y) <= 2;
+    const bool moved = !torch::equal(after.logits[0][i], before.logits[0][i]);
+    EXPECT_EQ(moved, in_window) << "robot " << i << " at " << x << "," << y << ", cell " << cx
+                                << "," << cy << " (robot 0 at " << x0 << "," << y0 << ")";
+    (in_window ? sees : blind)++;
+  }
+  EXPECT_GT(sees, 0);
+  EXPECT_GT(blind, 0);
+  EXPECT_TRUE((after.values != before.values).all().item<bool>());
+}
+
+TEST_F(MappoCnnTest, IllegalActionsHaveProbabilityZeroAndAreNeverSampled) {
+  Inputs in(warehouse(20, 20), 4, 20, 3);
+  MappoCnn net = make_net({}, 3);
+  torch::NoGradGuard no_grad;
+  const ModelOutput out = net->forward(in.tensors);
+  const torch::Tensor probs = torch::softmax(out.logits, -1).reshape({-1, kNumActions});
+  const torch::Tensor illegal = (in.tensors.action_mask == 0).reshape({-1, kNumActions});
+  ASSERT_GT(illegal.sum().item<int64_t>(), 0) << "the scenes should have illegal moves";
+  EXPECT_EQ(probs.masked_select(illegal).abs().max().item<float>(), 0.0f);
+  EXPECT_TRUE(torch::allclose(probs.sum(-1), torch::ones({probs.size(0)})));
+  EXPECT_TRUE((out.logits.reshape({-1, kNumActions}).masked_select(illegal) == kMaskedLogit)
+                  .all()
+                  .item<bool>());
+
+  torch::manual_seed(5);
+  const torch::Tensor samples = torch::multinomial(probs, 10000, /*replacement=*/true);
+  const torch::Tensor legal_of_sample = (~illegal).gather(1, samples);
+  EXPECT_TRUE(legal_of_sample.all().item<bool>());
+}
+
+TEST_F(MappoCnnTest, DeterministicUnderSeed) {
+  for (const auto& config : some_configs()) {
+    Inputs in(warehouse(20, 20), 2, 10, 4, features_for(config));
+    MappoCnn a = make_net(config, 11), b = make_net(config, 11), c = make_net(config, 12);
+    const ModelOutput oa = a->forward(in.tensors), ob = b->forward(in.tensors),
+                      oc = c->forward(in.tensors);
+    EXPECT_TRUE(torch::equal(oa.logits, ob.logits));
+    EXPECT_TRUE(torch::equal(oa.values, ob.values));
+    EXPECT_FALSE(torch::equal(oa.values, oc.values));
+    EXPECT_FALSE(torch::equal(oa.logits, oc.logits));
+  }
+}
+
+TEST_F(MappoCnnTest, GradientReachesEveryParameter) {
+  for (const auto& config : some_configs()) {
+    Inputs in(warehouse(20, 20), 2, 10, 5, features_for(config));
+    MappoCnn net = make_net(config, 5);
+    some_loss(net->forward(in.tensors), in.tensors.action_mask).backward();
+    ASSERT_GT(net->named_parameters().size(), 0u);
+    for (const auto& p : net->named_parameters()) {
+      ASSERT_TRUE(p.value().grad().defined()) << p.key();
+      EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0) << p.key();
+    }
+  }
+}
+
+TEST_F(MappoCnnTest, RenumberingRobotsPermutesTheirOutputs) {
+  Inputs in(warehouse(20, 20), 2, 12, 6);
+  MappoCnn net = make_net({}, 6);
+  torch::NoGradGuard no_grad;
+  const ModelOutput before = net->forward(in.tensors);
+  const torch::Tensor node_before = in.tensors.node.clone();
+
+  const std::vector<int64_t> perm = test::random_permutation(12, 6);
+  Inputs permuted(in, perm);
+  const ModelOutput after = net->forward(permuted.tensors);
+  const torch::Tensor index = torch::tensor(perm);
+  EXPECT_TRUE(torch::equal(permuted.tensors.node, node_before));
+  EXPECT_FALSE(torch::equal(permuted.tensors.robot, in.tensors.robot));
+  EXPECT_TRUE(torch::allclose(after.logits, before.logits.index_select(1, index), 0, 1e-6));
+  EXPECT_TRUE(torch::allclose(after.values, before.values.index_select(1, index), 0, 1e-6));
+}
+
+TEST_F(MappoCnnTest, MakeModelBuildsTheKindTheSpecNames) {
+  ModelSpec spec;
+  torch::manual_seed(1);
+  EXPECT_NE(std::dynamic_pointer_cast<GraphProxNetImpl>(make_model(spec)), nullptr);
+  spec.kind = ModelKind::kMappoCnn;
+  spec.mappo_cnn.window_radius = 3;
+  const auto mappo = std::dynamic_pointer_cast<MappoCnnImpl>(make_model(spec));
+  ASSERT_NE(mappo, nullptr);
+  EXPECT_EQ(mappo->config(), spec.mappo_cnn);
+
+  spec.features.direction_channels = true;  // 13 channels, the config says 9
+  EXPECT_THROW(make_model(spec), std::invalid_argument);
+  spec.mappo_cnn.node_channels = node_channels_for(spec.features);
+  EXPECT_NO_THROW(make_model(spec));
+}
+
+// ------------------------------------------------------------------ figures
+
+// The MAPPO model of configs/warehouse40-30.textproto (with a mappo_cnn model
+// section) beside the default GraphProxNet, both dense and single-threaded,
+// as in GraphProxNetTest.DISABLED_Bench (mallopt: see there).
+TEST_F(MappoCnnTest, DISABLED_Bench) {
+  ASSERT_EQ(mallopt(M_MMAP_THRESHOLD, 32 << 20), 1);
+  ASSERT_EQ(mallopt(M_TRIM_THRESHOLD, 256 << 20), 1);
+  const RunSetup setup =
+      load_run_config(std::string(GRAPHPROX_SOURCE_DIR) + "/configs/warehouse40-30.textproto");
+  ModelSpec mappo_spec = setup.model;
+  mappo_spec.kind = ModelKind::kMappoCnn;
+  mappo_spec.mappo_cnn.node_channels = node_channels_for(mappo_spec.features);
+  for (const ModelSpec& spec : {mappo_spec, setup.model}) {
+    torch::manual_seed(1);
+    const ActorCritic net = make_model(spec);
+    const char* name = to_string(spec.kind);
+    std::printf("%s: %lld parameters\n", name, static_cast<long long>(parameter_count(*net)));
+    Inputs in(setup.map, 1, setup.robots, 1, spec.features);
+    {
+      torch::NoGradGuard no_grad;
+      for (int i = 0; i < 20; ++i) net->forward(in.tensors);
+      const int iters = 300;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int i = 0; i < iters; ++i) {
+        in.refeaturise();
+        net->forward(in.tensors);
+      }
+      const double both = seconds_since(t0) / iters;
+      const auto t1 = std::chrono::steady_clock::now();
+      for (int i = 0; i < iters; ++i) in.refeaturise();
+      const double feat = seconds_since(t1) / iters;
+      std::printf("%s infer %dx%d, %d robots, B=1: %.3f ms per step (of which featurise %.3f)\n",
+                  name, setup.map->width(), setup.map->height(), setup.robots, 1e3 * both,
+                  1e3 * feat);
+    }
+    Inputs mb(setup.map, 64, setup.robots, 2, spec.features);
+    const int iters = 5;
+    some_loss(net->forward(mb.tensors), mb.tensors.action_mask).backward();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < iters; ++i) {
+      net->zero_grad();
+      some_loss(net->forward(mb.tensors), mb.tensors.action_mask).backward();
+    }
+    const double s = seconds_since(t0) / iters;
+    std::printf(
+        "%s train 64 envs x %d robots: %.1f ms per forward+backward, %.0f robot-transitions/s\n",
+        name, setup.robots, 1e3 * s, 64 * setup.robots / s);
+  }
+}
+
+}  // namespace
+}  // namespace gp
