@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 #include <malloc.h>
+#include <time.h>
 
 #include <chrono>
 #include <cstdio>
@@ -259,9 +260,30 @@ TEST_F(MappoCnnTest, MakeModelBuildsTheKindTheSpecNames) {
 
 // ------------------------------------------------------------------ figures
 
-// The MAPPO model of configs/warehouse40-30.textproto (with a mappo_cnn model
-// section) beside the default GraphProxNet, both dense and single-threaded,
-// as in GraphProxNetTest.DISABLED_Bench (mallopt: see there).
+// This thread's CPU time: on a shared machine it moves much less than wall
+// time when other processes take the cores.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Wall and CPU seconds per call of f, after one warm-up call.
+struct Timing {
+  double wall, cpu;
+};
+template <class F>
+Timing time_per_call(int iters, F f) {
+  f();
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = thread_cpu_seconds();
+  for (int i = 0; i < iters; ++i) f();
+  return {seconds_since(t0) / iters, (thread_cpu_seconds() - c0) / iters};
+}
+
+// The MAPPO model on the floor of configs/warehouse40-30.textproto beside
+// that config's GraphProxNet (dense), single-threaded, as in
+// GraphProxNetTest.DISABLED_Bench (mallopt: see there).
 TEST_F(MappoCnnTest, DISABLED_Bench) {
   ASSERT_EQ(mallopt(M_MMAP_THRESHOLD, 32 << 20), 1);
   ASSERT_EQ(mallopt(M_TRIM_THRESHOLD, 256 << 20), 1);
@@ -270,41 +292,32 @@ TEST_F(MappoCnnTest, DISABLED_Bench) {
   ModelSpec mappo_spec = setup.model;
   mappo_spec.kind = ModelKind::kMappoCnn;
   mappo_spec.mappo_cnn.node_channels = node_channels_for(mappo_spec.features);
+  const int w = setup.map->width(), h = setup.map->height(), n = setup.robots;
   for (const ModelSpec& spec : {mappo_spec, setup.model}) {
     torch::manual_seed(1);
     const ActorCritic net = make_model(spec);
     const char* name = to_string(spec.kind);
     std::printf("%s: %lld parameters\n", name, static_cast<long long>(parameter_count(*net)));
-    Inputs in(setup.map, 1, setup.robots, 1, spec.features);
+    Inputs in(setup.map, 1, n, 1, spec.features);
     {
       torch::NoGradGuard no_grad;
       for (int i = 0; i < 20; ++i) net->forward(in.tensors);
-      const int iters = 300;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int i = 0; i < iters; ++i) {
+      const Timing infer = time_per_call(300, [&] {
         in.refeaturise();
         net->forward(in.tensors);
-      }
-      const double both = seconds_since(t0) / iters;
-      const auto t1 = std::chrono::steady_clock::now();
-      for (int i = 0; i < iters; ++i) in.refeaturise();
-      const double feat = seconds_since(t1) / iters;
-      std::printf("%s infer %dx%d, %d robots, B=1: %.3f ms per step (of which featurise %.3f)\n",
-                  name, setup.map->width(), setup.map->height(), setup.robots, 1e3 * both,
-                  1e3 * feat);
+      });
+      std::printf("%s infer %dx%d, %d robots, B=1: %.3f ms per step (%.3f ms CPU)\n", name, w, h, n,
+                  1e3 * infer.wall, 1e3 * infer.cpu);
     }
-    Inputs mb(setup.map, 64, setup.robots, 2, spec.features);
-    const int iters = 5;
-    some_loss(net->forward(mb.tensors), mb.tensors.action_mask).backward();
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < iters; ++i) {
+    Inputs mb(setup.map, 64, n, 2, spec.features);
+    const Timing train = time_per_call(5, [&] {
       net->zero_grad();
       some_loss(net->forward(mb.tensors), mb.tensors.action_mask).backward();
-    }
-    const double s = seconds_since(t0) / iters;
+    });
     std::printf(
-        "%s train 64 envs x %d robots: %.1f ms per forward+backward, %.0f robot-transitions/s\n",
-        name, setup.robots, 1e3 * s, 64 * setup.robots / s);
+        "%s train 64 envs x %d robots: %.1f ms per forward+backward (%.1f ms CPU), %.0f "
+        "robot-transitions/s (%.0f per CPU second)\n",
+        name, n, 1e3 * train.wall, 1e3 * train.cpu, 64 * n / train.wall, 64 * n / train.cpu);
   }
 }
 

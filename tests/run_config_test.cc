@@ -229,6 +229,11 @@ TEST_F(RunConfigTest, ModelDefaultsToGraphProx) {
   const RunSetup empty =
       parse_run_config(warehouse_config("robots: 5") + "model { }\n", "inline.textproto");
   EXPECT_EQ(empty.model, s.model);
+  const RunSetup features = parse_run_config(
+      warehouse_config("robots: 5") + "model { features { direction_channels: true } }\n",
+      "inline.textproto");
+  EXPECT_EQ(features.model.kind, ModelKind::kGraphProx);
+  EXPECT_EQ(features.model.graphprox.node_channels, kNumBaseNodeChannels + kNumDirectionChannels);
 }
 
 TEST_F(RunConfigTest, GraphProxModelSection) {

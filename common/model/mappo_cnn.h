@@ -43,8 +43,8 @@ class MappoCnnImpl : public ActorCriticImpl {
   ModelOutput forward(const ModelInputs& in) override;
 
   // What the actor's convolutions see: float32 [B, N, C + 1, 2r+1, 2r+1],
-  // channel C the own-goal plane; row y, column x of the window is the cell
-  // (robot x - r + x, robot y - r + y).
+  // channel C the own-goal plane. For a robot at (x, y), window row j and
+  // column k hold the cell (x - r + k, y - r + j).
   torch::Tensor actor_windows(const ModelInputs& in) const;
 
   const MappoCnnConfig& config() const { return config_; }
