@@ -23,6 +23,12 @@
 // per_robot critic. The default 11x11 window (r = 5) is the receptive field of
 // GraphProxNet's default actor (radius 2 after 3 message-passing layers).
 //
+// Size and speed with the defaults on the 40x40 warehouse, one thread
+// (mappo_cnn_test DISABLED_Bench, thread CPU time on a shared 2-core machine):
+// 148k parameters (GraphProxNet 74k); B = 1 inference for 30 robots about
+// 1.0-1.4 ms, as GraphProxNet's; a B = 64 x 30 robots forward + backward about
+// 125-140 ms, 1.5-1.7x faster than GraphProxNet's dense path.
+//
 // Initialisation: orthogonal, gain sqrt(2) for the convolutions and the MLP
 // hidden layers, 0.01 for the policy head, 1 for the value head; bias 0.
 
