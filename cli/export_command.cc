@@ -9,7 +9,7 @@
 #include "cli/commands.h"
 #include "config/run_config.h"
 #include "features/featuriser.h"
-#include "model/graphprox_net.h"
+#include "model/make_model.h"
 #include "model/policy_file.h"
 #include "model/policy_weights.h"
 #include "sim/vec_sim.h"
@@ -24,57 +24,41 @@ struct ExportArgs {
 };
 
 // Where the weights come from: a policy file (re-export) or, without --from,
-// a freshly initialised network seeded by the config's seed.
-graphprox::proto::PolicyWeights source_weights(const ExportArgs& a, const RunSetup& setup,
-                                               const Featuriser& featuriser) {
+// a freshly initialised network of the config's model, seeded by its seed.
+graphprox::proto::PolicyWeights source_weights(const ExportArgs& a, const RunSetup& setup) {
   if (!a.from.empty()) return load_policy_file(a.from).weights;
   torch::manual_seed(setup.seed);
-  GraphProxConfig config;
-  config.node_channels = featuriser.num_node_channels();
-  GraphProxNet net(config);
-  return to_weights(net, 0);
+  const ActorCritic net = make_model(setup.model);
+  return to_weights(*net, setup.model, 0);
 }
 
 int run_export(const ExportArgs& a) {
   const RunSetup setup = load_run_config(a.config);
-  Featuriser featuriser(setup.map);
-  const graphprox::proto::PolicyWeights weights = source_weights(a, setup, featuriser);
-
-  GraphProxConfig config;
+  const graphprox::proto::PolicyWeights weights = source_weights(a, setup);
+  LoadedModel model;
   try {
-    config = from_proto(weights.model());
+    model = model_from_weights(weights);
   } catch (const WeightsError& e) {
     throw InputError(a.from, 0, e.what());
   }
-  if (config.node_channels != featuriser.num_node_channels()) {
-    throw InputError(a.from, 0,
-                     "the policy reads " + std::to_string(config.node_channels) +
-                         " node channels, the config's featuriser gives " +
-                         std::to_string(featuriser.num_node_channels()));
-  }
-  GraphProxNet net(config);
-  try {
-    load_weights(weights, net);
-  } catch (const WeightsError& e) {
-    throw InputError(a.from, 0, e.what());
-  }
+  Featuriser featuriser(setup.map, model.spec.features);
 
   // The probe: the first scenes of the config's tasks.
   VecSim sims(setup.map, setup.sim, setup.make_tasks(setup.seed), a.probe_envs, setup.seed);
   sims.reset();
   FeatureBatch batch;
   featuriser.featurise(sims, batch);
-  const PolicyProbe probe = make_probe(*net, wrap_inputs(batch, featuriser.map_tensors()));
+  const PolicyProbe probe = make_probe(*model.net, wrap_inputs(batch, featuriser.map_tensors()));
 
   try {
     save_policy_file(a.out, weights, probe);
   } catch (const std::runtime_error& e) {
     throw InputError(a.out, 0, e.what());
   }
-  std::cout << "wrote " << a.out << ": graphprox model, version " << weights.version() << ", "
-            << parameter_count(*net) << " parameters, probe of " << a.probe_envs << " scenes x "
-            << setup.robots << " robots on " << setup.map->width() << "x" << setup.map->height()
-            << "\n";
+  std::cout << "wrote " << a.out << ": " << to_string(model.spec.kind) << " model, version "
+            << weights.version() << ", " << parameter_count(*model.net) << " parameters, probe of "
+            << a.probe_envs << " scenes x " << setup.robots << " robots on "
+            << setup.map->width() << "x" << setup.map->height() << "\n";
   return 0;
 }
 

@@ -57,6 +57,7 @@ if(GRAPHPROX_WITH_TORCH)
   graphprox_test(learned_controller_test DEPS graphprox_policy)
   graphprox_test(export_test DEPS graphprox_util)
   add_dependencies(export_test graphprox)
+  graphprox_test(mappo_cnn_test DEPS graphprox_model graphprox_config)
 endif()
 
 graphprox_test(gae_test DEPS graphprox_learner)

@@ -43,7 +43,9 @@ class LearnedControllerTest : public test::TempDirTest {
     FeatureBatch batch;
     featuriser.featurise(&scene, 1, batch);
     policy_ = path("policy.pt");
-    save_policy_file(policy_, to_weights(net, 5),
+    ModelSpec spec;
+    spec.graphprox = config;
+    save_policy_file(policy_, to_weights(*net, spec, 5),
                      make_probe(*net, wrap_inputs(batch, featuriser.map_tensors())));
   }
 

@@ -23,6 +23,12 @@ namespace {
 const std::string kPython = "/usr/bin/python3";
 const std::string kScript = std::string(GRAPHPROX_SOURCE_DIR) + "/deploy/python/load_policy.py";
 
+ModelSpec spec_of(const GraphProxConfig& config) {
+  ModelSpec spec;
+  spec.graphprox = config;
+  return spec;
+}
+
 class PolicyFileTest : public test::TempDirTest {
  protected:
   void SetUp() override {
@@ -47,7 +53,7 @@ class PolicyFileTest : public test::TempDirTest {
     featuriser.featurise(scenes, 2, batch);
     const PolicyProbe probe = make_probe(*net, wrap_inputs(batch, featuriser.map_tensors()));
     const std::string file = path(name);
-    save_policy_file(file, to_weights(net, version), probe);
+    save_policy_file(file, to_weights(*net, spec_of(config), version), probe);
     return file;
   }
 
@@ -67,12 +73,12 @@ TEST_F(PolicyFileTest, RoundTripKeepsWeightsAndProbe) {
   config.node_channels = featuriser.num_node_channels();
   torch::manual_seed(7);
   GraphProxNet original(config);
-  EXPECT_EQ(back.weights.SerializeAsString(), to_weights(original, 42).SerializeAsString());
+  EXPECT_EQ(back.weights.SerializeAsString(),
+            to_weights(*original, spec_of(config), 42).SerializeAsString());
 
-  GraphProxNet reloaded(from_proto(back.weights.model()));
-  load_weights(back.weights, reloaded);
+  const LoadedModel reloaded = model_from_weights(back.weights);
   torch::NoGradGuard no_grad;
-  const ModelOutput out = reloaded->forward(back.probe.inputs);
+  const ModelOutput out = reloaded.net->forward(back.probe.inputs);
   EXPECT_TRUE(torch::equal(out.logits, back.probe.outputs.logits));
   EXPECT_TRUE(torch::equal(out.values, back.probe.outputs.values));
   EXPECT_EQ(back.probe.inputs.robot.size(0), 2);
@@ -133,7 +139,7 @@ TEST_F(PolicyFileTest, PythonCheckFailsWhenTheProbeDisagrees) {
   featuriser.featurise(&scene, 1, batch);
   PolicyProbe probe = make_probe(*net, wrap_inputs(batch, featuriser.map_tensors()));
   probe.outputs.values = probe.outputs.values + 1e-3;
-  save_policy_file(path("off.pt"), to_weights(net, 0), probe);
+  save_policy_file(path("off.pt"), to_weights(*net, spec_of(config), 0), probe);
   const test::RunResult r = check(path("off.pt"));
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("differs"), std::string::npos) << r.output;

@@ -1,8 +1,8 @@
 #pragma once
 // Loads a run configuration (proto RunConfig in Protobuf text format) and
 // resolves it into the objects the rest of GraphProx uses: the map, the task
-// source and the simulator settings. Paths inside a config are relative to
-// the config file's folder.
+// source, the simulator settings and the model spec. Paths inside a config
+// are relative to the config file's folder.
 //
 // Every problem is an InputError naming the file, the line and the field,
 // for example "configs/x.textproto:7: robots: must be at least 1, got 0".
@@ -15,6 +15,7 @@
 
 #include "config/training_config.h"
 #include "graphprox.pb.h"
+#include "modelspec/model_spec.h"
 #include "planners/planner.h"
 #include "sim/sim_config.h"
 #include "transport/transport_settings.h"
@@ -44,6 +45,7 @@ struct RunSetup {
       transport;  // transport.*; GRAPHPROX_DDS_DOMAIN is applied by the node's owner
   PpoConfig ppo;
   ActorConfig actor;
+  ModelSpec model;  // model.*: the network to train and its features, validated
 
   // Tasks for this setup, seeded. Robots and map are already validated.
   std::unique_ptr<TaskSource> make_tasks(uint64_t task_seed) const;

@@ -2,7 +2,6 @@
 
 #include <torch/torch.h>
 
-#include "model/graphprox_net.h"
 #include "model/policy_file.h"
 #include "model/policy_weights.h"
 #include "util/input_error.h"
@@ -14,10 +13,10 @@ LoadedPolicy load_policy(const std::string& path) {
   LoadedPolicy out;
   out.version = file.weights.version();
   try {
-    out.kind = "graphprox";
-    GraphProxNet net(from_proto(file.weights.model()));
-    load_weights(file.weights, net);
-    out.model = net.ptr();
+    LoadedModel model = model_from_weights(file.weights);
+    out.kind = model.spec.kind == ModelKind::kMappoCnn ? "mappo" : "graphprox";
+    out.features = model.spec.features;
+    out.model = model.net;
   } catch (const WeightsError& e) {
     throw InputError(path, 0, e.what());
   }
