@@ -13,6 +13,8 @@ using Action = std::function<int()>;
 Action add_eval_command(CLI::App& app);
 Action add_bench_command(CLI::App& app);
 Action add_plan_command(CLI::App& app);
+Action add_monitor_command(CLI::App& app);
+Action add_train_command(CLI::App& app);
 #ifdef GRAPHPROX_WITH_TORCH
 Action add_export_command(CLI::App& app);  // needs LibTorch
 #endif

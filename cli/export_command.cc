@@ -8,11 +8,10 @@
 
 #include "cli/commands.h"
 #include "config/run_config.h"
-#include "features/featuriser.h"
 #include "model/make_model.h"
 #include "model/policy_file.h"
 #include "model/policy_weights.h"
-#include "sim/vec_sim.h"
+#include "policy/export_policy.h"
 #include "util/input_error.h"
 
 namespace gp::cli {
@@ -41,24 +40,15 @@ int run_export(const ExportArgs& a) {
   } catch (const WeightsError& e) {
     throw InputError(a.from, 0, e.what());
   }
-  Featuriser featuriser(setup.map, model.spec.features);
-
-  // The probe: the first scenes of the config's tasks.
-  VecSim sims(setup.map, setup.sim, setup.make_tasks(setup.seed), a.probe_envs, setup.seed);
-  sims.reset();
-  FeatureBatch batch;
-  featuriser.featurise(sims, batch);
-  const PolicyProbe probe = make_probe(*model.net, wrap_inputs(batch, featuriser.map_tensors()));
-
   try {
-    save_policy_file(a.out, weights, probe);
+    export_policy(setup, model.spec, *model.net, weights.version(), a.out, a.probe_envs);
   } catch (const std::runtime_error& e) {
     throw InputError(a.out, 0, e.what());
   }
   std::cout << "wrote " << a.out << ": " << to_string(model.spec.kind) << " model, version "
             << weights.version() << ", " << parameter_count(*model.net) << " parameters, probe of "
-            << a.probe_envs << " scenes x " << setup.robots << " robots on "
-            << setup.map->width() << "x" << setup.map->height() << "\n";
+            << a.probe_envs << " scenes x " << setup.robots << " robots on " << setup.map->width()
+            << "x" << setup.map->height() << "\n";
   return 0;
 }
 

@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   const gp::cli::Action eval = gp::cli::add_eval_command(app);
   const gp::cli::Action plan = gp::cli::add_plan_command(app);
   const gp::cli::Action bench = gp::cli::add_bench_command(app);
+  const gp::cli::Action train = gp::cli::add_train_command(app);
+  const gp::cli::Action monitor = gp::cli::add_monitor_command(app);
 #ifdef GRAPHPROX_WITH_TORCH
   const gp::cli::Action export_policy = gp::cli::add_export_command(app);
 #endif
@@ -41,6 +43,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("eval")) return eval();
     if (app.got_subcommand("plan")) return plan();
     if (app.got_subcommand("bench")) return bench();
+    if (app.got_subcommand("train")) return train();
+    if (app.got_subcommand("monitor")) return monitor();
 #ifdef GRAPHPROX_WITH_TORCH
     if (app.got_subcommand("export")) return export_policy();
 #endif

@@ -1,13 +1,20 @@
 # The learner: chunk validation, batches rebuilt from chunks, GAE, value
 # normalisation (torch-free) and the PPO trainer (LibTorch, only with
 # GRAPHPROX_WITH_TORCH). Depends on common, never on actor.
-set(GRAPHPROX_LEARNER_SOURCES chunk_validator.cc rollout_batch.cc gae.cc value_norm.cc)
+set(GRAPHPROX_LEARNER_SOURCES chunk_validator.cc checkpoint_store.cc rollout_batch.cc gae.cc
+                              value_norm.cc)
 set(GRAPHPROX_LEARNER_DEPS graphprox_common)
 if(GRAPHPROX_WITH_TORCH)
-  list(APPEND GRAPHPROX_LEARNER_SOURCES ppo_trainer.cc)
-  list(APPEND GRAPHPROX_LEARNER_DEPS graphprox_model)
+  list(APPEND GRAPHPROX_LEARNER_SOURCES ppo_trainer.cc learner_service.cc)
+  list(APPEND GRAPHPROX_LEARNER_DEPS graphprox_model graphprox_policy)
 endif()
 add_library(graphprox_learner STATIC ${GRAPHPROX_LEARNER_SOURCES})
 target_include_directories(graphprox_learner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(graphprox_learner PUBLIC ${GRAPHPROX_LEARNER_DEPS})
 graphprox_warnings(graphprox_learner)
+
+if(GRAPHPROX_WITH_TORCH)
+  add_executable(graphprox-learner learner_main.cc)
+  target_link_libraries(graphprox-learner PRIVATE graphprox_learner CLI11::CLI11)
+  graphprox_warnings(graphprox-learner)
+endif()

@@ -76,6 +76,7 @@ class PpoTrainer {
   const ActorCritic& model() const { return model_; }
   const PpoConfig& config() const { return config_; }
   const ValueNorm& value_norm() const { return value_norm_; }
+  ValueNorm& mutable_value_norm() { return value_norm_; }  // on resume
   uint64_t env_steps() const { return env_steps_; }
   void set_env_steps(uint64_t steps) { env_steps_ = steps; }  // on resume
   double learning_rate() const;

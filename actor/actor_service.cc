@@ -1,0 +1,127 @@
+#include "actor/actor_service.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "actor/rollout_worker.h"
+#include "config/run_config.h"
+#include "model/policy_weights.h"
+#include "transport/dds_error.h"
+#include "transport/dds_node.h"
+#include "transport/stop_signals.h"
+
+namespace gp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+}  // namespace
+
+int run_actor(const ActorOptions& o) {
+  RunSetup setup = load_run_config(o.config_path);
+  transport::apply_domain_override(setup.transport);
+  transport::install_stop_signals();
+  RolloutWorker worker(setup, o.actor_id, setup.model.features);
+
+  transport::DdsNode node(setup.run_id, "actor-" + std::to_string(o.actor_id), setup.transport);
+  transport::WeightsReader weights = node.reader<graphprox::proto::PolicyWeights>();
+  transport::ControlReader control = node.reader<graphprox::proto::Control>();
+  transport::TrajectoryWriter chunks = node.writer<graphprox::proto::TrajectoryChunk>();
+  transport::HeartbeatWriter heartbeat = node.writer<graphprox::proto::Heartbeat>();
+  spdlog::info("actor {} of run '{}': {} envs x {} robots, chunks of {} steps", o.actor_id,
+               setup.run_id, setup.actor.envs, setup.robots, setup.actor.chunk_steps);
+
+  const Clock::time_point start = Clock::now();
+  Clock::time_point last_beat = start - std::chrono::hours(1);
+  uint64_t sent = 0, send_failures = 0, rejected_weights = 0;
+  uint64_t steps_at_beat = 0;
+  std::string state = "waiting_for_weights";
+  std::string stop_reason;
+
+  while (!transport::stop_requested()) {
+    if (o.max_wall_s > 0 && seconds_since(start) >= o.max_wall_s) {
+      stop_reason = "wall-time limit";
+      break;
+    }
+    if (auto c = control.take(0.0)) {
+      if (c->message.command() == graphprox::proto::Control::COMMAND_STOP) {
+        stop_reason = "stop from the learner: " + c->message.reason();
+        break;
+      }
+    }
+    // The newest weights waiting (keep-last 1, but drain to be sure).
+    std::optional<transport::Received<graphprox::proto::PolicyWeights>> newest;
+    for (auto w = weights.take(worker.has_policy() ? 0.0 : 0.1); w; w = weights.take(0.0))
+      newest = std::move(w);
+    if (newest && (!worker.has_policy() || newest->message.version() > worker.policy_version())) {
+      try {
+        LoadedModel model = model_from_weights(newest->message);
+        if (model.spec != setup.model) throw WeightsError("the learner trains another model");
+        worker.set_policy(model.net, newest->message.version());
+        spdlog::debug("actor {}: policy version {}", o.actor_id, newest->message.version());
+      } catch (const WeightsError& e) {
+        ++rejected_weights;
+        spdlog::error("actor {}: rejected weights version {}: {}", o.actor_id,
+                      newest->message.version(), e.what());
+      }
+    }
+    const bool learner_present = chunks.matched_readers() > 0;
+    state = !worker.has_policy() ? "waiting_for_weights"
+            : learner_present    ? "running"
+                                 : "waiting_for_learner";
+
+    if (seconds_since(last_beat) >= setup.transport.heartbeat_period_s) {
+      const double dt = seconds_since(last_beat);
+      graphprox::proto::Heartbeat h;
+      h.set_actor_id(o.actor_id);
+      h.set_host(host_name());
+      h.set_pid(static_cast<uint32_t>(getpid()));
+      h.set_policy_version(worker.has_policy() ? worker.policy_version() : 0);
+      h.set_envs(static_cast<uint32_t>(setup.actor.envs));
+      h.set_env_steps(worker.env_steps());
+      h.set_env_steps_per_s(dt < 1e6 ? static_cast<double>(worker.env_steps() - steps_at_beat) / dt
+                                     : 0.0);
+      h.set_chunks_sent(sent);
+      h.set_uptime_s(seconds_since(start));
+      h.set_state(state);
+      heartbeat.write(h);
+      last_beat = Clock::now();
+      steps_at_beat = worker.env_steps();
+    }
+    if (state != "running") {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
+    for (const auto& chunk : worker.collect()) {
+      try {
+        chunks.write(chunk);
+        ++sent;
+      } catch (const transport::TransportError& e) {
+        ++send_failures;  // the learner is gone or overloaded; the chunk is lost
+        spdlog::warn("actor {}: chunk not sent: {}", o.actor_id, e.what());
+        break;
+      }
+    }
+  }
+  if (stop_reason.empty()) stop_reason = "signal " + std::to_string(transport::stop_signal());
+  spdlog::info("actor {} stops ({}): {} chunks sent, {} lost, {} weights rejected", o.actor_id,
+               stop_reason, sent, send_failures, rejected_weights);
+  chunks.wait_for_acks(2.0);
+  node.shutdown();
+  return 0;
+}
+
+}  // namespace gp

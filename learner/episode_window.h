@@ -1,0 +1,66 @@
+#pragma once
+// Rolling episode metrics for the status topic: the last `capacity` episodes
+// the actors finished, summarised with the metric definitions of DESIGN.md.
+
+#include <cmath>
+#include <cstdint>
+#include <deque>
+
+#include "graphprox.pb.h"
+
+namespace gp {
+
+struct EpisodeAverages {
+  double success_rate = 0.0;      // percent of robots on their goal at the end
+  double all_success_rate = 0.0;  // percent of episodes where every robot arrived
+  double makespan = 0.0;
+  double collisions = 0.0;
+  double avg_path_length = 0.0;  // moves per arrived robot; NaN when none arrived
+  double episode_return = 0.0;   // per robot
+  size_t episodes = 0;
+};
+
+class EpisodeWindow {
+ public:
+  explicit EpisodeWindow(size_t capacity = 100) : capacity_(capacity ? capacity : 1) {}
+
+  void add(const graphprox::proto::EpisodeSummary& e) {
+    if (window_.size() == capacity_) window_.pop_front();
+    window_.push_back(e);
+    ++total_;
+  }
+
+  uint64_t total() const { return total_; }
+  size_t size() const { return window_.size(); }
+
+  EpisodeAverages averages() const {
+    EpisodeAverages a;
+    a.episodes = window_.size();
+    if (window_.empty()) return a;
+    uint64_t moves = 0, arrived = 0;
+    for (const auto& e : window_) {
+      a.success_rate += e.robots() ? 100.0 * e.arrived() / e.robots() : 0.0;
+      a.all_success_rate += e.arrived() == e.robots() ? 100.0 : 0.0;
+      a.makespan += e.makespan();
+      a.collisions += static_cast<double>(e.collisions());
+      a.episode_return += e.mean_return();
+      moves += e.moves_of_arrived();
+      arrived += e.arrived();
+    }
+    const double n = static_cast<double>(window_.size());
+    a.success_rate /= n;
+    a.all_success_rate /= n;
+    a.makespan /= n;
+    a.collisions /= n;
+    a.episode_return /= n;
+    a.avg_path_length = arrived ? static_cast<double>(moves) / static_cast<double>(arrived) : NAN;
+    return a;
+  }
+
+ private:
+  size_t capacity_;
+  std::deque<graphprox::proto::EpisodeSummary> window_;
+  uint64_t total_ = 0;
+};
+
+}  // namespace gp

@@ -1,0 +1,51 @@
+// graphprox-learner --config F --run-dir D [--resume]: the learner service
+// (learner/learner_service.h).
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "learner/learner_service.h"
+#include "model/torch_runtime.h"
+#include "util/input_error.h"
+#include "util/logging.h"
+#include "util/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"GraphProx learner: PPO on trajectories from the actors, weights back over DDS"};
+  app.set_version_flag("--version", std::string("graphprox-learner ") + gp::kVersion);
+  gp::LearnerOptions o;
+  std::string log_level = "info";
+  app.add_option("--config", o.config_path, "Run configuration (.textproto)")->required();
+  app.add_option("--run-dir", o.run_dir, "Folder for checkpoints, metrics.jsonl, policy.pt")
+      ->required();
+  app.add_flag("--resume", o.resume, "Continue from the newest checkpoint in the run dir");
+  app.add_option("--checkpoint-period", o.checkpoint_period_s, "Seconds between checkpoints")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--keep-checkpoints", o.keep_checkpoints, "Checkpoints kept")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--status-period", o.status_period_s, "Seconds between status messages")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--target-success", o.target_success,
+                 "Stop when the rolling success rate reaches this percent")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--max-wall", o.max_wall_s, "Stop after this many seconds")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : gp::kExitBadInput;
+  }
+  try {
+    gp::setup_logging("learner", log_level);
+    gp::configure_torch_runtime();
+    return gp::run_learner(o);
+  } catch (const gp::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return gp::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

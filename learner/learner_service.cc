@@ -1,0 +1,382 @@
+#include "learner/learner_service.h"
+
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "config/run_config.h"
+#include "learner/checkpoint_store.h"
+#include "learner/chunk_validator.h"
+#include "learner/episode_window.h"
+#include "learner/ingest_queue.h"
+#include "learner/ppo_trainer.h"
+#include "learner/rollout_batch.h"
+#include "model/make_model.h"
+#include "model/policy_weights.h"
+#include "policy/export_policy.h"
+#include "transport/dds_node.h"
+#include "transport/stop_signals.h"
+#include "util/input_error.h"
+#include "util/proto_json.h"
+
+namespace gp {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using graphprox::proto::Checkpoint;
+using graphprox::proto::Status;
+using graphprox::proto::TrajectoryChunk;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// What the receive thread and the training loop share.
+struct Shared {
+  std::mutex mutex;
+  std::map<std::string, uint64_t> dropped;  // learner-side reasons
+  uint64_t chunks_received = 0;
+  std::map<uint32_t, Clock::time_point> actor_seen;  // by actor id, from heartbeats
+  std::atomic<uint64_t> version{0};
+  std::atomic<bool> stop{false};
+
+  void drop(const std::string& reason, uint64_t n = 1) {
+    std::lock_guard<std::mutex> lock(mutex);
+    dropped[reason] += n;
+  }
+};
+
+void receive_loop(transport::DdsNode& node, const RunSetup& setup, IngestQueue& queue,
+                  Shared& shared) {
+  transport::TrajectoryReader chunks = node.reader<TrajectoryChunk>();
+  transport::HeartbeatReader heartbeats = node.reader<graphprox::proto::Heartbeat>();
+  const ChunkValidator validator(*setup.map, setup.robots, setup.actor.chunk_steps);
+  while (!shared.stop.load()) {
+    for (auto& r : chunks.take_all(64, 0.05)) {
+      {
+        std::lock_guard<std::mutex> lock(shared.mutex);
+        ++shared.chunks_received;
+      }
+      if (const auto rejection = validator.check(r.message)) {
+        shared.drop(rejection->reason);
+        spdlog::debug("dropped a chunk from {}: {}", r.info.sender_id, rejection->detail);
+        continue;
+      }
+      if (r.message.policy_version() > shared.version.load()) {
+        shared.drop("future");
+        continue;
+      }
+      if (queue.push(std::move(r.message))) shared.drop("queue_full");
+    }
+    for (auto& h : heartbeats.take_all(256, 0.0)) {
+      std::lock_guard<std::mutex> lock(shared.mutex);
+      shared.actor_seen[h.message.actor_id()] = Clock::now();
+    }
+  }
+}
+
+class Learner {
+ public:
+  explicit Learner(const LearnerOptions& o)
+      : options_(o),
+        setup_(load_run_config(o.config_path)),
+        store_(prepare_run_dir(o.run_dir), o.keep_checkpoints) {
+    transport::apply_domain_override(setup_.transport);
+    torch::manual_seed(setup_.seed);
+    model_ = make_model(setup_.model);
+    trainer_ = std::make_unique<PpoTrainer>(model_, setup_.map, setup_.ppo, setup_.seed,
+                                            setup_.model.features);
+    if (o.resume) resume();
+    metrics_.open((fs::path(o.run_dir) / "metrics.jsonl").string(), std::ios::app);
+    if (!metrics_) throw InputError(o.run_dir, 0, "cannot write metrics.jsonl in the run dir");
+  }
+
+  int run();
+
+ private:
+  static std::string prepare_run_dir(const std::string& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw InputError(dir, 0, "cannot create the run dir: " + ec.message());
+    return dir;
+  }
+
+  void resume();
+  void publish_weights();
+  void train_on(std::vector<TrajectoryChunk> chunks);
+  Status status(const std::string& phase);
+  void publish_status(const std::string& phase);
+  Checkpoint checkpoint();
+  bool finished(std::string& why);
+
+  LearnerOptions options_;
+  RunSetup setup_;
+  CheckpointStore store_;
+  ActorCritic model_;
+  std::unique_ptr<PpoTrainer> trainer_;
+  std::ofstream metrics_;
+  std::unique_ptr<transport::DdsNode> node_;
+  std::unique_ptr<transport::WeightsWriter> weights_;
+  std::unique_ptr<transport::StatusWriter> status_;
+  Shared shared_;
+  EpisodeWindow episodes_;
+  PpoStats last_;
+  uint64_t version_ = 0, updates_ = 0, chunks_trained_ = 0;
+  double wall_before_ = 0.0;  // training time of earlier runs (resume)
+  Clock::time_point start_ = Clock::now();
+  // Samples-per-second over the last status period, and lag over the last update.
+  uint64_t samples_since_status_ = 0;
+  double lag_min_ = 0, lag_mean_ = 0, lag_max_ = 0;
+  double samples_per_s_ = 0;
+};
+
+void Learner::resume() {
+  const auto newest = store_.newest();
+  if (!newest) {
+    spdlog::info("--resume: no checkpoint in {}, starting fresh", store_.dir());
+    return;
+  }
+  const auto& [path, c] = *newest;
+  if (c.run_id() != setup_.run_id) {
+    throw InputError(path, 0,
+                     "checkpoint of run '" + c.run_id() + "', config says '" + setup_.run_id + "'");
+  }
+  try {
+    load_weights(c.weights(), setup_.model, *model_);
+  } catch (const WeightsError& e) {
+    throw InputError(path, 0, std::string("does not fit the config's model: ") + e.what());
+  }
+  std::istringstream in(c.optimizer());
+  torch::serialize::InputArchive archive;
+  archive.load_from(in);
+  trainer_->optimizer().load(archive);
+  ValueNorm& norm = trainer_->mutable_value_norm();
+  norm.running_mean = c.value_norm_mean();
+  norm.running_mean_sq = c.value_norm_mean_sq();
+  norm.debias = c.value_norm_debias();
+  trainer_->set_env_steps(c.env_steps());
+  version_ = c.policy_version();
+  updates_ = c.updates();
+  chunks_trained_ = c.chunks_trained();
+  shared_.chunks_received = c.chunks_received();
+  for (const auto& [k, v] : c.dropped()) shared_.dropped[k] = v;
+  wall_before_ = c.wall_s();
+  for (const auto& e : c.recent_episodes()) episodes_.add(e);
+  spdlog::info("resumed from {}: version {}, {} env steps", path, version_, c.env_steps());
+}
+
+Checkpoint Learner::checkpoint() {
+  Checkpoint c;
+  c.set_run_id(setup_.run_id);
+  c.set_policy_version(version_);
+  *c.mutable_weights() = to_weights(*model_, setup_.model, version_);
+  std::ostringstream out;
+  torch::serialize::OutputArchive archive;
+  trainer_->optimizer().save(archive);
+  archive.save_to(out);
+  c.set_optimizer(out.str());
+  const ValueNorm& norm = trainer_->value_norm();
+  c.set_value_norm_mean(norm.running_mean);
+  c.set_value_norm_mean_sq(norm.running_mean_sq);
+  c.set_value_norm_debias(norm.debias);
+  c.set_env_steps(trainer_->env_steps());
+  c.set_updates(updates_);
+  c.set_chunks_trained(chunks_trained_);
+  {
+    std::lock_guard<std::mutex> lock(shared_.mutex);
+    c.set_chunks_received(shared_.chunks_received);
+    for (const auto& [k, v] : shared_.dropped) (*c.mutable_dropped())[k] = v;
+  }
+  c.set_wall_s(wall_before_ + seconds_since(start_));
+  c.set_episodes(episodes_.total());
+  return c;
+}
+
+void Learner::publish_weights() {
+  weights_->write(to_weights(*model_, setup_.model, version_));
+  shared_.version.store(version_);
+}
+
+void Learner::train_on(std::vector<TrajectoryChunk> chunks) {
+  RolloutBatch batch(setup_.robots);
+  double lag_sum = 0;
+  lag_min_ = 1e18;
+  lag_max_ = 0;
+  int kept = 0;
+  for (const TrajectoryChunk& c : chunks) {
+    const uint64_t lag = version_ - std::min(version_, c.policy_version());
+    if (lag > static_cast<uint64_t>(setup_.ppo.max_policy_lag)) {
+      shared_.drop("stale");
+      continue;
+    }
+    lag_sum += static_cast<double>(lag);
+    lag_min_ = std::min(lag_min_, static_cast<double>(lag));
+    lag_max_ = std::max(lag_max_, static_cast<double>(lag));
+    batch.add(c);
+    ++kept;
+    for (const auto& end : c.episode_ends()) episodes_.add(end.metrics());
+  }
+  if (kept == 0) {
+    lag_min_ = lag_max_ = 0;
+    return;
+  }
+  lag_mean_ = lag_sum / kept;
+  last_ = trainer_->update(batch);
+  chunks_trained_ += static_cast<uint64_t>(kept);
+  samples_since_status_ += static_cast<uint64_t>(last_.samples);
+  ++updates_;
+  ++version_;
+  publish_weights();
+}
+
+Status Learner::status(const std::string& phase) {
+  Status s;
+  s.set_run_id(setup_.run_id);
+  s.set_policy_version(version_);
+  s.set_updates(updates_);
+  s.set_env_steps(trainer_->env_steps());
+  s.set_chunks_trained(chunks_trained_);
+  {
+    std::lock_guard<std::mutex> lock(shared_.mutex);
+    s.set_chunks_received(shared_.chunks_received);
+    for (const auto& [k, v] : shared_.dropped) (*s.mutable_dropped())[k] = v;
+    uint32_t alive = 0;
+    for (const auto& [id, seen] : shared_.actor_seen)
+      if (seconds_since(seen) < options_.actor_timeout_s) ++alive;
+    s.set_actors_alive(alive);
+  }
+  for (const auto& [k, v] : node_->counters())
+    if (k != "accepted" && v) (*s.mutable_dropped())["transport_" + k] = v;
+  s.set_samples_per_s(samples_per_s_);
+  s.set_lag_min(lag_min_);
+  s.set_lag_mean(lag_mean_);
+  s.set_lag_max(lag_max_);
+  s.set_policy_loss(last_.policy_loss);
+  s.set_value_loss(last_.value_loss);
+  s.set_entropy(last_.entropy);
+  s.set_approx_kl(last_.approx_kl);
+  s.set_clip_fraction(last_.clip_fraction);
+  s.set_explained_variance(last_.explained_variance);
+  s.set_grad_norm(last_.grad_norm);
+  s.set_learning_rate(trainer_->learning_rate());
+  const EpisodeAverages e = episodes_.averages();
+  s.set_success_rate(e.success_rate);
+  s.set_all_success_rate(e.all_success_rate);
+  s.set_makespan(e.makespan);
+  s.set_collisions(e.collisions);
+  s.set_avg_path_length(e.avg_path_length);
+  s.set_episode_return(e.episode_return);
+  s.set_episodes(episodes_.total());
+  s.set_wall_s(wall_before_ + seconds_since(start_));
+  s.set_env_step_budget(setup_.ppo.env_step_budget);
+  s.set_finished(phase == "finished");
+  s.set_phase(phase);
+  return s;
+}
+
+void Learner::publish_status(const std::string& phase) {
+  const Status s = status(phase);
+  status_->write(s);
+  metrics_ << proto_to_json_line(s) << "\n";
+  metrics_.flush();
+  spdlog::info("v{} updates {} env steps {} success {:.1f}% ({} episodes) {:.0f} samples/s",
+               s.policy_version(), s.updates(), s.env_steps(), s.success_rate(), s.episodes(),
+               s.samples_per_s());
+}
+
+bool Learner::finished(std::string& why) {
+  if (transport::stop_requested()) {
+    why = "signal " + std::to_string(transport::stop_signal());
+    return true;
+  }
+  const uint64_t budget = setup_.ppo.env_step_budget;
+  if (budget && trainer_->env_steps() >= budget) {
+    why = "env-step budget reached";
+    return true;
+  }
+  if (options_.target_success > 0 && episodes_.size() >= options_.min_episodes &&
+      episodes_.averages().success_rate >= options_.target_success) {
+    why = "target success reached";
+    return true;
+  }
+  if (options_.max_wall_s > 0 && seconds_since(start_) >= options_.max_wall_s) {
+    why = "wall-time limit reached";
+    return true;
+  }
+  return false;
+}
+
+int Learner::run() {
+  transport::install_stop_signals();
+  node_ = std::make_unique<transport::DdsNode>(setup_.run_id, "learner", setup_.transport);
+  weights_ =
+      std::make_unique<transport::WeightsWriter>(node_->writer<graphprox::proto::PolicyWeights>());
+  status_ = std::make_unique<transport::StatusWriter>(node_->writer<Status>());
+  transport::ControlWriter control = node_->writer<graphprox::proto::Control>();
+  publish_weights();
+  spdlog::info("learner of run '{}' on DDS domain {}: policy version {} published", setup_.run_id,
+               setup_.transport.domain_id, version_);
+
+  const size_t batch = static_cast<size_t>(setup_.ppo.batch_chunks);
+  IngestQueue queue(std::max<size_t>(4 * batch, 64));
+  std::thread receiver([&] { receive_loop(*node_, setup_, queue, shared_); });
+
+  Clock::time_point last_status = Clock::now(), last_checkpoint = Clock::now();
+  std::string why;
+  int exit_status = 0;
+  try {
+    while (!finished(why)) {
+      std::vector<TrajectoryChunk> chunks = queue.pop(batch, std::chrono::milliseconds(100));
+      if (!chunks.empty()) train_on(std::move(chunks));
+      const double since_status = seconds_since(last_status);
+      if (since_status >= options_.status_period_s) {
+        samples_per_s_ = static_cast<double>(samples_since_status_) / since_status;
+        samples_since_status_ = 0;
+        publish_status(updates_ ? "training" : "waiting");
+        last_status = Clock::now();
+      }
+      if (seconds_since(last_checkpoint) >= options_.checkpoint_period_s) {
+        store_.save(checkpoint());
+        last_checkpoint = Clock::now();
+      }
+    }
+    spdlog::info("finishing: {}", why);
+  } catch (const std::exception& e) {
+    spdlog::error("training failed: {}", e.what());
+    exit_status = 1;
+  }
+  shared_.stop.store(true);
+  queue.close();
+  receiver.join();
+
+  const std::string saved = store_.save(checkpoint());
+  const std::string policy = (fs::path(options_.run_dir) / "policy.pt").string();
+  export_policy(setup_, setup_.model, *model_, version_, policy);
+  spdlog::info("final checkpoint {}, policy {}", saved, policy);
+  graphprox::proto::Control stop;
+  stop.set_command(graphprox::proto::Control::COMMAND_STOP);
+  stop.set_reason(why);
+  control.write(stop);
+  publish_status("finished");
+  control.wait_for_acks(2.0);
+  status_->wait_for_acks(2.0);
+  node_->shutdown();
+  return exit_status;
+}
+
+}  // namespace
+
+int run_learner(const LearnerOptions& options) { return Learner(options).run(); }
+
+}  // namespace gp

@@ -1,0 +1,43 @@
+#pragma once
+// graphprox-learner: receives trajectory chunks over DDS, trains the policy
+// with PPO and broadcasts every new version.
+//
+//   receive thread  trajectory + heartbeat readers -> ChunkValidator ->
+//                   IngestQueue (bounded, drops the oldest when full)
+//   main thread     batches of ppo.batch_chunks chunks -> lag filter
+//                   (ppo.max_policy_lag) -> PpoTrainer::update -> weights
+//                   (version + 1); status every second, the same line in
+//                   <run dir>/metrics.jsonl; checkpoints every
+//                   checkpoint_period_s; at the end (env-step budget, target
+//                   success, or SIGINT/SIGTERM) a final checkpoint, the
+//                   exported policy <run dir>/policy.pt, STOP to the actors.
+//
+// Every dropped chunk is counted by reason in Status.dropped: the transport's
+// receive checks, the validator's reasons, "stale" (older than the lag
+// allows), "future" (a version this learner never published) and
+// "queue_full".
+
+#include <cstdint>
+#include <string>
+
+namespace gp {
+
+struct LearnerOptions {
+  std::string config_path;
+  std::string run_dir;
+  bool resume = false;
+  double status_period_s = 1.0;
+  double checkpoint_period_s = 60.0;
+  int keep_checkpoints = 3;
+  // Ends: the env-step budget is ppo.env_step_budget (0 = none).
+  double target_success = 0.0;   // rolling success %, 0 = none
+  uint64_t min_episodes = 20;    // episodes in the window before the target counts
+  double max_wall_s = 0.0;       // 0 = none
+  double actor_timeout_s = 5.0;  // an actor without a heartbeat this long is lost
+};
+
+// Runs until an end condition; returns the process exit status. Throws
+// InputError for a bad config, run dir or checkpoint.
+int run_learner(const LearnerOptions& options);
+
+}  // namespace gp

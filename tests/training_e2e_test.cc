@@ -1,0 +1,171 @@
+// Distributed training end to end: real graphprox-learner and graphprox-actor
+// processes over real DDS on loopback (a domain and a run id of their own per
+// test), started by `graphprox train` or directly. Budgets are environment
+// steps, never seconds; the timeouts only bound a hung run.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "json_reader.h"
+#include "run_command.h"
+#include "test_support.h"
+#include "util/child_process.h"
+
+namespace gp {
+namespace {
+
+namespace fs = std::filesystem;
+using std::chrono::milliseconds;
+
+const std::string kBin = GRAPHPROX_BIN_DIR;
+const std::string kScript = std::string(GRAPHPROX_SOURCE_DIR) + "/deploy/python/load_policy.py";
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+class TrainingTest : public test::TempDirTest {
+ protected:
+  void SetUp() override {
+    test::TempDirTest::SetUp();
+    // A domain per test process: ctest runs tests in parallel.
+    domain_ = 20 + static_cast<int>(getpid() % 200);
+    run_id_ = "e2e-" + std::to_string(getpid());
+    env_ = {"GRAPHPROX_DDS_DOMAIN=" + std::to_string(domain_)};
+  }
+
+  std::string config(uint64_t budget) {
+    return write("run" + std::to_string(budget) + ".textproto",
+                 "run_id: \"" + run_id_ +
+                     "\"\n"
+                     "map { warehouse { width: 16 height: 12 } }\n"
+                     "robots: 4\n"
+                     "sim { max_steps: 48 }\n"
+                     "actor { envs: 2 chunk_steps: 16 }\n"
+                     "ppo { batch_chunks: 4 epochs: 2 minibatches: 2 env_step_budget: " +
+                     std::to_string(budget) + " }\n");
+  }
+
+  // Runs a program to completion (bounded), returning its exit and output.
+  std::pair<ChildExit, std::string> run(const std::vector<std::string>& argv,
+                                        milliseconds limit = milliseconds(240000)) {
+    const std::string log = path("out-" + std::to_string(runs_++) + ".log");
+    ChildProcess p(argv, {env_, log});
+    auto e = p.wait_for(limit);
+    const ChildExit end = e ? *e : p.stop(milliseconds(2000));
+    if (!e) ADD_FAILURE() << argv[0] << " did not finish in time";
+    return {end, slurp(log)};
+  }
+
+  int domain_ = 0;
+  std::string run_id_;
+  std::vector<std::string> env_;
+  int runs_ = 0;
+};
+
+TEST_F(TrainingTest, TrainRunsToItsBudgetAndExportsAPolicy) {
+  const std::string run_dir = path("run");
+  const auto [end, out] = run({kBin + "/graphprox", "train", "--config", config(768), "--actors",
+                               "2", "--run-dir", run_dir, "--checkpoint-period", "1"});
+  ASSERT_TRUE(end.exited && end.status == 0) << end.describe() << "\n" << out;
+  EXPECT_NE(out.find("policy: "), std::string::npos) << out;
+
+  // Status lines in the metrics log, the last one finished past the budget.
+  const std::vector<std::string> lines = lines_of(slurp(run_dir + "/metrics.jsonl"));
+  ASSERT_FALSE(lines.empty());
+  const test::Json last = test::parse_json(lines.back());
+  EXPECT_EQ(last["run_id"].string, run_id_);
+  EXPECT_EQ(last["phase"].string, "finished");
+  EXPECT_GE(last["env_steps"].number, 768);
+  EXPECT_GE(last["policy_version"].number, 1);
+  EXPECT_GT(last["chunks_trained"].number, 0);
+  EXPECT_GT(last["episodes"].number, 0);
+
+  // Checkpoints (at most the 3 kept) and the exported policy, checked in Python.
+  int checkpoints = 0;
+  for (const auto& e : fs::directory_iterator(run_dir + "/checkpoints")) {
+    EXPECT_EQ(e.path().extension(), ".pb") << e.path();
+    ++checkpoints;
+  }
+  EXPECT_GE(checkpoints, 1);
+  EXPECT_LE(checkpoints, 3);
+  const test::RunResult check =
+      test::run_command({"/usr/bin/python3", kScript, run_dir + "/policy.pt", "--check"});
+  EXPECT_EQ(check.status, 0) << check.output;
+
+  // Resume continues the version count from the newest checkpoint.
+  const auto [end2, out2] = run({kBin + "/graphprox", "train", "--config", config(1536), "--actors",
+                                 "1", "--run-dir", run_dir, "--resume"});
+  ASSERT_TRUE(end2.exited && end2.status == 0) << end2.describe() << "\n" << out2;
+  const test::Json resumed = test::parse_json(lines_of(slurp(run_dir + "/metrics.jsonl")).back());
+  EXPECT_GT(resumed["policy_version"].number, last["policy_version"].number);
+  EXPECT_GE(resumed["env_steps"].number, 1536);
+  EXPECT_NE(slurp(run_dir + "/logs/learner.log").find("resumed from"), std::string::npos);
+}
+
+TEST_F(TrainingTest, MonitorSeesALateActorAndSigtermFinishesCleanly) {
+  const std::string cfg = config(1000000);
+  const std::string run_dir = path("run");
+  ChildProcess learner({kBin + "/graphprox-learner", "--config", cfg, "--run-dir", run_dir},
+                       {env_, path("learner.log")});
+  // Before any actor: a status in "waiting".
+  auto [m0, first] =
+      run({kBin + "/graphprox", "monitor", "--config", cfg, "--once", "--json", "--timeout", "60"});
+  ASSERT_TRUE(m0.exited && m0.status == 0) << first << slurp(path("learner.log"));
+  EXPECT_EQ(test::parse_json(lines_of(first).back())["phase"].string, "waiting");
+
+  ChildProcess actor({kBin + "/graphprox-actor", "--config", cfg, "--actor-id", "7"},
+                     {env_, path("actor.log")});
+  // The actor gets the weights (transient-local) and training starts.
+  bool trained = false;
+  for (int i = 0; i < 120 && !trained; ++i) {
+    auto [m, out] = run({kBin + "/graphprox", "monitor", "--config", cfg, "--once", "--json"});
+    ASSERT_TRUE(m.exited && m.status == 0) << out;
+    const test::Json s = test::parse_json(lines_of(out).back());
+    trained = s["updates"].number >= 2 && s["actors_alive"].number >= 1;
+  }
+  ASSERT_TRUE(trained) << slurp(path("learner.log")) << slurp(path("actor.log"));
+
+  learner.signal(SIGTERM);
+  const auto le = learner.wait_for(milliseconds(60000));
+  ASSERT_TRUE(le) << slurp(path("learner.log"));
+  EXPECT_TRUE(le->exited && le->status == 0) << le->describe() << slurp(path("learner.log"));
+  EXPECT_TRUE(fs::exists(run_dir + "/policy.pt"));
+  // STOP reaches the actor, which exits 0.
+  const auto ae = actor.wait_for(milliseconds(30000));
+  ASSERT_TRUE(ae) << slurp(path("actor.log"));
+  EXPECT_TRUE(ae->exited && ae->status == 0) << ae->describe();
+  EXPECT_NE(slurp(path("actor.log")).find("stop from the learner"), std::string::npos)
+      << slurp(path("actor.log"));
+}
+
+TEST_F(TrainingTest, BadConfigFailsBeforeStartingAnything) {
+  const std::string bad = write("bad.textproto", "robots: 0\n");
+  const auto [end, out] = run({kBin + "/graphprox", "train", "--config", bad});
+  EXPECT_TRUE(end.exited && end.status == 2) << end.describe() << out;
+  EXPECT_NE(out.find("bad.textproto"), std::string::npos) << out;
+  const auto [le, lout] =
+      run({kBin + "/graphprox-learner", "--config", bad, "--run-dir", path("r")});
+  EXPECT_TRUE(le.exited && le.status == 2) << lout;
+  const auto [ae, aout] = run({kBin + "/graphprox-actor", "--config", bad, "--actor-id", "0"});
+  EXPECT_TRUE(ae.exited && ae.status == 2) << aout;
+}
+
+}  // namespace
+}  // namespace gp
