@@ -12,7 +12,7 @@
 namespace gp {
 namespace {
 
-constexpr int kPrepareScenes = 256;  // scenes per no-grad critic pass
+constexpr int kPrepareScenes = 64;  // scenes per no-grad critic pass
 
 torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& mask,
                           const torch::Tensor& count) {

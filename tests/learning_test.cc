@@ -57,7 +57,8 @@ double random_walk_success(const std::shared_ptr<const GridMap>& map, int episod
 
 TEST(Learning, PpoBeatsTheRandomWalkWithinAnEnvStepBudget) {
   torch::set_num_threads(1);
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // see graphprox_net_test: LibTorch speed
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   const auto map = open_8x8();
   torch::manual_seed(1);
   GraphProxConfig mc;

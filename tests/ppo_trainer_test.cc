@@ -201,7 +201,8 @@ TEST_F(PpoTrainerTest, ValueNormTakesInTheReturns) {
 }
 
 TEST_F(PpoTrainerTest, DISABLED_Bench) {
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // see graphprox_net_test: LibTorch speed
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   const RunSetup setup =
       load_run_config(std::string(GRAPHPROX_SOURCE_DIR) + "/configs/warehouse40-30.textproto");
   torch::manual_seed(0);
@@ -209,23 +210,32 @@ TEST_F(PpoTrainerTest, DISABLED_Bench) {
   RolloutWorker w(setup, 0);
   w.set_policy(net, 1);
   RolloutBatch batch(setup.robots);
-  while (batch.num_chunks() < setup.ppo.batch_chunks) {
-    for (const auto& c : w.collect()) batch.add(c);
-  }
-  PpoTrainer trainer(net, setup.map, setup.ppo, 1);
+  for (const auto& c : w.collect()) batch.add(c);  // K = 8 chunks of T = 64 steps
+  PpoConfig config = setup.ppo;
+  config.epochs = 2;  // the update's cost is linear in epochs; keep the bench short
+  PpoTrainer trainer(net, setup.map, config, 1);
+  using clock = std::chrono::steady_clock;
+  const auto seconds = [](clock::time_point t) {
+    return std::chrono::duration<double>(clock::now() - t).count();
+  };
   trainer.update(batch);  // warm-up
-  const auto t0 = std::chrono::steady_clock::now();
-  const int updates = 2;
-  for (int u = 0; u < updates; ++u) trainer.update(batch);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double robot_transitions = static_cast<double>(batch.num_transitions()) * setup.robots;
+  auto t0 = clock::now();
+  const PreparedBatch p = trainer.prepare(batch);
+  const double prepare_s = seconds(t0);
+  t0 = clock::now();
+  trainer.optimise(p);
+  const double optimise_s = seconds(t0);
+  const double rt = static_cast<double>(batch.num_transitions()) * setup.robots;
+  const double per_update = prepare_s + optimise_s / config.epochs * setup.ppo.epochs;
   std::printf(
-      "PPO update %s: %d chunks x %d steps x %d robots, %d epochs x %d minibatches, "
-      "GraphProxNet defaults, 1 thread: %.2f s per update, %.0f robot-transitions/s "
-      "(batch / update time), %.0f per epoch pass\n",
-      setup.map_source.c_str(), batch.num_chunks(), setup.actor.chunk_steps, setup.robots,
-      setup.ppo.epochs, setup.ppo.minibatches, s / updates, robot_transitions * updates / s,
-      robot_transitions * updates * setup.ppo.epochs / s);
+      "PPO update %s: %d chunks x %d steps x %d robots = %.0f robot-transitions, "
+      "%d minibatches, GraphProxNet defaults, 1 thread:\n"
+      "  prepare (critic on every scene, GAE) %.2f s, one epoch (fwd+bwd+Adam) %.2f s = "
+      "%.0f robot-transitions/s per epoch pass;\n"
+      "  a %d-epoch update %.1f s = %.0f robot-transitions/s of batch\n",
+      setup.map_source.c_str(), batch.num_chunks(), setup.actor.chunk_steps, setup.robots, rt,
+      config.minibatches, prepare_s, optimise_s / config.epochs, rt * config.epochs / optimise_s,
+      setup.ppo.epochs, per_update, rt / per_update);
 }
 
 }  // namespace

@@ -243,7 +243,8 @@ TEST_F(RolloutWorkerTest, SwapFromAnotherThreadTakesEffectBetweenChunks) {
 }
 
 TEST_F(RolloutWorkerTest, DISABLED_Bench) {
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // see graphprox_net_test: LibTorch speed
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   const RunSetup setup =
       load_run_config(std::string(GRAPHPROX_SOURCE_DIR) + "/configs/warehouse40-30.textproto");
   RolloutWorker w(setup, 0);
