@@ -13,6 +13,11 @@
 // taken at the start of the next collect(), so every chunk is produced by one
 // policy and labelled with its version. The model is used read-only (never
 // switched to eval mode), so the learner may share it in-process.
+//
+// Process set-up that mattered for speed here (measured in DISABLED_Bench):
+// torch::set_num_threads(1), and glibc mallopt(M_MMAP_THRESHOLD, 32 MB) with
+// mallopt(M_TRIM_THRESHOLD, 256 MB) - without the trim threshold the rollout
+// on the 40x40 warehouse ran 12x slower (page faults on every tensor).
 
 #include <ATen/core/Generator.h>
 #include <torch/torch.h>

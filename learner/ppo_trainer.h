@@ -22,6 +22,10 @@
 //
 // The model's value output is in normalised units when ppo.value_norm is on
 // (actors ship it as is; the learner recomputes what it needs).
+//
+// Process set-up for speed: torch::set_num_threads(1), limit_blas_threads(1)
+// (learner/blas_threads.h, 20x here) and the mallopt settings of
+// actor/rollout_worker.h.
 
 #include <torch/torch.h>
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "actor/rollout_worker.h"
+#include "learner/blas_threads.h"
 #include "learner/chunk_validator.h"
 #include "learner/ppo_trainer.h"
 #include "model/graphprox_net.h"
@@ -57,6 +58,7 @@ double random_walk_success(const std::shared_ptr<const GridMap>& map, int episod
 
 TEST(Learning, PpoBeatsTheRandomWalkWithinAnEnvStepBudget) {
   torch::set_num_threads(1);
+  limit_blas_threads(1);
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // see graphprox_net_test: LibTorch speed
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   const auto map = open_8x8();

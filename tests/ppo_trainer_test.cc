@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "actor/rollout_worker.h"
+#include "learner/blas_threads.h"
 #include "model/graphprox_net.h"
 #include "test_maps.h"
 
@@ -74,6 +75,7 @@ class PpoTrainerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     torch::set_num_threads(1);
+    limit_blas_threads(1);
     torch::manual_seed(3);
     model = GraphProxNet(small_config()).ptr();
   }

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "learner/blas_threads.h"
 #include "learner/chunk_validator.h"
 #include "model/graphprox_net.h"
 #include "test_maps.h"
@@ -95,7 +96,10 @@ void expect_chunk_from(const ActorCritic& model, const GridMap& map, const Traje
 
 class RolloutWorkerTest : public ::testing::Test {
  protected:
-  void SetUp() override { torch::set_num_threads(1); }
+  void SetUp() override {
+    torch::set_num_threads(1);
+    limit_blas_threads(1);
+  }
 };
 
 TEST_F(RolloutWorkerTest, ChunksReplayTheSimulatorAndTheModel) {
