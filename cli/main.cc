@@ -10,6 +10,10 @@
 #include "util/logging.h"
 #include "util/version.h"
 
+#ifdef GRAPHPROX_WITH_TORCH
+#include "model/torch_runtime.h"
+#endif
+
 int main(int argc, char** argv) {
   CLI::App app{"GraphProx: graph reinforcement learning for warehouse robot fleets"};
   app.set_version_flag("--version", std::string("graphprox ") + gp::kVersion);
@@ -19,6 +23,9 @@ int main(int argc, char** argv) {
   const gp::cli::Action eval = gp::cli::add_eval_command(app);
   const gp::cli::Action plan = gp::cli::add_plan_command(app);
   const gp::cli::Action bench = gp::cli::add_bench_command(app);
+#ifdef GRAPHPROX_WITH_TORCH
+  const gp::cli::Action export_policy = gp::cli::add_export_command(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -28,9 +35,15 @@ int main(int argc, char** argv) {
   }
   try {
     gp::setup_logging("graphprox", log_level);
+#ifdef GRAPHPROX_WITH_TORCH
+    gp::configure_torch_runtime();
+#endif
     if (app.got_subcommand("eval")) return eval();
     if (app.got_subcommand("plan")) return plan();
     if (app.got_subcommand("bench")) return bench();
+#ifdef GRAPHPROX_WITH_TORCH
+    if (app.got_subcommand("export")) return export_policy();
+#endif
   } catch (const gp::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return gp::kExitBadInput;

@@ -2,6 +2,6 @@
 # compile slowly (~30 s per file): keep the files that include them few. Their
 # torch-free settings live in common/modelspec.
 graphprox_library(graphprox_model
-  SOURCES graphprox_net.cc mappo_cnn.cc policy_weights.cc
+  SOURCES graphprox_net.cc mappo_cnn.cc policy_weights.cc policy_file.cc torch_runtime.cc
   DEPS graphprox_modelspec graphprox_features graphprox_proto ${TORCH_LIBRARIES})
 target_include_directories(graphprox_model SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
