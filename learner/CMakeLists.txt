@@ -1,9 +1,9 @@
 # The learner: chunk validation, batches rebuilt from chunks, GAE, value
 # normalisation (torch-free) and the PPO trainer (LibTorch, only with
 # GRAPHPROX_WITH_TORCH). Depends on common, never on actor.
-set(GRAPHPROX_LEARNER_SOURCES blas_threads.cc chunk_validator.cc checkpoint_store.cc
+set(GRAPHPROX_LEARNER_SOURCES chunk_validator.cc checkpoint_store.cc
                               rollout_batch.cc gae.cc value_norm.cc)
-set(GRAPHPROX_LEARNER_DEPS graphprox_common ${CMAKE_DL_LIBS})
+set(GRAPHPROX_LEARNER_DEPS graphprox_common)
 if(GRAPHPROX_WITH_TORCH)
   list(APPEND GRAPHPROX_LEARNER_SOURCES ppo_trainer.cc learner_service.cc)
   list(APPEND GRAPHPROX_LEARNER_DEPS graphprox_model graphprox_policy)

@@ -23,9 +23,8 @@
 // The model's value output is in normalised units when ppo.value_norm is on
 // (actors ship it as is; the learner recomputes what it needs).
 //
-// Process set-up for speed: torch::set_num_threads(1), limit_blas_threads(1)
-// (learner/blas_threads.h, 20x here) and the mallopt settings of
-// actor/rollout_worker.h.
+// Process set-up for speed: configure_torch_runtime() (model/torch_runtime.h:
+// one LibTorch and one BLAS thread, the malloc thresholds).
 
 #include <torch/torch.h>
 

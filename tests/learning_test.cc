@@ -4,17 +4,16 @@
 // a fixed env-step budget. Prints the curve (success vs env steps).
 
 #include <gtest/gtest.h>
-#include <malloc.h>
 
 #include <cstdio>
 #include <numeric>
 #include <vector>
 
 #include "actor/rollout_worker.h"
-#include "learner/blas_threads.h"
 #include "learner/chunk_validator.h"
 #include "learner/ppo_trainer.h"
 #include "model/graphprox_net.h"
+#include "model/torch_runtime.h"
 #include "sim/random_walk.h"
 #include "test_maps.h"
 
@@ -57,10 +56,7 @@ double random_walk_success(const std::shared_ptr<const GridMap>& map, int episod
 }
 
 TEST(Learning, PpoBeatsTheRandomWalkWithinAnEnvStepBudget) {
-  torch::set_num_threads(1);
-  limit_blas_threads(1);
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // see graphprox_net_test: LibTorch speed
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  configure_torch_runtime(1);
   const auto map = open_8x8();
   torch::manual_seed(1);
   GraphProxConfig mc;

@@ -7,7 +7,6 @@
 #include "learner/ppo_trainer.h"
 
 #include <gtest/gtest.h>
-#include <malloc.h>
 
 #include <chrono>
 #include <cmath>
@@ -15,8 +14,8 @@
 #include <vector>
 
 #include "actor/rollout_worker.h"
-#include "learner/blas_threads.h"
 #include "model/graphprox_net.h"
+#include "model/torch_runtime.h"
 #include "test_maps.h"
 
 namespace gp {
@@ -74,8 +73,7 @@ std::vector<float> log_probs(const ActorCritic& model, const RolloutBatch& b) {
 class PpoTrainerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    torch::set_num_threads(1);
-    limit_blas_threads(1);
+    configure_torch_runtime(1);
     torch::manual_seed(3);
     model = GraphProxNet(small_config()).ptr();
   }
@@ -203,8 +201,7 @@ TEST_F(PpoTrainerTest, ValueNormTakesInTheReturns) {
 }
 
 TEST_F(PpoTrainerTest, DISABLED_Bench) {
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // see graphprox_net_test: LibTorch speed
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  configure_torch_runtime(1);
   const RunSetup setup =
       load_run_config(std::string(GRAPHPROX_SOURCE_DIR) + "/configs/warehouse40-30.textproto");
   torch::manual_seed(0);

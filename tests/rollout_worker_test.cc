@@ -9,7 +9,6 @@
 #include "actor/rollout_worker.h"
 
 #include <gtest/gtest.h>
-#include <malloc.h>
 
 #include <atomic>
 #include <chrono>
@@ -17,9 +16,9 @@
 #include <thread>
 #include <vector>
 
-#include "learner/blas_threads.h"
 #include "learner/chunk_validator.h"
 #include "model/graphprox_net.h"
+#include "model/torch_runtime.h"
 #include "test_maps.h"
 
 namespace gp {
@@ -96,10 +95,7 @@ void expect_chunk_from(const ActorCritic& model, const GridMap& map, const Traje
 
 class RolloutWorkerTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    torch::set_num_threads(1);
-    limit_blas_threads(1);
-  }
+  void SetUp() override { configure_torch_runtime(1); }
 };
 
 TEST_F(RolloutWorkerTest, ChunksReplayTheSimulatorAndTheModel) {
@@ -247,8 +243,7 @@ TEST_F(RolloutWorkerTest, SwapFromAnotherThreadTakesEffectBetweenChunks) {
 }
 
 TEST_F(RolloutWorkerTest, DISABLED_Bench) {
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // see graphprox_net_test: LibTorch speed
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  configure_torch_runtime(1);
   const RunSetup setup =
       load_run_config(std::string(GRAPHPROX_SOURCE_DIR) + "/configs/warehouse40-30.textproto");
   RolloutWorker w(setup, 0);

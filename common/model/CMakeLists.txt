@@ -3,5 +3,6 @@
 # torch-free settings live in common/modelspec.
 graphprox_library(graphprox_model
   SOURCES graphprox_net.cc mappo_cnn.cc policy_weights.cc policy_file.cc torch_runtime.cc
-  DEPS graphprox_modelspec graphprox_features graphprox_proto graphprox_util ${TORCH_LIBRARIES})
+  DEPS graphprox_modelspec graphprox_features graphprox_proto graphprox_util ${TORCH_LIBRARIES}
+       ${CMAKE_DL_LIBS})
 target_include_directories(graphprox_model SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
