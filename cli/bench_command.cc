@@ -4,6 +4,9 @@
 #include <iostream>
 
 #include "cli/bench_planners.h"
+#ifdef GRAPHPROX_WITH_TORCH
+#include "cli/bench_model.h"
+#endif
 #include "cli/commands.h"
 #include "sim/random_walk.h"
 #include "sim/vec_sim.h"
@@ -127,9 +130,33 @@ Action add_bench_command(CLI::App& app) {
       ->check(CLI::Range(0.01, 3600.0));
   planners->add_option("--seed", planners_args->seed, "Task seed");
   planners->add_option("--json", planners_args->json_path, "Also write the figures as JSON");
-  return [sim, json, seconds, planners, planners_args]() -> int {
+#ifdef GRAPHPROX_WITH_TORCH
+  auto model_args = std::make_shared<BenchModelArgs>();
+  CLI::App* model = cmd->add_subcommand(
+      "model",
+      "GraphProx network: inference ms per step, training transitions/s, parameters, FLOPs");
+  model->add_option("--config", model_args->config,
+                    "Run config (map, robots); default configs/warehouse40-30.textproto");
+  model->add_option("--seconds", model_args->seconds, "Measuring time per figure")
+      ->check(CLI::Range(0.05, 600.0));
+  model->add_option("--threads", model_args->threads, "Intra-op threads (LibTorch and OpenBLAS)")
+      ->check(CLI::Range(1, 256));
+  model
+      ->add_option("--minibatch-envs", model_args->minibatch_envs,
+                   "Scenes per training minibatch (x the config's robots)")
+      ->check(CLI::Range(1, 4096));
+  model
+      ->add_option("--large-robots", model_args->large_robots,
+                   "Robots of the second inference case")
+      ->check(CLI::Range(1, 100000));
+  model->add_option("--json", model_args->json_path, "Also write the figures as JSON");
+#endif
+  return [=]() -> int {
     if (sim->parsed()) return run_bench_sim(*json, *seconds);
     if (planners->parsed()) return run_bench_planners(*planners_args);
+#ifdef GRAPHPROX_WITH_TORCH
+    if (model->parsed()) return run_bench_model(*model_args);
+#endif
     return 2;
   };
 }

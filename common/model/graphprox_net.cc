@@ -120,7 +120,14 @@ ModelOutput GraphProxNetImpl::forward(const ModelInputs& in) {
               "action_mask must be [B, N, 5], got ", in.action_mask.sizes());
   TORCH_CHECK(in.robot_cell.sizes() == torch::IntArrayRef({b, n}),
               "robot_cell must be [B, N], got ", in.robot_cell.sizes());
-  return mode_ == MessagePassing::kDense ? forward_dense(in) : forward_sparse(in);
+  return choose_message_passing(in) == MessagePassing::kDense ? forward_dense(in)
+                                                              : forward_sparse(in);
+}
+
+MessagePassing GraphProxNetImpl::choose_message_passing(const ModelInputs& in) const {
+  if (mode_ != MessagePassing::kAuto) return mode_;
+  (void)in;
+  return MessagePassing::kDense;
 }
 
 ModelOutput GraphProxNetImpl::forward_dense(const ModelInputs& in) {

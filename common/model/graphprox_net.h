@@ -51,7 +51,8 @@
 
 namespace gp {
 
-enum class MessagePassing { kDense, kSparse };
+// kAuto picks kDense or kSparse per forward call (choose_message_passing).
+enum class MessagePassing { kDense, kSparse, kAuto };
 
 class GraphProxNetImpl : public ActorCriticImpl {
  public:
@@ -66,6 +67,9 @@ class GraphProxNetImpl : public ActorCriticImpl {
   // Selects the message-passing implementation; parameters are unaffected.
   void set_message_passing(MessagePassing mode) { mode_ = mode; }
   MessagePassing message_passing() const { return mode_; }
+  // The path forward() takes for these inputs: the set mode, or for kAuto
+  // the one measured faster for this batch size and map.
+  MessagePassing choose_message_passing(const ModelInputs& in) const;
 
  private:
   // Each returns embeddings [B, H, W, F] (dense) or [B, V, F] (sparse).
@@ -80,7 +84,7 @@ class GraphProxNetImpl : public ActorCriticImpl {
   ModelOutput forward_sparse(const ModelInputs& in);
 
   GraphProxConfig config_;
-  MessagePassing mode_ = MessagePassing::kDense;
+  MessagePassing mode_ = MessagePassing::kAuto;
   torch::nn::Linear encoder_{nullptr};
   std::vector<torch::nn::Linear> self_, nbr_;  // linear update, one per layer
   std::vector<torch::nn::GRUCell> gru_;        // gru update, one per layer
