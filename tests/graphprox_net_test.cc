@@ -251,6 +251,153 @@ TEST_F(GraphProxNetTest, DenseAndSparseAgreeOnOutputsAndGradients) {
   }
 }
 
+// Every map cell free.
+std::shared_ptr<const GridMap> open_map(int width, int height) {
+  return std::make_shared<const GridMap>(
+      width, height, std::vector<Cell>(static_cast<size_t>(width * height), Cell::kFree), "open");
+}
+
+TEST_F(GraphProxNetTest, AutoPathIsTheChosenOneAndAgreesWithTheOther) {
+  struct Case {
+    std::shared_ptr<const GridMap> map;
+    int envs;
+    bool graph;  // false: the inputs carry no edge_index / cell_of_node
+    MessagePassing expected;
+  };
+  const std::vector<Case> cases = {{warehouse(20, 20), 1, true, MessagePassing::kSparse},
+                                   {warehouse(20, 20), 4, true, MessagePassing::kSparse},
+                                   {open_map(12, 10), 1, true, MessagePassing::kSparse},
+                                   {warehouse(20, 20), 3, false, MessagePassing::kDense}};
+  for (const auto& config : all_configs()) {
+    GraphProxNet net = make_net(config, 12);
+    EXPECT_EQ(net->message_passing(), MessagePassing::kAuto);
+    for (const Case& c : cases) {
+      SCOPED_TRACE(c.map->name() + ", B = " + std::to_string(c.envs));
+      Inputs in(c.map, c.envs, 6, 13);
+      ModelInputs without_graph = in.tensors;
+      without_graph.edge_index = torch::Tensor();
+      without_graph.cell_of_node = torch::Tensor();
+      std::vector<ModelOutput> outs;
+      for (MessagePassing mode :
+           {MessagePassing::kAuto, MessagePassing::kDense, MessagePassing::kSparse}) {
+        net->set_message_passing(mode);
+        const ModelInputs& auto_in = c.graph ? in.tensors : without_graph;
+        const ModelInputs& mode_in = mode == MessagePassing::kAuto ? auto_in : in.tensors;
+        EXPECT_EQ(net->choose_message_passing(mode_in),
+                  mode == MessagePassing::kAuto ? c.expected : mode);
+        outs.push_back(net->forward(mode_in));
+      }
+      net->set_message_passing(MessagePassing::kAuto);
+      const ModelOutput& chosen = outs[c.expected == MessagePassing::kDense ? 1 : 2];
+      const ModelOutput& other = outs[c.expected == MessagePassing::kDense ? 2 : 1];
+      EXPECT_TRUE(torch::equal(outs[0].logits, chosen.logits));
+      EXPECT_TRUE(torch::equal(outs[0].values, chosen.values));
+      expect_close(outs[0].logits, other.logits, "logits");
+      expect_close(outs[0].values, other.values, "values");
+    }
+  }
+}
+
+// The network written out from its documentation (graphprox_net.h) with plain
+// tensor operations and the state-dict names, as the exporter and the Python
+// re-implementation read it: both paths must compute this function.
+ModelOutput reference_forward(GraphProxNet& net, const ModelInputs& in) {
+  using torch::indexing::Slice;
+  const GraphProxConfig& c = net->config();
+  const auto p = net->named_parameters();
+  const auto linear = [&](const std::string& name, const torch::Tensor& x) {
+    const std::string b = name + ".bias";
+    return p.contains(b) ? torch::linear(x, p[name + ".weight"], p[b])
+                         : torch::linear(x, p[name + ".weight"]);
+  };
+  const auto mlp = [&](const std::string& name, const torch::Tensor& x) {
+    return linear(name + ".4",
+                  torch::relu(linear(name + ".2", torch::relu(linear(name + ".0", x)))));
+  };
+  const int64_t b = in.node.size(0), h = in.node.size(2), w = in.node.size(3);
+  const int64_t n = in.robot.size(1), r = c.actor_radius, f = c.width;
+  const torch::Tensor mask = in.free_mask.view({1, h, w, 1});
+  const auto nbr_sum = [&](const torch::Tensor& x) {  // x [B, H, W, F]
+    const torch::Tensor q = torch::constant_pad_nd(x, {0, 0, 1, 1, 1, 1});
+    return q.index({Slice(), Slice(0, h), Slice(1, w + 1)}) +
+           q.index({Slice(), Slice(2, h + 2), Slice(1, w + 1)}) +
+           q.index({Slice(), Slice(1, h + 1), Slice(0, w)}) +
+           q.index({Slice(), Slice(1, h + 1), Slice(2, w + 2)});
+  };
+  const torch::Tensor degree = nbr_sum(mask).clamp_min(1);
+  torch::Tensor x = torch::relu(linear("encoder", in.node.permute({0, 2, 3, 1}))) * mask;
+  for (int k = 0; k < c.layers; ++k) {
+    const std::string name = "layer" + std::to_string(k);
+    const torch::Tensor m = nbr_sum(x) / degree;
+    if (c.update == MessageUpdate::kLinear) {
+      x = torch::relu(linear(name + "_self", x) + linear(name + "_nbr", m)) * mask;
+    } else {
+      x = torch::gru_cell(m.reshape({-1, f}), x.reshape({-1, f}), p[name + "_gru.weight_ih"],
+                          p[name + "_gru.weight_hh"], p[name + "_gru.bias_ih"],
+                          p[name + "_gru.bias_hh"])
+              .view({b, h, w, f}) *
+          mask;
+    }
+  }
+  const torch::Tensor mean = x.sum({1, 2}) / in.free_mask.sum();
+  const torch::Tensor max = x.masked_fill(mask == 0, -1e30).amax({1, 2});
+  const torch::Tensor padded = torch::constant_pad_nd(x, {0, 0, r, r, r, r});
+  std::vector<torch::Tensor> windows, own;
+  for (int64_t bb = 0; bb < b; ++bb)
+    for (int64_t i = 0; i < n; ++i) {
+      const int64_t cell = in.robot_cell[bb][i].item<int64_t>(), y = cell / w, xx = cell % w;
+      windows.push_back(
+          padded.index({bb, Slice(y, y + 2 * r + 1), Slice(xx, xx + 2 * r + 1)}).reshape({-1}));
+      own.push_back(x.index({bb, y, xx}));
+    }
+  const torch::Tensor window = torch::stack(windows).view({b, n, -1});
+  ModelOutput out;
+  out.logits = mlp("actor", torch::cat({window, in.robot}, -1))
+                   .masked_fill(in.action_mask == 0, kMaskedLogit);
+  const torch::Tensor readout = torch::cat({mean, max}, -1);
+  if (c.critic == CriticKind::kPerRobot) {
+    out.values = mlp("critic", torch::cat({readout.unsqueeze(1).expand({-1, n, -1}),
+                                           torch::stack(own).view({b, n, f}), in.robot},
+                                          -1))
+                     .squeeze(-1);
+  } else {
+    out.values = mlp("critic", readout).expand({b, n});
+  }
+  return out;
+}
+
+TEST_F(GraphProxNetTest, BothPathsComputeTheDocumentedNetworkWithItsParameterNames) {
+  Inputs in(warehouse(20, 20), 2, 9, 14);
+  for (const auto& config : all_configs()) {
+    SCOPED_TRACE(std::string(to_string(config.update)) + ", " + to_string(config.critic));
+    GraphProxNet net = make_net(config, 14);
+    std::vector<std::string> names = net->named_parameters().keys();
+    std::vector<std::string> expected = {"encoder.weight", "encoder.bias"};
+    for (int k = 0; k < config.layers; ++k) {
+      const std::string l = "layer" + std::to_string(k);
+      if (config.update == MessageUpdate::kLinear) {
+        for (const char* s : {"_self.weight", "_self.bias", "_nbr.weight"})
+          expected.push_back(l + s);
+      } else {
+        for (const char* s : {"_gru.weight_ih", "_gru.weight_hh", "_gru.bias_ih", "_gru.bias_hh"})
+          expected.push_back(l + s);
+      }
+    }
+    for (const char* head : {"actor", "critic"})
+      for (const char* s : {".0.weight", ".0.bias", ".2.weight", ".2.bias", ".4.weight", ".4.bias"})
+        expected.push_back(head + std::string(s));
+    EXPECT_EQ(names, expected);
+
+    const ModelOutput ref = reference_forward(net, in.tensors);
+    for (MessagePassing mode : {MessagePassing::kDense, MessagePassing::kSparse}) {
+      net->set_message_passing(mode);
+      const ModelOutput out = net->forward(in.tensors);
+      expect_close(out.logits, ref.logits, "logits");
+      expect_close(out.values, ref.values, "values");
+    }
+  }
+}
+
 class GraphProxNetSaveTest : public test::TempDirTest {
  protected:
   void SetUp() override {
@@ -285,42 +432,38 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 TEST_F(GraphProxNetTest, DISABLED_Bench) {
   ASSERT_EQ(mallopt(M_MMAP_THRESHOLD, 32 << 20), 1);
   ASSERT_EQ(mallopt(M_TRIM_THRESHOLD, 256 << 20), 1);
-  const auto map = warehouse(40, 40);
   GraphProxNet net = make_net({}, 1);
-  std::printf("default model: %lld parameters\n", static_cast<long long>(parameter_count(*net)));
-  for (MessagePassing mode : {MessagePassing::kDense, MessagePassing::kSparse}) {
-    net->set_message_passing(mode);
-    const char* name = mode == MessagePassing::kDense ? "dense" : "sparse";
-    for (int robots : {30, 100}) {
-      Inputs in(map, 1, robots, 1);
-      torch::NoGradGuard no_grad;
-      for (int i = 0; i < 20; ++i) net->forward(in.tensors);
-      const int iters = 300;
+  std::printf("default model: %lld parameters (graphprox bench model gives the full figures)\n",
+              static_cast<long long>(parameter_count(*net)));
+  for (const auto& map : {warehouse(40, 40), open_map(40, 40)}) {
+    for (MessagePassing mode : {MessagePassing::kDense, MessagePassing::kSparse}) {
+      net->set_message_passing(mode);
+      const char* name = mode == MessagePassing::kDense ? "dense" : "sparse";
+      for (int robots : {30, 100}) {
+        Inputs in(map, 1, robots, 1);
+        torch::NoGradGuard no_grad;
+        for (int i = 0; i < 20; ++i) net->forward(in.tensors);
+        const int iters = 300;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int i = 0; i < iters; ++i) {
+          in.refeaturise();
+          net->forward(in.tensors);
+        }
+        std::printf("%s %s infer, %d robots, B=1: %.3f ms per step\n", map->name().c_str(), name,
+                    robots, 1e3 * seconds_since(t0) / iters);
+      }
+      Inputs mb(map, 64, 30, 2);
+      const int iters = 5;
+      some_loss(net->forward(mb.tensors), mb.tensors.action_mask).backward();
       const auto t0 = std::chrono::steady_clock::now();
       for (int i = 0; i < iters; ++i) {
-        in.refeaturise();
-        net->forward(in.tensors);
+        net->zero_grad();
+        some_loss(net->forward(mb.tensors), mb.tensors.action_mask).backward();
       }
-      const double both = seconds_since(t0) / iters;
-      const auto t1 = std::chrono::steady_clock::now();
-      for (int i = 0; i < iters; ++i) in.refeaturise();
-      const double feat = seconds_since(t1) / iters;
-      std::printf("%s infer 40x40, %d robots, B=1: %.3f ms per step (of which featurise %.3f)\n",
-                  name, robots, 1e3 * both, 1e3 * feat);
+      const double s = seconds_since(t0) / iters;
+      std::printf("%s %s train 64 envs x 30 robots: %.1f ms per forward+backward, %.0f/s\n",
+                  map->name().c_str(), name, 1e3 * s, 64 * 30 / s);
     }
-    Inputs mb(map, 64, 30, 2);
-    const int iters = 5;
-    some_loss(net->forward(mb.tensors), mb.tensors.action_mask).backward();
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < iters; ++i) {
-      net->zero_grad();
-      some_loss(net->forward(mb.tensors), mb.tensors.action_mask).backward();
-    }
-    const double s = seconds_since(t0) / iters;
-    std::printf(
-        "%s train 64 envs x 30 robots: %.1f ms per forward+backward, %.0f "
-        "robot-transitions/s\n",
-        name, 1e3 * s, 64 * 30 / s);
   }
 }
 

@@ -22,9 +22,9 @@ torch::nn::Linear make_linear(int64_t in, int64_t out, double gain, bool bias = 
 // gain sqrt(2) on the hidden layers and `head_gain` on the last.
 torch::nn::Sequential make_mlp(int64_t in, int64_t hidden, int64_t out, double head_gain) {
   const double g = std::sqrt(2.0);
-  return torch::nn::Sequential(make_linear(in, hidden, g), torch::nn::ReLU(),
-                               make_linear(hidden, hidden, g), torch::nn::ReLU(),
-                               make_linear(hidden, out, head_gain));
+  const auto relu = [] { return torch::nn::ReLU(torch::nn::ReLUOptions(/*inplace=*/true)); };
+  return torch::nn::Sequential(make_linear(in, hidden, g), relu(), make_linear(hidden, hidden, g),
+                               relu(), make_linear(hidden, out, head_gain));
 }
 
 // Sum of the 4-neighbours (N, E, S, W) of every cell of a [H, W] plane, zero
@@ -48,6 +48,226 @@ torch::Tensor neighbour_sum_grid(const torch::Tensor& x) {
           .view({1, 1, 3, 3})
           .expand({f, 1, 3, 3});
   return torch::conv2d(x.permute({0, 3, 1, 2}), kernel, {}, 1, 1, 1, f).permute({0, 2, 3, 1});
+}
+
+// A sparse matrix in compressed rows: row i holds weight[e] at column col[e]
+// for e in [ptr[i], ptr[i + 1]); int64 ptr [V + 1], int64 col [E], float weight [E].
+struct Csr {
+  torch::Tensor ptr, col, weight;
+};
+
+// The neighbour mean of the graph given by edge_index (row 0 sources, row 1
+// targets) as a [V, V] matrix, m_i = sum_{e: j -> i} h_j / deg_i with deg_i
+// the number of edges into i (at least 1), and its transpose, which the
+// backward pass multiplies by. Edges keep their order within a row.
+struct MeanOperator {
+  Csr forward, backward;
+};
+
+MeanOperator mean_operator(const torch::Tensor& edge_index, int64_t v) {
+  TORCH_CHECK(
+      edge_index.dim() == 2 && edge_index.size(0) == 2 && edge_index.scalar_type() == torch::kInt64,
+      "edge_index must be int64 [2, E]");
+  const torch::Tensor e = edge_index.contiguous();
+  const int64_t n = e.size(1);
+  const int64_t* src = e.data_ptr<int64_t>();
+  const int64_t* dst = src + n;
+  std::vector<int64_t> in_degree(static_cast<size_t>(v), 0), out_degree(static_cast<size_t>(v), 0);
+  for (int64_t k = 0; k < n; ++k) {
+    TORCH_CHECK(src[k] >= 0 && src[k] < v && dst[k] >= 0 && dst[k] < v, "edge ", k, " (", src[k],
+                " -> ", dst[k], ") is not between nodes of [0, ", v, ")");
+    ++in_degree[static_cast<size_t>(dst[k])];
+    ++out_degree[static_cast<size_t>(src[k])];
+  }
+  const auto i64 = torch::TensorOptions().dtype(torch::kInt64);
+  const auto fill = [&](const std::vector<int64_t>& degree, const int64_t* row,
+                        const int64_t* col) {
+    Csr csr{torch::empty({v + 1}, i64), torch::empty({n}, i64),
+            torch::empty({n}, torch::TensorOptions().dtype(torch::kFloat32))};
+    int64_t* ptr = csr.ptr.data_ptr<int64_t>();
+    int64_t* cp = csr.col.data_ptr<int64_t>();
+    float* wp = csr.weight.data_ptr<float>();
+    ptr[0] = 0;
+    for (int64_t i = 0; i < v; ++i) ptr[i + 1] = ptr[i] + degree[static_cast<size_t>(i)];
+    std::vector<int64_t> next(ptr, ptr + v);
+    for (int64_t k = 0; k < n; ++k) {
+      const int64_t at = next[static_cast<size_t>(row[k])]++;
+      cp[at] = col[k];
+      wp[at] = 1.0f / static_cast<float>(in_degree[static_cast<size_t>(dst[k])]);
+    }
+    return csr;
+  };
+  return MeanOperator{fill(in_degree, dst, src), fill(out_degree, src, dst)};
+}
+
+// Rows [begin, end) of spmm below with the row width fixed at compile time
+// (F > 0, a multiple of 8) or not (F = 0), so that the accumulator stays in
+// vector registers (GCC's auto-vectoriser spilled it to the stack: 3x slower). Compiled twice (AVX2
+// and baseline x86-64, picked at load time); without FMA both give the same bits.
+template <int F>
+__attribute__((target_clones("avx2", "default"))) void spmm_rows(
+    const int64_t* __restrict ptr, const int64_t* __restrict col, const float* __restrict w,
+    int64_t begin, int64_t end, int64_t v, int64_t f_runtime, const float* __restrict x,
+    int64_t ldx, float* __restrict y, int64_t ldy, const float* __restrict add, int64_t ldadd) {
+  constexpr int64_t kMax = F > 0 ? F : 1;
+  const int64_t f = F > 0 ? F : f_runtime;
+  for (int64_t r = begin; r < end; ++r) {
+    const int64_t i = r % v;
+    const float* __restrict xb = x + (r - i) * ldx;
+    float* __restrict out = y + r * ldy;
+    if (F > 0) {
+      // Four 8-float vectors (GCC vector extension; unaligned, may alias floats).
+      using V8 = float __attribute__((vector_size(32), aligned(4), may_alias));
+      constexpr int kVectors = kMax >= 8 ? static_cast<int>(kMax) / 8 : 1;
+      V8 acc[kVectors];
+      for (int q = 0; q < kVectors; ++q)
+        acc[q] = add ? reinterpret_cast<const V8*>(add + r * ldadd)[q] : V8{};
+      for (int64_t e = ptr[i]; e < ptr[i + 1]; ++e) {
+        const float we = w[e];
+        const V8* s = reinterpret_cast<const V8*>(xb + col[e] * ldx);
+        for (int q = 0; q < kVectors; ++q) acc[q] += we * s[q];
+      }
+      for (int q = 0; q < kVectors; ++q) reinterpret_cast<V8*>(out)[q] = acc[q];
+    } else {
+      for (int64_t k = 0; k < f; ++k) out[k] = add ? add[r * ldadd + k] : 0.0f;
+      for (int64_t e = ptr[i]; e < ptr[i + 1]; ++e) {
+        const float we = w[e];
+        const float* __restrict s = xb + col[e] * ldx;
+        for (int64_t k = 0; k < f; ++k) out[k] += we * s[k];
+      }
+    }
+  }
+}
+
+// y[b, i, 0:f] = sum_e w_e x[b, col_e, 0:f] (+ add[b, i, 0:f] when given), for
+// b < batch, i < v; ld* are the row strides in floats. y must not overlap x.
+void spmm(const Csr& a, int64_t batch, int64_t v, int64_t f, const float* x, int64_t ldx, float* y,
+          int64_t ldy, const float* add, int64_t ldadd) {
+  const int64_t* ptr = a.ptr.data_ptr<int64_t>();
+  const int64_t* col = a.col.data_ptr<int64_t>();
+  const float* w = a.weight.data_ptr<float>();
+  at::parallel_for(0, batch * v, 256, [&](int64_t begin, int64_t end) {
+    if (f == 32) {
+      spmm_rows<32>(ptr, col, w, begin, end, v, f, x, ldx, y, ldy, add, ldadd);
+    } else {
+      spmm_rows<0>(ptr, col, w, begin, end, v, f, x, ldx, y, ldy, add, ldadd);
+    }
+  });
+}
+
+// [h, m] for x = h [B * V, F]: [B * V, 2F] with m the neighbour mean, ready
+// for one matmul with [W_self, W_nbr]. Backward: dh = dy[:, :F] + M^T dy[:, F:].
+class SelfAndMean : public torch::autograd::Function<SelfAndMean> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
+                               const MeanOperator& op, int64_t v) {
+    const torch::Tensor h = x.contiguous();
+    const int64_t f = h.size(1), batch = h.size(0) / v;
+    torch::Tensor y = torch::empty({h.size(0), 2 * f}, h.options());
+    y.narrow(1, 0, f).copy_(h);
+    spmm(op.forward, batch, v, f, h.data_ptr<float>(), f, y.data_ptr<float>() + f, 2 * f, nullptr,
+         0);
+    ctx->saved_data["ptr"] = op.backward.ptr;
+    ctx->saved_data["col"] = op.backward.col;
+    ctx->saved_data["weight"] = op.backward.weight;
+    ctx->saved_data["v"] = v;
+    return y;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const Csr back{ctx->saved_data["ptr"].toTensor(), ctx->saved_data["col"].toTensor(),
+                   ctx->saved_data["weight"].toTensor()};
+    const int64_t v = ctx->saved_data["v"].toInt();
+    const torch::Tensor g = grads[0].contiguous();
+    const int64_t f = g.size(1) / 2, batch = g.size(0) / v;
+    torch::Tensor dx = torch::empty({g.size(0), f}, g.options());
+    spmm(back, batch, v, f, g.data_ptr<float>() + f, 2 * f, dx.data_ptr<float>(), f,
+         g.data_ptr<float>(), 2 * f);
+    return {dx, torch::Tensor(), torch::Tensor()};
+  }
+};
+
+// The actor's input: out[b, n] = x[b, index[b, n, 0]] (+) ... (+)
+// x[b, index[b, n, S - 1]] (+) extra[b, n], with 0 for index -1; x [B, R, F],
+// index int64 [B, N, S], extra [B, N, X] (no gradient) -> [B, N, S * F + X].
+class GatherWindows : public torch::autograd::Function<GatherWindows> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
+                               const torch::Tensor& index, const torch::Tensor& extra) {
+    const torch::Tensor h = x.contiguous(), e = extra.contiguous();
+    const int64_t b = h.size(0), rows = h.size(1), f = h.size(2);
+    const int64_t n = index.size(1), s = index.size(2), ex = e.size(2), width = s * f + ex;
+    torch::Tensor y = torch::empty({b, n, width}, h.options());
+    const float* hp = h.data_ptr<float>();
+    const float* ep = e.data_ptr<float>();
+    const int64_t* ip = index.data_ptr<int64_t>();
+    float* yp = y.data_ptr<float>();
+    at::parallel_for(0, b * n, 16, [&](int64_t begin, int64_t end) {
+      for (int64_t r = begin; r < end; ++r) {
+        float* out = yp + r * width;
+        const float* hb = hp + (r / n) * rows * f;
+        for (int64_t k = 0; k < s; ++k, out += f) {
+          const int64_t row = ip[r * s + k];
+          if (row < 0) {
+            std::fill(out, out + f, 0.0f);
+          } else {
+            std::copy(hb + row * f, hb + (row + 1) * f, out);
+          }
+        }
+        std::copy(ep + r * ex, ep + (r + 1) * ex, out);
+      }
+    });
+    ctx->saved_data["index"] = index;
+    ctx->saved_data["rows"] = rows;
+    ctx->saved_data["f"] = f;
+    return y;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const torch::Tensor index = ctx->saved_data["index"].toTensor();
+    const int64_t rows = ctx->saved_data["rows"].toInt();
+    const torch::Tensor g = grads[0].contiguous();
+    const int64_t b = index.size(0), n = index.size(1), s = index.size(2), width = g.size(2);
+    const int64_t fw = ctx->saved_data["f"].toInt();
+    torch::Tensor dx = torch::zeros({b, rows, fw}, g.options());
+    const float* gp = g.data_ptr<float>();
+    const int64_t* ip = index.data_ptr<int64_t>();
+    float* dp = dx.data_ptr<float>();
+    at::parallel_for(0, b, 1, [&](int64_t begin, int64_t end) {
+      for (int64_t bb = begin; bb < end; ++bb)
+        for (int64_t i = 0; i < n; ++i) {
+          const int64_t r = bb * n + i;
+          const float* in = gp + r * width;
+          for (int64_t k = 0; k < s; ++k, in += fw) {
+            const int64_t row = ip[r * s + k];
+            if (row < 0) continue;
+            float* out = dp + (bb * rows + row) * fw;
+            for (int64_t c = 0; c < fw; ++c) out[c] += in[c];
+          }
+        }
+    });
+    return {dx, torch::Tensor(), torch::Tensor()};
+  }
+};
+
+// Rows [B * V, C] of the node features of the graph's nodes, node[b, :, cell_of_node[v]].
+torch::Tensor node_rows(const torch::Tensor& node, const torch::Tensor& cell_of_node) {
+  const torch::Tensor x = node.contiguous();
+  const int64_t b = x.size(0), c = x.size(1), cells = x.size(2) * x.size(3);
+  const int64_t v = cell_of_node.size(0);
+  const int64_t* cell = cell_of_node.data_ptr<int64_t>();
+  for (int64_t i = 0; i < v; ++i)
+    TORCH_CHECK(cell[i] >= 0 && cell[i] < cells, "cell_of_node[", i, "] = ", cell[i],
+                " is outside the grid");
+  torch::Tensor y = torch::empty({b * v, c}, x.options());
+  const float* xp = x.data_ptr<float>();
+  float* yp = y.data_ptr<float>();
+  for (int64_t bb = 0; bb < b; ++bb)
+    for (int64_t i = 0; i < v; ++i)
+      for (int64_t k = 0; k < c; ++k) yp[(bb * v + i) * c + k] = xp[(bb * c + k) * cells + cell[i]];
+  return y;
 }
 
 }  // namespace
@@ -102,11 +322,14 @@ GraphProxNetImpl::GraphProxNetImpl(const GraphProxConfig& config) : config_(conf
   critic_ = register_module("critic", make_mlp(critic_in, config_.hidden, 1, 1.0));
 }
 
-torch::Tensor GraphProxNetImpl::layer(int k, const torch::Tensor& h, const torch::Tensor& m) {
-  if (config_.update == MessageUpdate::kLinear)
-    return torch::relu(self_[static_cast<size_t>(k)](h) + nbr_[static_cast<size_t>(k)](m));
+torch::Tensor GraphProxNetImpl::update(int k, const torch::Tensor& hm, const torch::Tensor& h) {
+  const auto i = static_cast<size_t>(k);
   const int64_t f = config_.width;
-  return gru_[static_cast<size_t>(k)](m.reshape({-1, f}), h.reshape({-1, f})).view(h.sizes());
+  if (config_.update == MessageUpdate::kLinear) {
+    // W_self h + W_nbr m + b as one matmul of [h, m] with [W_self, W_nbr].
+    return torch::addmm(self_[i]->bias, hm, torch::cat({self_[i]->weight, nbr_[i]->weight}, 1).t());
+  }
+  return gru_[i](hm.narrow(1, f, f), h);
 }
 
 ModelOutput GraphProxNetImpl::forward(const ModelInputs& in) {
@@ -126,84 +349,107 @@ ModelOutput GraphProxNetImpl::forward(const ModelInputs& in) {
 
 MessagePassing GraphProxNetImpl::choose_message_passing(const ModelInputs& in) const {
   if (mode_ != MessagePassing::kAuto) return mode_;
-  (void)in;
-  return MessagePassing::kDense;
+  // Measured (graphprox bench model, graphprox_net_test's DISABLED_Bench; 40x40,
+  // one thread): sparse was faster for B = 1 and for B = 64, on the warehouse
+  // and on a map without obstacles. Dense serves inputs that carry no graph.
+  return in.edge_index.defined() && in.cell_of_node.defined() ? MessagePassing::kSparse
+                                                              : MessagePassing::kDense;
 }
 
 ModelOutput GraphProxNetImpl::forward_dense(const ModelInputs& in) {
-  const int64_t b = in.node.size(0), h = in.node.size(2), w = in.node.size(3);
-  const int64_t f = config_.width, r = config_.actor_radius;
+  const int64_t b = in.node.size(0), c = in.node.size(1), h = in.node.size(2), w = in.node.size(3);
+  const int64_t f = config_.width;
   TORCH_CHECK(in.free_mask.sizes() == torch::IntArrayRef({h, w}), "free_mask must be [H, W]");
   const torch::Tensor mask4 = in.free_mask.view({1, h, w, 1});
   const torch::Tensor degree = neighbour_sum_plane(in.free_mask).clamp_min(1).view({1, h, w, 1});
+  const bool linear = config_.update == MessageUpdate::kLinear;
 
-  torch::Tensor x = torch::relu(encoder_(in.node.permute({0, 2, 3, 1}).contiguous())) * mask4;
-  for (int k = 0; k < config_.layers; ++k) x = layer(k, x, neighbour_sum_grid(x) / degree) * mask4;
+  // relu(z) * mask as relu(z * mask), in place: the same values and
+  // gradients (mask is 0 or 1) without two temporaries.
+  torch::Tensor x = encoder_(in.node.permute({0, 2, 3, 1}).reshape({-1, c}))
+                        .view({b, h, w, f})
+                        .mul_(mask4)
+                        .relu_();
+  for (int k = 0; k < config_.layers; ++k) {
+    const torch::Tensor m = neighbour_sum_grid(x).div_(degree);
+    const torch::Tensor hm = torch::cat({x, m}, -1).view({-1, 2 * f});
+    const torch::Tensor z = update(k, hm, x.reshape({-1, f})).view({b, h, w, f});
+    x = linear ? z.mul_(mask4).relu_() : z * mask4;
+  }
 
   const torch::Tensor mean = x.sum({1, 2}) / in.free_mask.sum();
   const torch::Tensor max =
       x.masked_fill(mask4 == 0, -std::numeric_limits<float>::infinity()).amax({1, 2});
-  const torch::Tensor own =
-      x.reshape({b, h * w, f}).gather(1, in.robot_cell.unsqueeze(-1).expand({-1, -1, f}));
-  const torch::Tensor padded =
-      tf::pad(x, tf::PadFuncOptions({0, 0, r, r, r, r})).reshape({b, (h + 2 * r) * (w + 2 * r), f});
-  return heads(in, padded, own, mean, max);
+  const torch::Tensor free = in.free_mask.contiguous();
+  std::vector<int64_t> row_of_cell(static_cast<size_t>(h * w), -1);
+  for (int64_t cell = 0; cell < h * w; ++cell)
+    if (free.data_ptr<float>()[cell] != 0.0f) row_of_cell[static_cast<size_t>(cell)] = cell;
+  return heads(in, x.view({b, h * w, f}), row_of_cell, mean, max);
 }
 
 ModelOutput GraphProxNetImpl::forward_sparse(const ModelInputs& in) {
-  const int64_t b = in.node.size(0), c = in.node.size(1), h = in.node.size(2), w = in.node.size(3);
-  const int64_t f = config_.width, r = config_.actor_radius;
+  const int64_t b = in.node.size(0), h = in.node.size(2), w = in.node.size(3);
+  const int64_t f = config_.width;
   const int64_t v = in.cell_of_node.size(0);
-  TORCH_CHECK(in.edge_index.dim() == 2 && in.edge_index.size(0) == 2, "edge_index must be [2, E]");
-  TORCH_CHECK(in.robot_node.sizes() == in.robot_cell.sizes(), "robot_node must be [B, N]");
-  const torch::Tensor src = in.edge_index[0], dst = in.edge_index[1];
-  const torch::Tensor degree = torch::zeros({v}, in.node.options())
-                                   .index_add(0, dst, torch::ones({src.size(0)}, in.node.options()))
-                                   .clamp_min(1)
-                                   .view({1, v, 1});
+  TORCH_CHECK(in.cell_of_node.dim() == 1 && in.cell_of_node.scalar_type() == torch::kInt64,
+              "cell_of_node must be int64 [V]");
+  const torch::Tensor cell_of_node = in.cell_of_node.contiguous();
+  const MeanOperator op = mean_operator(in.edge_index, v);
+  const bool linear = config_.update == MessageUpdate::kLinear;
 
-  torch::Tensor x = torch::relu(
-      encoder_(in.node.reshape({b, c, h * w}).index_select(2, in.cell_of_node).transpose(1, 2)));
+  torch::Tensor x = encoder_(node_rows(in.node, cell_of_node)).relu_();  // [B * V, F]
   for (int k = 0; k < config_.layers; ++k) {
-    const torch::Tensor sum =
-        torch::zeros({b, v, f}, x.options()).index_add(1, dst, x.index_select(1, src));
-    x = layer(k, x, sum / degree);
+    const torch::Tensor z = update(k, SelfAndMean::apply(x, op, v), x);
+    x = linear ? z.relu_() : z;
   }
 
-  const torch::Tensor mean = x.mean(1);
-  const torch::Tensor max = x.amax(1);
-  const torch::Tensor own = x.gather(1, in.robot_node.unsqueeze(-1).expand({-1, -1, f}));
-  // The padded grid the actor's windows are cut from: node v at (y + r, x + r).
-  const int64_t wp = w + 2 * r;
-  const torch::Tensor padded_cell =
-      (torch::div(in.cell_of_node, w, "floor") + r) * wp + in.cell_of_node.remainder(w) + r;
-  const torch::Tensor padded =
-      torch::zeros({b, (h + 2 * r) * wp, f}, x.options()).index_add(1, padded_cell, x);
-  return heads(in, padded, own, mean, max);
+  const torch::Tensor x3 = x.view({b, v, f});
+  const torch::Tensor mean = x3.mean(1);
+  const torch::Tensor max = x3.amax(1);
+  std::vector<int64_t> row_of_cell(static_cast<size_t>(h * w), -1);
+  const int64_t* cell = cell_of_node.data_ptr<int64_t>();
+  for (int64_t i = 0; i < v; ++i) row_of_cell[static_cast<size_t>(cell[i])] = i;
+  return heads(in, x3, row_of_cell, mean, max);
 }
 
-ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& padded,
-                                    const torch::Tensor& own, const torch::Tensor& mean,
-                                    const torch::Tensor& max) {
-  const int64_t b = in.robot.size(0), n = in.robot.size(1), w = in.node.size(3);
-  const int64_t f = config_.width, r = config_.actor_radius, side = 2 * r + 1, wp = w + 2 * r;
-  // Window of robot i: padded rows y..y+2r, columns x..x+2r, row-major.
-  const torch::Tensor cell = in.robot_cell;
-  const torch::Tensor top_left = torch::div(cell, w, "floor") * wp + cell.remainder(w);
-  const torch::Tensor ar = torch::arange(side, cell.options());
-  const torch::Tensor offsets = (ar.unsqueeze(1) * wp + ar.unsqueeze(0)).reshape({-1});
-  const torch::Tensor index = (top_left.unsqueeze(-1) + offsets).reshape({b, n * side * side});
-  const torch::Tensor window =
-      padded.gather(1, index.unsqueeze(-1).expand({-1, -1, f})).reshape({b, n, side * side * f});
+ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& rows,
+                                    const std::vector<int64_t>& row_of_cell,
+                                    const torch::Tensor& mean, const torch::Tensor& max) {
+  const int64_t b = in.robot.size(0), n = in.robot.size(1);
+  const int64_t h = in.node.size(2), w = in.node.size(3);
+  const int64_t f = config_.width, r = config_.actor_radius, side = 2 * r + 1;
+  // Window of robot i: rows y-r..y+r, columns x-r..x+r around its cell,
+  // row-major; -1 (zero) outside the map and on obstacles.
+  TORCH_CHECK(in.robot_cell.scalar_type() == torch::kInt64, "robot_cell must be int64");
+  const torch::Tensor robot_cell = in.robot_cell.contiguous();
+  const int64_t* cell = robot_cell.data_ptr<int64_t>();
+  torch::Tensor index = torch::empty({b, n, side * side}, robot_cell.options());
+  int64_t* ip = index.data_ptr<int64_t>();
+  for (int64_t i = 0; i < b * n; ++i) {
+    TORCH_CHECK(cell[i] >= 0 && cell[i] < h * w, "robot_cell ", cell[i], " is outside the grid");
+    const int64_t y = cell[i] / w, x = cell[i] % w;
+    for (int64_t dy = -r; dy <= r; ++dy)
+      for (int64_t dx = -r; dx <= r; ++dx, ++ip) {
+        const int64_t yy = y + dy, xx = x + dx;
+        *ip = yy < 0 || yy >= h || xx < 0 || xx >= w
+                  ? -1
+                  : row_of_cell[static_cast<size_t>(yy * w + xx)];
+      }
+  }
+  // [window, robot] [B, N, S * F + 11]; the robot's own embedding is the
+  // window's centre.
+  const torch::Tensor actor_in = GatherWindows::apply(rows, index, in.robot);
 
   ModelOutput out;
-  out.logits = actor_->forward(torch::cat({window, in.robot}, -1))
+  out.logits = actor_->forward(actor_in.view({b * n, -1}))
+                   .view({b, n, kNumActions})
                    .masked_fill(in.action_mask == 0, kMaskedLogit);
   const torch::Tensor readout = torch::cat({mean, max}, -1);  // [B, 2F]
   if (config_.critic == CriticKind::kPerRobot) {
+    const torch::Tensor own = actor_in.narrow(2, (r * side + r) * f, f);
     const torch::Tensor state =
         torch::cat({readout.unsqueeze(1).expand({-1, n, -1}), own, in.robot}, -1);
-    out.values = critic_->forward(state).squeeze(-1);
+    out.values = critic_->forward(state.view({b * n, -1})).view({b, n});
   } else {
     out.values = critic_->forward(readout).expand({b, n});
   }

@@ -11,14 +11,19 @@
 //        |  dense path:  [B,H,W,F] grid, neighbour sum by a depthwise 3x3 cross
 //        |               convolution (fixed kernel), / degree,
 //        |               obstacle cells masked to 0 after every layer
-//        |  sparse path: [B,V,F] nodes, index_select on edge_index sources +
-//        |               index_add_ on targets, / degree
+//        |  sparse path: [B*V,F] node rows; [h, m] built by one CSR kernel
+//        |               (m_i = sum over edges j->i of h_j / in-degree_i, from
+//        |               edge_index; its backward multiplies by the transpose)
+//        |  both: W_self*h + W_nbr*m + b is one matmul of [h, m] with the two
+//        |        weights concatenated at forward time; relu in place
 //        v
 //   h^K -+- actor, per robot i: the (2r+1)^2 window of h^K around its cell
-//        |  (0 outside the map and on obstacles) (+) robot[i] (R = 11)
+//        |  (0 outside the map and on obstacles) (+) robot[i] (R = 11), built
+//        |  by one gather kernel
 //        |    -> Linear->H->relu->Linear->H->relu->Linear->5 -> logits, illegal = -1e9
 //        +- critic: readout = mean (+) max over all free nodes of h^K
-//             per_robot: readout (+) h^K at robot i (+) robot[i] -> MLP -> value_i
+//             per_robot: readout (+) h^K at robot i (the window's centre) (+) robot[i]
+//                        -> MLP -> value_i
 //             team:      readout -> MLP -> one value, broadcast to every robot
 //
 // Why a per-robot value: MAPPO (Yu et al. 2022, "The Surprising Effectiveness
@@ -29,14 +34,15 @@
 // only the team's average. The team critic is kept for comparison.
 //
 // Dense and sparse paths share every parameter and agree to floating-point
-// tolerance (graphprox_net_test). (+) is concatenation. Speed on the 40x40
-// warehouse (1,600 cells, 1,168 free), one thread (DISABLED_Bench): dense was
-// slightly faster for B = 1 inference, sparse about 25% faster for a B = 64
-// forward + backward, since the grid carries 37% obstacle cells; measure on
-// the target map before picking one. The sparse one also serves graphs given
-// only by an edge index. On the sparse path the
-// actor's window still uses the grid (nodes are scattered into the padded grid
-// through cell_of_node), so a non-grid graph needs another actor neighbourhood.
+// tolerance (graphprox_net_test, which also checks both against a plain
+// re-implementation from this comment and the state-dict names). (+) is
+// concatenation. Speed on the 40x40 warehouse (1,600 cells, 1,168 free), one
+// thread (`graphprox bench model`): the sparse path was faster than the dense
+// one for B = 1 inference and for a B = 64 forward + backward, also on a map
+// without obstacles, so MessagePassing::kAuto (the default) takes it whenever
+// the inputs carry edge_index and cell_of_node. The sparse one also serves
+// graphs given only by an edge index; its actor windows still come from the
+// grid (cell_of_node), so a non-grid graph needs another actor neighbourhood.
 //
 // Initialisation: orthogonal, gain sqrt(2) for hidden layers (encoder, W_self,
 // W_nbr, MLP hidden layers), 0.01 for the policy head, 1 for the value head
@@ -45,6 +51,7 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <vector>
 
 #include "model/actor_critic.h"
 #include "model/model_config.h"
@@ -72,14 +79,14 @@ class GraphProxNetImpl : public ActorCriticImpl {
   MessagePassing choose_message_passing(const ModelInputs& in) const;
 
  private:
-  // Each returns embeddings [B, H, W, F] (dense) or [B, V, F] (sparse).
-  torch::Tensor layer(int k, const torch::Tensor& h, const torch::Tensor& m);
-  torch::Tensor encode_dense(const ModelInputs& in, const torch::Tensor& mask4);
-  torch::Tensor encode_sparse(const ModelInputs& in);
-  // Actor and critic from the final embeddings: `padded` [B, (H+2r)(W+2r), F]
-  // (grid padded by r), `own` [B, N, F], `mean`/`max` [B, F].
-  ModelOutput heads(const ModelInputs& in, const torch::Tensor& padded, const torch::Tensor& own,
-                    const torch::Tensor& mean, const torch::Tensor& max);
+  // Layer k's update from hm = [h, m] [M, 2F] and h [M, F]: linear
+  // W_self h + W_nbr m + b (relu and mask are the caller's), or the GRU cell.
+  torch::Tensor update(int k, const torch::Tensor& hm, const torch::Tensor& h);
+  // Actor and critic from the final embeddings `rows` [B, R, F]; row_of_cell
+  // [H * W] maps a grid cell to its row (-1: obstacle). `mean`/`max` [B, F].
+  ModelOutput heads(const ModelInputs& in, const torch::Tensor& rows,
+                    const std::vector<int64_t>& row_of_cell, const torch::Tensor& mean,
+                    const torch::Tensor& max);
   ModelOutput forward_dense(const ModelInputs& in);
   ModelOutput forward_sparse(const ModelInputs& in);
 
