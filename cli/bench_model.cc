@@ -326,6 +326,9 @@ int run_bench_model(const BenchModelArgs& a) {
       ceiling.channels_last ? "channels-last" : "NCHW", ceiling.conv_gflops,
       static_cast<long long>(a.minibatch_envs) * mt.num_nodes, 2 * config.width, 2 * config.width,
       config.width, ceiling.gemm_gflops);
+  std::printf(
+      "per call, median of 7 rounds; wall = elapsed, cpu = process CPU time (less affected by "
+      "other processes); GFLOP/s and %% of the conv ceiling from wall\n");
   std::printf("%-34s %-7s %9s %9s %8s %7s | %9s %9s\n", "case", "auto", "wall ms", "cpu ms",
               "GFLOP/s", "of ceil", "dense ms", "sparse ms");
   for (const InferRow& r : infer) {
@@ -345,9 +348,10 @@ int run_bench_model(const BenchModelArgs& a) {
               train.flops / tt.wall_s / 1e9,
               100 * train.flops / tt.wall_s / 1e9 / ceiling.conv_gflops,
               1e3 * train.by_path[0].wall_s, 1e3 * train.by_path[1].wall_s);
-  std::printf("train: %.0f robot-transitions/s wall (%.0f by CPU time); dense %.0f, sparse %.0f\n",
-              transitions / tt.wall_s, transitions / tt.cpu_s,
-              transitions / train.by_path[0].wall_s, transitions / train.by_path[1].wall_s);
+  std::printf(
+      "train: %.0f robot-transitions/s wall (%.0f by CPU time); dense %.0f, sparse %.0f (wall)\n",
+      transitions / tt.wall_s, transitions / tt.cpu_s, transitions / train.by_path[0].wall_s,
+      transitions / train.by_path[1].wall_s);
 
   if (!a.json_path.empty()) {
     JsonWriter w;
