@@ -4,13 +4,19 @@ add_library(graphprox_cli STATIC eval_command.cc plan_command.cc bench_command.c
                                train_command.cc)
 target_include_directories(graphprox_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(graphprox_cli PUBLIC graphprox_common CLI11::CLI11)
+graphprox_warnings(graphprox_cli)
 if(GRAPHPROX_WITH_TORCH)
-  target_sources(graphprox_cli PRIVATE export_command.cc)
+  # The commands that run a network: export, bench model, the learned methods.
+  target_sources(graphprox_cli PRIVATE export_command.cc bench_model.cc)
   target_link_libraries(graphprox_cli PUBLIC graphprox_policy)
   target_compile_definitions(graphprox_cli PUBLIC GRAPHPROX_WITH_TORCH)
+  target_compile_definitions(graphprox_cli PRIVATE GRAPHPROX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
-graphprox_warnings(graphprox_cli)
 
 add_executable(graphprox main.cc)
 target_link_libraries(graphprox PRIVATE graphprox_cli)
 graphprox_warnings(graphprox)
+if(GRAPHPROX_WITH_TORCH)
+  # `graphprox train` starts these from its own folder.
+  add_dependencies(graphprox graphprox-learner graphprox-actor)
+endif()

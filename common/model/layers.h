@@ -24,9 +24,9 @@ inline torch::nn::Linear make_linear(int64_t in, int64_t out, double gain, bool 
 // gain sqrt(2) on the hidden layers and `head_gain` on the last.
 inline torch::nn::Sequential make_mlp(int64_t in, int64_t hidden, int64_t out, double head_gain) {
   const double g = std::sqrt(2.0);
-  return torch::nn::Sequential(make_linear(in, hidden, g), torch::nn::ReLU(),
-                               make_linear(hidden, hidden, g), torch::nn::ReLU(),
-                               make_linear(hidden, out, head_gain));
+  const auto relu = [] { return torch::nn::ReLU(torch::nn::ReLUOptions(/*inplace=*/true)); };
+  return torch::nn::Sequential(make_linear(in, hidden, g), relu(), make_linear(hidden, hidden, g),
+                               relu(), make_linear(hidden, out, head_gain));
 }
 
 // A 3x3 convolution; the orthogonal init treats the weight as [out, in*3*3].
