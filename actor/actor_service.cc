@@ -48,6 +48,8 @@ int run_actor(const ActorOptions& o) {
   Clock::time_point last_beat = start - std::chrono::hours(1);
   uint64_t sent = 0, send_failures = 0, rejected_weights = 0;
   uint64_t steps_at_beat = 0;
+  uint64_t collect_version = 0;
+  int collects_at_version = 0;
   std::string state = "waiting_for_weights";
   std::string stop_reason;
 
@@ -79,9 +81,14 @@ int run_actor(const ActorOptions& o) {
       }
     }
     const bool learner_present = chunks.matched_readers() > 0;
-    state = !worker.has_policy() ? "waiting_for_weights"
-            : learner_present    ? "running"
-                                 : "waiting_for_learner";
+    if (worker.has_policy() && worker.policy_version() != collect_version) {
+      collect_version = worker.policy_version();
+      collects_at_version = 0;
+    }
+    state = !worker.has_policy()                                      ? "waiting_for_weights"
+            : !learner_present                                        ? "waiting_for_learner"
+            : collects_at_version >= setup.actor.collects_per_version ? "waiting_for_update"
+                                                                      : "running";
 
     if (seconds_since(last_beat) >= setup.transport.heartbeat_period_s) {
       const double dt = seconds_since(last_beat);
@@ -105,6 +112,7 @@ int run_actor(const ActorOptions& o) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       continue;
     }
+    ++collects_at_version;
     for (const auto& chunk : worker.collect()) {
       try {
         chunks.write(chunk);

@@ -4,7 +4,9 @@
 //
 //   weights (transient-local): taken whenever a newer version arrives; a late
 //     or restarted actor gets the current policy at once
-//   trajectory: every collect() of the RolloutWorker, K chunks of T steps
+//   trajectory: every collect() of the RolloutWorker, K chunks of T steps;
+//     at most actor.collects_per_version collects per policy version, then it
+//     waits for the learner's next update
 //   heartbeat: every transport.heartbeat_period_s
 //   control: STOP ends the actor (exit 0); so does SIGINT/SIGTERM
 //

@@ -34,6 +34,7 @@ class IngestQueue {
       ++dropped_total_;
     }
     queue_.push_back(std::move(chunk));
+    last_push_ = std::chrono::steady_clock::now();
     ready_.notify_one();
     return dropped;
   }
@@ -65,6 +66,10 @@ class IngestQueue {
     return queue_.size();
   }
   size_t capacity() const { return capacity_; }
+  std::chrono::steady_clock::time_point last_push() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return last_push_;
+  }
   uint64_t dropped() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return dropped_total_;
@@ -76,6 +81,7 @@ class IngestQueue {
   std::condition_variable ready_;
   std::deque<graphprox::proto::TrajectoryChunk> queue_;
   uint64_t dropped_total_ = 0;
+  std::chrono::steady_clock::time_point last_push_{};
   bool closed_ = false;
 };
 

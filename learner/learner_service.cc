@@ -338,6 +338,10 @@ int Learner::run() {
   try {
     while (!finished(why)) {
       std::vector<TrajectoryChunk> chunks = queue.pop(batch, std::chrono::milliseconds(100));
+      // Fewer chunks than a batch and none arriving: every actor is waiting
+      // for this update (actor.collects_per_version), so train on what is here.
+      if (chunks.empty() && queue.size() > 0 && seconds_since(queue.last_push()) > 0.5)
+        chunks = queue.pop(queue.size(), std::chrono::milliseconds(0));
       if (!chunks.empty()) train_on(std::move(chunks));
       const double since_status = seconds_since(last_status);
       if (since_status >= options_.status_period_s) {

@@ -4,7 +4,8 @@
 //
 //   receive thread  trajectory + heartbeat readers -> ChunkValidator ->
 //                   IngestQueue (bounded, drops the oldest when full)
-//   main thread     batches of ppo.batch_chunks chunks -> lag filter
+//   main thread     batches of ppo.batch_chunks chunks (fewer when no more
+//                   arrive for 0.5 s: the actors wait for this update) -> lag filter
 //                   (ppo.max_policy_lag) -> PpoTrainer::update -> weights
 //                   (version + 1); status every second, the same line in
 //                   <run dir>/metrics.jsonl; checkpoints every

@@ -338,6 +338,10 @@ void load_actor(RunSetup& s, const Locator& loc) {
   if (a.has_envs()) s.actor.envs = checked_uint(loc, "actor.envs", a.envs(), 1, 4096);
   if (a.has_chunk_steps())
     s.actor.chunk_steps = checked_uint(loc, "actor.chunk_steps", a.chunk_steps(), 1, 100000);
+  if (a.has_collects_per_version()) {
+    s.actor.collects_per_version =
+        checked_uint(loc, "actor.collects_per_version", a.collects_per_version(), 1, 1000);
+  }
 }
 
 void load_model(RunSetup& s, const Locator& loc) {
