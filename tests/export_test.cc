@@ -46,6 +46,22 @@ TEST_F(ExportTest, FreshNetworkExportsAndPassesThePythonCheck) {
   EXPECT_TRUE(contains(check.output, "graphprox model")) << check.output;
 }
 
+TEST_F(ExportTest, MappoCnnExportsAndPassesThePythonCheck) {
+  const std::string config = write("mappo.textproto", R"(
+map { warehouse { width: 16 height: 12 aisle_width: 2 shelf_depth: 2 shelf_length: 4 } }
+tasks { random {} }
+robots: 6
+model { mappo_cnn { } }
+)");
+  const std::string out = path("mappo.pt");
+  const test::RunResult r = graphprox({"export", "--config", config, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "6 robots")) << r.output;
+  const test::RunResult check = test::run_command({"/usr/bin/python3", kScript, out, "--check"});
+  EXPECT_EQ(check.status, 0) << check.output;
+  EXPECT_TRUE(contains(check.output, "mappo_cnn model")) << check.output;
+}
+
 TEST_F(ExportTest, ReExportingAPolicyFileGivesTheSameFile) {
   const std::string first = path("a.pt"), second = path("b.pt");
   ASSERT_EQ(graphprox({"export", "--config", kConfig, "--out", first}).status, 0);

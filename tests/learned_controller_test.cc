@@ -9,6 +9,7 @@
 #include "eval/evaluation.h"
 #include "features/featuriser.h"
 #include "model/graphprox_net.h"
+#include "model/mappo_cnn.h"
 #include "model/policy_file.h"
 #include "model/policy_weights.h"
 #include "test_maps.h"
@@ -42,11 +43,30 @@ class LearnedControllerTest : public test::TempDirTest {
     SceneView scene{pos.data(), goal.data(), nullptr, 2};
     FeatureBatch batch;
     featuriser.featurise(&scene, 1, batch);
+    const ModelInputs inputs = wrap_inputs(batch, featuriser.map_tensors());
     policy_ = path("policy.pt");
     ModelSpec spec;
     spec.graphprox = config;
-    save_policy_file(policy_, to_weights(*net, spec, 5),
-                     make_probe(*net, wrap_inputs(batch, featuriser.map_tensors())));
+    save_policy_file(policy_, to_weights(*net, spec, 5), make_probe(*net, inputs));
+
+    // A small MAPPO CNN with the same large-weight policy head.
+    MappoCnnConfig mappo_config;
+    mappo_config.node_channels = featuriser.num_node_channels();
+    mappo_config.window_radius = 2;
+    mappo_config.channels = 8;
+    mappo_config.critic_conv_layers = 2;
+    mappo_config.hidden = 16;
+    MappoCnn mappo(mappo_config);
+    {
+      torch::NoGradGuard no_grad;
+      for (auto& p : mappo->named_parameters())
+        if (p.key().rfind("actor.4", 0) == 0) p.value().normal_(0.0, 3.0);
+    }
+    mappo_policy_ = path("mappo.pt");
+    ModelSpec mappo_spec;
+    mappo_spec.kind = ModelKind::kMappoCnn;
+    mappo_spec.mappo_cnn = mappo_config;
+    save_policy_file(mappo_policy_, to_weights(*mappo, mappo_spec, 6), make_probe(*mappo, inputs));
   }
 
   // Runs one episode of `robots` robots and returns its metrics and actions.
@@ -70,11 +90,19 @@ class LearnedControllerTest : public test::TempDirTest {
 
   std::shared_ptr<const GridMap> map_;
   std::string policy_;
+  std::string mappo_policy_;
 };
 
 TEST_F(LearnedControllerTest, NeverTakesAnIllegalAction) {
   for (PolicyMode mode : {PolicyMode::kSample, PolicyMode::kArgmax}) {
     LearnedController c("graphprox", policy_, mode);
+    for (uint64_t seed = 0; seed < 5; ++seed) EXPECT_EQ(episode(c, seed).illegal_actions, 0);
+  }
+}
+
+TEST_F(LearnedControllerTest, MappoPolicyNeverTakesAnIllegalAction) {
+  for (PolicyMode mode : {PolicyMode::kSample, PolicyMode::kArgmax}) {
+    LearnedController c("mappo", mappo_policy_, mode);
     for (uint64_t seed = 0; seed < 5; ++seed) EXPECT_EQ(episode(c, seed).illegal_actions, 0);
   }
 }
@@ -101,6 +129,10 @@ TEST_F(LearnedControllerTest, RefusesAPolicyOfAnotherKind) {
   const InputError e =
       test::expect_input_error([&] { LearnedController("mappo", policy_, PolicyMode::kSample); });
   EXPECT_EQ(e.file(), policy_);
+  const InputError m = test::expect_input_error(
+      [&] { LearnedController("graphprox", mappo_policy_, PolicyMode::kSample); });
+  EXPECT_EQ(m.file(), mappo_policy_);
+  EXPECT_NE(m.reason().find("mappo policy"), std::string::npos) << m.what();
 }
 
 }  // namespace

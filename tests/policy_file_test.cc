@@ -1,5 +1,6 @@
 // The exported policy file: C++ round trip, bad files, and the Python
-// re-implementation (deploy/python/load_policy.py) agreeing with the probe.
+// re-implementations (deploy/python/load_policy.py) of GraphProxNet and the
+// MAPPO CNN agreeing with the probe.
 
 #include "model/policy_file.h"
 
@@ -8,9 +9,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "features/featuriser.h"
 #include "model/graphprox_net.h"
+#include "model/make_model.h"
 #include "model/policy_weights.h"
 #include "run_command.h"
 #include "test_maps.h"
@@ -29,6 +32,14 @@ ModelSpec spec_of(const GraphProxConfig& config) {
   return spec;
 }
 
+ModelSpec spec_of(const MappoCnnConfig& config, bool direction_channels = false) {
+  ModelSpec spec;
+  spec.kind = ModelKind::kMappoCnn;
+  spec.mappo_cnn = config;
+  spec.features.direction_channels = direction_channels;
+  return spec;
+}
+
 class PolicyFileTest : public test::TempDirTest {
  protected:
   void SetUp() override {
@@ -40,10 +51,19 @@ class PolicyFileTest : public test::TempDirTest {
 
   // A policy file for `config` with a probe of two scenes of four robots.
   std::string save(GraphProxConfig config, const std::string& name, uint64_t version = 3) {
-    Featuriser featuriser(map_);
-    config.node_channels = featuriser.num_node_channels();
+    return save(spec_of(config), name, version);
+  }
+
+  // The same through the export path: the spec's network (its node channels
+  // set from its features), to_weights, make_probe, save_policy_file.
+  // `edit` may change the message before it is saved.
+  std::string save(ModelSpec spec, const std::string& name, uint64_t version = 3,
+                   const std::function<void(graphprox::proto::PolicyWeights&)>& edit = {}) {
+    Featuriser featuriser(map_, spec.features);
+    spec.graphprox.node_channels = featuriser.num_node_channels();
+    spec.mappo_cnn.node_channels = featuriser.num_node_channels();
     torch::manual_seed(7);
-    GraphProxNet net(config);
+    ActorCritic net = make_model(spec);
     const std::vector<int32_t> pos_a = {0, 5, 12, 30}, goal_a = {9, 20, 40, 2};
     const std::vector<int32_t> pos_b = {3, 8, 25, 41}, goal_b = {0, 1, 2, 3};
     const std::vector<uint8_t> done_b = {0, 0, 1, 0};
@@ -52,8 +72,10 @@ class PolicyFileTest : public test::TempDirTest {
     FeatureBatch batch;
     featuriser.featurise(scenes, 2, batch);
     const PolicyProbe probe = make_probe(*net, wrap_inputs(batch, featuriser.map_tensors()));
+    graphprox::proto::PolicyWeights weights = to_weights(*net, spec, version);
+    if (edit) edit(weights);
     const std::string file = path(name);
-    save_policy_file(file, to_weights(*net, spec_of(config), version), probe);
+    save_policy_file(file, weights, probe);
     return file;
   }
 
@@ -126,6 +148,63 @@ TEST_F(PolicyFileTest, PythonRebuildMatchesTheProbe) {
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("max |diff|"), std::string::npos) << r.output;
   }
+}
+
+TEST_F(PolicyFileTest, PythonRebuildOfTheMappoCnnMatchesTheProbe) {
+  // r = 3 puts some probe goals inside the window and some outside.
+  MappoCnnConfig small;
+  small.window_radius = 3;
+  small.conv_layers = 1;
+  small.channels = 8;
+  small.critic_conv_layers = 1;
+  small.hidden = 16;
+  MappoCnnConfig tiny;
+  tiny.window_radius = 1;
+  tiny.conv_layers = 1;
+  tiny.channels = 4;
+  tiny.critic_conv_layers = 2;
+  tiny.hidden = 8;
+  const ModelSpec specs[] = {spec_of(MappoCnnConfig{}), spec_of(small),
+                             spec_of(tiny, /*direction_channels=*/true)};
+  int i = 0;
+  for (const ModelSpec& spec : specs) {
+    const test::RunResult r = check(save(spec, "m" + std::to_string(i++) + ".pt"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("mappo_cnn model"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("max |diff|"), std::string::npos) << r.output;
+  }
+}
+
+TEST_F(PolicyFileTest, PythonTakesTheDocumentedDefaultsForMissingSettings) {
+  // Default configs with every setting left out of the message (and so of the
+  // file's "model" dict): the script must fall back to the proto's defaults.
+  const auto clear = [](graphprox::proto::PolicyWeights& w) {
+    if (w.has_model()) w.mutable_model()->Clear();
+    if (w.has_mappo_cnn()) w.mutable_mappo_cnn()->Clear();
+    w.mutable_features()->Clear();
+  };
+  for (const ModelSpec& spec : {spec_of(GraphProxConfig{}), spec_of(MappoCnnConfig{})}) {
+    const test::RunResult r = check(save(spec, "defaults.pt", 3, clear));
+    EXPECT_EQ(r.status, 0) << r.output;
+  }
+}
+
+TEST_F(PolicyFileTest, PythonRejectsSettingsThatDoNotFit) {
+  MappoCnnConfig config;
+  const auto too_many_convs = [](graphprox::proto::PolicyWeights& w) {
+    w.mutable_mappo_cnn()->set_conv_layers(9);
+  };
+  test::RunResult r = check(save(spec_of(config), "convs.pt", 3, too_many_convs));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("conv_layers"), std::string::npos) << r.output;
+
+  // Settings that parse but disagree with the state dict.
+  const auto wider = [](graphprox::proto::PolicyWeights& w) {
+    w.mutable_mappo_cnn()->set_channels(16);
+  };
+  r = check(save(spec_of(config), "wider.pt", 3, wider));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("state dict"), std::string::npos) << r.output;
 }
 
 TEST_F(PolicyFileTest, PythonCheckFailsWhenTheProbeDisagrees) {

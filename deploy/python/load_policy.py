@@ -6,10 +6,13 @@
 A policy file is what `graphprox export` writes (format: common/model/policy_file.h):
 a dict with the model settings, the state dict and a probe (one sample input
 and the C++ outputs for it). This script rebuilds the network in PyTorch from
-the settings alone, loads the state dict strictly, and with --check runs the
-probe and prints the largest absolute difference from the C++ outputs; it
-exits 1 when that exceeds the tolerance and 2 when the file is not a policy
-file. Import it to use a trained policy from Python:
+the settings alone (the GraphProx GNN, common/model/graphprox_net.h, or the
+MAPPO CNN baseline, common/model/mappo_cnn.h; a setting missing from the file
+takes the default proto/graphprox.proto documents), loads the state dict
+strictly, and with --check runs the probe and prints the largest absolute
+difference from the C++ outputs; it exits 1 when that exceeds the tolerance
+and 2 when the file is not a policy file. Import it to use a trained policy
+from Python:
 
     from load_policy import load_policy
     net, info = load_policy("policy.pt")
@@ -31,10 +34,21 @@ from torch import nn
 MASKED_LOGIT = -1e9
 NUM_ACTIONS = 5
 NUM_ROBOT_FEATURES = 11
+ROBOT_GOAL_DX, ROBOT_GOAL_DY = 0, 1  # robot features (gx - x) / W, (gy - y) / H
+NUM_BASE_NODE_CHANNELS = 9
+NUM_DIRECTION_CHANNELS = 4
 
 
 class PolicyFileError(Exception):
     pass
+
+
+def setting(cfg, key, default, lo=None, hi=None):
+    """cfg[key], or the proto's documented default when the file leaves it out."""
+    value = cfg.get(key, default)
+    if lo is not None and not (isinstance(value, int) and lo <= value <= hi):
+        raise PolicyFileError("%s must be an integer in %d..%d, got %r" % (key, lo, hi, value))
+    return value
 
 
 def mlp(inputs, hidden, outputs):
@@ -45,21 +59,21 @@ def mlp(inputs, hidden, outputs):
 class GraphProxNet(nn.Module):
     """The GNN of common/model/graphprox_net.h (its dense message-passing path)."""
 
-    def __init__(self, cfg):
+    def __init__(self, cfg, node_channels):
         super().__init__()
-        self.layers = int(cfg["layers"])
-        self.width = int(cfg["width"])
-        self.radius = int(cfg["actor_radius"])
-        self.update = cfg.get("update", "linear")
-        self.critic_kind = cfg.get("critic", "per_robot")
-        if cfg.get("aggregation", "mean") != "mean":
+        self.layers = int(setting(cfg, "layers", 3, 0, 64))
+        self.width = int(setting(cfg, "width", 32, 1, 4096))
+        self.radius = int(setting(cfg, "actor_radius", 2, 0, 32))
+        self.update = setting(cfg, "update", "linear")
+        self.critic_kind = setting(cfg, "critic", "per_robot")
+        if setting(cfg, "aggregation", "mean") != "mean":
             raise PolicyFileError("unknown aggregation %r" % cfg.get("aggregation"))
         if self.update not in ("linear", "gru"):
             raise PolicyFileError("unknown message update %r" % self.update)
         if self.critic_kind not in ("per_robot", "team"):
             raise PolicyFileError("unknown critic %r" % self.critic_kind)
-        f, hidden = self.width, int(cfg["hidden"])
-        self.encoder = nn.Linear(int(cfg["node_channels"]), f)
+        f, hidden = self.width, int(setting(cfg, "hidden", 64, 1, 4096))
+        self.encoder = nn.Linear(node_channels, f)
         for k in range(self.layers):
             if self.update == "linear":
                 setattr(self, "layer%d_self" % k, nn.Linear(f, f))
@@ -121,21 +135,97 @@ class GraphProxNet(nn.Module):
         return logits, values
 
 
+def conv_stack(inputs, channels, layers, stride, padding):
+    """`layers` x (3x3 convolution, relu), named like the C++ Sequential."""
+    stack = []
+    for k in range(layers):
+        conv = nn.Conv2d(inputs if k == 0 else channels, channels, 3, stride, padding)
+        stack += [conv, nn.ReLU()]
+    return nn.Sequential(*stack)
+
+
+class MappoCnn(nn.Module):
+    """The MAPPO CNN baseline of common/model/mappo_cnn.h."""
+
+    def __init__(self, cfg, node_channels):
+        super().__init__()
+        self.radius = int(setting(cfg, "window_radius", 5, 1, 32))
+        k = int(setting(cfg, "channels", 32, 1, 1024))
+        conv_layers = int(setting(cfg, "conv_layers", 2, 1, 16))
+        critic_conv_layers = int(setting(cfg, "critic_conv_layers", 3, 1, 16))
+        hidden = int(setting(cfg, "hidden", 64, 1, 4096))
+        if conv_layers > self.radius:
+            raise PolicyFileError("conv_layers (%d) must be <= window_radius (%d)" %
+                                  (conv_layers, self.radius))
+        side = 2 * self.radius + 1 - 2 * conv_layers
+        self.actor_conv = conv_stack(node_channels + 1, k, conv_layers, 1, 0)
+        self.actor = mlp(k * side * side + NUM_ROBOT_FEATURES, hidden, NUM_ACTIONS)
+        self.critic_conv = conv_stack(node_channels, k, critic_conv_layers, 2, 1)
+        self.critic = mlp(2 * k + NUM_ROBOT_FEATURES, hidden, 1)
+
+    def windows(self, inputs):
+        """Each robot's window as [B * N, C + 1, 2r+1, 2r+1], channel C its own goal."""
+        node, robot, cell = inputs["node"], inputs["robot"], inputs["robot_cell"]
+        b, c, h, w = node.shape
+        n, r = robot.shape[1], self.radius
+        side, wp = 2 * r + 1, w + 2 * r
+        padded = F.pad(node.permute(0, 2, 3, 1), (0, 0, r, r, r, r)).reshape(b, (h + 2 * r) * wp, c)
+        top_left = torch.div(cell, w, rounding_mode="floor") * wp + cell.remainder(w)
+        ar = torch.arange(side)
+        offsets = (ar.unsqueeze(1) * wp + ar.unsqueeze(0)).reshape(-1)
+        index = (top_left.unsqueeze(-1) + offsets).reshape(b, n * side * side)
+        window = padded.gather(1, index.unsqueeze(-1).expand(-1, -1, c)).reshape(
+            b, n, side * side, c)
+        # The goal offsets scaled back to cells are exact integers after rounding.
+        dx = (robot[:, :, ROBOT_GOAL_DX] * w).round().long()
+        dy = (robot[:, :, ROBOT_GOAL_DY] * h).round().long()
+        inside = (dx.abs() <= r) & (dy.abs() <= r)
+        goal_index = ((dy + r) * side + dx + r).clamp(0, side * side - 1)
+        goal_plane = torch.zeros(b, n, side * side, dtype=window.dtype).scatter_(
+            2, goal_index.unsqueeze(-1), inside.to(window.dtype).unsqueeze(-1))
+        return torch.cat([window, goal_plane.unsqueeze(-1)], -1).view(
+            b * n, side, side, c + 1).permute(0, 3, 1, 2)
+
+    def forward(self, inputs):
+        robot, mask = inputs["robot"], inputs["action_mask"]
+        b, n = robot.shape[0], robot.shape[1]
+        code = self.actor_conv(self.windows(inputs)).reshape(b, n, -1)
+        logits = self.actor(torch.cat([code, robot], -1)).masked_fill(mask == 0, MASKED_LOGIT)
+        grid = self.critic_conv(inputs["node"])
+        readout = torch.cat([grid.mean((2, 3)), grid.amax((2, 3))], -1)
+        state = torch.cat([readout.unsqueeze(1).expand(-1, n, -1), robot], -1)
+        return logits, self.critic(state).squeeze(-1)
+
+
 def model_settings(info):
-    """(kind, settings) from the file's "model" entry."""
+    """(kind, settings, node channels) from the file's "model" entry (a
+    PolicyWeights message: the GNN under "model", the CNN under "mappo_cnn")."""
     model = info.get("model")
     if not isinstance(model, dict):
         raise PolicyFileError('the file has no "model" settings')
-    if "graphprox" in model:
-        return "graphprox", model["graphprox"]
-    if "model" in model:  # format 1 without a model choice: the GNN
-        return "graphprox", model["model"]
-    raise PolicyFileError("unknown model in the file: %s" % sorted(model))
+    features = model.get("features", {})
+    if not isinstance(features, dict):
+        raise PolicyFileError('the "features" settings are not a dict')
+    channels = NUM_BASE_NODE_CHANNELS
+    if features.get("direction_channels", False):
+        channels += NUM_DIRECTION_CHANNELS
+    for key, kind in (("model", "graphprox"), ("mappo_cnn", "mappo_cnn")):
+        if key in model:
+            settings = model[key]
+            if not isinstance(settings, dict):
+                raise PolicyFileError('the "%s" settings are not a dict' % key)
+            if settings.get("node_channels", channels) != channels:
+                raise PolicyFileError("node_channels must be %d (the featuriser's), got %r" %
+                                      (channels, settings["node_channels"]))
+            return kind, settings, channels
+    raise PolicyFileError("the file names no known network: %s" % sorted(model))
 
 
-def build_network(kind, settings):
+def build_network(kind, settings, node_channels):
     if kind == "graphprox":
-        return GraphProxNet(settings)
+        return GraphProxNet(settings, node_channels)
+    if kind == "mappo_cnn":
+        return MappoCnn(settings, node_channels)
     raise PolicyFileError("this script does not know the model %r" % kind)
 
 
@@ -150,8 +240,8 @@ def load_policy(path):
     if info.get("format_version") != 1:
         raise PolicyFileError("%s: unsupported format version %r" %
                               (path, info.get("format_version")))
-    kind, settings = model_settings(info)
-    net = build_network(kind, settings)
+    kind, settings, node_channels = model_settings(info)
+    net = build_network(kind, settings, node_channels)
     try:
         net.load_state_dict(info["state_dict"], strict=True)
     except (KeyError, RuntimeError) as e:
