@@ -15,8 +15,9 @@ void add_setup_flags(CLI::App& cmd, SetupFlags& f) {
                  "Planner compute limit per instance, s (default: config, else 300)");
   cmd.add_option("--policy", f.policies,
                  "Exported policy for a learned method: FILE, or METHOD=FILE (repeatable)");
-  cmd.add_option("--policy-mode", f.policy_mode,
-                 "Learned methods: sample from the policy (default) or take its argmax")
+  cmd.add_option(
+         "--policy-mode", f.policy_mode,
+         "Learned methods: take the policy's most likely action (argmax, default) or sample")
       ->check(CLI::IsMember({"sample", "argmax"}));
 }
 

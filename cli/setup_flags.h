@@ -20,7 +20,7 @@ struct SetupFlags {
   double time_limit_s = 0.0;
   // Learned methods: --policy [METHOD=]FILE (repeatable), --policy-mode.
   std::vector<std::string> policies;
-  std::string policy_mode = "sample";
+  std::string policy_mode = "argmax";
 };
 
 void add_setup_flags(CLI::App& cmd, SetupFlags& flags);

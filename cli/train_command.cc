@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -44,18 +45,26 @@ fs::path own_dir() {
 }
 
 std::string progress_line(const graphprox::proto::Status& s) {
-  char buf[256];
   const double budget = static_cast<double>(s.env_step_budget());
-  const double done = budget > 0 ? 100.0 * static_cast<double>(s.env_steps()) / budget : 0.0;
-  std::snprintf(buf, sizeof buf,
-                "[%7.0fs] v%-5llu env steps %-10llu%s success %5.1f%% (%llu episodes)  "
-                "%6.0f samples/s  actors %u  %s",
+  const double steps = static_cast<double>(s.env_steps());
+  std::string progress;
+  if (budget > 0) {
+    char buf[64];
+    const double done = std::min(1.0, steps / budget);
+    // ETA from the average rate so far; the learner's rate is steady once warm.
+    const double eta = steps > 0 ? s.wall_s() * (budget - steps) / steps : 0.0;
+    std::snprintf(buf, sizeof buf, " %3.0f%% ETA %4.0fs", 100.0 * done, std::max(0.0, eta));
+    progress = buf;
+  }
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "[%6.0fs] v%-5llu steps %-9llu%s | success %5.1f%% return %7.3f (%llu episodes)"
+                " | %6.0f samples/s | actors %u | %s",
                 s.wall_s(), static_cast<unsigned long long>(s.policy_version()),
-                static_cast<unsigned long long>(s.env_steps()),
-                budget > 0 ? (" (" + std::to_string(static_cast<int>(done)) + "%)").c_str() : "",
-                s.success_rate(), static_cast<unsigned long long>(s.episodes()), s.samples_per_s(),
-                s.actors_alive(), s.phase().c_str());
-  return buf;
+                static_cast<unsigned long long>(s.env_steps()), progress.c_str(), s.success_rate(),
+                s.episode_return(), static_cast<unsigned long long>(s.episodes()),
+                s.samples_per_s(), s.actors_alive(), s.phase().c_str());
+  return line;
 }
 
 int run_train(const TrainArgs& a) {

@@ -97,7 +97,14 @@ class Learner {
     model_ = make_model(setup_.model);
     trainer_ = std::make_unique<PpoTrainer>(model_, setup_.map, setup_.ppo, setup_.seed,
                                             setup_.model.features);
-    if (o.resume) resume();
+    if (o.resume) {
+      resume();
+    } else if (!store_.list().empty()) {
+      // A fresh run would interleave its checkpoints with the old run's.
+      throw InputError(o.run_dir, 0,
+                       "holds checkpoints of an earlier run; pass --resume to continue it, or "
+                       "choose another --run-dir");
+    }
     metrics_.open((fs::path(o.run_dir) / "metrics.jsonl").string(), std::ios::app);
     if (!metrics_) throw InputError(o.run_dir, 0, "cannot write metrics.jsonl in the run dir");
   }

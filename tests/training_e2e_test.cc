@@ -117,6 +117,12 @@ TEST_F(TrainingTest, TrainRunsToItsBudgetAndExportsAPolicy) {
   EXPECT_GT(resumed["policy_version"].number, last["policy_version"].number);
   EXPECT_GE(resumed["env_steps"].number, 1536);
   EXPECT_NE(slurp(run_dir + "/logs/learner.log").find("resumed from"), std::string::npos);
+
+  // A fresh run into the same dir would mix its checkpoints with these: refused.
+  const auto [end3, out3] =
+      run({kBin + "/graphprox-learner", "--config", config(768), "--run-dir", run_dir});
+  EXPECT_TRUE(end3.exited && end3.status == 2) << end3.describe() << out3;
+  EXPECT_NE(out3.find("--resume"), std::string::npos) << out3;
 }
 
 TEST_F(TrainingTest, MonitorSeesALateActorAndSigtermFinishesCleanly) {

@@ -32,7 +32,7 @@ struct PpoConfig {
 struct ActorConfig {
   int envs = 8;          // K
   int chunk_steps = 64;  // T
-  int collects_per_version = 2;
+  int collects_per_version = 1;
 };
 
 }  // namespace gp
