@@ -5,12 +5,8 @@
 
 #include "cli/bench_transport.h"
 
-#include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -20,9 +16,8 @@
 #include <vector>
 
 #include "transport/dds_node.h"
+#include "util/child_process.h"
 #include "util/json_writer.h"
-
-extern char** environ;
 
 namespace gp::cli {
 namespace {
@@ -93,83 +88,21 @@ int receive(const BenchTransportArgs& a) {
 }
 
 // The reader as a child process: a copy of this executable.
-class ReaderProcess {
- public:
-  explicit ReaderProcess(const BenchTransportArgs& a) {
-    int fds[2];
-    if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-    const std::string domain = std::to_string(a.domain_id);
-    std::vector<std::string> argv = {"/proc/self/exe", "bench",  "transport", "--receive",
-                                     "--run-id",       a.run_id, "--domain",  domain};
-    std::vector<char*> args;
-    for (std::string& s : argv) args.push_back(s.data());
-    args.push_back(nullptr);
-    const int err = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    close(fds[1]);
-    out_ = fds[0];
-    if (err != 0)
-      throw std::runtime_error("cannot start the reader process: error " + std::to_string(err));
-  }
-  ~ReaderProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      int status = 0;
-      for (int i = 0; i < 500 && waitpid(pid_, &status, WNOHANG) == 0; ++i) usleep(10000);
-      if (waitpid(pid_, &status, WNOHANG) == 0) {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-      }
-    }
-    close(out_);
-  }
-  ReaderProcess(const ReaderProcess&) = delete;
-  ReaderProcess& operator=(const ReaderProcess&) = delete;
+ChildProcess start_reader(const BenchTransportArgs& a) {
+  return ChildProcess({"/proc/self/exe", "bench", "transport", "--receive", "--run-id", a.run_id,
+                       "--domain", std::to_string(a.domain_id)},
+                      {{}, "", /*capture_stdout=*/true});
+}
 
-  // The next stdout line, or throws after the timeout.
-  std::string read_line() {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(kTimeout);
-    for (;;) {
-      const size_t nl = buffer_.find('\n');
-      if (nl != std::string::npos) {
-        std::string line = buffer_.substr(0, nl);
-        buffer_.erase(0, nl + 1);
-        return line;
-      }
-      const auto left =
-          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-      pollfd p{out_, POLLIN, 0};
-      char chunk[256];
-      ssize_t n = 0;
-      if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0 ||
-          (n = read(out_, chunk, sizeof chunk)) <= 0) {
-        throw std::runtime_error("the reader process did not answer");
-      }
-      buffer_.append(chunk, static_cast<size_t>(n));
-    }
-  }
-
-  void wait_exit() {
-    int status = 0;
-    for (int i = 0; i < 3000 && pid_ > 0; ++i) {
-      if (waitpid(pid_, &status, WNOHANG) == pid_)
-        pid_ = -1;
-      else
-        usleep(10000);
-    }
-  }
-
- private:
-  pid_t pid_ = -1;
-  int out_ = -1;
-  std::string buffer_;
-};
+// The reader's next stdout line; throws after the timeout.
+std::string read_line(ChildProcess& reader) {
+  auto line = reader.read_line(std::chrono::milliseconds(static_cast<int64_t>(kTimeout * 1000)));
+  if (!line) throw std::runtime_error("the reader process did not answer");
+  return *line;
+}
 
 CaseResult run_case(tp::TrajectoryWriter& writer, const BenchCase& spec, double seconds,
-                    ReaderProcess& reader) {
+                    ChildProcess& reader) {
   const proto::TrajectoryChunk sample = payload(0, spec.payload_bytes);
   for (int i = 0; i < 20; ++i) writer.write(sample);  // warm up: buffers, discovery of the path
   if (!writer.wait_for_acks(kTimeout)) throw std::runtime_error("warm-up not acknowledged");
@@ -183,7 +116,7 @@ CaseResult run_case(tp::TrajectoryWriter& writer, const BenchCase& spec, double 
   if (!writer.wait_for_acks(kTimeout)) throw std::runtime_error("samples not acknowledged");
   r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   writer.write(payload(kEndOfCase, 0));
-  const std::string line = reader.read_line();
+  const std::string line = read_line(reader);
   if (line.rfind("received ", 0) != 0) throw std::runtime_error("reader said: " + line);
   r.received = std::stoull(line.substr(9)) - 20;  // without the warm-up
   return r;
@@ -195,15 +128,15 @@ int write_side(const BenchTransportArgs& args) {
   tp::TransportSettings settings = bench_settings(0);
   tp::apply_domain_override(settings);
   a.domain_id = settings.domain_id;
-  ReaderProcess reader(a);
-  if (reader.read_line() != "ready") throw std::runtime_error("the reader process did not start");
+  ChildProcess reader = start_reader(a);
+  if (read_line(reader) != "ready") throw std::runtime_error("the reader process did not start");
   tp::DdsNode node(a.run_id, "bench-writer", settings);
   tp::TrajectoryWriter writer = node.writer<proto::TrajectoryChunk>();
   if (!writer.wait_for_readers(1, kTimeout)) throw std::runtime_error("the reader did not match");
   std::vector<CaseResult> results;
   for (const BenchCase& c : kCases) results.push_back(run_case(writer, c, a.seconds, reader));
   node.shutdown();
-  reader.wait_exit();
+  reader.wait_for(std::chrono::milliseconds(30000));
 
   if (args.json) {
     JsonWriter w;

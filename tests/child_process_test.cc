@@ -36,7 +36,8 @@ TEST_F(ChildProcessTest, StopTerminatesAndKillsWhenIgnored) {
   EXPECT_FALSE(e.exited);
   EXPECT_EQ(e.signal, SIGTERM);
 
-  ChildProcess stubborn({"/bin/sh", "-c", "trap '' TERM; sleep 60"});
+  // exec keeps the ignored SIGTERM and leaves no grandchild holding stdout.
+  ChildProcess stubborn({"/bin/sh", "-c", "trap '' TERM; exec sleep 60"});
   ASSERT_FALSE(stubborn.wait_for(milliseconds(200)));  // let it install the trap
   const ChildExit k = stubborn.stop(milliseconds(300));
   EXPECT_EQ(k.signal, SIGKILL);

@@ -14,18 +14,30 @@
 #include <string>
 #include <vector>
 
-#include "child_process.h"
 #include "transport/dds_domain.h"
 #include "transport/dds_error.h"
 #include "transport/dds_node.h"
+#include "util/child_process.h"
 #include "util/input_error.h"
 
 namespace gp::transport {
 namespace {
 
-using test::ChildProcess;
+using std::chrono::milliseconds;
 
 constexpr double kTimeout = 30.0;  // bounds every wait; a healthy run takes well under a second
+constexpr milliseconds kWait(30000);
+
+// A peer process whose stdout the test reads.
+ChildProcess start(const std::vector<std::string>& argv) {
+  return ChildProcess(argv, {{}, "", true});
+}
+
+// Its exit status; -1 when it died of a signal or is still running after kWait.
+int exit_status(ChildProcess& child) {
+  const auto e = child.wait_for(kWait);
+  return e && e->exited ? e->status : -1;
+}
 
 class TransportTest : public ::testing::Test {
  protected:
@@ -68,8 +80,9 @@ TEST_F(TransportTest, ChunksArriveInOrderWithoutGaps) {
   settings.trajectory_queue = 8;  // small queues: the writer is throttled by the reader
   DdsNode node(run_id, "learner", settings);
   TrajectoryReader reader = node.reader<proto::TrajectoryChunk>();
-  ChildProcess child(peer("send-chunks", {"--count", "300", "--bytes", "2000", "--queue", "8"}));
-  ASSERT_TRUE(child.wait_for_line("ready", kTimeout));
+  ChildProcess child =
+      start(peer("send-chunks", {"--count", "300", "--bytes", "2000", "--queue", "8"}));
+  ASSERT_TRUE(child.wait_for_line("ready", kWait));
   for (uint32_t i = 0; i < 300; ++i) {
     auto c = reader.take(kTimeout);
     ASSERT_TRUE(c) << "chunk " << i << " did not arrive";
@@ -77,8 +90,8 @@ TEST_F(TransportTest, ChunksArriveInOrderWithoutGaps) {
     EXPECT_EQ(c->message.actions().size(), 2000u);
     EXPECT_EQ(c->info.sequence, i + 1);
   }
-  EXPECT_TRUE(child.wait_for_line("sent 300", kTimeout));
-  EXPECT_EQ(child.wait(kTimeout), 0);
+  EXPECT_TRUE(child.wait_for_line("sent 300", kWait));
+  EXPECT_EQ(exit_status(child), 0);
   const auto counts = node.counters();
   EXPECT_EQ(counts.at("accepted"), 300u);
   EXPECT_EQ(counts.at("gap"), 0u);
@@ -94,17 +107,17 @@ TEST_F(TransportTest, PeerThatExitsCleanlyDoesNotStallTheWriter) {
   settings.max_blocking_time_s = 3.0;
   DdsNode node(run_id, "actor-1", settings);
   TrajectoryWriter writer = node.writer<proto::TrajectoryChunk>();
-  ChildProcess child(peer("receive-chunks", {"--count", "100"}));
+  ChildProcess child = start(peer("receive-chunks", {"--count", "100"}));
   ASSERT_TRUE(writer.wait_for_readers(1, kTimeout));
   for (uint32_t i = 0; i < 100; ++i) writer.write(chunk(i));
-  auto done = child.wait_for_line("received", kTimeout);
+  auto done = child.wait_for_line("received", kWait);
   ASSERT_TRUE(done);
   EXPECT_EQ(*done, "received 100 in_order=1");
-  auto counts = child.wait_for_line("counters", kTimeout);
+  auto counts = child.wait_for_line("counters", kWait);
   ASSERT_TRUE(counts);
   EXPECT_EQ(field(*counts, "gap"), 0);
   EXPECT_EQ(field(*counts, "accepted"), 100);
-  EXPECT_EQ(child.wait(kTimeout), 0);
+  EXPECT_EQ(exit_status(child), 0);
   for (int i = 0; i < 3000 && writer.matched_readers() > 0; ++i) usleep(10000);
   EXPECT_EQ(writer.matched_readers(), 0u);
   for (uint32_t i = 100; i < 300; ++i) ASSERT_NO_THROW(writer.write(chunk(i))) << "chunk " << i;
@@ -115,21 +128,21 @@ TEST_F(TransportTest, SigtermedPeerDeletesItsReaderAndDoesNotStallTheWriter) {
   settings.max_blocking_time_s = 3.0;
   DdsNode node(run_id, "actor-1", settings);
   TrajectoryWriter writer = node.writer<proto::TrajectoryChunk>();
-  ChildProcess child(peer("receive-chunks", {"--count", "1000000"}));
+  ChildProcess child = start(peer("receive-chunks", {"--count", "1000000"}));
   ASSERT_TRUE(writer.wait_for_readers(1, kTimeout));
   for (uint32_t i = 0; i < 20; ++i) writer.write(chunk(i));
-  ASSERT_TRUE(child.wait_for_line("progress 20", kTimeout));
+  ASSERT_TRUE(child.wait_for_line("progress 20", kWait));
   child.signal(SIGTERM);
-  EXPECT_TRUE(child.wait_for_line("stopped", kTimeout));
-  EXPECT_EQ(child.wait(kTimeout), 0);
+  EXPECT_TRUE(child.wait_for_line("stopped", kWait));
+  EXPECT_EQ(exit_status(child), 0);
   for (int i = 0; i < 3000 && writer.matched_readers() > 0; ++i) usleep(10000);
   EXPECT_EQ(writer.matched_readers(), 0u);
   for (uint32_t i = 20; i < 220; ++i) ASSERT_NO_THROW(writer.write(chunk(i))) << "chunk " << i;
 }
 
 TEST_F(TransportTest, LateReaderGetsTheNewestWeightsStatusAndStopAtOnce) {
-  ChildProcess child(peer("send-latest", {"--bytes", "100000"}));
-  ASSERT_TRUE(child.wait_for_line("ready", kTimeout));
+  ChildProcess child = start(peer("send-latest", {"--bytes", "100000"}));
+  ASSERT_TRUE(child.wait_for_line("ready", kWait));
   DdsNode node(run_id, "actor-2", settings);  // joins after everything was written
   WeightsReader weights = node.reader<proto::PolicyWeights>();
   StatusReader status = node.reader<proto::Status>();
@@ -149,14 +162,14 @@ TEST_F(TransportTest, LateReaderGetsTheNewestWeightsStatusAndStopAtOnce) {
   EXPECT_EQ(c->message.command(), proto::Control::COMMAND_STOP);
   EXPECT_FALSE(weights.take(0.2));  // versions 1 and 2 are not replayed
   child.signal(SIGTERM);
-  EXPECT_EQ(child.wait(kTimeout), 0);
+  EXPECT_EQ(exit_status(child), 0);
 }
 
 TEST_F(TransportTest, BadEnvelopesAreRejectedAndCountedByReason) {
   settings.max_chunk_bytes = 1024;
   DdsNode node(run_id, "learner", settings);
   TrajectoryReader reader = node.reader<proto::TrajectoryChunk>();
-  ChildProcess child(peer("send-bad", {"--bytes", "4096"}));
+  ChildProcess child = start(peer("send-bad", {"--bytes", "4096"}));
   std::vector<uint64_t> sequences;
   for (int i = 0; i < 4; ++i) {
     auto c = reader.take(kTimeout);
@@ -170,15 +183,15 @@ TEST_F(TransportTest, BadEnvelopesAreRejectedAndCountedByReason) {
       {"wrong_kind", 1}, {"malformed", 1}, {"duplicate", 2}, {"gap", 3}};
   EXPECT_EQ(reader.counters(), expected);
   EXPECT_EQ(node.counters(), expected);
-  EXPECT_TRUE(child.wait_for_line("sent", kTimeout));
+  EXPECT_TRUE(child.wait_for_line("sent", kWait));
   child.signal(SIGTERM);
-  EXPECT_EQ(child.wait(kTimeout), 0);
+  EXPECT_EQ(exit_status(child), 0);
 }
 
 TEST_F(TransportTest, HeartbeatsArrive) {
   DdsNode node(run_id, "monitor", settings);
   HeartbeatReader reader = node.reader<proto::Heartbeat>();
-  ChildProcess child(peer("heartbeat", {"--period", "0.02"}));
+  ChildProcess child = start(peer("heartbeat", {"--period", "0.02"}));
   auto h = reader.take(kTimeout);
   ASSERT_TRUE(h);
   EXPECT_EQ(h->message.pid(), static_cast<uint32_t>(child.pid()));
@@ -188,8 +201,8 @@ TEST_F(TransportTest, HeartbeatsArrive) {
   ASSERT_TRUE(next);
   EXPECT_GT(next->message.env_steps(), h->message.env_steps());
   child.signal(SIGTERM);
-  EXPECT_TRUE(child.wait_for_line("stopped", kTimeout));
-  EXPECT_EQ(child.wait(kTimeout), 0);
+  EXPECT_TRUE(child.wait_for_line("stopped", kWait));
+  EXPECT_EQ(exit_status(child), 0);
 }
 
 // Two nodes of different runs in one process share the domain; the run's

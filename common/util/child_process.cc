@@ -1,6 +1,7 @@
 #include "util/child_process.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <string.h>
@@ -41,9 +42,16 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const ChildOpti
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   if (!options.log_file.empty()) {
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, options.log_file.c_str(),
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, options.log_file.c_str(),
                                      O_WRONLY | O_CREAT | O_APPEND, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    if (!options.capture_stdout)
+      posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  }
+  int pipe_fds[2] = {-1, -1};
+  if (options.capture_stdout) {
+    if (pipe2(pipe_fds, O_CLOEXEC) != 0)
+      throw std::runtime_error("cannot start " + argv[0] + ": pipe2: " + strerror(errno));
+    posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
   }
   // The child starts with default signal dispositions and an empty mask, so a
   // launcher that blocks or ignores signals does not pass that on.
@@ -58,8 +66,14 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const ChildOpti
   const int rc = posix_spawnp(&pid_, args[0], &actions, &attr, args.data(), env.data());
   posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
+  if (options.capture_stdout) {
+    ::close(pipe_fds[1]);
+    out_ = pipe_fds[0];
+  }
   if (rc != 0) {
     pid_ = -1;
+    if (out_ >= 0) ::close(out_);
+    out_ = -1;
     throw std::runtime_error("cannot start " + argv[0] + ": " + strerror(rc));
   }
 }
@@ -67,9 +81,14 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const ChildOpti
 ChildProcess& ChildProcess::operator=(ChildProcess&& other) noexcept {
   if (this != &other) {
     if (started() && !exit_) stop(std::chrono::milliseconds(0));
+    if (out_ >= 0) ::close(out_);
     pid_ = other.pid_;
     exit_ = std::move(other.exit_);
+    out_ = other.out_;
+    buffer_ = std::move(other.buffer_);
+    eof_ = other.eof_;
     other.pid_ = -1;
+    other.out_ = -1;
     other.exit_.reset();
   }
   return *this;
@@ -77,6 +96,48 @@ ChildProcess& ChildProcess::operator=(ChildProcess&& other) noexcept {
 
 ChildProcess::~ChildProcess() {
   if (started() && !exit_) stop(std::chrono::milliseconds(0));
+  if (out_ >= 0) ::close(out_);
+}
+
+std::optional<std::string> ChildProcess::read_line(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const size_t nl = buffer_.find('\n');
+    if (nl != std::string::npos) {
+      std::string line = buffer_.substr(0, nl);
+      buffer_.erase(0, nl + 1);
+      return line;
+    }
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          deadline - std::chrono::steady_clock::now())
+                          .count();
+    if (out_ < 0 || eof_ || left <= 0) return std::nullopt;
+    pollfd p{out_, POLLIN, 0};
+    const int r = ::poll(&p, 1, static_cast<int>(left));
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return std::nullopt;
+    char chunk[4096];
+    const ssize_t n = ::read(out_, chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      eof_ = true;
+      continue;
+    }
+    buffer_.append(chunk, static_cast<size_t>(n));
+  }
+}
+
+std::optional<std::string> ChildProcess::wait_for_line(const std::string& prefix,
+                                                       std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return std::nullopt;
+    auto line = read_line(left);
+    if (!line) return std::nullopt;
+    if (line->rfind(prefix, 0) == 0) return line;
+  }
 }
 
 bool ChildProcess::reap(int options) {

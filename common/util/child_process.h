@@ -19,6 +19,8 @@ struct ChildOptions {
   std::vector<std::string> env;
   // stdout and stderr go to this file (appended) when set, else are inherited.
   std::string log_file;
+  // stdout goes to a pipe read with read_line() (stderr stays as above).
+  bool capture_stdout = false;
 };
 
 // How a child ended: exit status, or the signal that killed it.
@@ -53,11 +55,21 @@ class ChildProcess {
   // How it ended, once it has.
   const std::optional<ChildExit>& exit() const { return exit_; }
 
+  // With capture_stdout: the next line of the child's stdout (without the
+  // newline); nullopt on timeout or at the end of its output.
+  std::optional<std::string> read_line(std::chrono::milliseconds timeout);
+  // Reads lines until one starts with `prefix`; nullopt on timeout.
+  std::optional<std::string> wait_for_line(const std::string& prefix,
+                                           std::chrono::milliseconds timeout);
+
  private:
   bool reap(int options);
 
   pid_t pid_ = -1;
   std::optional<ChildExit> exit_;
+  int out_ = -1;  // read end of the stdout pipe
+  std::string buffer_;
+  bool eof_ = false;
 };
 
 }  // namespace gp
