@@ -1,7 +1,8 @@
 // End-to-end learning, bounded by environment steps (not seconds): an
-// in-process loop of RolloutWorker -> RolloutBatch -> PpoTrainer on a tiny
-// open map must lift the success rate clearly above the random walk's within
-// a fixed env-step budget. Prints the curve (success vs env steps).
+// in-process loop of RolloutWorker -> RolloutBatch -> PpoTrainer must lift the
+// success rate within a fixed env-step budget - clearly above the random walk
+// on a small open map, and to >= 95% for one robot in a corridor. Prints each
+// curve (success vs env steps).
 
 #include <gtest/gtest.h>
 
@@ -20,28 +21,22 @@
 namespace gp {
 namespace {
 
-constexpr int kRobots = 3;
 constexpr int kEnvs = 8;
-constexpr int kChunkSteps = 24;
-constexpr int kIterations = 40;  // budget: 40 * 8 * 24 = 7,680 env steps
 
-std::shared_ptr<const GridMap> open_8x8() {
-  return test::map_from_rows(std::vector<std::string>(8, "........"));
-}
-
-SimConfig sim_config() {
+SimConfig sim_config(int max_steps) {
   SimConfig s;
-  s.max_steps = 24;
+  s.max_steps = max_steps;
   return s;
 }
 
-// Percent of robots on their goal at the end, random walk, same task source.
-double random_walk_success(const std::shared_ptr<const GridMap>& map, int episodes) {
-  RandomTaskSource tasks(map, kRobots, 99);
-  WarehouseSim sim(map, sim_config(), kRobots, 0);
+// Percent of robots on their goal at the end, random walk, same kind of tasks.
+double random_walk_success(const std::shared_ptr<const GridMap>& map, TaskSource& tasks,
+                           int max_steps, int episodes) {
+  const int robots = tasks.num_robots();
+  WarehouseSim sim(map, sim_config(max_steps), robots, 0);
   Rng rng(5);
   Task task;
-  std::vector<uint8_t> actions(kRobots);
+  std::vector<uint8_t> actions(static_cast<size_t>(robots));
   double arrived = 0;
   for (int e = 0; e < episodes; ++e) {
     tasks.make(static_cast<uint64_t>(e), task);
@@ -52,13 +47,22 @@ double random_walk_success(const std::shared_ptr<const GridMap>& map, int episod
     }
     arrived += sim.metrics().arrived;
   }
-  return 100.0 * arrived / (episodes * kRobots);
+  return 100.0 * arrived / (episodes * robots);
 }
 
-TEST(Learning, PpoBeatsTheRandomWalkWithinAnEnvStepBudget) {
+struct Problem {
+  std::shared_ptr<const GridMap> map;
+  std::unique_ptr<TaskSource> tasks;
+  int max_steps = 24;
+  int iterations = 40;  // PPO updates; budget = iterations * kEnvs * max_steps env steps
+};
+
+// RolloutWorker -> RolloutBatch -> PpoTrainer in one process; the success
+// rate of the episodes each iteration finished, printed as a curve.
+std::vector<double> learning_curve(Problem& p, uint64_t seed) {
   configure_torch_runtime(1);
-  const auto map = open_8x8();
-  torch::manual_seed(1);
+  const int robots = p.tasks->num_robots();
+  torch::manual_seed(seed);
   GraphProxConfig mc;
   mc.layers = 1;
   mc.width = 8;
@@ -68,51 +72,68 @@ TEST(Learning, PpoBeatsTheRandomWalkWithinAnEnvStepBudget) {
 
   RolloutOptions ro;
   ro.num_envs = kEnvs;
-  ro.chunk_steps = kChunkSteps;
-  ro.seed = 7;
-  RolloutWorker worker(map, sim_config(), std::make_unique<RandomTaskSource>(map, kRobots, 7), ro);
+  ro.chunk_steps = p.max_steps;
+  ro.seed = seed;
+  RolloutWorker worker(p.map, sim_config(p.max_steps), p.tasks->clone(), ro);
   PpoConfig pc;
   pc.learning_rate = 2e-3;
   pc.epochs = 4;
   pc.minibatches = 2;
-  PpoTrainer trainer(model, map, pc, 7);
-  const ChunkValidator validator(*map, kRobots, kChunkSteps);
+  PpoTrainer trainer(model, p.map, pc, seed);
+  const ChunkValidator validator(*p.map, robots, p.max_steps);
 
-  const double random = random_walk_success(map, 400);
   std::vector<double> success;
   uint64_t version = 1;
   worker.set_policy(model, version);
-  RolloutBatch batch(kRobots);
-  std::printf("random walk: %.1f%% success\nenv_steps  success%%  episodes  entropy  approx_kl\n",
-              random);
-  for (int it = 0; it < kIterations; ++it) {
+  RolloutBatch batch(robots);
+  std::printf("env_steps  success%%  episodes  entropy  approx_kl\n");
+  for (int it = 0; it < p.iterations; ++it) {
     batch.clear();
-    double arrived = 0, robots = 0;
+    double arrived = 0, total = 0;
     for (const auto& c : worker.collect()) {
-      ASSERT_FALSE(validator.check(c).has_value());
-      ASSERT_EQ(c.policy_version(), version);
+      EXPECT_FALSE(validator.check(c).has_value());
+      EXPECT_EQ(c.policy_version(), version);
       for (const auto& end : c.episode_ends()) {
         arrived += end.metrics().arrived();
-        robots += end.metrics().robots();
+        total += end.metrics().robots();
       }
       batch.add(c);
     }
     const PpoStats stats = trainer.update(batch);
     worker.set_policy(model, ++version);
-    success.push_back(robots > 0 ? 100.0 * arrived / robots : 0.0);
+    success.push_back(total > 0 ? 100.0 * arrived / total : 0.0);
     std::printf("%9llu  %8.1f  %8.0f  %7.3f  %9.5f\n",
-                static_cast<unsigned long long>(worker.env_steps()), success.back(),
-                robots / kRobots, stats.entropy, stats.approx_kl);
+                static_cast<unsigned long long>(worker.env_steps()), success.back(), total / robots,
+                stats.entropy, stats.approx_kl);
   }
-  EXPECT_EQ(trainer.env_steps(), static_cast<uint64_t>(kIterations * kEnvs * kChunkSteps));
-  const auto mean = [](auto first, auto last) {
-    return std::accumulate(first, last, 0.0) / static_cast<double>(last - first);
-  };
+  EXPECT_EQ(trainer.env_steps(), static_cast<uint64_t>(p.iterations * kEnvs * p.max_steps));
+  return success;
+}
+
+double mean(std::vector<double>::const_iterator first, std::vector<double>::const_iterator last) {
+  return std::accumulate(first, last, 0.0) / static_cast<double>(last - first);
+}
+
+TEST(Learning, PpoBeatsTheRandomWalkWithinAnEnvStepBudget) {
+  Problem p{test::map_from_rows(std::vector<std::string>(8, "........")), nullptr, 24, 40};
+  p.tasks = std::make_unique<RandomTaskSource>(p.map, 3, 7);  // 7,680 env steps
+  RandomTaskSource walk_tasks(p.map, 3, 99);
+  const double random = random_walk_success(p.map, walk_tasks, p.max_steps, 400);
+  const std::vector<double> success = learning_curve(p, 7);
   const double start = mean(success.begin(), success.begin() + 3);
   const double end = mean(success.end() - 5, success.end());
   std::printf("start %.1f%%, end %.1f%% (random walk %.1f%%)\n", start, end, random);
   EXPECT_GT(end, random + 30.0);
   EXPECT_GT(end, start + 25.0);
+}
+
+TEST(Learning, OneRobotFindsItsGoalInACorridor) {
+  Problem p{test::map_from_rows({"............"}), nullptr, 24, 30};
+  p.tasks = std::make_unique<RandomTaskSource>(p.map, 1, 3);  // 5,760 env steps
+  const std::vector<double> success = learning_curve(p, 3);
+  const double end = mean(success.end() - 5, success.end());
+  std::printf("corridor: end %.1f%%\n", end);
+  EXPECT_GE(end, 95.0);
 }
 
 }  // namespace
