@@ -7,8 +7,9 @@ target_link_libraries(graphprox_cli PUBLIC graphprox_common CLI11::CLI11)
 graphprox_warnings(graphprox_cli)
 if(GRAPHPROX_WITH_TORCH)
   # The commands that run a network: export, bench model, the learned methods.
-  target_sources(graphprox_cli PRIVATE export_command.cc bench_model.cc)
-  target_link_libraries(graphprox_cli PUBLIC graphprox_policy)
+  target_sources(graphprox_cli PRIVATE export_command.cc bench_model.cc bench_learner.cc)
+  # bench learner runs the rollout and the learner's PPO and receive path in-process.
+  target_link_libraries(graphprox_cli PUBLIC graphprox_policy graphprox_actor graphprox_learner)
   target_compile_definitions(graphprox_cli PUBLIC GRAPHPROX_WITH_TORCH)
   target_compile_definitions(graphprox_cli PRIVATE GRAPHPROX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

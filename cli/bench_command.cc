@@ -6,6 +6,7 @@
 #include "cli/bench_planners.h"
 #include "cli/bench_transport.h"
 #ifdef GRAPHPROX_WITH_TORCH
+#include "cli/bench_learner.h"
 #include "cli/bench_model.h"
 #endif
 #include "cli/commands.h"
@@ -161,6 +162,34 @@ Action add_bench_command(CLI::App& app) {
                    "Robots of the second inference case")
       ->check(CLI::Range(1, 100000));
   model->add_option("--json", model_args->json_path, "Also write the figures as JSON");
+  auto learner_args = std::make_shared<BenchLearnerArgs>();
+  CLI::App* learner = cmd->add_subcommand(
+      "learner",
+      "PPO update and rollout rates, chunk ingest vs raw DDS, end-to-end training with N actors");
+  learner->add_option("--config", learner_args->config,
+                      "Run config; default configs/warehouse40-30.textproto");
+  learner->add_option("--updates", learner_args->updates, "Timed PPO updates")
+      ->check(CLI::Range(1, 1000));
+  learner
+      ->add_option("--ingest-seconds", learner_args->ingest_seconds,
+                   "Publishing time of each ingest phase")
+      ->check(CLI::Range(0.1, 600.0));
+  learner->add_option("--publishers", learner_args->publishers, "Synthetic publisher processes")
+      ->check(CLI::Range(1, 64));
+  learner->add_option("--actors", learner_args->actors, "Actor counts of the end-to-end runs")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 64));
+  learner
+      ->add_option("--e2e-seconds", learner_args->e2e_seconds,
+                   "Wall time of each end-to-end run (0 skips them)")
+      ->check(CLI::Range(0.0, 86400.0));
+  learner->add_option("--json", learner_args->json_path, "Also write the figures as JSON");
+  // The publisher child process (started by the command itself).
+  learner->add_flag("--publish", learner_args->publish)->group("");
+  learner->add_option("--chunks", learner_args->chunks_file)->group("");
+  learner->add_option("--run-id", learner_args->run_id)->group("");
+  learner->add_option("--domain", learner_args->domain_id)->group("");
+  learner->add_option("--actor-id", learner_args->actor_id)->group("");
 #endif
   return [=]() -> int {
     if (sim->parsed()) return run_bench_sim(*json, *seconds);
@@ -168,6 +197,7 @@ Action add_bench_command(CLI::App& app) {
     if (transport->parsed()) return run_bench_transport(*transport_args);
 #ifdef GRAPHPROX_WITH_TORCH
     if (model->parsed()) return run_bench_model(*model_args);
+    if (learner->parsed()) return run_bench_learner(*learner_args);
 #endif
     return 2;
   };

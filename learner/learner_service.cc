@@ -16,7 +16,7 @@
 
 #include "config/run_config.h"
 #include "learner/checkpoint_store.h"
-#include "learner/chunk_validator.h"
+#include "learner/chunk_ingest.h"
 #include "learner/episode_window.h"
 #include "learner/ingest_queue.h"
 #include "learner/ppo_trainer.h"
@@ -42,43 +42,18 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-// What the receive thread and the training loop share.
+// What the receive thread and the training loop share besides the ingest.
 struct Shared {
   std::mutex mutex;
-  std::map<std::string, uint64_t> dropped;  // learner-side reasons
-  uint64_t chunks_received = 0;
   std::map<uint32_t, Clock::time_point> actor_seen;  // by actor id, from heartbeats
-  std::atomic<uint64_t> version{0};
   std::atomic<bool> stop{false};
-
-  void drop(const std::string& reason, uint64_t n = 1) {
-    std::lock_guard<std::mutex> lock(mutex);
-    dropped[reason] += n;
-  }
 };
 
-void receive_loop(transport::DdsNode& node, const RunSetup& setup, IngestQueue& queue,
-                  Shared& shared) {
+void receive_loop(transport::DdsNode& node, ChunkIngest& ingest, Shared& shared) {
   transport::TrajectoryReader chunks = node.reader<TrajectoryChunk>();
   transport::HeartbeatReader heartbeats = node.reader<graphprox::proto::Heartbeat>();
-  const ChunkValidator validator(*setup.map, setup.robots, setup.actor.chunk_steps);
   while (!shared.stop.load()) {
-    for (auto& r : chunks.take_all(64, 0.05)) {
-      {
-        std::lock_guard<std::mutex> lock(shared.mutex);
-        ++shared.chunks_received;
-      }
-      if (const auto rejection = validator.check(r.message)) {
-        shared.drop(rejection->reason);
-        spdlog::debug("dropped a chunk from {}: {}", r.info.sender_id, rejection->detail);
-        continue;
-      }
-      if (r.message.policy_version() > shared.version.load()) {
-        shared.drop("future");
-        continue;
-      }
-      if (queue.push(std::move(r.message))) shared.drop("queue_full");
-    }
+    ingest.take_from(chunks, 64, 0.05);
     for (auto& h : heartbeats.take_all(256, 0.0)) {
       std::lock_guard<std::mutex> lock(shared.mutex);
       shared.actor_seen[h.message.actor_id()] = Clock::now();
@@ -91,7 +66,9 @@ class Learner {
   explicit Learner(const LearnerOptions& o)
       : options_(o),
         setup_(load_run_config(o.config_path)),
-        store_(prepare_run_dir(o.run_dir), o.keep_checkpoints) {
+        store_(prepare_run_dir(o.run_dir), o.keep_checkpoints),
+        queue_(std::max<size_t>(4 * static_cast<size_t>(setup_.ppo.batch_chunks), 64)),
+        ingest_(*setup_.map, setup_.robots, setup_.actor.chunk_steps, queue_) {
     transport::apply_domain_override(setup_.transport);
     torch::manual_seed(setup_.seed);
     model_ = make_model(setup_.model);
@@ -136,6 +113,8 @@ class Learner {
   std::unique_ptr<transport::DdsNode> node_;
   std::unique_ptr<transport::WeightsWriter> weights_;
   std::unique_ptr<transport::StatusWriter> status_;
+  IngestQueue queue_;
+  ChunkIngest ingest_;
   Shared shared_;
   EpisodeWindow episodes_;
   PpoStats last_;
@@ -176,8 +155,7 @@ void Learner::resume() {
   version_ = c.policy_version();
   updates_ = c.updates();
   chunks_trained_ = c.chunks_trained();
-  shared_.chunks_received = c.chunks_received();
-  for (const auto& [k, v] : c.dropped()) shared_.dropped[k] = v;
+  ingest_.restore(c.chunks_received(), {c.dropped().begin(), c.dropped().end()});
   wall_before_ = c.wall_s();
   for (const auto& e : c.recent_episodes()) episodes_.add(e);
   spdlog::info("resumed from {}: version {}, {} env steps", path, version_, c.env_steps());
@@ -200,11 +178,8 @@ Checkpoint Learner::checkpoint() {
   c.set_env_steps(trainer_->env_steps());
   c.set_updates(updates_);
   c.set_chunks_trained(chunks_trained_);
-  {
-    std::lock_guard<std::mutex> lock(shared_.mutex);
-    c.set_chunks_received(shared_.chunks_received);
-    for (const auto& [k, v] : shared_.dropped) (*c.mutable_dropped())[k] = v;
-  }
+  c.set_chunks_received(ingest_.received());
+  for (const auto& [k, v] : ingest_.dropped()) (*c.mutable_dropped())[k] = v;
   c.set_wall_s(wall_before_ + seconds_since(start_));
   c.set_episodes(episodes_.total());
   return c;
@@ -212,7 +187,7 @@ Checkpoint Learner::checkpoint() {
 
 void Learner::publish_weights() {
   weights_->write(to_weights(*model_, setup_.model, version_));
-  shared_.version.store(version_);
+  ingest_.set_newest_version(version_);
 }
 
 void Learner::train_on(std::vector<TrajectoryChunk> chunks) {
@@ -224,7 +199,7 @@ void Learner::train_on(std::vector<TrajectoryChunk> chunks) {
   for (const TrajectoryChunk& c : chunks) {
     const uint64_t lag = version_ - std::min(version_, c.policy_version());
     if (lag > static_cast<uint64_t>(setup_.ppo.max_policy_lag)) {
-      shared_.drop("stale");
+      ingest_.drop("stale");
       continue;
     }
     lag_sum += static_cast<double>(lag);
@@ -254,10 +229,10 @@ Status Learner::status(const std::string& phase) {
   s.set_updates(updates_);
   s.set_env_steps(trainer_->env_steps());
   s.set_chunks_trained(chunks_trained_);
+  s.set_chunks_received(ingest_.received());
+  for (const auto& [k, v] : ingest_.dropped()) (*s.mutable_dropped())[k] = v;
   {
     std::lock_guard<std::mutex> lock(shared_.mutex);
-    s.set_chunks_received(shared_.chunks_received);
-    for (const auto& [k, v] : shared_.dropped) (*s.mutable_dropped())[k] = v;
     uint32_t alive = 0;
     for (const auto& [id, seen] : shared_.actor_seen)
       if (seconds_since(seen) < options_.actor_timeout_s) ++alive;
@@ -336,19 +311,18 @@ int Learner::run() {
                setup_.transport.domain_id, version_);
 
   const size_t batch = static_cast<size_t>(setup_.ppo.batch_chunks);
-  IngestQueue queue(std::max<size_t>(4 * batch, 64));
-  std::thread receiver([&] { receive_loop(*node_, setup_, queue, shared_); });
+  std::thread receiver([&] { receive_loop(*node_, ingest_, shared_); });
 
   Clock::time_point last_status = Clock::now(), last_checkpoint = Clock::now();
   std::string why;
   int exit_status = 0;
   try {
     while (!finished(why)) {
-      std::vector<TrajectoryChunk> chunks = queue.pop(batch, std::chrono::milliseconds(100));
+      std::vector<TrajectoryChunk> chunks = queue_.pop(batch, std::chrono::milliseconds(100));
       // Fewer chunks than a batch and none arriving: every actor is waiting
       // for this update (actor.collects_per_version), so train on what is here.
-      if (chunks.empty() && queue.size() > 0 && seconds_since(queue.last_push()) > 0.5)
-        chunks = queue.pop(queue.size(), std::chrono::milliseconds(0));
+      if (chunks.empty() && queue_.size() > 0 && seconds_since(queue_.last_push()) > 0.5)
+        chunks = queue_.pop(queue_.size(), std::chrono::milliseconds(0));
       if (!chunks.empty()) train_on(std::move(chunks));
       const double since_status = seconds_since(last_status);
       if (since_status >= options_.status_period_s) {
@@ -368,7 +342,7 @@ int Learner::run() {
     exit_status = 1;
   }
   shared_.stop.store(true);
-  queue.close();
+  queue_.close();
   receiver.join();
 
   const std::string saved = store_.save(checkpoint());

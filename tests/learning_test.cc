@@ -1,8 +1,8 @@
 // End-to-end learning, bounded by environment steps (not seconds): an
 // in-process loop of RolloutWorker -> RolloutBatch -> PpoTrainer must lift the
 // success rate within a fixed env-step budget - clearly above the random walk
-// on a small open map, and to >= 95% for one robot in a corridor. Prints each
-// curve (success vs env steps).
+// on a small open map, and to >= 95% for one robot in a corridor and for two
+// robots that must pass each other. Prints each curve (success vs env steps).
 
 #include <gtest/gtest.h>
 
@@ -55,6 +55,38 @@ struct Problem {
   std::unique_ptr<TaskSource> tasks;
   int max_steps = 24;
   int iterations = 40;  // PPO updates; budget = iterations * kEnvs * max_steps env steps
+  float progress_reward = 0.0f;
+  double entropy_coef = PpoConfig{}.entropy_coef;
+  GraphProxConfig model = small_model();
+
+  static GraphProxConfig small_model() {
+    GraphProxConfig mc;
+    mc.layers = 1;
+    mc.width = 8;
+    mc.hidden = 32;
+    mc.actor_radius = 1;
+    return mc;
+  }
+};
+
+// Two robots start at two cells with their goals swapped; which of the two
+// robot 0 starts at alternates by episode.
+class SwapEndsTasks final : public TaskSource {
+ public:
+  SwapEndsTasks(int left, int right) : left_(left), right_(right) {}
+  int num_robots() const override { return 2; }
+  void make(uint64_t episode, Task& out) override {
+    const bool flip = episode % 2 == 1;
+    out.starts = {flip ? right_ : left_, flip ? left_ : right_};
+    out.goals = {out.starts[1], out.starts[0]};
+  }
+  std::string describe() const override { return "swap ends"; }
+  std::unique_ptr<TaskSource> clone() const override {
+    return std::make_unique<SwapEndsTasks>(*this);
+  }
+
+ private:
+  int left_, right_;
 };
 
 // RolloutWorker -> RolloutBatch -> PpoTrainer in one process; the success
@@ -63,22 +95,20 @@ std::vector<double> learning_curve(Problem& p, uint64_t seed) {
   configure_torch_runtime(1);
   const int robots = p.tasks->num_robots();
   torch::manual_seed(seed);
-  GraphProxConfig mc;
-  mc.layers = 1;
-  mc.width = 8;
-  mc.hidden = 32;
-  mc.actor_radius = 1;
-  const ActorCritic model = GraphProxNet(mc).ptr();
+  const ActorCritic model = GraphProxNet(p.model).ptr();
+  SimConfig sim = sim_config(p.max_steps);
+  sim.reward.progress = p.progress_reward;
 
   RolloutOptions ro;
   ro.num_envs = kEnvs;
   ro.chunk_steps = p.max_steps;
   ro.seed = seed;
-  RolloutWorker worker(p.map, sim_config(p.max_steps), p.tasks->clone(), ro);
+  RolloutWorker worker(p.map, sim, p.tasks->clone(), ro);
   PpoConfig pc;
   pc.learning_rate = 2e-3;
   pc.epochs = 4;
   pc.minibatches = 2;
+  pc.entropy_coef = p.entropy_coef;
   PpoTrainer trainer(model, p.map, pc, seed);
   const ChunkValidator validator(*p.map, robots, p.max_steps);
 
@@ -133,6 +163,20 @@ TEST(Learning, OneRobotFindsItsGoalInACorridor) {
   const std::vector<double> success = learning_curve(p, 3);
   const double end = mean(success.end() - 5, success.end());
   std::printf("corridor: end %.1f%%\n", end);
+  EXPECT_GE(end, 95.0);
+}
+
+TEST(Learning, TwoRobotsLearnToPassEachOther) {
+  // The robots swap the two ends of the middle row; the pillar blocks the
+  // straight line, so each must leave the row and they must not meet head-on.
+  Problem p{test::map_from_rows({".......", "...@...", "......."}), nullptr, 24, 60};
+  p.tasks = std::make_unique<SwapEndsTasks>(p.map->node_at(0, 1), p.map->node_at(6, 1));
+  p.progress_reward = 0.1f;
+  p.model.layers = 2;
+  p.model.actor_radius = 2;
+  const std::vector<double> success = learning_curve(p, 11);  // 11,520 env steps
+  const double end = mean(success.end() - 5, success.end());
+  std::printf("pass: end %.1f%%\n", end);
   EXPECT_GE(end, 95.0);
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "sim/warehouse_sim.h"
 #include "test_maps.h"
 
@@ -179,6 +181,44 @@ TEST_F(SimRules, RewardsFollowTheWeights) {
   EXPECT_FLOAT_EQ(sim_->rewards()[1], -1.0f - 0.1f);
   EXPECT_FLOAT_EQ(sim_->rewards()[2], -1.0f - 0.1f);
   EXPECT_EQ(sim_->last_step_collisions(), 1);
+}
+
+TEST_F(SimRules, ProgressShapingPaysForShortestPathProgress) {
+  SimConfig cfg;
+  cfg.reward = {0.0f, 1.0f, 0.0f, 0.25f};
+  // Both robots must go round the pillar; each goal is 4 steps away.
+  start({"...", ".@.", "..."}, {{0, 1, 2, 1}, {1, 2, 1, 0}}, cfg);
+  step({kNorth, kWait});
+  EXPECT_FLOAT_EQ(sim_->rewards()[0], 0.25f);  // 4 -> 3
+  EXPECT_FLOAT_EQ(sim_->rewards()[1], 0.0f);   // waiting earns nothing
+  step({kSouth, kEast});
+  EXPECT_FLOAT_EQ(sim_->rewards()[0], -0.25f);  // 3 -> 4: a step away
+  EXPECT_FLOAT_EQ(sim_->rewards()[1], 0.25f);   // 4 -> 3 round the east side
+  step({kSouth, kWest});
+  EXPECT_FLOAT_EQ(sim_->rewards()[0], 0.25f);   // (0,2) is 3 from (2,1)
+  EXPECT_FLOAT_EQ(sim_->rewards()[1], -0.25f);  // back to 4
+  step({kEast, kWest});                         // a swap: neither moves
+  EXPECT_EQ(sim_->last_step_collisions(), 1);
+  EXPECT_FLOAT_EQ(sim_->rewards()[0], 0.0f);
+  EXPECT_FLOAT_EQ(sim_->rewards()[1], 0.0f);
+}
+
+TEST_F(SimRules, ProgressShapingSumsToTheStartDistanceAndFollowsNewGoals) {
+  SimConfig cfg;
+  cfg.reward = {0.0f, 1.0f, 0.0f, 0.5f};
+  cfg.lifelong_goals = true;
+  start({"......"}, {{0, 0, 3, 0}}, cfg);
+  float total = 0.0f;
+  for (int k = 0; k < 3; ++k) {
+    step({kEast});
+    total += sim_->rewards()[0];
+  }
+  EXPECT_FLOAT_EQ(total, 3 * 0.5f + 1.0f);
+  // The table follows the new goal: a step toward it earns +w.
+  const int x = at(0).first, gx = map_->x_of(sim_->goals()[0]);
+  ASSERT_NE(x, gx);
+  step({gx > x ? kEast : kWest});
+  EXPECT_FLOAT_EQ(sim_->rewards()[0], 0.5f + (std::abs(gx - x) == 1 ? 1.0f : 0.0f));
 }
 
 TEST_F(SimRules, LifelongGoalsGiveANewGoalOnArrival) {

@@ -420,6 +420,9 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
     if (r.has_collision()) {
       s.sim.reward.collision = checked_weight(loc, "sim.reward.collision", r.collision());
     }
+    if (r.has_progress()) {
+      s.sim.reward.progress = checked_weight(loc, "sim.reward.progress", r.progress());
+    }
   }
   if (c.has_planners()) {
     const proto::PlannerConfig& p = c.planners();

@@ -18,6 +18,9 @@ bool limit_blas_threads(int threads) {
 void configure_torch_runtime(int threads) {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  // 32 MB is glibc's ceiling for the threshold; a PPO minibatch's activations
+  // are larger, so without this they would still be fresh mmaps each pass.
+  mallopt(M_MMAP_MAX, 0);
   torch::set_num_threads(threads);
   limit_blas_threads(threads);
 }

@@ -3,21 +3,9 @@
 namespace gp {
 
 std::vector<int32_t> bfs_distances(const GridMap& map, int goal) {
-  std::vector<int32_t> dist(map.num_nodes(), kUnreachable);
+  std::vector<int32_t> dist(map.num_nodes());
   std::vector<int32_t> queue;
-  queue.reserve(map.num_nodes());
-  dist[goal] = 0;
-  queue.push_back(goal);
-  for (size_t head = 0; head < queue.size(); ++head) {
-    const int v = queue[head];
-    for (int a = 1; a < kNumActions; ++a) {
-      const int u = map.next(v, a);  // moves are symmetric on a grid
-      if (u >= 0 && dist[u] == kUnreachable) {
-        dist[u] = dist[v] + 1;
-        queue.push_back(u);
-      }
-    }
-  }
+  bfs_distances_into(map, goal, dist.data(), queue);
   return dist;
 }
 

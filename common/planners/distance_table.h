@@ -5,16 +5,14 @@
 // Not thread-safe: give each thread its own cache.
 
 #include <cstdint>
-#include <limits>
 #include <memory>
 #include <unordered_map>
 #include <vector>
 
+#include "warehouse/bfs.h"
 #include "warehouse/grid_map.h"
 
 namespace gp {
-
-inline constexpr int32_t kUnreachable = std::numeric_limits<int32_t>::max() / 4;
 
 // Distances from every node to `goal` (kUnreachable where there is no path).
 std::vector<int32_t> bfs_distances(const GridMap& map, int goal);

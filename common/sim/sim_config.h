@@ -8,6 +8,12 @@ struct RewardWeights {
   float step = -0.05f;      // each step a robot ends off its goal
   float goal = 1.0f;        // on arrival
   float collision = -0.5f;  // each step a robot's intended move took part in a conflict
+  // Shortest-path progress shaping: progress * (d_before - d_after) each step,
+  // d the BFS distance to the robot's goal; +progress per step closer,
+  // -progress per step away, 0 for waiting. Over a successful episode it sums
+  // to progress * (start distance), so it changes how fast credit arrives,
+  // not which paths are best. 0 (the default) turns it off.
+  float progress = 0.0f;
 };
 
 struct SimConfig {

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "warehouse/bfs.h"
+
 namespace gp {
 
 WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config, int num_robots,
@@ -22,6 +24,14 @@ WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config,
   intended_.assign(map_->num_nodes(), 0);
   claimant_.assign(map_->num_nodes(), -1);
   is_goal_.assign(map_->num_nodes(), 0);
+  if (shaping()) {
+    dist_.assign(size_t(n_) * map_->num_nodes(), kUnreachable);
+    bfs_queue_.reserve(map_->num_nodes());
+  }
+}
+
+void WarehouseSim::refresh_distances(int robot) {
+  if (shaping()) bfs_distances_into(*map_, goal_[robot], distances_of(robot), bfs_queue_);
 }
 
 void WarehouseSim::reset(const Task& task, uint64_t episode) {
@@ -51,6 +61,7 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
     pos_[i] = s;
     goal_[i] = g;
   }
+  for (int i = 0; i < n_; ++i) refresh_distances(i);
   t_ = 0;
   over_ = false;
   last_collisions_ = 0;
@@ -93,6 +104,7 @@ void WarehouseSim::finish_arrival(int robot) {
     is_goal_[goal_[robot]] = 0;
     goal_[robot] = draw_free_goal(robot);
     is_goal_[goal_[robot]] = 1;
+    refresh_distances(robot);
   } else {
     done_[robot] = 1;
     --remaining_;
@@ -165,6 +177,13 @@ void WarehouseSim::step(const uint8_t* actions) {
   ++t_;
   for (int i = 0; i < n_; ++i) {
     if (!stays_[i]) {
+      if (shaping()) {
+        const int32_t* d = distances_of(i);
+        const int32_t before = d[pos_[i]], after = d[target_[i]];
+        if (before != kUnreachable && after != kUnreachable) {
+          reward_[i] += config_.reward.progress * static_cast<float>(before - after);
+        }
+      }
       pos_[i] = target_[i];
       occ_[pos_[i]] = i;
       ++moves_[i];

@@ -17,6 +17,10 @@
 //    is not counted again. Rotations of three or more robots move.
 // After a step no two robots share a node and no two swapped.
 //
+// Rewards per robot and step (SimConfig::reward): step while off the goal,
+// goal on arrival, collision when its own move was blocked by a conflict, and
+// the optional shortest-path progress term.
+//
 // The object allocates only in its constructor and reset(); step() does not.
 
 #include <cstdint>
@@ -75,6 +79,10 @@ class WarehouseSim {
   void finish_arrival(int robot);
   int draw_free_goal(int robot);
   void finalise_metrics();
+  bool shaping() const { return config_.reward.progress != 0.0f; }
+  // Progress shaping: robot i's distance table, refreshed when its goal changes.
+  int32_t* distances_of(int robot) { return dist_.data() + size_t(robot) * map_->num_nodes(); }
+  void refresh_distances(int robot);
 
   std::shared_ptr<const GridMap> map_;
   SimConfig config_;
@@ -91,6 +99,8 @@ class WarehouseSim {
   std::vector<uint8_t> done_, stays_;
   std::vector<float> reward_;
   std::vector<int32_t> worklist_;
+  std::vector<int32_t> dist_;       // progress shaping: num_robots x num_nodes, else empty
+  std::vector<int32_t> bfs_queue_;  // scratch of refresh_distances
   // Per node.
   std::vector<int32_t> occ_;       // robot on the node, -1 if none
   std::vector<int32_t> intended_;  // robots intending to end the step on the node

@@ -1,0 +1,414 @@
+// graphprox bench learner (see bench_learner.h). The ingest phases run the
+// publishers as copies of this executable; each writes real chunks (from the
+// train phase's rollout) under its own actor id for a fixed time, waits until
+// every sample is acknowledged and reports its count. Reliable keep-all QoS
+// makes writers block when the reader falls behind, so the rate at which the
+// reading side takes chunks is the rate it can sustain.
+
+#include "cli/bench_learner.h"
+
+#include <google/protobuf/util/json_util.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <thread>
+
+#include "actor/rollout_worker.h"
+#include "config/run_config.h"
+#include "learner/chunk_ingest.h"
+#include "learner/ppo_trainer.h"
+#include "learner/rollout_batch.h"
+#include "model/make_model.h"
+#include "model/torch_runtime.h"
+#include "transport/dds_node.h"
+#include "util/child_process.h"
+#include "util/input_error.h"
+#include "util/json_writer.h"
+
+#ifndef GRAPHPROX_SOURCE_DIR
+#define GRAPHPROX_SOURCE_DIR "."
+#endif
+
+namespace gp::cli {
+namespace {
+
+namespace fs = std::filesystem;
+namespace tp = gp::transport;
+using Clock = std::chrono::steady_clock;
+using graphprox::proto::TrajectoryChunk;
+
+constexpr double kTimeout = 60.0;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string default_config() {
+  const std::string local = "configs/warehouse40-30.textproto";
+  if (fs::exists(local)) return local;
+  return std::string(GRAPHPROX_SOURCE_DIR) + "/" + local;
+}
+
+// ---------------------------------------------------------------- train
+
+struct TrainFigures {
+  int chunks = 0;
+  int64_t transitions = 0;  // robot transitions in the batch (acting ones)
+  int epochs = 0;
+  double update_s = 0;  // median over the timed updates
+  double rollout_env_steps_per_s = 0;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+TrainFigures bench_train(const RunSetup& setup, int updates, std::vector<TrajectoryChunk>& chunks) {
+  torch::manual_seed(setup.seed);
+  const ActorCritic model = make_model(setup.model);
+  RolloutWorker worker(setup, 0, setup.model.features);
+  worker.set_policy(model, 0);
+  const size_t want = static_cast<size_t>(setup.ppo.batch_chunks);
+  worker.collect();  // warm up
+  const uint64_t steps_before = worker.env_steps();
+  const auto start = Clock::now();
+  while (chunks.size() < want) {
+    for (const TrajectoryChunk& c : worker.collect()) chunks.push_back(c);
+  }
+  TrainFigures f;
+  f.rollout_env_steps_per_s = static_cast<double>(worker.env_steps() - steps_before) / since(start);
+  chunks.resize(want);
+
+  RolloutBatch batch(setup.robots);
+  for (const TrajectoryChunk& c : chunks) batch.add(c);
+  PpoTrainer trainer(model, setup.map, setup.ppo, setup.seed, setup.model.features);
+  trainer.update(batch);  // warm up: allocations, Adam state
+  std::vector<double> times;
+  for (int i = 0; i < updates; ++i) {
+    const auto t0 = Clock::now();
+    f.transitions = trainer.update(batch).samples;
+    times.push_back(since(t0));
+  }
+  f.chunks = static_cast<int>(want);
+  f.epochs = setup.ppo.epochs;
+  f.update_s = median(times);
+  return f;
+}
+
+// ---------------------------------------------------------------- ingest
+
+void write_chunks(const std::string& path, const std::vector<TrajectoryChunk>& chunks) {
+  std::ofstream out(path, std::ios::binary);
+  for (const TrajectoryChunk& c : chunks) {
+    const std::string bytes = c.SerializeAsString();
+    const uint32_t size = static_cast<uint32_t>(bytes.size());
+    out.write(reinterpret_cast<const char*>(&size), sizeof size);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  if (!out.flush()) throw std::runtime_error("cannot write " + path);
+}
+
+std::vector<TrajectoryChunk> read_chunks(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "cannot open the chunk file");
+  std::vector<TrajectoryChunk> chunks;
+  uint32_t size = 0;
+  while (in.read(reinterpret_cast<char*>(&size), sizeof size)) {
+    std::string bytes(size, '\0');
+    if (!in.read(bytes.data(), size) || !chunks.emplace_back().ParseFromString(bytes))
+      throw InputError(path, 0, "chunk " + std::to_string(chunks.size()) + " is truncated");
+  }
+  if (chunks.empty()) throw InputError(path, 0, "holds no chunks");
+  return chunks;
+}
+
+// The publisher process: "ready" once matched, then chunks for the given
+// time, then "sent N" once every one is acknowledged.
+int publish(const BenchLearnerArgs& a) {
+  prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive the bench
+  const RunSetup setup = load_run_config(a.config);
+  std::vector<TrajectoryChunk> chunks = read_chunks(a.chunks_file);
+  for (TrajectoryChunk& c : chunks) c.set_actor_id(a.actor_id);
+  tp::TransportSettings settings = setup.transport;
+  settings.domain_id = a.domain_id;
+  tp::DdsNode node(a.run_id, "bench-publisher-" + std::to_string(a.actor_id), settings);
+  tp::TrajectoryWriter writer = node.writer<TrajectoryChunk>();
+  if (!writer.wait_for_readers(1, kTimeout)) return 1;
+  std::cout << "ready" << std::endl;
+  uint64_t sent = 0;
+  const auto start = Clock::now();
+  while (since(start) < a.ingest_seconds) writer.write(chunks[sent++ % chunks.size()]);
+  if (!writer.wait_for_acks(kTimeout)) return 1;
+  std::cout << "sent " << sent << std::endl;
+  node.shutdown();
+  return 0;
+}
+
+struct IngestFigures {
+  uint64_t sent = 0, taken = 0, accepted = 0;
+  double seconds = 0;  // first to last chunk taken
+  std::map<std::string, uint64_t> dropped;
+  double chunks_per_s() const { return seconds > 0 ? taken / seconds : 0.0; }
+};
+
+// One phase: the publishers write while this process takes, with the full
+// receive path (`full`) or take-and-parse only.
+IngestFigures ingest_phase(const BenchLearnerArgs& a, const RunSetup& setup,
+                           const std::string& chunks_file, bool full, uint32_t domain) {
+  const std::string run_id =
+      std::string("bench-learner-") + std::to_string(getpid()) + (full ? "-ingest" : "-raw");
+  tp::TransportSettings settings = setup.transport;
+  settings.domain_id = domain;
+  tp::DdsNode node(run_id, "bench-learner", settings);
+  tp::TrajectoryReader reader = node.reader<TrajectoryChunk>();
+  IngestQueue queue(1024);
+  ChunkIngest ingest(*setup.map, setup.robots, setup.actor.chunk_steps, queue);
+  // The training loop's part: pop and discard. Joined on every way out.
+  struct Consumer {
+    IngestQueue& queue;
+    std::atomic<bool> stop{false};
+    std::thread thread{[this] {
+      while (!stop.load()) queue.pop(1, std::chrono::milliseconds(50));
+    }};
+    ~Consumer() {
+      stop.store(true);
+      queue.close();
+      thread.join();
+    }
+  } consumer{queue};
+
+  std::vector<ChildProcess> publishers;
+  for (int i = 0; i < a.publishers; ++i) {
+    publishers.emplace_back(
+        std::vector<std::string>{"/proc/self/exe", "bench", "learner", "--publish", "--config",
+                                 a.config, "--chunks", chunks_file, "--run-id", run_id, "--domain",
+                                 std::to_string(domain), "--actor-id", std::to_string(i + 1),
+                                 "--ingest-seconds", std::to_string(a.ingest_seconds)},
+        ChildOptions{{}, "", /*capture_stdout=*/true});
+  }
+  IngestFigures f;
+  std::vector<bool> reported(publishers.size(), false);
+  size_t reports = 0;
+  Clock::time_point first{}, last{};
+  const auto start = Clock::now();
+  while (reports < publishers.size() || f.taken < f.sent) {
+    if (since(start) > a.ingest_seconds + 2 * kTimeout) {
+      throw std::runtime_error("ingest phase timed out: " + std::to_string(f.taken) + " of " +
+                               std::to_string(f.sent) + " chunks taken");
+    }
+    size_t n = 0;
+    if (full) {
+      n = ingest.take_from(reader, 64, 0.02);
+    } else {
+      n = reader.take_all(64, 0.02).size();
+    }
+    if (n) {
+      if (f.taken == 0) first = Clock::now();
+      last = Clock::now();
+      f.taken += n;
+    }
+    for (size_t i = 0; i < publishers.size(); ++i) {
+      if (reported[i]) continue;
+      // A publisher that has exited may still have its last line in the pipe.
+      const bool ended = !publishers[i].running();
+      auto line = publishers[i].read_line(std::chrono::milliseconds(ended ? 1000 : 0));
+      if (line && line->rfind("sent ", 0) == 0) {
+        f.sent += std::stoull(line->substr(5));
+        reported[i] = true;
+        ++reports;
+      } else if (!line && ended) {
+        throw std::runtime_error("publisher " + std::to_string(i + 1) + " ended without a count");
+      }
+    }
+  }
+  for (ChildProcess& p : publishers) p.wait_for(std::chrono::milliseconds(10000));
+  f.seconds = std::chrono::duration<double>(last - first).count();
+  if (full) {
+    f.dropped = ingest.dropped();
+    uint64_t refused = 0;
+    for (const auto& [reason, n] : f.dropped)
+      if (reason != "queue_full") refused += n;
+    f.accepted = ingest.received() - refused;
+  } else {
+    f.accepted = f.taken;
+  }
+  node.shutdown();
+  return f;
+}
+
+// ---------------------------------------------------------------- end to end
+
+struct EndToEnd {
+  int actors = 0;
+  double wall_s = 0;           // learner's wall time at the last status
+  uint64_t env_steps = 0;      // trained
+  double env_steps_per_s = 0;  // from the first update on
+  double transitions_per_s = 0;
+  double success_rate = 0;
+  uint64_t dropped = 0;
+};
+
+EndToEnd bench_end_to_end(const BenchLearnerArgs& a, const RunSetup& setup, int actors,
+                          uint32_t domain) {
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("graphprox-bench-learner-" + std::to_string(getpid()) + "-" + std::to_string(actors));
+  fs::remove_all(dir);
+  ChildProcess train(
+      {"/proc/self/exe", "train", "--config", a.config, "--actors", std::to_string(actors),
+       "--run-dir", dir.string(), "--max-wall", std::to_string(a.e2e_seconds)},
+      ChildOptions{
+          {"GRAPHPROX_DDS_DOMAIN=" + std::to_string(domain)}, (dir.string() + ".log"), false});
+  const auto exit = train.wait_for(
+      std::chrono::milliseconds(static_cast<int64_t>((a.e2e_seconds + 2 * kTimeout) * 1000)));
+  if (!exit || !exit->exited || exit->status != 0) {
+    throw std::runtime_error("graphprox train with " + std::to_string(actors) + " actors " +
+                             (exit ? exit->describe() : "did not finish") + "; see " +
+                             dir.string() + ".log");
+  }
+  std::ifstream in(dir / "metrics.jsonl");
+  std::string line;
+  graphprox::proto::Status s, first;
+  bool have_first = false;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = true;
+  while (std::getline(in, line)) {
+    graphprox::proto::Status row;
+    if (!google::protobuf::util::JsonStringToMessage(line, &row, options).ok()) continue;
+    if (!have_first && row.updates() > 0) {
+      first = row;
+      have_first = true;
+    }
+    s = row;
+  }
+  if (!have_first)
+    throw std::runtime_error("no training status in " + (dir / "metrics.jsonl").string());
+  EndToEnd e;
+  e.actors = actors;
+  e.wall_s = s.wall_s();
+  e.env_steps = s.env_steps();
+  const double span = s.wall_s() - first.wall_s();
+  e.env_steps_per_s = span > 0 ? (s.env_steps() - first.env_steps()) / span : 0.0;
+  e.transitions_per_s = e.env_steps_per_s * setup.robots;
+  e.success_rate = s.success_rate();
+  for (const auto& [reason, n] : s.dropped()) e.dropped += n;
+  fs::remove_all(dir);
+  fs::remove(dir.string() + ".log");
+  return e;
+}
+
+// ---------------------------------------------------------------- report
+
+void write_json(const BenchLearnerArgs& a, const TrainFigures& t, const IngestFigures& raw,
+                const IngestFigures& full, const std::vector<EndToEnd>& e2e) {
+  JsonWriter w;
+  w.begin_object().key("config").value(a.config);
+  w.key("train").begin_object();
+  w.key("chunks").value(t.chunks).key("transitions").value(static_cast<long long>(t.transitions));
+  w.key("epochs").value(t.epochs).key("update_s").value(t.update_s);
+  w.key("transitions_per_s").value(t.transitions / t.update_s);
+  w.key("epoch_transitions_per_s").value(t.transitions * t.epochs / t.update_s);
+  w.key("rollout_env_steps_per_s").value(t.rollout_env_steps_per_s);
+  w.end_object();
+  for (const auto* f : {&raw, &full}) {
+    w.key(f == &raw ? "raw_dds" : "ingest").begin_object();
+    w.key("publishers").value(a.publishers);
+    w.key("sent").value(static_cast<unsigned long long>(f->sent));
+    w.key("accepted").value(static_cast<unsigned long long>(f->accepted));
+    w.key("chunks_per_s").value(f->chunks_per_s());
+    w.end_object();
+  }
+  w.key("end_to_end").begin_array();
+  for (const EndToEnd& e : e2e) {
+    w.begin_object().key("actors").value(e.actors).key("wall_s").value(e.wall_s);
+    w.key("env_steps").value(static_cast<unsigned long long>(e.env_steps));
+    w.key("env_steps_per_s").value(e.env_steps_per_s);
+    w.key("transitions_per_s").value(e.transitions_per_s);
+    w.key("success_rate").value(e.success_rate);
+    w.key("dropped").value(static_cast<unsigned long long>(e.dropped));
+    w.end_object();
+  }
+  w.end_array().end_object();
+  std::ofstream out(a.json_path);
+  if (!(out << w.str() << "\n")) throw InputError(a.json_path, 0, "cannot write --json output");
+}
+
+int bench(BenchLearnerArgs a) {
+  if (a.config.empty()) a.config = default_config();
+  configure_torch_runtime(1);
+  const RunSetup setup = load_run_config(a.config);
+  tp::TransportSettings settings = setup.transport;
+  tp::apply_domain_override(settings);
+  const uint32_t domain = settings.domain_id;
+
+  std::vector<TrajectoryChunk> chunks;
+  const TrainFigures t = bench_train(setup, a.updates, chunks);
+  std::printf("graphprox bench learner: %s (%s, %d robots), one thread per process\n",
+              a.config.c_str(), setup.map->name().c_str(), setup.robots);
+  std::printf(
+      "train   %d chunks x %d steps, %lld robot-transitions, %d epochs: %.2f s per update = "
+      "%.0f robot-transitions/s (%.0f per epoch pass)\n",
+      t.chunks, setup.actor.chunk_steps, static_cast<long long>(t.transitions), t.epochs,
+      t.update_s, t.transitions / t.update_s, t.transitions * t.epochs / t.update_s);
+  std::printf("rollout one actor, %d envs: %.0f env-steps/s = %.0f robot-transitions/s\n",
+              setup.actor.envs, t.rollout_env_steps_per_s,
+              t.rollout_env_steps_per_s * setup.robots);
+  std::fflush(stdout);
+
+  const std::string file =
+      (fs::temp_directory_path() / ("graphprox-bench-chunks-" + std::to_string(getpid()))).string();
+  write_chunks(file, chunks);
+  const size_t chunk_bytes = chunks.front().ByteSizeLong();
+  IngestFigures raw, full;
+  try {
+    raw = ingest_phase(a, setup, file, false, domain);
+    full = ingest_phase(a, setup, file, true, domain);
+  } catch (...) {
+    fs::remove(file);
+    throw;
+  }
+  fs::remove(file);
+  for (const auto* f : {&raw, &full}) {
+    std::printf(
+        "%s %d publishers, %zu B chunks: %.0f chunks/s = %.0f robot-transitions/s (%llu sent, "
+        "%llu accepted)\n",
+        f == &raw ? "raw DDS" : "ingest ", a.publishers, chunk_bytes, f->chunks_per_s(),
+        f->chunks_per_s() * setup.actor.chunk_steps * setup.robots,
+        static_cast<unsigned long long>(f->sent), static_cast<unsigned long long>(f->accepted));
+  }
+  std::fflush(stdout);
+
+  std::vector<EndToEnd> e2e;
+  if (a.e2e_seconds > 0) {
+    for (int n : a.actors) {
+      e2e.push_back(bench_end_to_end(a, setup, n, domain));
+      const EndToEnd& e = e2e.back();
+      std::printf(
+          "train   %d actor%s, %.0f s: %llu env steps, %.0f env-steps/s = %.0f "
+          "robot-transitions/s trained, success %.1f%%, %llu dropped\n",
+          e.actors, e.actors == 1 ? " " : "s", e.wall_s,
+          static_cast<unsigned long long>(e.env_steps), e.env_steps_per_s, e.transitions_per_s,
+          e.success_rate, static_cast<unsigned long long>(e.dropped));
+      std::fflush(stdout);
+    }
+  }
+  if (!a.json_path.empty()) write_json(a, t, raw, full, e2e);
+  return 0;
+}
+
+}  // namespace
+
+int run_bench_learner(const BenchLearnerArgs& args) {
+  return args.publish ? publish(args) : bench(args);
+}
+
+}  // namespace gp::cli

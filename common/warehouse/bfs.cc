@@ -1,0 +1,25 @@
+#include "warehouse/bfs.h"
+
+#include <algorithm>
+
+namespace gp {
+
+void bfs_distances_into(const GridMap& map, int goal, int32_t* dist, std::vector<int32_t>& queue) {
+  std::fill(dist, dist + map.num_nodes(), kUnreachable);
+  queue.clear();
+  queue.reserve(map.num_nodes());
+  dist[goal] = 0;
+  queue.push_back(goal);
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const int v = queue[head];
+    for (int a = 1; a < kNumActions; ++a) {
+      const int u = map.next(v, a);  // moves are symmetric on a grid
+      if (u >= 0 && dist[u] == kUnreachable) {
+        dist[u] = dist[v] + 1;
+        queue.push_back(u);
+      }
+    }
+  }
+}
+
+}  // namespace gp

@@ -1,0 +1,21 @@
+#pragma once
+// Breadth-first shortest-path distances on a GridMap: the true-distance
+// heuristic of the planners, the distance features of the model and the
+// simulator's progress reward all read these.
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "warehouse/grid_map.h"
+
+namespace gp {
+
+inline constexpr int32_t kUnreachable = std::numeric_limits<int32_t>::max() / 4;
+
+// Writes the distance from every node to `goal` into dist[0..num_nodes)
+// (kUnreachable where there is no path). `queue` is scratch; it allocates
+// only while its capacity is below num_nodes.
+void bfs_distances_into(const GridMap& map, int goal, int32_t* dist, std::vector<int32_t>& queue);
+
+}  // namespace gp

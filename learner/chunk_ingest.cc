@@ -1,0 +1,51 @@
+#include "learner/chunk_ingest.h"
+
+#include <spdlog/spdlog.h>
+
+namespace gp {
+
+size_t ChunkIngest::take_from(transport::TrajectoryReader& reader, size_t max, double timeout_s) {
+  auto taken = reader.take_all(max, timeout_s);
+  for (auto& r : taken) offer(std::move(r.message));
+  return taken.size();
+}
+
+void ChunkIngest::offer(graphprox::proto::TrajectoryChunk chunk) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++received_;
+  }
+  if (const auto rejection = validator_.check(chunk)) {
+    drop(rejection->reason);
+    spdlog::debug("dropped a chunk of actor {}: {}", chunk.actor_id(), rejection->detail);
+    return;
+  }
+  if (chunk.policy_version() > newest_version_.load()) {
+    drop("future");
+    return;
+  }
+  if (queue_.push(std::move(chunk))) drop("queue_full");
+}
+
+void ChunkIngest::drop(const std::string& reason, uint64_t n) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  dropped_[reason] += n;
+}
+
+uint64_t ChunkIngest::received() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return received_;
+}
+
+std::map<std::string, uint64_t> ChunkIngest::dropped() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return dropped_;
+}
+
+void ChunkIngest::restore(uint64_t received, const std::map<std::string, uint64_t>& dropped) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  received_ = received;
+  dropped_ = dropped;
+}
+
+}  // namespace gp

@@ -1,0 +1,50 @@
+#pragma once
+// The learner's receive path, shared by graphprox-learner and `graphprox
+// bench learner`: every chunk taken from DDS is counted, validated
+// (ChunkValidator), refused when it claims a policy version the learner never
+// published, and queued (IngestQueue drops the oldest when full). Each refusal
+// is counted by reason. Thread-safe: one thread ingests while another reads
+// the counters and adds the training loop's own reasons ("stale").
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include "learner/chunk_validator.h"
+#include "learner/ingest_queue.h"
+#include "transport/reader.h"
+
+namespace gp {
+
+class ChunkIngest {
+ public:
+  ChunkIngest(const GridMap& map, int robots, int chunk_steps, IngestQueue& queue)
+      : validator_(map, robots, chunk_steps), queue_(queue) {}
+
+  // Takes up to `max` chunks (waiting up to timeout_s for the first) and
+  // offers each; returns how many were taken.
+  size_t take_from(transport::TrajectoryReader& reader, size_t max, double timeout_s);
+  // One chunk: validated, version-checked, queued or counted as dropped.
+  void offer(graphprox::proto::TrajectoryChunk chunk);
+
+  // The newest version the learner has published; newer chunks are "future".
+  void set_newest_version(uint64_t v) { newest_version_.store(v); }
+
+  void drop(const std::string& reason, uint64_t n = 1);
+  uint64_t received() const;
+  std::map<std::string, uint64_t> dropped() const;
+  // Continues the counts of a resumed run.
+  void restore(uint64_t received, const std::map<std::string, uint64_t>& dropped);
+
+ private:
+  const ChunkValidator validator_;
+  IngestQueue& queue_;
+  std::atomic<uint64_t> newest_version_{0};
+  mutable std::mutex mutex_;
+  uint64_t received_ = 0;
+  std::map<std::string, uint64_t> dropped_;
+};
+
+}  // namespace gp

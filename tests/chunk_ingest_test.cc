@@ -1,0 +1,60 @@
+// ChunkIngest, the learner's receive path after DDS: good chunks are queued,
+// every refusal is counted by its reason, and a resumed run keeps its counts.
+
+#include "learner/chunk_ingest.h"
+
+#include <gtest/gtest.h>
+
+#include "test_chunks.h"
+
+namespace gp {
+namespace {
+
+using graphprox::proto::TrajectoryChunk;
+
+class ChunkIngestTest : public ::testing::Test {
+ protected:
+  std::shared_ptr<const GridMap> map = test::open_6x3();
+  IngestQueue queue{2};
+  ChunkIngest ingest{*map, 2, 8, queue};
+  TrajectoryChunk good = test::east_walk_chunk(*map, 4, 2);  // policy version 3
+};
+
+TEST_F(ChunkIngestTest, QueuesAGoodChunkOfAPublishedVersion) {
+  ingest.set_newest_version(3);
+  ingest.offer(good);
+  EXPECT_EQ(ingest.received(), 1u);
+  EXPECT_TRUE(ingest.dropped().empty());
+  ASSERT_EQ(queue.size(), 1u);
+  EXPECT_EQ(queue.pop(1, std::chrono::milliseconds(0)).front().policy_version(), 3u);
+}
+
+TEST_F(ChunkIngestTest, CountsEachRefusalByReason) {
+  ingest.set_newest_version(2);
+  ingest.offer(good);  // version 3 was never published
+  ingest.set_newest_version(3);
+  TrajectoryChunk other_map = good;
+  other_map.set_map_hash(good.map_hash() + 1);
+  ingest.offer(other_map);
+  for (int i = 0; i < 3; ++i) ingest.offer(good);  // the queue holds 2
+  ingest.drop("stale", 2);                         // the training loop's own reason
+  const auto dropped = ingest.dropped();
+  EXPECT_EQ(ingest.received(), 5u);
+  EXPECT_EQ(dropped.at("future"), 1u);
+  EXPECT_EQ(dropped.at("queue_full"), 1u);
+  EXPECT_EQ(dropped.at("stale"), 2u);
+  EXPECT_EQ(dropped.size(), 4u);  // and the map's reason
+  EXPECT_EQ(queue.size(), 2u);
+}
+
+TEST_F(ChunkIngestTest, RestoreContinuesTheCountsOfAResumedRun) {
+  ingest.restore(40, {{"stale", 7}});
+  ingest.set_newest_version(3);
+  ingest.offer(good);
+  ingest.drop("stale");
+  EXPECT_EQ(ingest.received(), 41u);
+  EXPECT_EQ(ingest.dropped().at("stale"), 8u);
+}
+
+}  // namespace
+}  // namespace gp
