@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
 namespace gp::cli {
 
@@ -15,6 +16,9 @@ Action add_bench_command(CLI::App& app);
 Action add_plan_command(CLI::App& app);
 Action add_monitor_command(CLI::App& app);
 Action add_train_command(CLI::App& app);
+Action add_package_command(CLI::App& app);
+// `command_line` is quoted in the page's header.
+Action add_report_command(CLI::App& app, std::string command_line);
 #ifdef GRAPHPROX_WITH_TORCH
 Action add_export_command(CLI::App& app);  // needs LibTorch
 #endif

@@ -25,6 +25,10 @@ int main(int argc, char** argv) {
   const gp::cli::Action bench = gp::cli::add_bench_command(app);
   const gp::cli::Action train = gp::cli::add_train_command(app);
   const gp::cli::Action monitor = gp::cli::add_monitor_command(app);
+  const gp::cli::Action package = gp::cli::add_package_command(app);
+  std::string command_line = "graphprox";
+  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  const gp::cli::Action report = gp::cli::add_report_command(app, command_line);
 #ifdef GRAPHPROX_WITH_TORCH
   const gp::cli::Action export_policy = gp::cli::add_export_command(app);
 #endif
@@ -45,6 +49,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("bench")) return bench();
     if (app.got_subcommand("train")) return train();
     if (app.got_subcommand("monitor")) return monitor();
+    if (app.got_subcommand("package")) return package();
+    if (app.got_subcommand("report")) return report();
 #ifdef GRAPHPROX_WITH_TORCH
     if (app.got_subcommand("export")) return export_policy();
 #endif

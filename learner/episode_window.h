@@ -32,6 +32,14 @@ class EpisodeWindow {
 
   uint64_t total() const { return total_; }
   size_t size() const { return window_.size(); }
+  const std::deque<graphprox::proto::EpisodeSummary>& recent() const { return window_; }
+  // A resumed run: the window from a checkpoint, and the run's episode count.
+  void restore(const google::protobuf::RepeatedPtrField<graphprox::proto::EpisodeSummary>& recent,
+               uint64_t total) {
+    window_.clear();
+    for (const auto& e : recent) add(e);
+    total_ = total;
+  }
 
   EpisodeAverages averages() const {
     EpisodeAverages a;

@@ -26,7 +26,10 @@
 #include "policy/export_policy.h"
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
+#include "util/atomic_file.h"
 #include "util/input_error.h"
+#include "util/json_writer.h"
+#include "util/machine.h"
 #include "util/proto_json.h"
 
 namespace gp {
@@ -82,6 +85,7 @@ class Learner {
                        "holds checkpoints of an earlier run; pass --resume to continue it, or "
                        "choose another --run-dir");
     }
+    keep_config_copy();
     metrics_.open((fs::path(o.run_dir) / "metrics.jsonl").string(), std::ios::app);
     if (!metrics_) throw InputError(o.run_dir, 0, "cannot write metrics.jsonl in the run dir");
   }
@@ -97,6 +101,8 @@ class Learner {
   }
 
   void resume();
+  void keep_config_copy();
+  void write_summary(const std::string& why);
   void publish_weights();
   void train_on(std::vector<TrajectoryChunk> chunks);
   Status status(const std::string& phase);
@@ -157,8 +163,48 @@ void Learner::resume() {
   chunks_trained_ = c.chunks_trained();
   ingest_.restore(c.chunks_received(), {c.dropped().begin(), c.dropped().end()});
   wall_before_ = c.wall_s();
-  for (const auto& e : c.recent_episodes()) episodes_.add(e);
+  episodes_.restore(c.recent_episodes(), c.episodes());
   spdlog::info("resumed from {}: version {}, {} env steps", path, version_, c.env_steps());
+}
+
+// The run dir keeps the config of its latest start; a resumed run's earlier
+// config is kept as config.textproto.previous when it differs.
+void Learner::keep_config_copy() {
+  const fs::path copy = fs::path(options_.run_dir) / "config.textproto";
+  const std::string text = read_file(options_.config_path);
+  if (fs::exists(copy)) {
+    const std::string before = read_file(copy.string());
+    if (before == text) return;
+    write_file_atomically(copy.string() + ".previous", before);
+  }
+  write_file_atomically(copy.string(), text);
+}
+
+// <run dir>/summary.json: what the run trained and where, for `graphprox
+// package` and the results page.
+void Learner::write_summary(const std::string& why) {
+  const Status s = status("finished");
+  JsonWriter w;
+  w.begin_object();
+  w.key("run_id").value(setup_.run_id);
+  w.key("config").value(options_.config_path);
+  w.key("model").value(to_string(setup_.model.kind));
+  w.key("end").value(why);
+  w.key("policy_version").value(static_cast<unsigned long long>(version_));
+  w.key("updates").value(static_cast<unsigned long long>(updates_));
+  w.key("env_steps").value(static_cast<unsigned long long>(trainer_->env_steps()));
+  w.key("robot_transitions")
+      .value(static_cast<unsigned long long>(trainer_->env_steps() * setup_.robots));
+  w.key("wall_s").value(s.wall_s());
+  w.key("episodes").value(static_cast<unsigned long long>(s.episodes()));
+  w.key("rolling_success_rate").value(s.success_rate());
+  w.key("rolling_all_success_rate").value(s.all_success_rate());
+  w.key("chunks_trained").value(static_cast<unsigned long long>(chunks_trained_));
+  w.key("chunks_received").value(static_cast<unsigned long long>(s.chunks_received()));
+  w.key("finished_utc").value(utc_timestamp());
+  w.key("machine").value(machine_description());
+  w.end_object();
+  write_file_atomically((fs::path(options_.run_dir) / "summary.json").string(), w.str() + "\n");
 }
 
 Checkpoint Learner::checkpoint() {
@@ -182,6 +228,7 @@ Checkpoint Learner::checkpoint() {
   for (const auto& [k, v] : ingest_.dropped()) (*c.mutable_dropped())[k] = v;
   c.set_wall_s(wall_before_ + seconds_since(start_));
   c.set_episodes(episodes_.total());
+  for (const auto& e : episodes_.recent()) *c.add_recent_episodes() = e;
   return c;
 }
 
@@ -348,6 +395,7 @@ int Learner::run() {
   const std::string saved = store_.save(checkpoint());
   const std::string policy = (fs::path(options_.run_dir) / "policy.pt").string();
   export_policy(setup_, setup_.model, *model_, version_, policy);
+  write_summary(exit_status == 0 ? why : "failed");
   spdlog::info("final checkpoint {}, policy {}", saved, policy);
   graphprox::proto::Control stop;
   stop.set_command(graphprox::proto::Control::COMMAND_STOP);

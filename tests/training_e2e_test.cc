@@ -116,7 +116,51 @@ TEST_F(TrainingTest, TrainRunsToItsBudgetAndExportsAPolicy) {
   const test::Json resumed = test::parse_json(lines_of(slurp(run_dir + "/metrics.jsonl")).back());
   EXPECT_GT(resumed["policy_version"].number, last["policy_version"].number);
   EXPECT_GE(resumed["env_steps"].number, 1536);
+  EXPECT_GT(resumed["episodes"].number, last["episodes"].number);  // the count continues
   EXPECT_NE(slurp(run_dir + "/logs/learner.log").find("resumed from"), std::string::npos);
+
+  // The run dir keeps the latest config and the earlier one, and a summary.
+  EXPECT_EQ(slurp(run_dir + "/config.textproto"), slurp(config(1536)));
+  EXPECT_EQ(slurp(run_dir + "/config.textproto.previous"), slurp(config(768)));
+  const test::Json summary = test::parse_json(slurp(run_dir + "/summary.json"));
+  EXPECT_EQ(summary["end"].string, "env-step budget reached");
+  EXPECT_EQ(summary["env_steps"].number, resumed["env_steps"].number);
+  EXPECT_EQ(summary["robot_transitions"].number, 4 * summary["env_steps"].number);
+  EXPECT_GT(summary["wall_s"].number, 0.0);
+
+  // Packaged, evaluated and reported as the results page does it.
+  const std::string pkg = path("pkg");
+  const auto [pe, po] = run(
+      {kBin + "/graphprox", "package", "--run-dir", run_dir, "--out", pkg, "--curve-points", "5"});
+  ASSERT_TRUE(pe.exited && pe.status == 0) << po;
+  const std::vector<std::string> curve = lines_of(slurp(pkg + "/curve.jsonl"));
+  ASSERT_GE(curve.size(), 2u);
+  EXPECT_LE(curve.size(), 5u);
+  EXPECT_EQ(test::parse_json(curve.back())["env_steps"].number, resumed["env_steps"].number);
+  const std::string eval_json = path("eval.json");
+  const auto [ee, eo] = run({kBin + "/graphprox", "eval", "--method", "random,graphprox",
+                             "--policy", pkg + "/policy.pt", "--config", pkg + "/config.textproto",
+                             "--episodes", "2", "--json", eval_json});
+  ASSERT_TRUE(ee.exited && ee.status == 0) << eo;
+  const std::string page = path("RESULTS.md");
+  const auto [re, ro] = run({kBin + "/graphprox", "report", "--section", "Small=" + eval_json,
+                             "--policy", "graphprox=" + pkg, "--out", page});
+  ASSERT_TRUE(re.exited && re.status == 0) << ro;
+  const std::string results = slurp(page);
+  EXPECT_NE(results.find("| graphprox | "), std::string::npos) << results;
+  EXPECT_NE(results.find("| random | "), std::string::npos) << results;
+  EXPECT_NE(results.find("## Training"), std::string::npos) << results;
+  EXPECT_NE(results.find("env-step budget reached"), std::string::npos) << results;
+
+  // Bad input: a dir that is not a finished run; a file that is not an eval.
+  const auto [be, bo] = run({kBin + "/graphprox", "package", "--run-dir", pkg, "--out", path("x")});
+  EXPECT_TRUE(be.exited && be.status == 2) << bo;
+  EXPECT_NE(bo.find("metrics.jsonl"), std::string::npos) << bo;
+  const auto [ne, no] = run({kBin + "/graphprox", "report", "--section",
+                             "S=" + run_dir + "/summary.json", "--out", path("y.md")});
+  EXPECT_TRUE(ne.exited && ne.status == 2) << no;
+  EXPECT_NE(no.find("not a graphprox eval file"), std::string::npos) << no;
+  EXPECT_FALSE(fs::exists(path("y.md")));
 
   // A fresh run into the same dir would mix its checkpoints with these: refused.
   const auto [end3, out3] =

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "util/json_writer.h"
+#include "util/machine.h"
 #include "util/rng.h"
 
 namespace gp {
@@ -164,7 +165,10 @@ std::string eval_json(const RunSetup& setup, const EvalOptions& options,
   w.key("seed").value(static_cast<unsigned long long>(options.seed));
   w.key("max_steps").value(setup.sim.max_steps);
   w.key("lifelong_goals").value(setup.sim.lifelong_goals);
+  w.key("planner_time_limit_s").value(setup.planner_limits.time_limit_s);
   w.end_object();
+  w.key("machine").value(machine_description());
+  w.key("generated_utc").value(utc_timestamp());
   w.key("methods").begin_object();
   for (const MethodSummary& s : summaries) {
     w.key(s.method).begin_object();

@@ -1,0 +1,271 @@
+// graphprox report: the results page (RESULTS.md) from `graphprox eval
+// --json` files and packaged policies (`graphprox package`). Every figure on
+// the page comes from those files; the page says which command made it.
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <vector>
+
+#include "cli/commands.h"
+#include "util/atomic_file.h"
+#include "util/input_error.h"
+#include "util/json_reader.h"
+
+namespace gp::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Named {
+  std::string name, path;
+};
+
+struct ReportArgs {
+  std::vector<std::string> sections;  // TITLE=EVAL.json
+  std::vector<std::string> policies;  // NAME=PACKAGE_DIR
+  std::string paper_targets;          // section title checked against the 40x40/30 targets
+  std::string scale_targets;          // section title checked against the 100-robot targets
+  std::string notes;                  // a Markdown file appended as written
+  std::string out;
+  std::string command;  // the command line, for the page's header
+};
+
+Named split_named(const std::string& arg, const char* flag) {
+  const size_t eq = arg.rfind('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
+    throw InputError(flag, 0, "expected NAME=FILE, got '" + arg + "'");
+  return {arg.substr(0, eq), arg.substr(eq + 1)};
+}
+
+Json read_json_file(const std::string& path) {
+  try {
+    return parse_json(read_file(path));
+  } catch (const JsonError& e) {
+    throw InputError(path, 0, e.what());
+  } catch (const std::runtime_error& e) {
+    throw InputError(path, 0, e.what());
+  }
+}
+
+std::string fmt(double v, int decimals) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+// "mean ± std" of a {"mean", "std"} object.
+std::string mean_std(const Json& m, const std::string& key, int decimals) {
+  if (!m.has(key) || m[key]["mean"].type != Json::Type::kNumber) return "n/a";  // null: NaN
+  return fmt(m[key]["mean"].number, decimals) + " ± " + fmt(m[key]["std"].number, decimals);
+}
+
+double mean_of(const Json& methods, const std::string& method, const std::string& key) {
+  return methods[method][key]["mean"].number;
+}
+
+const char* const kMetricDefinitions = R"(## Metric definitions
+
+The same for every method (`common/sim/episode_metrics.h`); each figure is the
+mean ± standard deviation over the episodes of a setting.
+
+- **success %**: robots on their goal when the episode ends, percent of robots.
+- **all-success %**: episodes in which every robot reached its goal.
+- **makespan**: the step at which the last robot arrived; the time limit when
+  some robot never did.
+- **sum of costs**: per robot, the step of its final arrival (the time limit if
+  it never arrived), summed over robots.
+- **collisions**: conflicts the simulator prevented (vertex: robots minus one
+  per contested cell; edge: one per attempted swap), per episode. Moves are
+  never executed into a conflict, so this counts attempts.
+- **avg path**: moves made per robot that arrived (waits excluded), averaged
+  over the episodes where at least one robot arrived.
+- **decision ms**: wall time of one `act()` call for the whole fleet, one
+  thread; for CBS the plan is computed in the first call, so its cost shows in
+  **solve s** (planning plus every step of the episode).
+- **timeouts**: episodes where a planner gave up at its time or node limit (its
+  robots then wait in place, which the other columns count).
+
+The paper's figures cannot all hold as printed: a makespan of 285 steps
+with average paths of 18–19 steps would have the last robot arrive about 15×
+later than the average one under an optimal planner. We do not try to match
+its makespan; the tables above give ours by the definitions here, beside the
+average path.
+)";
+
+const char* const kPaperTable = R"(### The paper's table (reference, not measured here)
+
+| method | success % | makespan | collisions | avg path |
+| --- | --- | --- | --- | --- |
+| random walk | 42.1 | >500 (timeout) | 18.5 | n/a |
+| CBS (optimal) | 100.0 | 285 | 0.0 | 18.2 |
+| vanilla MAPPO (CNN) | 88.3 | 410 | 5.2 | 21.8 |
+| GraphProx | 99.5 | 305 | 0.3 | 19.1 |
+)";
+
+void write_section(std::ostream& out, const std::string& title, const std::string& path,
+                   const Json& j) {
+  const Json& t = j["tasks"];
+  out << "## " << title << "\n\n";
+  out << "`" << path << "`: " << t["map"].string << " (" << fmt(t["free_cells"].number, 0)
+      << " free cells), " << fmt(t["robots"].number, 0) << " robots, "
+      << fmt(t["episodes"].number, 0) << " episodes, seed " << fmt(t["seed"].number, 0)
+      << ", time limit " << fmt(t["max_steps"].number, 0) << " steps";
+  if (t.has("planner_time_limit_s"))
+    out << ", planner limit " << fmt(t["planner_time_limit_s"].number, 0) << " s per episode";
+  if (t.has("config")) out << "; config `" << t["config"].string << "`";
+  out << ".";
+  if (j.has("machine")) out << " Measured on " << j["machine"].string;
+  if (j.has("generated_utc")) out << " at " << j["generated_utc"].string;
+  out << ".\n\n";
+  out << "| method | success % | makespan | collisions | avg path | all-success % | sum of costs "
+         "| decision ms | solve s | timeouts |\n";
+  out << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& [name, m] : j["methods"].object) {
+    out << "| " << name << " | " << mean_std(m, "success_rate", 1) << " | "
+        << mean_std(m, "makespan", 1) << " | " << mean_std(m, "collisions", 2) << " | "
+        << mean_std(m, "avg_path_length", 1) << " | " << mean_std(m, "all_success_rate", 1) << " | "
+        << mean_std(m, "sum_of_costs", 0) << " | " << mean_std(m, "decision_ms", 3) << " | "
+        << mean_std(m, "solve_s", 3) << " | " << fmt(m["timeouts"].number, 0) << "/"
+        << fmt(m["episodes"].number, 0) << " |\n";
+  }
+  out << "\n";
+}
+
+struct Target {
+  std::string what, measured;
+  bool met;
+};
+
+void write_targets(std::ostream& out, const std::vector<Target>& targets) {
+  out << "| target | measured | met |\n| --- | --- | --- |\n";
+  for (const Target& t : targets)
+    out << "| " << t.what << " | " << t.measured << " | " << (t.met ? "yes" : "**no**") << " |\n";
+  out << "\n";
+}
+
+std::vector<Target> paper_targets(const Json& methods) {
+  std::vector<Target> t;
+  if (!methods.has("graphprox")) throw InputError("--paper-targets", 0, "no graphprox method");
+  const double success = mean_of(methods, "graphprox", "success_rate");
+  const double collisions = mean_of(methods, "graphprox", "collisions");
+  t.push_back({"GraphProx success ≥ 99.5%", fmt(success, 1) + "%", success >= 99.5});
+  t.push_back({"collisions ≤ 0.3 per episode", fmt(collisions, 2), collisions <= 0.3});
+  if (methods.has("cbs")) {
+    const double path = mean_of(methods, "graphprox", "avg_path_length");
+    const double cbs_path = mean_of(methods, "cbs", "avg_path_length");
+    const double span = mean_of(methods, "graphprox", "makespan");
+    const double cbs_span = mean_of(methods, "cbs", "makespan");
+    t.push_back({"avg path within 5% of CBS (" + fmt(cbs_path, 1) + ")",
+                 fmt(path, 1) + " (" + fmt(100.0 * (path / cbs_path - 1.0), 1) + "%)",
+                 path <= 1.05 * cbs_path});
+    t.push_back({"makespan within 10% of CBS (" + fmt(cbs_span, 1) + ")",
+                 fmt(span, 1) + " (" + fmt(100.0 * (span / cbs_span - 1.0), 1) + "%)",
+                 span <= 1.10 * cbs_span});
+  }
+  if (methods.has("mappo")) {
+    const double mappo = mean_of(methods, "mappo", "success_rate");
+    t.push_back({"ahead of vanilla MAPPO (" + fmt(mappo, 1) + "% success)",
+                 fmt(success - mappo, 1) + " points", success > mappo});
+  }
+  return t;
+}
+
+std::vector<Target> scale_targets(const Json& methods) {
+  if (!methods.has("graphprox")) throw InputError("--scale-targets", 0, "no graphprox method");
+  const double success = mean_of(methods, "graphprox", "success_rate");
+  const double ms = mean_of(methods, "graphprox", "decision_ms");
+  return {{"GraphProx success ≥ 97%", fmt(success, 1) + "%", success >= 97.0},
+          {"decision well under 10 ms per step", fmt(ms, 2) + " ms", ms < 10.0}};
+}
+
+void write_policy(std::ostream& out, const std::string& name, const std::string& dir) {
+  const Json s = read_json_file((fs::path(dir) / "summary.json").string());
+  out << "### " << name << " (`" << dir << "`)\n\n";
+  out << "- model: " << s["model"].string << "; config `" << dir << "/config.textproto`\n";
+  out << "- trained: " << fmt(s["env_steps"].number, 0) << " environment steps ("
+      << fmt(s["robot_transitions"].number, 0) << " robot-transitions), "
+      << fmt(s["updates"].number, 0) << " PPO updates, " << fmt(s["wall_s"].number / 60.0, 1)
+      << " min wall on " << s["machine"].string << "; ended: " << s["end"].string << "\n";
+  out << "- rolling training success at the end: " << fmt(s["rolling_success_rate"].number, 1)
+      << "% (all arrived: " << fmt(s["rolling_all_success_rate"].number, 1) << "%)\n\n";
+  std::ifstream in(fs::path(dir) / "curve.jsonl");
+  std::vector<Json> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) rows.push_back(parse_json(line));
+  }
+  if (rows.empty()) return;
+  out << "| env steps | wall min | success % | all-success % | return | collisions | entropy |\n";
+  out << "| --- | --- | --- | --- | --- | --- | --- |\n";
+  const size_t keep = std::min<size_t>(rows.size(), 12);
+  for (size_t k = 0; k < keep; ++k) {
+    const Json& r = rows[keep == 1 ? rows.size() - 1 : k * (rows.size() - 1) / (keep - 1)];
+    const auto num = [&](const char* f) { return r.has(f) ? r[f].number : NAN; };
+    out << "| " << fmt(num("env_steps"), 0) << " | " << fmt(num("wall_s") / 60.0, 1) << " | "
+        << fmt(num("success_rate"), 1) << " | " << fmt(num("all_success_rate"), 1) << " | "
+        << fmt(num("episode_return"), 2) << " | " << fmt(num("collisions"), 2) << " | "
+        << fmt(num("entropy"), 3) << " |\n";
+  }
+  out << "\n";
+}
+
+int run_report(const ReportArgs& a) {
+  std::ostringstream out;
+  out << "# GraphProx results\n\n";
+  out << "Generated by `" << a.command << "`";
+  out << " from the evaluation files and packaged policies named below; regenerate it, do not "
+         "edit it.\n\n";
+  for (const std::string& arg : a.sections) {
+    const Named s = split_named(arg, "--section");
+    const Json j = read_json_file(s.path);
+    try {
+      write_section(out, s.name, s.path, j);
+      if (s.name == a.paper_targets) {
+        write_targets(out, paper_targets(j["methods"]));
+        out << kPaperTable << "\n";
+      }
+      if (s.name == a.scale_targets) write_targets(out, scale_targets(j["methods"]));
+    } catch (const JsonError& e) {
+      throw InputError(s.path, 0, std::string("not a graphprox eval file: ") + e.what());
+    }
+  }
+  if (!a.policies.empty()) out << "## Training\n\n";
+  for (const std::string& arg : a.policies) {
+    const Named p = split_named(arg, "--policy");
+    try {
+      write_policy(out, p.name, p.path);
+    } catch (const JsonError& e) {
+      throw InputError(p.path, 0, std::string("not a packaged policy: ") + e.what());
+    }
+  }
+  out << kMetricDefinitions;
+  if (!a.notes.empty()) out << "\n" << read_file(a.notes);
+  write_file_atomically(a.out, out.str());
+  std::cout << "wrote " << a.out << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Action add_report_command(CLI::App& app, std::string command_line) {
+  auto args = std::make_shared<ReportArgs>();
+  args->command = std::move(command_line);
+  CLI::App* cmd = app.add_subcommand(
+      "report", "The results page (Markdown) from eval JSON files and packaged policies");
+  cmd->add_option("--section", args->sections, "TITLE=EVAL.json, one table each (repeatable)")
+      ->required();
+  cmd->add_option("--policy", args->policies, "NAME=DIR of `graphprox package` (repeatable)");
+  cmd->add_option("--paper-targets", args->paper_targets,
+                  "Section checked against the 40x40/30 targets");
+  cmd->add_option("--scale-targets", args->scale_targets,
+                  "Section checked against the 100-robot targets");
+  cmd->add_option("--notes", args->notes, "Markdown appended as written");
+  cmd->add_option("--out", args->out, "Page to write")->required();
+  return [args] { return run_report(*args); };
+}
+
+}  // namespace gp::cli

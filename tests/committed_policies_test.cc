@@ -1,0 +1,65 @@
+// Every policy committed under configs/policies/ (a `graphprox package`
+// folder) loads and evaluates a few episodes of its own config through the
+// command line, as RESULTS.md's command does.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "json_reader.h"
+#include "run_command.h"
+
+namespace gp {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kPolicies = fs::path(GRAPHPROX_SOURCE_DIR) / "configs" / "policies";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<fs::path> committed() {
+  std::vector<fs::path> out;
+  if (fs::exists(kPolicies)) {
+    for (const auto& e : fs::directory_iterator(kPolicies))
+      if (fs::exists(e.path() / "policy.pt")) out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(CommittedPolicies, EachEvaluatesAFewEpisodesOfItsConfig) {
+  const std::vector<fs::path> dirs = committed();
+  ASSERT_FALSE(dirs.empty()) << "no packaged policy under " << kPolicies;
+  for (const fs::path& dir : dirs) {
+    SCOPED_TRACE(dir.string());
+    for (const char* f : {"config.textproto", "summary.json", "curve.jsonl"})
+      EXPECT_TRUE(fs::exists(dir / f)) << f;
+    const test::Json summary = test::parse_json(slurp(dir / "summary.json"));
+    const std::string method = summary["model"].string == "mappo_cnn" ? "mappo" : "graphprox";
+    const fs::path out =
+        fs::temp_directory_path() / ("committed-" + std::to_string(getpid()) + ".json");
+    const test::RunResult r = test::run_command(
+        {std::string(GRAPHPROX_BIN_DIR) + "/graphprox", "eval", "--method", method, "--policy",
+         (dir / "policy.pt").string(), "--config", (dir / "config.textproto").string(),
+         "--episodes", "2", "--max-steps", "100", "--json", out.string()});
+    ASSERT_EQ(r.status, 0) << r.output;
+    const test::Json j = test::parse_json(slurp(out));
+    fs::remove(out);
+    const test::Json& m = j["methods"][method];
+    EXPECT_EQ(m["episodes"].number, 2);
+    EXPECT_GE(m["success_rate"]["mean"].number, 0.0);
+    EXPECT_LE(m["success_rate"]["mean"].number, 100.0);
+  }
+}
+
+}  // namespace
+}  // namespace gp
