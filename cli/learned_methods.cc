@@ -20,8 +20,8 @@ std::string policy_kind(const std::string& path) { return load_policy(path).kind
 
 std::unique_ptr<Controller> make_learned_controller(const std::string& method,
                                                     const std::string& policy_path,
-                                                    PolicyMode mode) {
-  return std::make_unique<LearnedController>(method, policy_path, mode);
+                                                    PolicySampling sampling) {
+  return std::make_unique<LearnedController>(method, policy_path, sampling);
 }
 
 #else
@@ -35,7 +35,7 @@ namespace {
 std::string policy_kind(const std::string& path) { no_torch(path); }
 
 std::unique_ptr<Controller> make_learned_controller(const std::string& method, const std::string&,
-                                                    PolicyMode) {
+                                                    PolicySampling) {
   no_torch(method);
 }
 

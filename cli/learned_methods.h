@@ -19,6 +19,6 @@ std::string policy_kind(const std::string& path);
 
 std::unique_ptr<Controller> make_learned_controller(const std::string& method,
                                                     const std::string& policy_path,
-                                                    PolicyMode mode);
+                                                    PolicySampling sampling);
 
 }  // namespace gp::cli

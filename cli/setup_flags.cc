@@ -19,6 +19,9 @@ void add_setup_flags(CLI::App& cmd, SetupFlags& f) {
          "--policy-mode", f.policy_mode,
          "Learned methods: take the policy's most likely action (argmax, default) or sample")
       ->check(CLI::IsMember({"sample", "argmax"}));
+  cmd.add_option("--policy-temperature", f.policy_temperature,
+                 "With --policy-mode sample: draw from softmax(logits / T) (default 1)")
+      ->check(CLI::Range(0.01, 100.0));
 }
 
 RunSetup make_setup(const SetupFlags& f, const CLI::App& cmd) {
@@ -86,8 +89,10 @@ std::unique_ptr<Controller> make_method(const std::string& method, const RunSetu
     throw InputError("--policy", 0,
                      "several policies for method " + method + "; give one, or name it with " +
                          method + "=FILE");
-  const PolicyMode mode = flags.policy_mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample;
-  return make_learned_controller(method, candidates.front(), mode);
+  PolicySampling sampling;
+  sampling.mode = flags.policy_mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample;
+  sampling.temperature = flags.policy_temperature;
+  return make_learned_controller(method, candidates.front(), sampling);
 }
 
 }  // namespace gp::cli

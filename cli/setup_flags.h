@@ -21,6 +21,7 @@ struct SetupFlags {
   // Learned methods: --policy [METHOD=]FILE (repeatable), --policy-mode.
   std::vector<std::string> policies;
   std::string policy_mode = "argmax";
+  double policy_temperature = 1.0;
 };
 
 void add_setup_flags(CLI::App& cmd, SetupFlags& flags);

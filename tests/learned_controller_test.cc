@@ -95,20 +95,20 @@ class LearnedControllerTest : public test::TempDirTest {
 
 TEST_F(LearnedControllerTest, NeverTakesAnIllegalAction) {
   for (PolicyMode mode : {PolicyMode::kSample, PolicyMode::kArgmax}) {
-    LearnedController c("graphprox", policy_, mode);
+    LearnedController c("graphprox", policy_, {mode});
     for (uint64_t seed = 0; seed < 5; ++seed) EXPECT_EQ(episode(c, seed).illegal_actions, 0);
   }
 }
 
 TEST_F(LearnedControllerTest, MappoPolicyNeverTakesAnIllegalAction) {
   for (PolicyMode mode : {PolicyMode::kSample, PolicyMode::kArgmax}) {
-    LearnedController c("mappo", mappo_policy_, mode);
+    LearnedController c("mappo", mappo_policy_, {mode});
     for (uint64_t seed = 0; seed < 5; ++seed) EXPECT_EQ(episode(c, seed).illegal_actions, 0);
   }
 }
 
 TEST_F(LearnedControllerTest, SamplingReplaysFromTheSeedAndDiffersAcrossSeeds) {
-  LearnedController c("graphprox", policy_, PolicyMode::kSample);
+  LearnedController c("graphprox", policy_, {PolicyMode::kSample});
   std::vector<uint8_t> a, b, other;
   episode(c, 11, &a);
   episode(c, 11, &b);
@@ -118,19 +118,34 @@ TEST_F(LearnedControllerTest, SamplingReplaysFromTheSeedAndDiffersAcrossSeeds) {
 }
 
 TEST_F(LearnedControllerTest, ArgmaxIsDeterministic) {
-  LearnedController c("graphprox", policy_, PolicyMode::kArgmax);
+  LearnedController c("graphprox", policy_, {PolicyMode::kArgmax});
   std::vector<uint8_t> a, b;
   episode(c, 11, &a);
   episode(c, 11, &b);
   EXPECT_EQ(a, b);
 }
 
+TEST_F(LearnedControllerTest, ASharpTemperatureSamplesTheArgmaxAndAFlatOneDoesNot) {
+  LearnedController argmax("graphprox", policy_, {PolicyMode::kArgmax});
+  LearnedController sharp("graphprox", policy_, {PolicyMode::kSample, 1e-4});
+  LearnedController flat("graphprox", policy_, {PolicyMode::kSample, 100.0});
+  std::vector<uint8_t> a, s, f;
+  episode(argmax, 11, &a);
+  episode(sharp, 11, &s);
+  episode(flat, 11, &f);
+  EXPECT_EQ(a, s);
+  EXPECT_NE(a, f);
+  test::expect_input_error([&] {
+    LearnedController("graphprox", policy_, {PolicyMode::kSample, 0.0});
+  });
+}
+
 TEST_F(LearnedControllerTest, RefusesAPolicyOfAnotherKind) {
   const InputError e =
-      test::expect_input_error([&] { LearnedController("mappo", policy_, PolicyMode::kSample); });
+      test::expect_input_error([&] { LearnedController("mappo", policy_, {PolicyMode::kSample}); });
   EXPECT_EQ(e.file(), policy_);
   const InputError m = test::expect_input_error(
-      [&] { LearnedController("graphprox", mappo_policy_, PolicyMode::kSample); });
+      [&] { LearnedController("graphprox", mappo_policy_, {PolicyMode::kSample}); });
   EXPECT_EQ(m.file(), mappo_policy_);
   EXPECT_NE(m.reason().find("mappo policy"), std::string::npos) << m.what();
 }

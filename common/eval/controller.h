@@ -39,6 +39,14 @@ enum class PolicyMode {
   kArgmax,  // the most likely action (ties: the lowest action index)
 };
 
+// How a learned method turns its policy into actions.
+struct PolicySampling {
+  PolicyMode mode = PolicyMode::kArgmax;
+  // kSample draws from softmax(logits / temperature): 1 is the policy as
+  // trained, below 1 sharper (towards argmax), above 1 flatter.
+  double temperature = 1.0;
+};
+
 // Settings of the methods, from the config's `planners` section and flags.
 struct MethodOptions {
   PlannerLimits limits;         // CBS and other planners

@@ -25,8 +25,12 @@ LoadedPolicy load_policy(const std::string& path) {
 }
 
 LearnedController::LearnedController(const std::string& method, const std::string& policy_path,
-                                     PolicyMode mode)
-    : name_(method), mode_(mode), policy_(load_policy(policy_path)) {
+                                     PolicySampling sampling)
+    : name_(method), sampling_(sampling), policy_(load_policy(policy_path)) {
+  if (!(sampling_.temperature > 0.0)) {
+    throw InputError("--policy-temperature", 0,
+                     "must be above 0, got " + std::to_string(sampling_.temperature));
+  }
   if (policy_.kind != method) {
     throw InputError(policy_path, 0,
                      "holds a " + policy_.kind + " policy, not one for --method " + method);
@@ -46,14 +50,16 @@ void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
   featuriser_->featurise(sim, batch_);
   torch::NoGradGuard no_grad;
   const ModelOutput out = policy_.model->forward(wrap_inputs(batch_, featuriser_->map_tensors()));
-  const torch::Tensor probs = torch::softmax(out.logits[0], -1).contiguous();
+  const torch::Tensor logits =
+      sampling_.temperature == 1.0 ? out.logits[0] : out.logits[0] / sampling_.temperature;
+  const torch::Tensor probs = torch::softmax(logits, -1).contiguous();
   const float* p = probs.data_ptr<float>();
   const uint8_t* mask = batch_.action_mask.data();
   for (int i = 0, n = sim.num_robots(); i < n; ++i) {
     const float* row = p + i * kNumActions;
     const uint8_t* legal = mask + i * kNumActions;
     int choice = kWait;
-    if (mode_ == PolicyMode::kArgmax) {
+    if (sampling_.mode == PolicyMode::kArgmax) {
       for (int a = 1; a < kNumActions; ++a)
         if (legal[a] && row[a] > row[choice]) choice = a;
     } else {

@@ -29,7 +29,8 @@ class LearnedController final : public Controller {
  public:
   // `method` is the name the user asked for ("graphprox" or "mappo"); an
   // InputError names `policy_path` when the file holds the other kind.
-  LearnedController(const std::string& method, const std::string& policy_path, PolicyMode mode);
+  LearnedController(const std::string& method, const std::string& policy_path,
+                    PolicySampling sampling);
 
   std::string name() const override { return name_; }
   void begin_episode(const WarehouseSim& sim, uint64_t seed) override;
@@ -37,7 +38,7 @@ class LearnedController final : public Controller {
 
  private:
   std::string name_;
-  PolicyMode mode_;
+  PolicySampling sampling_;
   LoadedPolicy policy_;
   std::unique_ptr<Featuriser> featuriser_;  // per map, built on first use
   const GridMap* featurised_map_ = nullptr;

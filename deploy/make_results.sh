@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Regenerates RESULTS.md from the committed policies (configs/policies/):
+# every evaluation into results/<section>.json, then the page.
+#
+#   bash deploy/make_results.sh                 # every section (hours: CBS at 100 robots)
+#   bash deploy/make_results.sh paper           # only the named sections, the page from all
+#                                               # results/*.json present
+# Sections: paper (40x40, 30 robots), scale100 (40x40, 100 robots), cbs100
+# (CBS with the paper's 5-minute limit, 20 episodes), movingai100 and
+# movingai300 (zero-shot on the MovingAI warehouse map against PIBT).
+# Needs a build (build/bin/graphprox).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+bin=build/bin/graphprox
+[[ -x $bin ]] || { echo "build first: $bin not found" >&2; exit 1; }
+pol=configs/policies
+gp="graphprox=$pol/warehouse40-30-graphprox/policy.pt"
+mappo="mappo=$pol/warehouse40-30-mappo/policy.pt"
+# The policies sample their actions: argmax deadlocked on a validation seed
+# (seed 2, not an evaluation seed); see RESULTS.md.
+mode=(--policy-mode sample)
+mkdir -p results
+
+run_section() {
+  case "$1" in
+    paper)
+      $bin eval --method random,cbs,pibt,mappo,graphprox --config configs/warehouse40-30.textproto \
+        --episodes 100 --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" \
+        --json results/paper.json ;;
+    scale100)
+      $bin eval --method random,cbs,pibt,mappo,graphprox --config configs/warehouse40-100.textproto \
+        --episodes 100 --seed 1 --time-limit 30 --policy "$gp" --policy "$mappo" "${mode[@]}" \
+        --json results/scale100.json ;;
+    cbs100)
+      $bin eval --method cbs --config configs/warehouse40-100.textproto --episodes 20 --seed 1 \
+        --time-limit 300 --json results/cbs100.json ;;
+    movingai100|movingai300)
+      $bin eval --method random,pibt,mappo,graphprox --config configs/movingai-warehouse-300.textproto \
+        --agents "${1#movingai}" --episodes 10 --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" \
+        --json "results/$1.json" ;;
+    *) echo "unknown section '$1'" >&2; exit 2 ;;
+  esac
+}
+
+sections=("$@")
+[[ ${#sections[@]} -gt 0 ]] || sections=(paper scale100 cbs100 movingai100 movingai300)
+for s in "${sections[@]}"; do
+  echo "== $s"
+  run_section "$s"
+done
+
+title() {
+  case "$1" in
+    paper) echo "40x40 warehouse, 30 robots (the paper's setting)" ;;
+    scale100) echo "40x40 warehouse, 100 robots (CBS limited to 30 s)" ;;
+    cbs100) echo "40x40 warehouse, 100 robots: CBS with the paper's 5-minute limit" ;;
+    movingai100) echo "MovingAI warehouse-10-20-10-2-1, 100 robots (zero-shot)" ;;
+    movingai300) echo "MovingAI warehouse-10-20-10-2-1, 300 robots (zero-shot)" ;;
+  esac
+}
+args=()
+for s in paper scale100 cbs100 movingai100 movingai300; do
+  [[ -f results/$s.json ]] && args+=(--section "$(title $s)=results/$s.json")
+done
+for p in "$pol"/*/; do
+  [[ -f $p/summary.json ]] && args+=(--policy "$(basename "$p")=${p%/}")
+done
+$bin report "${args[@]}" --paper-targets "$(title paper)" --scale-targets "$(title scale100)" \
+  --notes results/NOTES.md --out RESULTS.md
