@@ -107,6 +107,39 @@ const char* const kPaperTable = R"(### The paper's table (reference, not measure
 | GraphProx | 99.5 | 305 | 0.3 | 19.1 |
 )";
 
+// The files of one section, comma separated, merged: every file must hold the
+// same tasks (map, robots, episodes, seed, time limit), and a method may
+// appear in only one of them.
+Json read_section(const std::string& paths) {
+  Json merged;
+  std::string first;
+  std::stringstream list(paths);
+  for (std::string path; std::getline(list, path, ',');) {
+    const Json j = read_json_file(path);
+    try {
+      if (first.empty()) {
+        merged = j;
+        first = path;
+        continue;
+      }
+      for (const char* k : {"map", "robots", "episodes", "seed", "max_steps", "source"}) {
+        const Json &a = merged["tasks"][k], &b = j["tasks"][k];
+        if (a.type != b.type || a.number != b.number || a.string != b.string)
+          throw InputError(path, 0, std::string("tasks.") + k + " differs from " + first);
+      }
+      for (const auto& [name, m] : j["methods"].object) {
+        if (merged["methods"].has(name))
+          throw InputError(path, 0, "method " + name + " is also in " + first);
+        merged.object["methods"].object[name] = m;
+      }
+    } catch (const JsonError& e) {
+      throw InputError(path, 0, std::string("not a graphprox eval file: ") + e.what());
+    }
+  }
+  if (first.empty()) throw InputError("--section", 0, "no file named");
+  return merged;
+}
+
 void write_section(std::ostream& out, const std::string& title, const std::string& path,
                    const Json& j) {
   const Json& t = j["tasks"];
@@ -221,7 +254,7 @@ int run_report(const ReportArgs& a) {
          "edit it.\n\n";
   for (const std::string& arg : a.sections) {
     const Named s = split_named(arg, "--section");
-    const Json j = read_json_file(s.path);
+    const Json j = read_section(s.path);
     try {
       write_section(out, s.name, s.path, j);
       if (s.name == a.paper_targets) {
@@ -256,7 +289,9 @@ Action add_report_command(CLI::App& app, std::string command_line) {
   args->command = std::move(command_line);
   CLI::App* cmd = app.add_subcommand(
       "report", "The results page (Markdown) from eval JSON files and packaged policies");
-  cmd->add_option("--section", args->sections, "TITLE=EVAL.json, one table each (repeatable)")
+  cmd->add_option("--section", args->sections,
+                  "TITLE=EVAL.json[,EVAL.json...]: one table per section, the files' methods "
+                  "merged (repeatable)")
       ->required();
   cmd->add_option("--policy", args->policies, "NAME=DIR of `graphprox package` (repeatable)");
   cmd->add_option("--paper-targets", args->paper_targets,

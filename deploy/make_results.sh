@@ -23,14 +23,20 @@ mkdir -p results
 
 run_section() {
   case "$1" in
+    # Planners and learned policies are evaluated apart (the same tasks), so a
+    # retrained policy does not rerun CBS; the page merges the two files.
     paper)
-      $bin eval --method random,cbs,pibt,mappo,graphprox --config configs/warehouse40-30.textproto \
+      $bin eval --method random,cbs,pibt --config configs/warehouse40-30.textproto \
+        --episodes 100 --seed 1 --json results/paper-planners.json
+      $bin eval --method mappo,graphprox --config configs/warehouse40-30.textproto \
         --episodes 100 --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" \
-        --json results/paper.json ;;
+        --json results/paper-learned.json ;;
     scale100)
-      $bin eval --method random,cbs,pibt,mappo,graphprox --config configs/warehouse40-100.textproto \
-        --episodes 100 --seed 1 --time-limit 30 --policy "$gp" --policy "$mappo" "${mode[@]}" \
-        --json results/scale100.json ;;
+      $bin eval --method random,cbs,pibt --config configs/warehouse40-100.textproto \
+        --episodes 100 --seed 1 --time-limit 30 --json results/scale100-planners.json
+      $bin eval --method mappo,graphprox --config configs/warehouse40-100.textproto \
+        --episodes 100 --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" \
+        --json results/scale100-learned.json ;;
     cbs100)
       $bin eval --method cbs --config configs/warehouse40-100.textproto --episodes 20 --seed 1 \
         --time-limit 300 --json results/cbs100.json ;;
@@ -60,7 +66,11 @@ title() {
 }
 args=()
 for s in paper scale100 cbs100 movingai100 movingai300; do
-  [[ -f results/$s.json ]] && args+=(--section "$(title $s)=results/$s.json")
+  files=()
+  for f in results/$s.json results/$s-planners.json results/$s-learned.json; do
+    [[ -f $f ]] && files+=("$f")
+  done
+  [[ ${#files[@]} -gt 0 ]] && args+=(--section "$(title $s)=$(IFS=,; echo "${files[*]}")")
 done
 for p in "$pol"/*/; do
   [[ -f $p/summary.json ]] && args+=(--policy "$(basename "$p")=${p%/}")

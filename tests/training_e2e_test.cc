@@ -142,15 +142,29 @@ TEST_F(TrainingTest, TrainRunsToItsBudgetAndExportsAPolicy) {
                              "--policy", pkg + "/policy.pt", "--config", pkg + "/config.textproto",
                              "--episodes", "2", "--json", eval_json});
   ASSERT_TRUE(ee.exited && ee.status == 0) << eo;
+  // The planners evaluated apart, on the same tasks, merge into one table.
+  const std::string planners_json = path("planners.json"), other_json = path("other.json");
+  for (const auto& [file, episodes] : {std::pair{planners_json, "2"}, std::pair{other_json, "3"}}) {
+    const auto [pe2, po2] =
+        run({kBin + "/graphprox", "eval", "--method", "pibt", "--config", pkg + "/config.textproto",
+             "--episodes", episodes, "--json", file});
+    ASSERT_TRUE(pe2.exited && pe2.status == 0) << po2;
+  }
   const std::string page = path("RESULTS.md");
-  const auto [re, ro] = run({kBin + "/graphprox", "report", "--section", "Small=" + eval_json,
-                             "--policy", "graphprox=" + pkg, "--out", page});
+  const auto [re, ro] =
+      run({kBin + "/graphprox", "report", "--section", "Small=" + eval_json + "," + planners_json,
+           "--policy", "graphprox=" + pkg, "--out", page});
   ASSERT_TRUE(re.exited && re.status == 0) << ro;
   const std::string results = slurp(page);
   EXPECT_NE(results.find("| graphprox | "), std::string::npos) << results;
   EXPECT_NE(results.find("| random | "), std::string::npos) << results;
   EXPECT_NE(results.find("## Training"), std::string::npos) << results;
   EXPECT_NE(results.find("env-step budget reached"), std::string::npos) << results;
+  EXPECT_NE(results.find("| pibt | "), std::string::npos) << results;
+  const auto [me, mo] = run({kBin + "/graphprox", "report", "--section",
+                             "Small=" + eval_json + "," + other_json, "--out", path("z.md")});
+  EXPECT_TRUE(me.exited && me.status == 2) << mo;
+  EXPECT_NE(mo.find("tasks.episodes differs"), std::string::npos) << mo;
 
   // Bad input: a dir that is not a finished run; a file that is not an eval.
   const auto [be, bo] = run({kBin + "/graphprox", "package", "--run-dir", pkg, "--out", path("x")});
