@@ -8,11 +8,15 @@
 
 namespace gp::cli {
 
-bool is_learned_method(const std::string& method) {
-  return method == "graphprox" || method == "mappo";
+std::string learned_kind(const std::string& method) {
+  const std::string kind = method.substr(0, method.find('+'));
+  if (kind != "graphprox" && kind != "mappo") return "";
+  return method.size() == kind.size() || method.substr(kind.size()) == "+shield" ? kind : "";
 }
 
-std::string learned_method_names() { return "graphprox, mappo"; }
+bool is_learned_method(const std::string& method) { return !learned_kind(method).empty(); }
+
+std::string learned_method_names() { return "graphprox, mappo, graphprox+shield, mappo+shield"; }
 
 #ifdef GRAPHPROX_WITH_TORCH
 

@@ -10,7 +10,11 @@
 
 namespace gp::cli {
 
+// "graphprox" and "mappo", each also as "<name>+shield" (the same policy with
+// eval/conflict_shield.h between it and the simulator).
 bool is_learned_method(const std::string& method);
+// The policy kind a learned method runs: "graphprox+shield" -> "graphprox".
+std::string learned_kind(const std::string& method);
 std::string learned_method_names();
 
 // The method a policy file was trained for ("graphprox" or "mappo");

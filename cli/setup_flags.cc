@@ -70,21 +70,25 @@ std::string method_names() { return known_methods() + ", " + learned_method_name
 std::unique_ptr<Controller> make_method(const std::string& method, const RunSetup& setup,
                                         const SetupFlags& flags, const CLI::App& cmd) {
   if (!is_learned_method(method)) return make_controller(method, method_options(setup, flags, cmd));
-  // METHOD=FILE entries name their method; a bare FILE serves the method its
-  // policy was trained as.
-  std::vector<std::string> candidates;
+  // METHOD=FILE entries name their method; graphprox=FILE also serves
+  // graphprox+shield unless that has its own entry; a bare FILE serves the
+  // methods of the kind its policy was trained as.
+  const std::string kind = learned_kind(method);
+  std::vector<std::string> exact, candidates;
   for (const std::string& p : flags.policies) {
     const size_t eq = p.find('=');
     if (eq != std::string::npos && is_learned_method(p.substr(0, eq))) {
-      if (p.substr(0, eq) == method) candidates.push_back(p.substr(eq + 1));
-    } else if (policy_kind(p) == method) {
+      const std::string named = p.substr(0, eq);
+      if (named == method) exact.push_back(p.substr(eq + 1));
+      if (named == kind) candidates.push_back(p.substr(eq + 1));
+    } else if (policy_kind(p) == kind) {
       candidates.push_back(p);
     }
   }
+  if (!exact.empty()) candidates = exact;
   if (candidates.empty())
-    throw InputError(
-        "--policy", 0,
-        "method " + method + " needs --policy FILE (an exported " + method + " policy)");
+    throw InputError("--policy", 0,
+                     "method " + method + " needs --policy FILE (an exported " + kind + " policy)");
   if (candidates.size() > 1)
     throw InputError("--policy", 0,
                      "several policies for method " + method + "; give one, or name it with " +
@@ -92,6 +96,7 @@ std::unique_ptr<Controller> make_method(const std::string& method, const RunSetu
   PolicySampling sampling;
   sampling.mode = flags.policy_mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample;
   sampling.temperature = flags.policy_temperature;
+  sampling.shield = method != learned_kind(method);
   return make_learned_controller(method, candidates.front(), sampling);
 }
 

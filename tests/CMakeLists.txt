@@ -38,6 +38,7 @@ graphprox_test(plan_test DEPS graphprox_planners)
 graphprox_test(plan_validator_test DEPS graphprox_planners)
 graphprox_test(pibt_test DEPS graphprox_eval)
 graphprox_test(greedy_test DEPS graphprox_eval)
+graphprox_test(conflict_shield_test DEPS graphprox_eval)
 graphprox_test(featuriser_test DEPS graphprox_features)
 
 # Transport: the validator alone, then real DDS with a peer process.

@@ -140,6 +140,18 @@ TEST_F(LearnedControllerTest, ASharpTemperatureSamplesTheArgmaxAndAFlatOneDoesNo
   });
 }
 
+TEST_F(LearnedControllerTest, TheShieldedPolicyNeverCollides) {
+  LearnedController plain("graphprox", policy_, {PolicyMode::kSample});
+  LearnedController shielded("graphprox+shield", policy_, {PolicyMode::kSample, 1.0, true});
+  EXPECT_EQ(shielded.name(), "graphprox+shield");
+  int64_t plain_collisions = 0;
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    plain_collisions += episode(plain, seed).collisions();
+    EXPECT_EQ(episode(shielded, seed).collisions(), 0) << seed;
+  }
+  EXPECT_GT(plain_collisions, 0);  // without it, this policy does collide
+}
+
 TEST_F(LearnedControllerTest, RefusesAPolicyOfAnotherKind) {
   const InputError e =
       test::expect_input_error([&] { LearnedController("mappo", policy_, {PolicyMode::kSample}); });

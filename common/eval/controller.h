@@ -45,6 +45,8 @@ struct PolicySampling {
   // kSample draws from softmax(logits / temperature): 1 is the policy as
   // trained, below 1 sharper (towards argmax), above 1 flatter.
   double temperature = 1.0;
+  // Moves that would collide become waits before the step (eval/conflict_shield.h).
+  bool shield = false;
 };
 
 // Settings of the methods, from the config's `planners` section and flags.

@@ -31,7 +31,8 @@ LearnedController::LearnedController(const std::string& method, const std::strin
     throw InputError("--policy-temperature", 0,
                      "must be above 0, got " + std::to_string(sampling_.temperature));
   }
-  if (policy_.kind != method) {
+  // "graphprox+shield" runs a graphprox policy.
+  if (policy_.kind != method.substr(0, method.find('+'))) {
     throw InputError(policy_path, 0,
                      "holds a " + policy_.kind + " policy, not one for --method " + method);
   }
@@ -73,6 +74,7 @@ void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
     }
     actions[i] = static_cast<uint8_t>(choice);
   }
+  if (sampling_.shield) shield_.apply(sim, actions);
 }
 
 }  // namespace gp

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "eval/conflict_shield.h"
 #include "eval/controller.h"
 #include "features/featuriser.h"
 #include "model/actor_critic.h"
@@ -39,6 +40,7 @@ class LearnedController final : public Controller {
  private:
   std::string name_;
   PolicySampling sampling_;
+  ConflictShield shield_;
   LoadedPolicy policy_;
   std::unique_ptr<Featuriser> featuriser_;  // per map, built on first use
   const GridMap* featurised_map_ = nullptr;
