@@ -27,7 +27,20 @@ int main(int argc, char** argv) {
   const gp::cli::Action monitor = gp::cli::add_monitor_command(app);
   const gp::cli::Action package = gp::cli::add_package_command(app);
   std::string command_line = "graphprox";
-  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    // Quoted the way a shell reads it back (for the report's header).
+    if (a.find_first_of(" \t'\"()$;&|<>*?`\\") == std::string::npos) {
+      command_line += " " + a;
+    } else if (a.find('\'') == std::string::npos) {
+      command_line += " '" + a + "'";
+    } else {
+      std::string q;
+      for (char c : a)
+        q += std::string(c == '"' || c == '$' || c == '`' || c == '\\' ? "\\" : "") + c;
+      command_line += " \"" + q + "\"";
+    }
+  }
   const gp::cli::Action report = gp::cli::add_report_command(app, command_line);
 #ifdef GRAPHPROX_WITH_TORCH
   const gp::cli::Action export_policy = gp::cli::add_export_command(app);

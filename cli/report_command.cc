@@ -200,6 +200,13 @@ std::vector<Target> paper_targets(const Json& methods) {
                  fmt(span, 1) + " (" + fmt(100.0 * (span / cbs_span - 1.0), 1) + "%)",
                  span <= 1.10 * cbs_span});
   }
+  if (methods.has("graphprox+shield")) {
+    const double shielded = mean_of(methods, "graphprox+shield", "collisions");
+    const double shielded_success = mean_of(methods, "graphprox+shield", "success_rate");
+    t.push_back({"with the conflict shield: collisions ≤ 0.3, success ≥ 99.5%",
+                 fmt(shielded, 2) + ", " + fmt(shielded_success, 1) + "%",
+                 shielded <= 0.3 && shielded_success >= 99.5});
+  }
   if (methods.has("mappo")) {
     const double mappo = mean_of(methods, "mappo", "success_rate");
     t.push_back({"ahead of vanilla MAPPO (" + fmt(mappo, 1) + "% success)",

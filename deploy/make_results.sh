@@ -5,6 +5,7 @@
 #   bash deploy/make_results.sh                 # every section (hours: CBS at 100 robots)
 #   bash deploy/make_results.sh paper           # only the named sections, the page from all
 #                                               # results/*.json present
+#   bash deploy/make_results.sh report          # only the page
 # Sections: paper (40x40, 30 robots), scale100 (40x40, 100 robots), cbs100
 # (CBS with the paper's 5-minute limit, 20 episodes), movingai100 and
 # movingai300 (zero-shot on the MovingAI warehouse map against PIBT).
@@ -28,20 +29,20 @@ run_section() {
     paper)
       $bin eval --method random,cbs,pibt --config configs/warehouse40-30.textproto \
         --episodes 100 --seed 1 --json results/paper-planners.json
-      $bin eval --method mappo,graphprox --config configs/warehouse40-30.textproto \
+      $bin eval --method mappo,graphprox,mappo+shield,graphprox+shield --config configs/warehouse40-30.textproto \
         --episodes 100 --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" \
         --json results/paper-learned.json ;;
     scale100)
       $bin eval --method random,cbs,pibt --config configs/warehouse40-100.textproto \
         --episodes 100 --seed 1 --time-limit 30 --json results/scale100-planners.json
-      $bin eval --method mappo,graphprox --config configs/warehouse40-100.textproto \
+      $bin eval --method mappo,graphprox,mappo+shield,graphprox+shield --config configs/warehouse40-100.textproto \
         --episodes 100 --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" \
         --json results/scale100-learned.json ;;
     cbs100)
       $bin eval --method cbs --config configs/warehouse40-100.textproto --episodes 20 --seed 1 \
         --time-limit 300 --json results/cbs100.json ;;
     movingai100|movingai300)
-      $bin eval --method random,pibt,mappo,graphprox --config configs/movingai-warehouse-300.textproto \
+      $bin eval --method random,pibt,mappo,graphprox,graphprox+shield --config configs/movingai-warehouse-300.textproto \
         --agents "${1#movingai}" --episodes 10 --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" \
         --json "results/$1.json" ;;
     *) echo "unknown section '$1'" >&2; exit 2 ;;
@@ -51,6 +52,7 @@ run_section() {
 sections=("$@")
 [[ ${#sections[@]} -gt 0 ]] || sections=(paper scale100 cbs100 movingai100 movingai300)
 for s in "${sections[@]}"; do
+  [[ $s == report ]] && continue
   echo "== $s"
   run_section "$s"
 done
@@ -58,7 +60,7 @@ done
 title() {
   case "$1" in
     paper) echo "40x40 warehouse, 30 robots (the paper's setting)" ;;
-    scale100) echo "40x40 warehouse, 100 robots (CBS limited to 30 s)" ;;
+    scale100) echo "40x40 warehouse, 100 robots (the 30-robot policies, zero-shot)" ;;
     cbs100) echo "40x40 warehouse, 100 robots: CBS with the paper's 5-minute limit" ;;
     movingai100) echo "MovingAI warehouse-10-20-10-2-1, 100 robots (zero-shot)" ;;
     movingai300) echo "MovingAI warehouse-10-20-10-2-1, 300 robots (zero-shot)" ;;
