@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "actor/rollout_worker.h"
+#include "cli/bench_config.h"
 #include "config/run_config.h"
 #include "learner/chunk_ingest.h"
 #include "learner/ppo_trainer.h"
@@ -32,10 +33,7 @@
 #include "util/child_process.h"
 #include "util/input_error.h"
 #include "util/json_writer.h"
-
-#ifndef GRAPHPROX_SOURCE_DIR
-#define GRAPHPROX_SOURCE_DIR "."
-#endif
+#include "util/stats.h"
 
 namespace gp::cli {
 namespace {
@@ -51,12 +49,6 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-std::string default_config() {
-  const std::string local = "configs/warehouse40-30.textproto";
-  if (fs::exists(local)) return local;
-  return std::string(GRAPHPROX_SOURCE_DIR) + "/" + local;
-}
-
 // ---------------------------------------------------------------- train
 
 struct TrainFigures {
@@ -66,11 +58,6 @@ struct TrainFigures {
   double update_s = 0;  // median over the timed updates
   double rollout_env_steps_per_s = 0;
 };
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 TrainFigures bench_train(const RunSetup& setup, int updates, std::vector<TrajectoryChunk>& chunks) {
   torch::manual_seed(setup.seed);
@@ -343,7 +330,7 @@ void write_json(const BenchLearnerArgs& a, const TrainFigures& t, const IngestFi
 }
 
 int bench(BenchLearnerArgs a) {
-  if (a.config.empty()) a.config = default_config();
+  if (a.config.empty()) a.config = default_bench_config();
   configure_torch_runtime(1);
   const RunSetup setup = load_run_config(a.config);
   tp::TransportSettings settings = setup.transport;

@@ -22,16 +22,14 @@
 #include <string>
 #include <vector>
 
+#include "cli/bench_config.h"
 #include "config/run_config.h"
 #include "features/featuriser.h"
 #include "model/graphprox_net.h"
 #include "model/torch_runtime.h"
 #include "util/input_error.h"
 #include "util/json_writer.h"
-
-#ifndef GRAPHPROX_SOURCE_DIR
-#define GRAPHPROX_SOURCE_DIR "."
-#endif
+#include "util/stats.h"
 
 namespace gp::cli {
 namespace {
@@ -42,12 +40,6 @@ double process_cpu_s() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
 struct Timing {
@@ -257,18 +249,12 @@ Ceiling bench_ceiling(int envs, int64_t nodes, int width, double seconds) {
   return c;
 }
 
-std::string default_config() {
-  const std::string local = "configs/warehouse40-30.textproto";
-  if (std::filesystem::exists(local)) return local;
-  return std::string(GRAPHPROX_SOURCE_DIR) + "/" + local;
-}
-
 }  // namespace
 
 int run_bench_model(const BenchModelArgs& a) {
   configure_torch_runtime(a.threads);
 
-  const std::string config_path = a.config.empty() ? default_config() : a.config;
+  const std::string config_path = a.config.empty() ? default_bench_config() : a.config;
   const RunSetup setup = load_run_config(config_path);
   RunSetup large = setup;
   set_robots(large, a.large_robots, "--large-robots", 0);

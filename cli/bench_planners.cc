@@ -15,17 +15,11 @@
 #include "planners/plan_validator.h"
 #include "util/input_error.h"
 #include "util/json_writer.h"
+#include "util/stats.h"
 #include "warehouse/warehouse_generator.h"
 
 namespace gp::cli {
 namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
 
 struct CbsRow {
   int robots = 0;

@@ -44,9 +44,7 @@ Named split_named(const std::string& arg, const char* flag) {
 Json read_json_file(const std::string& path) {
   try {
     return parse_json(read_file(path));
-  } catch (const JsonError& e) {
-    throw InputError(path, 0, e.what());
-  } catch (const std::runtime_error& e) {
+  } catch (const std::runtime_error& e) {  // unreadable, or JsonError
     throw InputError(path, 0, e.what());
   }
 }

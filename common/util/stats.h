@@ -1,6 +1,8 @@
 #pragma once
-// Mean and (population) standard deviation of a series of per-episode values.
+// Mean and (population) standard deviation of a series of per-episode
+// values, and the median the benchmarks report.
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -20,6 +22,14 @@ inline MeanStd mean_std(const std::vector<double>& values) {
   for (double v : values) var += (v - out.mean) * (v - out.mean);
   out.std = std::sqrt(var / static_cast<double>(values.size()));
   return out;
+}
+
+// NaN for no values; the mean of the two middle ones for an even count.
+inline double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
 }  // namespace gp
