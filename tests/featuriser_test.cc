@@ -231,6 +231,73 @@ TEST(Featuriser, DirectionChannelsMarkEachShorteningMove) {
   EXPECT_EQ(dir(kWest), (std::vector<std::string>{"000", "001", "000"}));
 }
 
+// "...."  Robot 0 at (1,0) heads for (3,0); robot 1 is parked on (2,0), in
+// "...."  the way. Around it, robot 0 is 4 steps from its goal: south is the
+//         way, east runs into the parked robot (+1).
+TEST(Featuriser, RouteAroundParkedRobots) {
+  const auto map = test::map_from_rows({"....", "...."});
+  const Scene scene = scene_of(*map, {{1, 0, 3, 0, 0}, {2, 0, 2, 0, 1}});
+  FeatureSpec spec;
+  spec.direction_channels = true;
+  Featuriser plain(map, spec);
+  spec.route_around_parked = true;
+  Featuriser around(map, spec);
+  ASSERT_EQ(around.max_distance(), 4);
+  const MaskRow mask{1, 0, 1, 1, 1};
+  // dx, dy, d/4, deltas {wait, N, E, S, W}, at goal, x, y
+  expect_robot(featurise(plain, scene), 0, 0, {0.5f, 0, 0.5f, 0, 0, -1, 1, 1, 0, 0.25f, 0}, mask);
+  const FeatureBatch out = featurise(around, scene);
+  expect_robot(out, 0, 0, {0.5f, 0, 1, 0, 0, 1, -1, 1, 0, 0.25f, 0}, mask);
+  expect_robot(out, 0, 1, {0, 0, 0, 0, 0, 0, 0, 0, 1, 0.5f, 0}, {1, 0, 0, 0, 0});
+  EXPECT_EQ(plane(out, kNodeDirectionBase + kEast - 1), (std::vector<std::string>{"0000", "0000"}));
+  EXPECT_EQ(plane(out, kNodeDirectionBase + kSouth - 1),
+            (std::vector<std::string>{"0100", "0000"}));
+  // Once robot 1 is no longer done (a lifelong goal), the direct way is back.
+  Scene moving = scene;
+  moving.done[1] = 0;
+  expect_robot(featurise(around, moving), 0, 0, {0.5f, 0, 0.5f, 0, 0, -1, 1, 1, 0, 0.25f, 0},
+               mask);
+}
+
+// "....."  Parked robot 1 walls robot 0 off from its goal: the map distance.
+TEST(Featuriser, WalledOffByParkedRobotsUsesTheMapDistance) {
+  const auto map = test::map_from_rows({"....."});
+  FeatureSpec spec;
+  spec.route_around_parked = true;
+  Featuriser f(map, spec);
+  const FeatureBatch out = featurise(f, scene_of(*map, {{0, 0, 4, 0, 0}, {2, 0, 2, 0, 1}}));
+  expect_robot(out, 0, 0, {0.8f, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0}, {1, 0, 1, 0, 0});
+}
+
+TEST(ParkedDistances, CachesBySetAndGoalAndStaysWithinItsBudget) {
+  const auto map = test::map_from_rows({"....", "...."});
+  const int a = map->node_at(2, 0), b = map->node_at(1, 1), goal = map->node_at(3, 0);
+  ParkedDistances d(map);
+  const int32_t ab[] = {a, b}, ba[] = {b, a};
+  d.set_parked(ab, 2);
+  const int32_t* t = d.to(goal);
+  EXPECT_EQ(t[map->node_at(2, 1)], 2);
+  EXPECT_EQ(t[map->node_at(0, 0)], kUnreachable);  // the two parked robots cut it off
+  EXPECT_EQ(t[a], kUnreachable);
+  EXPECT_EQ(t[b], kUnreachable);
+  EXPECT_EQ(d.computed(), 1u);
+  d.set_parked(ba, 2);  // the same set in another order
+  d.to(goal);
+  EXPECT_EQ(d.computed(), 1u);
+  d.set_parked(ab, 1);  // another set
+  EXPECT_EQ(d.to(goal)[map->node_at(1, 0)], 4);
+  EXPECT_EQ(d.computed(), 2u);
+
+  // A budget of two tables: the third empties the cache first.
+  ParkedDistances small(map, 2 * sizeof(int32_t) * map->num_nodes());
+  for (int g = 0; g < map->num_nodes(); ++g) {
+    if (g == a) continue;
+    small.set_parked(ab, 1);
+    small.to(g);
+    EXPECT_LE(small.tables(), 2u);
+  }
+}
+
 TEST(Featuriser, RejectsBadScenes) {
   const auto map = test::map_from_rows({"....."});
   Featuriser f(map);

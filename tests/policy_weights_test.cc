@@ -236,6 +236,13 @@ TEST_F(BadWeights, OtherKindOrOtherFeatures) {
   auto other_distance = mappo_weights;
   other_distance.mutable_features()->set_max_distance(51);
   expect_mismatch(other_distance, mappo, *mappo_target, "model settings differ");
+  auto other_routing = mappo_weights;
+  other_routing.mutable_features()->set_route_around_parked(true);
+  expect_mismatch(other_routing, mappo, *mappo_target, "model settings differ");
+  // Weights written before the field existed read as plain routing.
+  auto older = mappo_weights;
+  older.mutable_features()->clear_route_around_parked();
+  EXPECT_FALSE(model_from_weights(older).spec.features.route_around_parked);
   auto mismatched = mappo_weights;
   mismatched.mutable_features()->set_direction_channels(false);  // 9 channels, the model says 13
   expect_not_loaded(mismatched, mappo, *mappo_target, "mappo_cnn.node_channels: must be 9");

@@ -77,7 +77,7 @@ TEST_F(RunConfigTest, GoodWarehouseConfig) {
             "}\n"
             "tasks { random {} }\n"
             "robots: 30\n"
-            "sim { max_steps: 250 lifelong_goals: true reward { goal: 2.5 progress: 0.1 } }\n"
+            "sim { max_steps: 250 lifelong_goals: true reward { goal: 2.5 progress: 0.1 progress_around_parked: true } }\n"
             "eval { episodes: 7 seed: 9 }\n"
             "seed: 123\n");
   const RunSetup s = load_run_config(path);
@@ -93,6 +93,7 @@ TEST_F(RunConfigTest, GoodWarehouseConfig) {
   EXPECT_TRUE(s.sim.lifelong_goals);
   EXPECT_FLOAT_EQ(s.sim.reward.goal, 2.5f);
   EXPECT_FLOAT_EQ(s.sim.reward.progress, 0.1f);
+  EXPECT_TRUE(s.sim.reward.progress_around_parked);
   EXPECT_FLOAT_EQ(s.sim.reward.step, SimConfig{}.reward.step);  // untouched default
   EXPECT_EQ(s.eval_episodes, 7);
   EXPECT_EQ(s.eval_seed, 9u);

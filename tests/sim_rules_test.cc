@@ -221,6 +221,43 @@ TEST_F(SimRules, ProgressShapingSumsToTheStartDistanceAndFollowsNewGoals) {
   EXPECT_FLOAT_EQ(sim_->rewards()[0], 0.5f + (std::abs(gx - x) == 1 ? 1.0f : 0.0f));
 }
 
+// "...."  Robot 1 parks on (2,0) in the first step, in robot 0's direct
+// "...."  way; from then on robot 0's progress is measured around it.
+TEST_F(SimRules, ProgressAroundParkedRobotsPaysTheDetour) {
+  SimConfig cfg;
+  cfg.reward = {0.0f, 1.0f, 0.0f, 0.25f, true};
+  start({"....", "...."}, {{1, 0, 3, 0}, {2, 1, 2, 0}}, cfg);
+  step({kWait, kNorth});
+  EXPECT_TRUE(sim_->done()[1]);
+  const std::vector<uint8_t> detour{kSouth, kEast, kEast, kNorth};
+  float total = 0.0f;
+  for (uint8_t a : detour) {
+    step({a, kWait});
+    total += sim_->rewards()[0];
+    if (a != kNorth) {
+      EXPECT_FLOAT_EQ(sim_->rewards()[0], 0.25f);  // 4 -> 3 -> 2 -> 1
+    }
+  }
+  EXPECT_TRUE(sim_->over());
+  EXPECT_FLOAT_EQ(total, 4 * 0.25f + 1.0f);
+
+  // The plain distance charges the first step of the detour as a step away.
+  cfg.reward.progress_around_parked = false;
+  start({"....", "...."}, {{1, 0, 3, 0}, {2, 1, 2, 0}}, cfg);
+  step({kWait, kNorth});
+  step({kSouth, kWait});
+  EXPECT_FLOAT_EQ(sim_->rewards()[0], -0.25f);
+}
+
+TEST_F(SimRules, ProgressAroundParkedRobotsFallsBackWhenWalledOff) {
+  SimConfig cfg;
+  cfg.reward = {0.0f, 1.0f, 0.0f, 0.25f, true};
+  // Robot 1 starts on its goal, so it is parked from the start.
+  start({"....."}, {{0, 0, 4, 0}, {2, 0, 2, 0}}, cfg);
+  step({kEast, kWait});
+  EXPECT_FLOAT_EQ(sim_->rewards()[0], 0.25f);  // the map distance, 4 -> 3
+}
+
 TEST_F(SimRules, LifelongGoalsGiveANewGoalOnArrival) {
   SimConfig cfg;
   cfg.lifelong_goals = true;

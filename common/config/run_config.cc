@@ -423,6 +423,8 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
     if (r.has_progress()) {
       s.sim.reward.progress = checked_weight(loc, "sim.reward.progress", r.progress());
     }
+    if (r.has_progress_around_parked())
+      s.sim.reward.progress_around_parked = r.progress_around_parked();
   }
   if (c.has_planners()) {
     const proto::PlannerConfig& p = c.planners();

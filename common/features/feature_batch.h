@@ -26,7 +26,9 @@
 //                        legal and shortens its BFS distance to its goal
 //
 // Robot features (R = kNumRobotFeatures), for robot i at (x, y) with goal
-// (gx, gy) and BFS distance d from its cell to its goal:
+// (gx, gy) and BFS distance d from its cell to its goal (with
+// FeatureSpec::route_around_parked, around the robots parked on their goals:
+// a move onto a parked robot then reads +1):
 //   kRobotGoalDx, kRobotGoalDy   (gx - x) / W, (gy - y) / H
 //   kRobotDistance               d / max_distance (1 when the goal is unreachable)
 //   kRobotDistanceDelta + a      for a = wait, N, E, S, W: d(next(a)) - d, that

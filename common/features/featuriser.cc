@@ -13,7 +13,8 @@ Featuriser::Featuriser(std::shared_ptr<const GridMap> map, FeatureSpec spec)
       channels_(kNumBaseNodeChannels + (spec.direction_channels ? kNumDirectionChannels : 0)),
       max_distance_(spec.max_distance),
       cache_(map_),
-      table_of_goal_(static_cast<size_t>(map_->num_nodes()), nullptr) {
+      table_of_goal_(static_cast<size_t>(map_->num_nodes()), nullptr),
+      parked_(map_) {
   if (spec.max_distance < 0) {
     throw std::invalid_argument("FeatureSpec: max_distance must be >= 0, got " +
                                 std::to_string(spec.max_distance));
@@ -83,6 +84,16 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
   std::copy(scene_template_.begin(), scene_template_.end(), node);
   float* direction = spec_.direction_channels ? node + kNodeDirectionBase * hw : nullptr;
   const int num_nodes = map_->num_nodes();
+  bool any_parked = false;
+  if (spec_.route_around_parked && scene.done) {
+    parked_nodes_.clear();
+    for (int i = 0; i < scene.num_robots; ++i) {
+      const int pos = scene.positions[i];
+      if (scene.done[i] && pos >= 0 && pos < num_nodes) parked_nodes_.push_back(pos);
+    }
+    any_parked = !parked_nodes_.empty();
+    if (any_parked) parked_.set_parked(parked_nodes_.data(), static_cast<int>(parked_nodes_.size()));
+  }
   for (int i = 0; i < scene.num_robots; ++i) {
     const int pos = scene.positions[i], goal = scene.goals[i];
     if (pos < 0 || pos >= num_nodes || goal < 0 || goal >= num_nodes) {
@@ -99,14 +110,25 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
     const size_t row = static_cast<size_t>(b) * scene.num_robots + i;
     out.robot_cell[row] = static_cast<int64_t>(cell);
     out.robot_node[row] = pos;
-    write_robot(pos, goal, done, &out.robot[row * kNumRobotFeatures],
+    write_robot(pos, robot_distances(scene, i, any_parked), goal, done,
+                &out.robot[row * kNumRobotFeatures],
                 &out.action_mask[row * kNumActions], direction ? direction + cell : nullptr);
   }
 }
 
-// `direction` points at the robot's cell in the first direction channel.
-void Featuriser::write_robot(int pos, int goal, bool done, float* feat, uint8_t* mask,
-                             float* direction) {
+const int32_t* Featuriser::robot_distances(const SceneView& scene, int i, bool any_parked) {
+  const int pos = scene.positions[i], goal = scene.goals[i];
+  const int32_t* plain = distances_to(goal);
+  if (!any_parked || scene.done[i]) return plain;
+  const int32_t* around = parked_.to(goal);
+  return around[pos] != kUnreachable ? around : plain;  // walled off: the map distance
+}
+
+// `direction` points at the robot's cell in the first direction channel. A
+// move onto a node `dist` does not reach (a parked robot's) counts as a step
+// away, +1.
+void Featuriser::write_robot(int pos, const int32_t* dist, int goal, bool done, float* feat,
+                             uint8_t* mask, float* direction) {
   const GridMap& m = *map_;
   const float w = static_cast<float>(m.width()), h = static_cast<float>(m.height());
   const int x = m.x_of(pos), y = m.y_of(pos);
@@ -116,7 +138,6 @@ void Featuriser::write_robot(int pos, int goal, bool done, float* feat, uint8_t*
   feat[kRobotX] = static_cast<float>(x) / w;
   feat[kRobotY] = static_cast<float>(y) / h;
 
-  const int32_t* dist = distances_to(goal);
   const int32_t d = dist[pos];
   const bool reachable = d != kUnreachable;
   feat[kRobotDistance] =
@@ -128,7 +149,8 @@ void Featuriser::write_robot(int pos, int goal, bool done, float* feat, uint8_t*
   for (int a = 1; a < kNumActions; ++a) {
     const int u = next[a];
     const bool legal = !done && u >= 0;
-    const int32_t delta = legal && reachable ? dist[u] - d : 0;
+    const int32_t delta =
+        legal && reachable ? (dist[u] == kUnreachable ? 1 : dist[u] - d) : 0;
     mask[a] = legal ? 1 : 0;
     feat[kRobotDistanceDelta + a] = static_cast<float>(delta);
     if (direction && delta < 0) direction[(a - 1) * hw] = 1.0f;

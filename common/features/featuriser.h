@@ -9,7 +9,9 @@
 // Allocation: the first call for a given batch shape sizes the FeatureBatch,
 // and the first sight of a goal node computes its BFS distance table (kept
 // for the featuriser's lifetime). After that, featurise() allocates nothing;
-// for lifelong goals, cache_all_goals() computes every table up front.
+// for lifelong goals, cache_all_goals() computes every table up front. With
+// FeatureSpec::route_around_parked, tables around each new set of parked
+// robots are computed and cached as they are met (features/parked_distances.h).
 //
 // Not thread-safe (the distance tables are filled lazily): give each thread
 // its own Featuriser.
@@ -20,6 +22,7 @@
 
 #include "features/feature_batch.h"
 #include "features/map_tensors.h"
+#include "features/parked_distances.h"
 #include "planners/distance_table.h"
 #include "sim/vec_sim.h"
 #include "sim/warehouse_sim.h"
@@ -37,6 +40,11 @@ struct FeatureSpec {
   // scale fixed across maps or to skip that cost on very large maps. Values
   // can exceed 1 when it is below the diameter.
   int max_distance = 0;
+  // Distances (kRobotDistance, kRobotDistanceDelta, direction channels) are
+  // measured around robots parked on their goals: a done robot is an obstacle
+  // to the others. Where parked robots wall a robot off from its goal, its
+  // plain map distances are used. Off by default.
+  bool route_around_parked = false;
 };
 
 // One scene, borrowed from the caller for the duration of a call. Node ids
@@ -82,7 +90,10 @@ class Featuriser {
   void check_map(const GridMap& other) const;
   const int32_t* distances_to(int goal);
   void featurise_scene(const SceneView& scene, int b, FeatureBatch& out);
-  void write_robot(int pos, int goal, bool done, float* feat, uint8_t* mask, float* direction);
+  // The distance table robot `i` of `scene` is featurised with.
+  const int32_t* robot_distances(const SceneView& scene, int i, bool any_parked);
+  void write_robot(int pos, const int32_t* dist, int goal, bool done, float* feat, uint8_t* mask,
+                   float* direction);
 
   std::shared_ptr<const GridMap> map_;
   FeatureSpec spec_;
@@ -93,6 +104,8 @@ class Featuriser {
   DistanceCache cache_;
   std::vector<const int32_t*> table_of_goal_;  // by goal node; null until computed
   std::vector<SceneView> scenes_;              // scratch for the simulator overloads
+  ParkedDistances parked_;                     // route_around_parked only
+  std::vector<int32_t> parked_nodes_;          // scratch: a scene's parked nodes
 };
 
 }  // namespace gp

@@ -62,6 +62,9 @@ FeatureSpec read_features(const pb::FeatureConfig& m, const FieldReader& r) {
   if (r.present(m.has_direction_channels(), "direction_channels"))
     f.direction_channels = m.direction_channels();
   r.number(m.has_max_distance(), m.max_distance(), "max_distance", 0, 1 << 30, f.max_distance);
+  // Added after policies were published: absent means off, even in a weights
+  // message.
+  if (m.has_route_around_parked()) f.route_around_parked = m.route_around_parked();
   return f;
 }
 
@@ -129,6 +132,7 @@ pb::FeatureConfig to_proto(const FeatureSpec& f) {
   pb::FeatureConfig m;
   m.set_direction_channels(f.direction_channels);
   m.set_max_distance(static_cast<uint32_t>(f.max_distance));
+  m.set_route_around_parked(f.route_around_parked);
   return m;
 }
 

@@ -30,7 +30,8 @@ void validate(const ModelSpec& spec) {
 bool operator==(const ModelSpec& a, const ModelSpec& b) {
   if (a.kind != b.kind) return false;
   if (a.features.direction_channels != b.features.direction_channels ||
-      a.features.max_distance != b.features.max_distance)
+      a.features.max_distance != b.features.max_distance ||
+      a.features.route_around_parked != b.features.route_around_parked)
     return false;
   return a.kind == ModelKind::kGraphProx ? a.graphprox == b.graphprox : a.mappo_cnn == b.mappo_cnn;
 }

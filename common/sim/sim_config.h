@@ -14,6 +14,11 @@ struct RewardWeights {
   // to progress * (start distance), so it changes how fast credit arrives,
   // not which paths are best. 0 (the default) turns it off.
   float progress = 0.0f;
+  // Measures that distance around robots parked on their goals (done robots
+  // are obstacles to the others), so a detour around a parked robot is not
+  // penalised as a step away. Where parked robots wall a robot off from its
+  // goal, the plain map distance is used. Off by default.
+  bool progress_around_parked = false;
 };
 
 struct SimConfig {

@@ -28,10 +28,17 @@ WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config,
     dist_.assign(size_t(n_) * map_->num_nodes(), kUnreachable);
     bfs_queue_.reserve(map_->num_nodes());
   }
+  if (around_parked()) parked_.assign(map_->num_nodes(), 0);
 }
 
 void WarehouseSim::refresh_distances(int robot) {
-  if (shaping()) bfs_distances_into(*map_, goal_[robot], distances_of(robot), bfs_queue_);
+  if (!shaping()) return;
+  int32_t* d = distances_of(robot);
+  const bool parked = around_parked() && remaining_ < n_;
+  bfs_distances_into(*map_, goal_[robot], d, bfs_queue_, parked ? parked_.data() : nullptr);
+  // Walled off from its goal by parked robots: the map distance.
+  if (parked && d[pos_[robot]] == kUnreachable)
+    bfs_distances_into(*map_, goal_[robot], d, bfs_queue_);
 }
 
 void WarehouseSim::reset(const Task& task, uint64_t episode) {
@@ -42,6 +49,7 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
   }
   std::fill(occ_.begin(), occ_.end(), -1);
   std::fill(is_goal_.begin(), is_goal_.end(), 0);
+  std::fill(parked_.begin(), parked_.end(), 0);
   for (int i = 0; i < n_; ++i) {
     const int s = task.starts[i], g = task.goals[i];
     if (s < 0 || s >= map_->num_nodes() || g < 0 || g >= map_->num_nodes()) {
@@ -61,7 +69,6 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
     pos_[i] = s;
     goal_[i] = g;
   }
-  for (int i = 0; i < n_; ++i) refresh_distances(i);
   t_ = 0;
   over_ = false;
   last_collisions_ = 0;
@@ -76,6 +83,7 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
   for (int i = 0; i < n_; ++i) {
     if (pos_[i] == goal_[i]) finish_arrival(i);
   }
+  for (int i = 0; i < n_; ++i) refresh_distances(i);
   if (remaining_ == 0 && !config_.lifelong_goals) {
     over_ = true;
     finalise_metrics();
@@ -108,6 +116,7 @@ void WarehouseSim::finish_arrival(int robot) {
   } else {
     done_[robot] = 1;
     --remaining_;
+    if (around_parked()) parked_[pos_[robot]] = 1;
   }
 }
 
@@ -190,6 +199,7 @@ void WarehouseSim::step(const uint8_t* actions) {
     }
   }
   // Arrivals and rewards.
+  const int remaining_before = remaining_;
   for (int i = 0; i < n_; ++i) {
     if (done_[i]) continue;
     if (pos_[i] == goal_[i]) {
@@ -197,6 +207,13 @@ void WarehouseSim::step(const uint8_t* actions) {
       finish_arrival(i);
     } else {
       reward_[i] += config_.reward.step;
+    }
+  }
+  // New parked robots change the others' routes; this step's progress was
+  // measured on the old tables, the next one on the new.
+  if (around_parked() && remaining_ < remaining_before && remaining_ > 0) {
+    for (int i = 0; i < n_; ++i) {
+      if (!done_[i]) refresh_distances(i);
     }
   }
   last_collisions_ = vertex + edge;

@@ -80,9 +80,11 @@ class WarehouseSim {
   int draw_free_goal(int robot);
   void finalise_metrics();
   bool shaping() const { return config_.reward.progress != 0.0f; }
-  // Progress shaping: robot i's distance table, refreshed when its goal changes.
+  // Progress shaping: robot i's distance table, refreshed when its goal changes
+  // and, with progress_around_parked, after a step in which robots parked.
   int32_t* distances_of(int robot) { return dist_.data() + size_t(robot) * map_->num_nodes(); }
   void refresh_distances(int robot);
+  bool around_parked() const { return shaping() && config_.reward.progress_around_parked; }
 
   std::shared_ptr<const GridMap> map_;
   SimConfig config_;
@@ -101,6 +103,7 @@ class WarehouseSim {
   std::vector<int32_t> worklist_;
   std::vector<int32_t> dist_;       // progress shaping: num_robots x num_nodes, else empty
   std::vector<int32_t> bfs_queue_;  // scratch of refresh_distances
+  std::vector<uint8_t> parked_;     // progress_around_parked: per node, a done robot rests there
   // Per node.
   std::vector<int32_t> occ_;       // robot on the node, -1 if none
   std::vector<int32_t> intended_;  // robots intending to end the step on the node

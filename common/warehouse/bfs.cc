@@ -4,7 +4,8 @@
 
 namespace gp {
 
-void bfs_distances_into(const GridMap& map, int goal, int32_t* dist, std::vector<int32_t>& queue) {
+void bfs_distances_into(const GridMap& map, int goal, int32_t* dist, std::vector<int32_t>& queue,
+                        const uint8_t* blocked) {
   std::fill(dist, dist + map.num_nodes(), kUnreachable);
   queue.clear();
   queue.reserve(map.num_nodes());
@@ -14,7 +15,7 @@ void bfs_distances_into(const GridMap& map, int goal, int32_t* dist, std::vector
     const int v = queue[head];
     for (int a = 1; a < kNumActions; ++a) {
       const int u = map.next(v, a);  // moves are symmetric on a grid
-      if (u >= 0 && dist[u] == kUnreachable) {
+      if (u >= 0 && dist[u] == kUnreachable && !(blocked && blocked[u])) {
         dist[u] = dist[v] + 1;
         queue.push_back(u);
       }

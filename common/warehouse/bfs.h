@@ -14,8 +14,11 @@ namespace gp {
 inline constexpr int32_t kUnreachable = std::numeric_limits<int32_t>::max() / 4;
 
 // Writes the distance from every node to `goal` into dist[0..num_nodes)
-// (kUnreachable where there is no path). `queue` is scratch; it allocates
-// only while its capacity is below num_nodes.
-void bfs_distances_into(const GridMap& map, int goal, int32_t* dist, std::vector<int32_t>& queue);
+// (kUnreachable where there is no path). With `blocked` (one flag per node),
+// paths do not pass through flagged nodes and those nodes are kUnreachable;
+// `goal` itself must not be flagged. `queue` is scratch; it allocates only
+// while its capacity is below num_nodes.
+void bfs_distances_into(const GridMap& map, int goal, int32_t* dist, std::vector<int32_t>& queue,
+                        const uint8_t* blocked = nullptr);
 
 }  // namespace gp
