@@ -41,14 +41,6 @@ Named split_named(const std::string& arg, const char* flag) {
   return {arg.substr(0, eq), arg.substr(eq + 1)};
 }
 
-Json read_json_file(const std::string& path) {
-  try {
-    return parse_json(read_file(path));
-  } catch (const std::runtime_error& e) {  // unreadable, or JsonError
-    throw InputError(path, 0, e.what());
-  }
-}
-
 std::string fmt(double v, int decimals) {
   if (!std::isfinite(v)) return "n/a";
   char buf[64];
@@ -229,6 +221,15 @@ void write_policy(std::ostream& out, const std::string& name, const std::string&
       << fmt(s["robot_transitions"].number, 0) << " robot-transitions), "
       << fmt(s["updates"].number, 0) << " PPO updates, " << fmt(s["wall_s"].number / 60.0, 1)
       << " min wall on " << s["machine"].string << "; ended: " << s["end"].string << "\n";
+  if (s.has("init_policy")) {
+    const Json& init = s["init_policy"];
+    const double steps = init["env_steps"].number, wall = init["wall_s"].number;
+    out << "- started from `" << init["path"].string << "` (version "
+        << fmt(init["version"].number, 0) << ", itself trained " << fmt(steps, 0)
+        << " environment steps in " << fmt(wall / 60.0, 1) << " min); in all "
+        << fmt(steps + s["env_steps"].number, 0) << " environment steps, "
+        << fmt((wall + s["wall_s"].number) / 60.0, 1) << " min\n";
+  }
   out << "- rolling training success at the end: " << fmt(s["rolling_success_rate"].number, 1)
       << "% (all arrived: " << fmt(s["rolling_all_success_rate"].number, 1) << "%)\n\n";
   std::ifstream in(fs::path(dir) / "curve.jsonl");

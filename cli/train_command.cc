@@ -32,6 +32,7 @@ struct TrainArgs {
   std::string config, run_dir;
   int actors = 2;
   bool resume = false;
+  std::string init_policy;
   double checkpoint_period_s = 60.0;
   double target_success = 0.0;
   double max_wall_s = 0.0;
@@ -86,6 +87,8 @@ int run_train(const TrainArgs& a) {
                                            "--checkpoint-period",
                                            std::to_string(a.checkpoint_period_s)};
   if (a.resume) learner_argv.push_back("--resume");
+  if (!a.init_policy.empty())
+    learner_argv.insert(learner_argv.end(), {"--init-policy", a.init_policy});
   if (a.target_success > 0)
     learner_argv.insert(learner_argv.end(), {"--target-success", std::to_string(a.target_success)});
   if (a.max_wall_s > 0)
@@ -159,7 +162,12 @@ Action add_train_command(CLI::App& app) {
   cmd->add_option("--actors", args->actors, "Actor processes (default 2)")
       ->check(CLI::Range(1, 60));
   cmd->add_option("--run-dir", args->run_dir, "Run folder (default runs/<run id>)");
-  cmd->add_flag("--resume", args->resume, "Continue from the newest checkpoint in the run dir");
+  CLI::Option* resume =
+      cmd->add_flag("--resume", args->resume, "Continue from the newest checkpoint in the run dir");
+  cmd->add_option("--init-policy", args->init_policy,
+                  "Start a new run from this exported policy's network weights")
+      ->check(CLI::ExistingFile)
+      ->excludes(resume);
   cmd->add_option("--checkpoint-period", args->checkpoint_period_s, "Seconds between checkpoints")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--target-success", args->target_success,

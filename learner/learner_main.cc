@@ -1,4 +1,4 @@
-// graphprox-learner --config F --run-dir D [--resume]: the learner service
+// graphprox-learner --config F --run-dir D [--resume | --init-policy P]: the learner service
 // (learner/learner_service.h).
 
 #include <CLI/CLI.hpp>
@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   app.add_option("--run-dir", o.run_dir, "Folder for checkpoints, metrics.jsonl, policy.pt")
       ->required();
   app.add_flag("--resume", o.resume, "Continue from the newest checkpoint in the run dir");
+  app.add_option("--init-policy", o.init_policy,
+                 "Start a new run from this exported policy's network weights");
   app.add_option("--checkpoint-period", o.checkpoint_period_s, "Seconds between checkpoints")
       ->check(CLI::PositiveNumber);
   app.add_option("--keep-checkpoints", o.keep_checkpoints, "Checkpoints kept")

@@ -22,12 +22,14 @@
 #include "learner/ppo_trainer.h"
 #include "learner/rollout_batch.h"
 #include "model/make_model.h"
+#include "model/policy_file.h"
 #include "model/policy_weights.h"
 #include "policy/export_policy.h"
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
 #include "util/atomic_file.h"
 #include "util/input_error.h"
+#include "util/json_reader.h"
 #include "util/json_writer.h"
 #include "util/machine.h"
 #include "util/proto_json.h"
@@ -77,6 +79,13 @@ class Learner {
     model_ = make_model(setup_.model);
     trainer_ = std::make_unique<PpoTrainer>(model_, setup_.map, setup_.ppo, setup_.seed,
                                             setup_.model.features);
+    if (!o.init_policy.empty()) {
+      if (o.resume) {
+        throw InputError("--init-policy", 0,
+                         "starts a new run and --resume continues one; give one of them");
+      }
+      init_from_policy();
+    }
     if (o.resume) {
       resume();
     } else if (!store_.list().empty()) {
@@ -101,6 +110,10 @@ class Learner {
   }
 
   void resume();
+  void init_from_policy();
+  std::string init_policy_file() const {
+    return (fs::path(options_.run_dir) / "init_policy.json").string();
+  }
   void keep_config_copy();
   void write_summary(const std::string& why);
   void publish_weights();
@@ -167,6 +180,39 @@ void Learner::resume() {
   spdlog::info("resumed from {}: version {}, {} env steps", path, version_, c.env_steps());
 }
 
+void Learner::init_from_policy() {
+  const std::string& path = options_.init_policy;
+  const PolicyFile file = load_policy_file(path);
+  try {
+    load_network_weights(file.weights, setup_.model, *model_);
+  } catch (const WeightsError& e) {
+    throw InputError(path, 0, std::string("does not fit the config's network: ") + e.what());
+  }
+  // What the run started from, kept in the run dir so summary.json names it
+  // after any number of resumed legs: the policy's version and, when a
+  // packaged summary.json sits beside it, the training that made it.
+  double env_steps = 0.0, wall_s = 0.0;
+  const fs::path summary = fs::path(path).parent_path() / "summary.json";
+  if (fs::exists(summary)) {
+    const Json s = read_json_file(summary.string());
+    try {
+      env_steps = s["env_steps"].number;
+      wall_s = s["wall_s"].number;
+    } catch (const JsonError& e) {
+      throw InputError(summary.string(), 0, e.what());
+    }
+  }
+  JsonWriter w;
+  w.begin_object();
+  w.key("path").value(path);
+  w.key("version").value(static_cast<unsigned long long>(file.weights.version()));
+  w.key("env_steps").value(env_steps);
+  w.key("wall_s").value(wall_s);
+  w.end_object();
+  write_file_atomically(init_policy_file(), w.str() + "\n");
+  spdlog::info("initial weights from {} (version {})", path, file.weights.version());
+}
+
 // The run dir keeps the config of its latest start; a resumed run's earlier
 // config is kept as config.textproto.previous when it differs.
 void Learner::keep_config_copy() {
@@ -201,6 +247,22 @@ void Learner::write_summary(const std::string& why) {
   w.key("rolling_all_success_rate").value(s.all_success_rate());
   w.key("chunks_trained").value(static_cast<unsigned long long>(chunks_trained_));
   w.key("chunks_received").value(static_cast<unsigned long long>(s.chunks_received()));
+  if (fs::exists(init_policy_file())) {
+    try {
+      const Json p = read_json_file(init_policy_file());
+      const std::string path = p["path"].string;
+      const double version = p["version"].number, steps = p["env_steps"].number,
+                   wall = p["wall_s"].number;
+      w.key("init_policy").begin_object();
+      w.key("path").value(path);
+      w.key("version").value(version);
+      w.key("env_steps").value(steps);
+      w.key("wall_s").value(wall);
+      w.end_object();
+    } catch (const std::runtime_error& e) {  // InputError or JsonError
+      spdlog::error("summary.json: leaving out init_policy: {}", e.what());
+    }
+  }
   w.key("finished_utc").value(utc_timestamp());
   w.key("machine").value(machine_description());
   w.end_object();

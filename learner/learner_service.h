@@ -27,6 +27,10 @@ struct LearnerOptions {
   std::string config_path;
   std::string run_dir;
   bool resume = false;
+  // A new run whose network starts from this exported policy's weights (the
+  // features may differ, the network must be the config's); the optimiser,
+  // value normaliser and counters start fresh. Not with resume.
+  std::string init_policy;
   double status_period_s = 1.0;
   double checkpoint_period_s = 60.0;
   int keep_checkpoints = 3;

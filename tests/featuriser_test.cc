@@ -255,8 +255,7 @@ TEST(Featuriser, RouteAroundParkedRobots) {
   // Once robot 1 is no longer done (a lifelong goal), the direct way is back.
   Scene moving = scene;
   moving.done[1] = 0;
-  expect_robot(featurise(around, moving), 0, 0, {0.5f, 0, 0.5f, 0, 0, -1, 1, 1, 0, 0.25f, 0},
-               mask);
+  expect_robot(featurise(around, moving), 0, 0, {0.5f, 0, 0.5f, 0, 0, -1, 1, 1, 0, 0.25f, 0}, mask);
 }
 
 // "....."  Parked robot 1 walls robot 0 off from its goal: the map distance.

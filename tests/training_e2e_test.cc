@@ -183,6 +183,63 @@ TEST_F(TrainingTest, TrainRunsToItsBudgetAndExportsAPolicy) {
   EXPECT_NE(out3.find("--resume"), std::string::npos) << out3;
 }
 
+// A new run from the committed 40x40 GraphProx policy, on another floor and
+// with parked-robot routing (the network is the same; the features differ).
+TEST_F(TrainingTest, InitPolicyStartsANewRunFromAPolicysWeights) {
+  const std::string policy =
+      std::string(GRAPHPROX_SOURCE_DIR) + "/configs/policies/warehouse40-30-graphprox/policy.pt";
+  const std::string model =
+      "model { graphprox {} features { direction_channels: true route_around_parked: true } }\n";
+  const std::string cfg = write("init.textproto", slurp(config(256)) + model);
+  const std::string run_dir = path("run");
+  const auto [end, out] = run({kBin + "/graphprox", "train", "--config", cfg, "--actors", "1",
+                               "--run-dir", run_dir, "--init-policy", policy});
+  ASSERT_TRUE(end.exited && end.status == 0) << end.describe() << "\n" << out;
+  EXPECT_NE(slurp(run_dir + "/logs/learner.log").find("initial weights from"), std::string::npos);
+  const test::Json summary = test::parse_json(slurp(run_dir + "/summary.json"));
+  const test::Json base =
+      test::parse_json(slurp(std::string(GRAPHPROX_SOURCE_DIR) +
+                             "/configs/policies/warehouse40-30-graphprox/summary.json"));
+  EXPECT_EQ(summary["init_policy"]["path"].string, policy);
+  EXPECT_EQ(summary["init_policy"]["version"].number, base["policy_version"].number);
+  EXPECT_EQ(summary["init_policy"]["env_steps"].number, base["env_steps"].number);
+  // The trained weights, not a fresh network: its episodes succeed from the
+  // start (a fresh network's reached 12.5% of the goals in this budget).
+  const std::string last_line = lines_of(slurp(run_dir + "/metrics.jsonl")).back();
+  const test::Json last = test::parse_json(last_line);
+  EXPECT_GE(last["episodes"].number, 4) << last_line;
+  EXPECT_GE(last["success_rate"].number, 80.0) << last_line;
+  // The results page counts both stages' training.
+  const std::string pkg = path("pkg"), page = path("RESULTS.md");
+  const auto [pe, po] = run({kBin + "/graphprox", "package", "--run-dir", run_dir, "--out", pkg});
+  ASSERT_TRUE(pe.exited && pe.status == 0) << po;
+  const std::string eval_json = path("eval.json");
+  const auto [ee, eo] =
+      run({kBin + "/graphprox", "eval", "--method", "graphprox", "--policy", pkg + "/policy.pt",
+           "--config", pkg + "/config.textproto", "--episodes", "1", "--json", eval_json});
+  ASSERT_TRUE(ee.exited && ee.status == 0) << eo;
+  const auto [re, ro] = run({kBin + "/graphprox", "report", "--section", "S=" + eval_json,
+                             "--policy", "graphprox=" + pkg, "--out", page});
+  ASSERT_TRUE(re.exited && re.status == 0) << ro;
+  const std::string results = slurp(page);
+  EXPECT_NE(results.find("started from `" + policy + "` (version " +
+                         std::to_string(static_cast<long long>(base["policy_version"].number))),
+            std::string::npos)
+      << results;
+
+  // A network the config does not describe, and --resume with it, are refused.
+  const std::string other =
+      write("other.textproto", slurp(config(256)) + "model { graphprox { layers: 1 } }\n");
+  const auto [e2, o2] = run({kBin + "/graphprox-learner", "--config", other, "--run-dir",
+                             path("run2"), "--init-policy", policy});
+  EXPECT_TRUE(e2.exited && e2.status == 2) << e2.describe() << o2;
+  EXPECT_NE(o2.find("does not fit the config's network"), std::string::npos) << o2;
+  const auto [e3, o3] = run({kBin + "/graphprox-learner", "--config", cfg, "--run-dir",
+                             path("run3"), "--init-policy", policy, "--resume"});
+  EXPECT_TRUE(e3.exited && e3.status == 2) << e3.describe() << o3;
+  EXPECT_NE(o3.find("--init-policy"), std::string::npos) << o3;
+}
+
 TEST_F(TrainingTest, MonitorSeesALateActorAndSigtermFinishesCleanly) {
   const std::string cfg = config(1000000);
   const std::string run_dir = path("run");

@@ -99,6 +99,12 @@ ModelSpec weights_spec(const PolicyWeights& w) {
   }
 }
 
+void load_network_weights(const PolicyWeights& w, const ModelSpec& spec, ActorCriticImpl& net) {
+  PolicyWeights with_features = w;
+  *with_features.mutable_features() = to_proto(spec.features);
+  load_weights(with_features, spec, net);
+}
+
 void load_weights(const PolicyWeights& w, const ModelSpec& spec, ActorCriticImpl& net) {
   const ModelSpec theirs = weights_spec(w);
   if (theirs.kind != spec.kind) {

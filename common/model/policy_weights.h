@@ -30,6 +30,13 @@ graphprox::proto::PolicyWeights to_weights(ActorCriticImpl& net, const ModelSpec
 // network, or a setting is missing or out of range.
 ModelSpec weights_spec(const graphprox::proto::PolicyWeights& weights);
 
+// The weights of a network trained with other features (FeatureSpec) into
+// `net`, to start a new run from a policy: the network and its settings must
+// be `spec`'s, the features may differ as long as the shapes agree (node
+// channels are part of the network's settings).
+void load_network_weights(const graphprox::proto::PolicyWeights& weights, const ModelSpec& spec,
+                          ActorCriticImpl& net);
+
 // Copies the weights into `net`. The message's spec must equal `spec` and
 // `net` must be the network `spec` describes.
 void load_weights(const graphprox::proto::PolicyWeights& weights, const ModelSpec& spec,

@@ -3,6 +3,9 @@
 #include <cctype>
 #include <regex>
 
+#include "util/atomic_file.h"
+#include "util/input_error.h"
+
 namespace gp {
 namespace {
 
@@ -168,5 +171,13 @@ const Json& Json::operator[](const std::string& k) const {
 }
 
 Json parse_json(const std::string& text) { return JsonParser(text).parse(); }
+
+Json read_json_file(const std::string& path) {
+  try {
+    return parse_json(read_file(path));
+  } catch (const std::runtime_error& e) {  // unreadable, or JsonError
+    throw InputError(path, 0, e.what());
+  }
+}
 
 }  // namespace gp

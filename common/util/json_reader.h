@@ -32,4 +32,8 @@ struct Json {
 // Throws JsonError.
 Json parse_json(const std::string& text);
 
+// The file at `path`, parsed. Throws InputError naming the path when it cannot
+// be read or is not JSON.
+Json read_json_file(const std::string& path);
+
 }  // namespace gp
