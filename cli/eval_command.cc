@@ -3,13 +3,13 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <fstream>
 #include <iostream>
 
 #include "cli/commands.h"
 #include "cli/setup_flags.h"
 #include "config/run_config.h"
 #include "eval/evaluation.h"
+#include "util/atomic_file.h"
 #include "util/input_error.h"
 
 namespace gp::cli {
@@ -39,10 +39,11 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
     }
     controllers.push_back(make_method(m, setup, a.setup, cmd));
   }
-  std::ofstream json_out;
-  if (!a.json.empty()) {
-    json_out.open(a.json);
-    if (!json_out) throw InputError(a.json, 0, "cannot create --json output file");
+  // Checked before hours of evaluation; an earlier file is replaced only at the end.
+  try {
+    if (!a.json.empty()) check_can_write(a.json);
+  } catch (const std::runtime_error& e) {
+    throw InputError(a.json, 0, std::string("--json: ") + e.what());
   }
 
   std::cout << "map: " << setup.map_source << " (" << setup.map->width() << "x"
@@ -56,9 +57,12 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
     summaries.push_back(evaluate(setup, *c, options));
   }
   std::cout << format_table(summaries);
-  if (json_out.is_open()) {
-    json_out << eval_json(setup, options, summaries);
-    if (!json_out.flush()) throw InputError(a.json, 0, "write failed");
+  if (!a.json.empty()) {
+    try {
+      write_file_atomically(a.json, eval_json(setup, options, summaries));
+    } catch (const std::runtime_error& e) {
+      throw InputError(a.json, 0, std::string("--json: ") + e.what());
+    }
     spdlog::info("wrote {}", a.json);
   }
   return 0;

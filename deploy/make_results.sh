@@ -5,6 +5,7 @@
 #   bash deploy/make_results.sh                 # every section (hours: CBS at 100 robots)
 #   bash deploy/make_results.sh paper           # only the named sections, the page from all
 #                                               # results/*.json present
+#   bash deploy/make_results.sh learned         # the learned policies of every section, no planners
 #   bash deploy/make_results.sh report          # only the page
 # Sections: paper (40x40, 30 robots), scale100 (40x40, 100 robots), cbs100
 # (CBS with the paper's 5-minute limit, 20 episodes), movingai100 and
@@ -15,42 +16,53 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bin=build/bin/graphprox
 [[ -x $bin ]] || { echo "build first: $bin not found" >&2; exit 1; }
 pol=configs/policies
-gp="graphprox=$pol/warehouse40-30-graphprox/policy.pt"
-mappo="mappo=$pol/warehouse40-30-mappo/policy.pt"
+# The second-stage policies (routing around parked robots); the first stage
+# they started from is in the same folder, and its results in RESULTS.md's
+# notes.
+gp="graphprox=$pol/warehouse40-30-graphprox-parked/policy.pt"
+mappo="mappo=$pol/warehouse40-30-mappo-parked/policy.pt"
 # The policies sample their actions: argmax deadlocked on a validation seed
 # (seed 2, not an evaluation seed); see RESULTS.md.
 mode=(--policy-mode sample)
 mkdir -p results
 
+# Planners and learned policies are evaluated apart, on the same tasks (the
+# page merges the two files), so a retrained policy does not rerun CBS.
+planners() {
+  case "$1" in
+    paper) $bin eval --method random,cbs,pibt --config configs/warehouse40-30.textproto \
+      --episodes 100 --seed 1 --json results/paper-planners.json ;;
+    scale100) $bin eval --method random,cbs,pibt --config configs/warehouse40-100.textproto \
+      --episodes 100 --seed 1 --time-limit 30 --json results/scale100-planners.json ;;
+    cbs100) $bin eval --method cbs --config configs/warehouse40-100.textproto --episodes 20 --seed 1 \
+      --time-limit 300 --json results/cbs100.json ;;
+    movingai100|movingai300) $bin eval --method random,pibt --config configs/movingai-warehouse-300.textproto \
+      --agents "${1#movingai}" --episodes 10 --seed 1 --json "results/$1-planners.json" ;;
+  esac
+}
+learned() {
+  local methods=mappo,graphprox,mappo+shield,graphprox+shield
+  case "$1" in
+    paper) $bin eval --method $methods --config configs/warehouse40-30.textproto --episodes 100 \
+      --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" --json results/paper-learned.json ;;
+    scale100) $bin eval --method $methods --config configs/warehouse40-100.textproto --episodes 100 \
+      --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" --json results/scale100-learned.json ;;
+    movingai100|movingai300) $bin eval --method mappo,graphprox,graphprox+shield \
+      --config configs/movingai-warehouse-300.textproto --agents "${1#movingai}" --episodes 10 \
+      --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" --json "results/$1-learned.json" ;;
+  esac
+}
+all_sections=(paper scale100 cbs100 movingai100 movingai300)
 run_section() {
   case "$1" in
-    # Planners and learned policies are evaluated apart (the same tasks), so a
-    # retrained policy does not rerun CBS; the page merges the two files.
-    paper)
-      $bin eval --method random,cbs,pibt --config configs/warehouse40-30.textproto \
-        --episodes 100 --seed 1 --json results/paper-planners.json
-      $bin eval --method mappo,graphprox,mappo+shield,graphprox+shield --config configs/warehouse40-30.textproto \
-        --episodes 100 --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" \
-        --json results/paper-learned.json ;;
-    scale100)
-      $bin eval --method random,cbs,pibt --config configs/warehouse40-100.textproto \
-        --episodes 100 --seed 1 --time-limit 30 --json results/scale100-planners.json
-      $bin eval --method mappo,graphprox,mappo+shield,graphprox+shield --config configs/warehouse40-100.textproto \
-        --episodes 100 --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" \
-        --json results/scale100-learned.json ;;
-    cbs100)
-      $bin eval --method cbs --config configs/warehouse40-100.textproto --episodes 20 --seed 1 \
-        --time-limit 300 --json results/cbs100.json ;;
-    movingai100|movingai300)
-      $bin eval --method random,pibt,mappo,graphprox,graphprox+shield --config configs/movingai-warehouse-300.textproto \
-        --agents "${1#movingai}" --episodes 10 --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" \
-        --json "results/$1.json" ;;
+    learned) for s in paper scale100 movingai100 movingai300; do echo "== $s (learned)"; learned "$s"; done ;;
+    paper|scale100|cbs100|movingai100|movingai300) planners "$1"; learned "$1" ;;
     *) echo "unknown section '$1'" >&2; exit 2 ;;
   esac
 }
 
 sections=("$@")
-[[ ${#sections[@]} -gt 0 ]] || sections=(paper scale100 cbs100 movingai100 movingai300)
+[[ ${#sections[@]} -gt 0 ]] || sections=("${all_sections[@]}")
 for s in "${sections[@]}"; do
   [[ $s == report ]] && continue
   echo "== $s"
@@ -67,7 +79,7 @@ title() {
   esac
 }
 args=()
-for s in paper scale100 cbs100 movingai100 movingai300; do
+for s in "${all_sections[@]}"; do
   files=()
   for f in results/$s.json results/$s-planners.json results/$s-learned.json; do
     [[ -f $f ]] && files+=("$f")

@@ -194,6 +194,22 @@ TEST_F(CliTest, EvalWithAgentsOnTopOfAConfig) {
   EXPECT_EQ(parse_json(read_file(out))["tasks"]["robots"].number, 7);
 }
 
+TEST_F(CliTest, EvalReplacesItsJsonOnlyAtTheEndAndChecksItFirst) {
+  const std::string config = (kSourceDir / "configs" / "warehouse40-30.textproto").string();
+  const std::string out = write("old.json", "earlier results\n");
+  const RunResult r = run({"eval", "--method", "random", "--config", config, "--agents", "3",
+                           "--episodes", "1", "--json", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(parse_json(read_file(out))["tasks"]["robots"].number, 3);
+  // Nowhere to write: refused before any episode, naming the path.
+  const std::string nowhere = path("missing-dir/out.json");
+  const RunResult bad =
+      run({"eval", "--method", "random", "--config", config, "--episodes", "1", "--json", nowhere});
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find(nowhere), std::string::npos) << bad.output;
+  EXPECT_EQ(bad.output.find("| random"), std::string::npos) << bad.output;
+}
+
 // ---------------------------------------------------------------- bad input: exit 2
 
 TEST_F(CliTest, MalformedMapNamesFileAndLine) {

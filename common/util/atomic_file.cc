@@ -55,6 +55,14 @@ void write_file_atomically(const std::string& path, std::string_view data) {
   }
 }
 
+void check_can_write(const std::string& path) {
+  const std::string tmp = path + ".tmp." + std::to_string(getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) fail(path, "cannot create", errno);
+  ::close(fd);
+  ::unlink(tmp.c_str());
+}
+
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
