@@ -68,18 +68,18 @@ std::string warehouse_config(const std::string& robots_line) {
 // ---------------------------------------------------------------- good configs
 
 TEST_F(RunConfigTest, GoodWarehouseConfig) {
-  const std::string path =
-      write("good.textproto",
-            "# The paper's floor.\n"
-            "run_id: \"wh-40_30\"\n"
-            "map {\n"
-            "  warehouse { width: 40 height: 40 aisle_width: 2 }\n"
-            "}\n"
-            "tasks { random {} }\n"
-            "robots: 30\n"
-            "sim { max_steps: 250 lifelong_goals: true reward { goal: 2.5 progress: 0.1 progress_around_parked: true } }\n"
-            "eval { episodes: 7 seed: 9 }\n"
-            "seed: 123\n");
+  const std::string path = write("good.textproto",
+                                 "# The paper's floor.\n"
+                                 "run_id: \"wh-40_30\"\n"
+                                 "map {\n"
+                                 "  warehouse { width: 40 height: 40 aisle_width: 2 }\n"
+                                 "}\n"
+                                 "tasks { random {} }\n"
+                                 "robots: 30\n"
+                                 "sim { max_steps: 250 lifelong_goals: true reward { goal: 2.5 "
+                                 "progress: 0.1 progress_around_parked: true } }\n"
+                                 "eval { episodes: 7 seed: 9 }\n"
+                                 "seed: 123\n");
   const RunSetup s = load_run_config(path);
   EXPECT_EQ(s.config_path, path);
   EXPECT_EQ(s.run_id, "wh-40_30");

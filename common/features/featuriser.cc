@@ -92,7 +92,8 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
       if (scene.done[i] && pos >= 0 && pos < num_nodes) parked_nodes_.push_back(pos);
     }
     any_parked = !parked_nodes_.empty();
-    if (any_parked) parked_.set_parked(parked_nodes_.data(), static_cast<int>(parked_nodes_.size()));
+    if (any_parked)
+      parked_.set_parked(parked_nodes_.data(), static_cast<int>(parked_nodes_.size()));
   }
   for (int i = 0; i < scene.num_robots; ++i) {
     const int pos = scene.positions[i], goal = scene.goals[i];
@@ -111,8 +112,8 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
     out.robot_cell[row] = static_cast<int64_t>(cell);
     out.robot_node[row] = pos;
     write_robot(pos, robot_distances(scene, i, any_parked), goal, done,
-                &out.robot[row * kNumRobotFeatures],
-                &out.action_mask[row * kNumActions], direction ? direction + cell : nullptr);
+                &out.robot[row * kNumRobotFeatures], &out.action_mask[row * kNumActions],
+                direction ? direction + cell : nullptr);
   }
 }
 
@@ -149,8 +150,7 @@ void Featuriser::write_robot(int pos, const int32_t* dist, int goal, bool done, 
   for (int a = 1; a < kNumActions; ++a) {
     const int u = next[a];
     const bool legal = !done && u >= 0;
-    const int32_t delta =
-        legal && reachable ? (dist[u] == kUnreachable ? 1 : dist[u] - d) : 0;
+    const int32_t delta = legal && reachable ? (dist[u] == kUnreachable ? 1 : dist[u] - d) : 0;
     mask[a] = legal ? 1 : 0;
     feat[kRobotDistanceDelta + a] = static_cast<float>(delta);
     if (direction && delta < 0) direction[(a - 1) * hw] = 1.0f;
