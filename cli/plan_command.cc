@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <stdexcept>
 
@@ -17,6 +16,7 @@
 #include "planners/plan.h"
 #include "planners/plan_validator.h"
 #include "sim/warehouse_sim.h"
+#include "util/atomic_file.h"
 #include "util/input_error.h"
 #include "util/rng.h"
 
@@ -46,8 +46,12 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   if (cmd.count("--seed") && a.seed < 0) throw InputError("--seed", 0, "must be >= 0");
   const uint64_t seed = cmd.count("--seed") ? static_cast<uint64_t>(a.seed) : setup.eval_seed;
   std::unique_ptr<Controller> controller = make_method(a.method, setup, a.setup, cmd);
-  std::ofstream out(a.out);
-  if (!out) throw InputError(a.out, 0, "cannot create --out file");
+  // Checked before the search; an earlier file is replaced only at the end.
+  try {
+    check_can_write(a.out);
+  } catch (const std::runtime_error& e) {
+    throw InputError(a.out, 0, std::string("--out: ") + e.what());
+  }
 
   Task task;
   setup.make_tasks(seed)->make(0, task);
@@ -73,8 +77,12 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   const PlanCheck check = validate_plan(*setup.map, task, plan, /*require_goals=*/false);
   if (!check.ok) throw std::logic_error("the recorded plan breaks the rules: " + check.error);
 
-  out << plan_json(*setup.map, setup.map_source, controller->name(), task, plan);
-  if (!out.flush()) throw InputError(a.out, 0, "write failed");
+  try {
+    write_file_atomically(a.out,
+                          plan_json(*setup.map, setup.map_source, controller->name(), task, plan));
+  } catch (const std::runtime_error& e) {
+    throw InputError(a.out, 0, std::string("--out: ") + e.what());
+  }
   const EpisodeMetrics& m = sim.metrics();
   std::printf("%s: %d/%d arrived, makespan %d, sum of costs %lld, collisions %lld, solve %.3f s\n",
               controller->name().c_str(), m.arrived, m.robots, m.makespan,

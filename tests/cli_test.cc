@@ -404,6 +404,12 @@ TEST_F(CliTest, PlanRejectsBadInput) {
       run({"plan", "--method", "pibt", "--map", broken, "--agents", "1", "--out", path("y.json")});
   EXPECT_EQ(bad_map.status, 2) << bad_map.output;
   EXPECT_TRUE(contains(bad_map.output, broken + ":6:")) << bad_map.output;
+  // Nowhere to write: refused before the search, naming the path.
+  const std::string nowhere = path("missing-dir/plan.json");
+  const RunResult bad_out =
+      run({"plan", "--method", "pibt", "--map", kMap, "--agents", "5", "--out", nowhere});
+  EXPECT_EQ(bad_out.status, 2) << bad_out.output;
+  EXPECT_TRUE(contains(bad_out.output, nowhere)) << bad_out.output;
 }
 
 TEST_F(CliTest, EvalRunsEveryBaselineAndPlannersCollideNever) {
