@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <map>
+#include <string>
 #include <thread>
 
 #include "actor/rollout_worker.h"
@@ -46,7 +48,9 @@ int run_actor(const ActorOptions& o) {
 
   const Clock::time_point start = Clock::now();
   Clock::time_point last_beat = start - std::chrono::hours(1);
-  uint64_t sent = 0, send_failures = 0, rejected_weights = 0;
+  uint64_t sent = 0, send_failures = 0;
+  std::map<std::string, uint64_t> rejected;  // weights refused after parsing, by reason
+  double first_weights_s = 0.0;
   uint64_t steps_at_beat = 0;
   uint64_t collect_version = 0;
   int collects_at_version = 0;
@@ -64,21 +68,46 @@ int run_actor(const ActorOptions& o) {
         break;
       }
     }
-    // The newest weights waiting (keep-last 1, but drain to be sure).
-    std::optional<transport::Received<graphprox::proto::PolicyWeights>> newest;
-    for (auto w = weights.take(worker.has_policy() ? 0.0 : 0.1); w; w = weights.take(0.0))
-      newest = std::move(w);
-    if (newest && (!worker.has_policy() || newest->message.version() > worker.policy_version())) {
-      try {
-        LoadedModel model = model_from_weights(newest->message);
-        if (model.spec != setup.model) throw WeightsError("the learner trains another model");
-        worker.set_policy(model.net, newest->message.version());
-        spdlog::debug("actor {}: policy version {}", o.actor_id, newest->message.version());
-      } catch (const WeightsError& e) {
-        ++rejected_weights;
-        spdlog::error("actor {}: rejected weights version {}: {}", o.actor_id,
-                      newest->message.version(), e.what());
+    // The last valid weights waiting (each is checked, so a bad sample never
+    // hides behind a good one). Any version other than the one held is
+    // taken: a learner resumed from a checkpoint publishes an older version
+    // than its crashed predecessor did. The version held arriving again means
+    // a learner resumed at it, without the chunks already sent for it to its
+    // predecessor: collect for it afresh.
+    std::optional<LoadedModel> newest;
+    uint64_t newest_version = 0;
+    for (auto w = weights.take(worker.has_policy() ? 0.0 : 0.1); w; w = weights.take(0.0)) {
+      const uint64_t version = w->message.version();
+      if (worker.has_policy() && version == worker.policy_version()) {
+        if (collects_at_version > 0)
+          spdlog::info("actor {}: a learner resumed at version {}, the one held", o.actor_id,
+                       version);
+        collects_at_version = 0;
+        continue;
       }
+      try {
+        LoadedModel model = model_from_weights(w->message);
+        if (model.spec != setup.model) {
+          ++rejected["weights_model"];
+          spdlog::error("actor {}: rejected weights version {}: the learner trains another model",
+                        o.actor_id, version);
+          continue;
+        }
+        newest = std::move(model);
+        newest_version = version;
+      } catch (const std::exception& e) {  // WeightsError, or anything LibTorch refused
+        ++rejected["weights_invalid"];
+        spdlog::error("actor {}: rejected weights version {}: {}", o.actor_id, version, e.what());
+      }
+    }
+    if (newest) {
+      if (worker.has_policy() && newest_version < worker.policy_version()) {
+        spdlog::warn("actor {}: the learner went back from version {} to {} (resumed)", o.actor_id,
+                     worker.policy_version(), newest_version);
+      }
+      worker.set_policy(newest->net, newest_version);
+      if (first_weights_s == 0.0) first_weights_s = seconds_since(start);
+      spdlog::debug("actor {}: policy version {}", o.actor_id, newest_version);
     }
     const bool learner_present = chunks.matched_readers() > 0;
     if (worker.has_policy() && worker.policy_version() != collect_version) {
@@ -104,6 +133,10 @@ int run_actor(const ActorOptions& o) {
       h.set_chunks_sent(sent);
       h.set_uptime_s(seconds_since(start));
       h.set_state(state);
+      h.set_first_weights_s(first_weights_s);
+      for (const auto& [k, v] : rejected) (*h.mutable_dropped())[k] = v;
+      for (const auto& [k, v] : node.counters())
+        if (k != "accepted" && v) (*h.mutable_dropped())["transport_" + k] = v;
       heartbeat.write(h);
       last_beat = Clock::now();
       steps_at_beat = worker.env_steps();
@@ -125,6 +158,8 @@ int run_actor(const ActorOptions& o) {
     }
   }
   if (stop_reason.empty()) stop_reason = "signal " + std::to_string(transport::stop_signal());
+  uint64_t rejected_weights = 0;
+  for (const auto& [k, v] : rejected) rejected_weights += v;
   spdlog::info("actor {} stops ({}): {} chunks sent, {} lost, {} weights rejected", o.actor_id,
                stop_reason, sent, send_failures, rejected_weights);
   chunks.wait_for_acks(2.0);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "modelspec/model_proto.h"
 #include "util/rng.h"
 
 namespace gp {
@@ -24,6 +25,7 @@ RolloutOptions options_for(const RunSetup& setup, uint32_t actor_id, FeatureSpec
   o.chunk_steps = setup.actor.chunk_steps;
   o.seed = derive_seed(setup.seed, actor_id);
   o.features = features;
+  o.model_hash = model_fingerprint(setup.model);
   return o;
 }
 
@@ -121,6 +123,7 @@ void RolloutWorker::start_chunks() {
     c.set_env_id(static_cast<uint32_t>(k));
     c.set_policy_version(version_);
     c.set_map_hash(map_->fingerprint());
+    c.set_model_hash(options_.model_hash);
     c.set_num_robots(static_cast<uint32_t>(n_));
     c.set_steps(static_cast<uint32_t>(t_steps));
     c.set_first_episode_step(static_cast<uint32_t>(sims_.env(k).t()));

@@ -37,10 +37,11 @@ namespace gp {
 
 struct RolloutOptions {
   uint32_t actor_id = 0;
-  int num_envs = 8;      // K
-  int chunk_steps = 64;  // T
-  uint64_t seed = 0;     // drives the simulators and the action sampler
-  FeatureSpec features;  // must match the learner's
+  int num_envs = 8;         // K
+  int chunk_steps = 64;     // T
+  uint64_t seed = 0;        // drives the simulators and the action sampler
+  FeatureSpec features;     // must match the learner's
+  uint64_t model_hash = 0;  // stamped on every chunk (TrajectoryChunk.model_hash)
 };
 
 class RolloutWorker {

@@ -7,7 +7,8 @@ target_link_libraries(graphprox_cli PUBLIC graphprox_common CLI11::CLI11)
 graphprox_warnings(graphprox_cli)
 if(GRAPHPROX_WITH_TORCH)
   # The commands that run a network: export, bench model, the learned methods.
-  target_sources(graphprox_cli PRIVATE export_command.cc bench_model.cc bench_learner.cc)
+  target_sources(graphprox_cli PRIVATE export_command.cc bench_model.cc bench_learner.cc
+                                       chunk_publisher.cc bench_service.cc)
   # bench learner runs the rollout and the learner's PPO and receive path in-process.
   target_link_libraries(graphprox_cli PUBLIC graphprox_policy graphprox_actor graphprox_learner)
   target_compile_definitions(graphprox_cli PUBLIC GRAPHPROX_WITH_TORCH)

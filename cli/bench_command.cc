@@ -8,6 +8,7 @@
 #ifdef GRAPHPROX_WITH_TORCH
 #include "cli/bench_learner.h"
 #include "cli/bench_model.h"
+#include "cli/bench_service.h"
 #endif
 #include "cli/commands.h"
 #include "sim/random_walk.h"
@@ -190,6 +191,34 @@ Action add_bench_command(CLI::App& app) {
   learner->add_option("--run-id", learner_args->run_id)->group("");
   learner->add_option("--domain", learner_args->domain_id)->group("");
   learner->add_option("--actor-id", learner_args->actor_id)->group("");
+
+  auto flood_args = std::make_shared<BenchFloodArgs>();
+  CLI::App* flood = cmd->add_subcommand(
+      "flood", "A learner flooded by synthetic actors: peak memory and drop accounting");
+  flood->add_option("--config", flood_args->config,
+                    "Run config; default configs/warehouse40-30.textproto");
+  flood->add_option("--publishers", flood_args->publishers, "Synthetic actor processes")
+      ->check(CLI::Range(1, 60));
+  flood->add_option("--seconds", flood_args->seconds, "How long they publish")
+      ->check(CLI::Range(0.1, 3600.0));
+  flood->add_option("--json", flood_args->json_path, "Also write the figures as JSON");
+  flood->add_flag("--publish", flood_args->publish)->group("");
+  flood->add_option("--chunks", flood_args->publisher.chunks_file)->group("");
+  flood->add_option("--run-id", flood_args->publisher.run_id)->group("");
+  flood->add_option("--domain", flood_args->publisher.domain_id)->group("");
+  flood->add_option("--actor-id", flood_args->publisher.actor_id)->group("");
+
+  auto soak_args = std::make_shared<BenchSoakArgs>();
+  CLI::App* soak = cmd->add_subcommand(
+      "soak", "A learner and N actors training: every process's resident memory over time");
+  soak->add_option("--config", soak_args->config,
+                   "Run config; default configs/warehouse40-30.textproto");
+  soak->add_option("--actors", soak_args->actors, "Actor processes")->check(CLI::Range(1, 60));
+  soak->add_option("--seconds", soak_args->seconds, "Training time (default 600)")
+      ->check(CLI::Range(1.0, 86400.0));
+  soak->add_option("--sample-period", soak_args->sample_period_s, "Seconds between samples")
+      ->check(CLI::Range(0.1, 3600.0));
+  soak->add_option("--json", soak_args->json_path, "Also write the figures as JSON");
 #endif
   return [=]() -> int {
     if (sim->parsed()) return run_bench_sim(*json, *seconds);
@@ -198,6 +227,8 @@ Action add_bench_command(CLI::App& app) {
 #ifdef GRAPHPROX_WITH_TORCH
     if (model->parsed()) return run_bench_model(*model_args);
     if (learner->parsed()) return run_bench_learner(*learner_args);
+    if (flood->parsed()) return run_bench_flood(*flood_args);
+    if (soak->parsed()) return run_bench_soak(*soak_args);
 #endif
     return 2;
   };

@@ -1,15 +1,12 @@
 // graphprox bench learner (see bench_learner.h). The ingest phases run the
-// publishers as copies of this executable; each writes real chunks (from the
-// train phase's rollout) under its own actor id for a fixed time, waits until
-// every sample is acknowledged and reports its count. Reliable keep-all QoS
+// publishers (cli/chunk_publisher.h) as copies of this executable, with real
+// chunks from the train phase's rollout. Reliable keep-all QoS
 // makes writers block when the reader falls behind, so the rate at which the
 // reading side takes chunks is the rate it can sustain.
 
 #include "cli/bench_learner.h"
 
 #include <google/protobuf/util/json_util.h>
-#include <signal.h>
-#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,12 +20,14 @@
 
 #include "actor/rollout_worker.h"
 #include "cli/bench_config.h"
+#include "cli/chunk_publisher.h"
 #include "config/run_config.h"
 #include "learner/chunk_ingest.h"
 #include "learner/ppo_trainer.h"
 #include "learner/rollout_batch.h"
 #include "model/make_model.h"
 #include "model/torch_runtime.h"
+#include "modelspec/model_proto.h"
 #include "transport/dds_node.h"
 #include "util/child_process.h"
 #include "util/input_error.h"
@@ -93,53 +92,6 @@ TrainFigures bench_train(const RunSetup& setup, int updates, std::vector<Traject
 
 // ---------------------------------------------------------------- ingest
 
-void write_chunks(const std::string& path, const std::vector<TrajectoryChunk>& chunks) {
-  std::ofstream out(path, std::ios::binary);
-  for (const TrajectoryChunk& c : chunks) {
-    const std::string bytes = c.SerializeAsString();
-    const uint32_t size = static_cast<uint32_t>(bytes.size());
-    out.write(reinterpret_cast<const char*>(&size), sizeof size);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  }
-  if (!out.flush()) throw std::runtime_error("cannot write " + path);
-}
-
-std::vector<TrajectoryChunk> read_chunks(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open the chunk file");
-  std::vector<TrajectoryChunk> chunks;
-  uint32_t size = 0;
-  while (in.read(reinterpret_cast<char*>(&size), sizeof size)) {
-    std::string bytes(size, '\0');
-    if (!in.read(bytes.data(), size) || !chunks.emplace_back().ParseFromString(bytes))
-      throw InputError(path, 0, "chunk " + std::to_string(chunks.size()) + " is truncated");
-  }
-  if (chunks.empty()) throw InputError(path, 0, "holds no chunks");
-  return chunks;
-}
-
-// The publisher process: "ready" once matched, then chunks for the given
-// time, then "sent N" once every one is acknowledged.
-int publish(const BenchLearnerArgs& a) {
-  prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive the bench
-  const RunSetup setup = load_run_config(a.config);
-  std::vector<TrajectoryChunk> chunks = read_chunks(a.chunks_file);
-  for (TrajectoryChunk& c : chunks) c.set_actor_id(a.actor_id);
-  tp::TransportSettings settings = setup.transport;
-  settings.domain_id = a.domain_id;
-  tp::DdsNode node(a.run_id, "bench-publisher-" + std::to_string(a.actor_id), settings);
-  tp::TrajectoryWriter writer = node.writer<TrajectoryChunk>();
-  if (!writer.wait_for_readers(1, kTimeout)) return 1;
-  std::cout << "ready" << std::endl;
-  uint64_t sent = 0;
-  const auto start = Clock::now();
-  while (since(start) < a.ingest_seconds) writer.write(chunks[sent++ % chunks.size()]);
-  if (!writer.wait_for_acks(kTimeout)) return 1;
-  std::cout << "sent " << sent << std::endl;
-  node.shutdown();
-  return 0;
-}
-
 struct IngestFigures {
   uint64_t sent = 0, taken = 0, accepted = 0;
   double seconds = 0;  // first to last chunk taken
@@ -158,7 +110,8 @@ IngestFigures ingest_phase(const BenchLearnerArgs& a, const RunSetup& setup,
   tp::DdsNode node(run_id, "bench-learner", settings);
   tp::TrajectoryReader reader = node.reader<TrajectoryChunk>();
   IngestQueue queue(1024);
-  ChunkIngest ingest(*setup.map, setup.robots, setup.actor.chunk_steps, queue);
+  ChunkIngest ingest(*setup.map, model_fingerprint(setup.model), setup.robots,
+                     setup.actor.chunk_steps, queue);
   // The training loop's part: pop and discard. Joined on every way out.
   struct Consumer {
     IngestQueue& queue;
@@ -395,7 +348,15 @@ int bench(BenchLearnerArgs a) {
 }  // namespace
 
 int run_bench_learner(const BenchLearnerArgs& args) {
-  return args.publish ? publish(args) : bench(args);
+  if (!args.publish) return bench(args);
+  PublisherArgs p;
+  p.config = args.config;
+  p.chunks_file = args.chunks_file;
+  p.run_id = args.run_id;
+  p.domain_id = args.domain_id;
+  p.actor_id = args.actor_id;
+  p.seconds = args.ingest_seconds;
+  return publish_chunks(p);
 }
 
 }  // namespace gp::cli

@@ -28,13 +28,13 @@ void print_status(const graphprox::proto::Status& s, bool json) {
   std::printf(
       "[%7.0fs] %-8s v%llu updates %llu env steps %llu | success %.1f%% all %.1f%% makespan "
       "%.1f collisions %.2f path %.1f return %.3f (%llu episodes) | %.0f samples/s lag "
-      "%.1f/%.1f/%.1f | pi %.4f v %.4f H %.3f kl %.4f clip %.3f ev %.3f | actors %u\n",
+      "%.1f/%.1f/%.1f | pi %.4f v %.4f H %.3f kl %.4f clip %.3f ev %.3f | actors %u (%u lost)\n",
       s.wall_s(), s.phase().c_str(), static_cast<unsigned long long>(s.policy_version()),
       static_cast<unsigned long long>(s.updates()), static_cast<unsigned long long>(s.env_steps()),
       s.success_rate(), s.all_success_rate(), s.makespan(), s.collisions(), s.avg_path_length(),
       s.episode_return(), static_cast<unsigned long long>(s.episodes()), s.samples_per_s(),
       s.lag_min(), s.lag_mean(), s.lag_max(), s.policy_loss(), s.value_loss(), s.entropy(),
-      s.approx_kl(), s.clip_fraction(), s.explained_variance(), s.actors_alive());
+      s.approx_kl(), s.clip_fraction(), s.explained_variance(), s.actors_alive(), s.actors_lost());
   std::fflush(stdout);
 }
 
@@ -69,11 +69,28 @@ int run_monitor(const MonitorArgs& a, const CLI::App& cmd) {
     waited = 0.0;
     print_status(s->message, a.json);
     if (!a.json) {
-      for (const auto& [id, h] : actors) {
-        std::printf("           actor %u on %s: %s, v%llu, %.0f env steps/s, %llu chunks\n", id,
-                    h.host().c_str(), h.state().c_str(),
-                    static_cast<unsigned long long>(h.policy_version()), h.env_steps_per_s(),
-                    static_cast<unsigned long long>(h.chunks_sent()));
+      // The learner's view of every actor (lost ones too), with what each
+      // actor's own heartbeat says it refused.
+      for (const auto& actor : s->message.actors()) {
+        std::string refused;
+        const auto h = actors.find(actor.actor_id());
+        if (h != actors.end())
+          for (const auto& [reason, n] : h->second.dropped())
+            refused += " " + reason + "=" + std::to_string(n);
+        std::printf(
+            "           actor %u pid %u on %s: %s, v%llu, %.0f env steps/s, %llu chunks, %u "
+            "restarts%s%s\n",
+            actor.actor_id(), actor.pid(), actor.host().c_str(), actor.state().c_str(),
+            static_cast<unsigned long long>(actor.policy_version()), actor.env_steps_per_s(),
+            static_cast<unsigned long long>(actor.chunks_sent()), actor.restarts(),
+            refused.empty() ? "" : ", refused", refused.c_str());
+      }
+      if (!s->message.dropped().empty()) {
+        std::printf("           dropped:");
+        for (const auto& [reason, n] : std::map<std::string, uint64_t>(s->message.dropped().begin(),
+                                                                       s->message.dropped().end()))
+          std::printf(" %s=%llu", reason.c_str(), static_cast<unsigned long long>(n));
+        std::printf("\n");
       }
     }
     if (a.once || s->message.finished()) break;

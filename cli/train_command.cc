@@ -39,12 +39,6 @@ struct TrainArgs {
   int max_restarts = 10;
 };
 
-fs::path own_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path(".") : exe.parent_path();
-}
-
 std::string progress_line(const graphprox::proto::Status& s) {
   const double budget = static_cast<double>(s.env_step_budget());
   const double steps = static_cast<double>(s.env_steps());
@@ -57,14 +51,16 @@ std::string progress_line(const graphprox::proto::Status& s) {
     std::snprintf(buf, sizeof buf, " %3.0f%% ETA %4.0fs", 100.0 * done, std::max(0.0, eta));
     progress = buf;
   }
-  char line[320];
+  std::string lost;
+  if (s.actors_lost() > 0) lost = " (" + std::to_string(s.actors_lost()) + " lost)";
+  char line[360];
   std::snprintf(line, sizeof line,
                 "[%6.0fs] v%-5llu steps %-9llu%s | success %5.1f%% return %7.3f (%llu episodes)"
-                " | %6.0f samples/s | actors %u | %s",
+                " | %6.0f samples/s | actors %u%s | %s",
                 s.wall_s(), static_cast<unsigned long long>(s.policy_version()),
                 static_cast<unsigned long long>(s.env_steps()), progress.c_str(), s.success_rate(),
                 s.episode_return(), static_cast<unsigned long long>(s.episodes()),
-                s.samples_per_s(), s.actors_alive(), s.phase().c_str());
+                s.samples_per_s(), s.actors_alive(), lost.c_str(), s.phase().c_str());
   return line;
 }
 
@@ -75,7 +71,7 @@ int run_train(const TrainArgs& a) {
   std::error_code ec;
   fs::create_directories(fs::path(run_dir) / "logs", ec);
   if (ec) throw InputError(run_dir, 0, "cannot create the run dir: " + ec.message());
-  const fs::path bin = own_dir();
+  const fs::path bin = own_executable_dir();
   const std::string domain_env =
       "GRAPHPROX_DDS_DOMAIN=" + std::to_string(setup.transport.domain_id);
 

@@ -5,7 +5,7 @@ set(GRAPHPROX_LEARNER_SOURCES chunk_validator.cc chunk_ingest.cc checkpoint_stor
                               rollout_batch.cc gae.cc value_norm.cc)
 set(GRAPHPROX_LEARNER_DEPS graphprox_common)
 if(GRAPHPROX_WITH_TORCH)
-  list(APPEND GRAPHPROX_LEARNER_SOURCES ppo_trainer.cc learner_service.cc)
+  list(APPEND GRAPHPROX_LEARNER_SOURCES ppo_trainer.cc trainer_state.cc learner_service.cc)
   list(APPEND GRAPHPROX_LEARNER_DEPS graphprox_model graphprox_policy)
 endif()
 add_library(graphprox_learner STATIC ${GRAPHPROX_LEARNER_SOURCES})

@@ -33,6 +33,18 @@ CheckpointStore::CheckpointStore(const std::string& run_dir, int keep)
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw std::runtime_error(dir_ + ": cannot create the checkpoint folder: " + ec.message());
+  // A learner killed mid-write leaves its temporary file ("<name>.tmp.<pid>").
+  std::vector<fs::path> unfinished;
+  for (const auto& entry : fs::directory_iterator(dir_, ec)) {
+    const std::string name = entry.path().filename().string();
+    const size_t tmp = name.find(".tmp.");
+    if (tmp != std::string::npos && is_checkpoint_name(name.substr(0, tmp)))
+      unfinished.push_back(entry.path());
+  }
+  for (const fs::path& p : unfinished) {
+    spdlog::warn("{}: removing a checkpoint write that never finished", p.string());
+    fs::remove(p, ec);
+  }
 }
 
 std::vector<std::string> CheckpointStore::list() const {

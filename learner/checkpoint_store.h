@@ -1,9 +1,10 @@
 #pragma once
 // The learner's checkpoints: <run dir>/checkpoints/checkpoint-<version>.pb,
 // each written atomically (util/atomic_file.h: temp file, fsync, rename), the
-// newest `keep` kept. A crash mid-write leaves at most a stray temp file,
-// never a broken checkpoint under a final name; newest() also skips any file
-// that does not parse, so resume always finds the last good one.
+// newest `keep` kept. A crash mid-write leaves at most a stray temp file
+// (removed when the next store opens the folder), never a broken checkpoint
+// under a final name; newest() also skips any file that does not parse, so
+// resume always finds the last good one.
 
 #include <optional>
 #include <string>

@@ -20,8 +20,9 @@ namespace gp {
 
 class ChunkIngest {
  public:
-  ChunkIngest(const GridMap& map, int robots, int chunk_steps, IngestQueue& queue)
-      : validator_(map, robots, chunk_steps), queue_(queue) {}
+  ChunkIngest(const GridMap& map, uint64_t model_hash, int robots, int chunk_steps,
+              IngestQueue& queue)
+      : validator_(map, model_hash, robots, chunk_steps), queue_(queue) {}
 
   // Takes up to `max` chunks (waiting up to timeout_s for the first) and
   // offers each; returns how many were taken.

@@ -53,8 +53,10 @@ std::optional<ChunkRejection> check_finite(const char* field, const Floats& valu
 
 }  // namespace
 
-ChunkValidator::ChunkValidator(const GridMap& map, int num_robots, int max_steps)
+ChunkValidator::ChunkValidator(const GridMap& map, uint64_t model_hash, int num_robots,
+                               int max_steps)
     : map_hash_(map.fingerprint()),
+      model_hash_(model_hash),
       num_nodes_(map.num_nodes()),
       num_robots_(num_robots),
       max_steps_(max_steps) {}
@@ -63,6 +65,10 @@ std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) co
   if (c.map_hash() != map_hash_) {
     return reject("map_hash", "map fingerprint " + std::to_string(c.map_hash()) +
                                   ", the learner's map has " + std::to_string(map_hash_));
+  }
+  if (c.model_hash() != model_hash_) {
+    return reject("model_hash", "model fingerprint " + std::to_string(c.model_hash()) +
+                                    ", the learner's model has " + std::to_string(model_hash_));
   }
   if (c.num_robots() != static_cast<uint32_t>(num_robots_)) {
     return reject("robots", std::to_string(c.num_robots()) + " robots, the run has " +

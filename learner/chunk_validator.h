@@ -13,7 +13,7 @@
 namespace gp {
 
 // `reason` is a short key the caller counts (Status.dropped): "map_hash",
-// "robots", "oversize", "size", "node", "action", "flag", "non_finite",
+// "model_hash", "robots", "oversize", "size", "node", "action", "flag", "non_finite",
 // "episode_end". `detail` says what exactly was wrong, for the log.
 struct ChunkRejection {
   std::string reason;
@@ -22,15 +22,17 @@ struct ChunkRejection {
 
 class ChunkValidator {
  public:
-  // Chunks must come from `map` (by fingerprint), carry `num_robots` robots
-  // and 1..max_steps steps.
-  ChunkValidator(const GridMap& map, int num_robots, int max_steps);
+  // Chunks must come from `map` (by fingerprint) and the model whose
+  // model_fingerprint is `model_hash`, carry `num_robots` robots and
+  // 1..max_steps steps.
+  ChunkValidator(const GridMap& map, uint64_t model_hash, int num_robots, int max_steps);
 
   // Nothing when the chunk is well formed.
   std::optional<ChunkRejection> check(const graphprox::proto::TrajectoryChunk& chunk) const;
 
  private:
   uint64_t map_hash_;
+  uint64_t model_hash_;
   int num_nodes_;
   int num_robots_;
   int max_steps_;

@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 100.0));
   app.add_option("--max-wall", o.max_wall_s, "Stop after this many seconds")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--actor-timeout", o.actor_timeout_s,
+                 "Seconds without a heartbeat before an actor counts as lost (default 5)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   try {
     app.parse(argc, argv);

@@ -11,7 +11,6 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <sstream>
 #include <thread>
 
 #include "config/run_config.h"
@@ -21,9 +20,11 @@
 #include "learner/ingest_queue.h"
 #include "learner/ppo_trainer.h"
 #include "learner/rollout_batch.h"
+#include "learner/trainer_state.h"
 #include "model/make_model.h"
 #include "model/policy_file.h"
 #include "model/policy_weights.h"
+#include "modelspec/model_proto.h"
 #include "policy/export_policy.h"
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
@@ -47,10 +48,18 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// An actor as its heartbeats show it.
+struct ActorRecord {
+  Clock::time_point seen;
+  graphprox::proto::Heartbeat last;
+  uint32_t restarts = 0;  // heartbeats from a new process under the same id
+  bool lost = false;      // reported lost; cleared by its next heartbeat
+};
+
 // What the receive thread and the training loop share besides the ingest.
 struct Shared {
   std::mutex mutex;
-  std::map<uint32_t, Clock::time_point> actor_seen;  // by actor id, from heartbeats
+  std::map<uint32_t, ActorRecord> actors;  // by actor id
   std::atomic<bool> stop{false};
 };
 
@@ -61,7 +70,20 @@ void receive_loop(transport::DdsNode& node, ChunkIngest& ingest, Shared& shared)
     ingest.take_from(chunks, 64, 0.05);
     for (auto& h : heartbeats.take_all(256, 0.0)) {
       std::lock_guard<std::mutex> lock(shared.mutex);
-      shared.actor_seen[h.message.actor_id()] = Clock::now();
+      auto [it, first] = shared.actors.try_emplace(h.message.actor_id());
+      ActorRecord& a = it->second;
+      if (!first && a.last.pid() != h.message.pid()) {
+        ++a.restarts;
+        spdlog::info("actor {} is back as pid {} on {} ({} restarts)", h.message.actor_id(),
+                     h.message.pid(), h.message.host(), a.restarts);
+      } else if (first) {
+        spdlog::info("actor {} joined: pid {} on {}", h.message.actor_id(), h.message.pid(),
+                     h.message.host());
+      }
+      if (a.lost) spdlog::info("actor {} is alive again", h.message.actor_id());
+      a.lost = false;
+      a.seen = Clock::now();
+      a.last = std::move(h.message);
     }
   }
 }
@@ -73,7 +95,8 @@ class Learner {
         setup_(load_run_config(o.config_path)),
         store_(prepare_run_dir(o.run_dir), o.keep_checkpoints),
         queue_(std::max<size_t>(4 * static_cast<size_t>(setup_.ppo.batch_chunks), 64)),
-        ingest_(*setup_.map, setup_.robots, setup_.actor.chunk_steps, queue_) {
+        ingest_(*setup_.map, model_fingerprint(setup_.model), setup_.robots,
+                setup_.actor.chunk_steps, queue_) {
     transport::apply_domain_override(setup_.transport);
     torch::manual_seed(setup_.seed);
     model_ = make_model(setup_.model);
@@ -159,18 +182,12 @@ void Learner::resume() {
   }
   try {
     load_weights(c.weights(), setup_.model, *model_);
+    restore_trainer_state(c, *trainer_);
   } catch (const WeightsError& e) {
     throw InputError(path, 0, std::string("does not fit the config's model: ") + e.what());
+  } catch (const std::runtime_error& e) {
+    throw InputError(path, 0, std::string("does not fit the config's trainer: ") + e.what());
   }
-  std::istringstream in(c.optimizer());
-  torch::serialize::InputArchive archive;
-  archive.load_from(in);
-  trainer_->optimizer().load(archive);
-  ValueNorm& norm = trainer_->mutable_value_norm();
-  norm.running_mean = c.value_norm_mean();
-  norm.running_mean_sq = c.value_norm_mean_sq();
-  norm.debias = c.value_norm_debias();
-  trainer_->set_env_steps(c.env_steps());
   version_ = c.policy_version();
   updates_ = c.updates();
   chunks_trained_ = c.chunks_trained();
@@ -274,16 +291,7 @@ Checkpoint Learner::checkpoint() {
   c.set_run_id(setup_.run_id);
   c.set_policy_version(version_);
   *c.mutable_weights() = to_weights(*model_, setup_.model, version_);
-  std::ostringstream out;
-  torch::serialize::OutputArchive archive;
-  trainer_->optimizer().save(archive);
-  archive.save_to(out);
-  c.set_optimizer(out.str());
-  const ValueNorm& norm = trainer_->value_norm();
-  c.set_value_norm_mean(norm.running_mean);
-  c.set_value_norm_mean_sq(norm.running_mean_sq);
-  c.set_value_norm_debias(norm.debias);
-  c.set_env_steps(trainer_->env_steps());
+  save_trainer_state(*trainer_, c);
   c.set_updates(updates_);
   c.set_chunks_trained(chunks_trained_);
   c.set_chunks_received(ingest_.received());
@@ -342,10 +350,32 @@ Status Learner::status(const std::string& phase) {
   for (const auto& [k, v] : ingest_.dropped()) (*s.mutable_dropped())[k] = v;
   {
     std::lock_guard<std::mutex> lock(shared_.mutex);
-    uint32_t alive = 0;
-    for (const auto& [id, seen] : shared_.actor_seen)
-      if (seconds_since(seen) < options_.actor_timeout_s) ++alive;
+    uint32_t alive = 0, lost = 0;
+    uint64_t restarts = 0;
+    for (auto& [id, a] : shared_.actors) {
+      const double silent = seconds_since(a.seen);
+      if (silent >= options_.actor_timeout_s && !a.lost) {
+        a.lost = true;
+        spdlog::warn("actor {} (pid {} on {}) lost: no heartbeat for {:.1f} s", id, a.last.pid(),
+                     a.last.host(), silent);
+      }
+      graphprox::proto::ActorState* out = s.add_actors();
+      out->set_actor_id(id);
+      out->set_host(a.last.host());
+      out->set_pid(a.last.pid());
+      out->set_alive(silent < options_.actor_timeout_s);
+      out->set_silent_s(silent);
+      out->set_policy_version(a.last.policy_version());
+      out->set_state(out->alive() ? a.last.state() : "lost");
+      out->set_restarts(a.restarts);
+      out->set_env_steps_per_s(a.last.env_steps_per_s());
+      out->set_chunks_sent(a.last.chunks_sent());
+      ++(out->alive() ? alive : lost);
+      restarts += a.restarts;
+    }
     s.set_actors_alive(alive);
+    s.set_actors_lost(lost);
+    s.set_actor_restarts(restarts);
   }
   for (const auto& [k, v] : node_->counters())
     if (k != "accepted" && v) (*s.mutable_dropped())["transport_" + k] = v;
@@ -451,8 +481,12 @@ int Learner::run() {
     exit_status = 1;
   }
   shared_.stop.store(true);
-  queue_.close();
   receiver.join();
+  // Chunks still queued are never trained on: counted, so that received =
+  // trained + dropped holds in the final status.
+  const size_t left = queue_.size();
+  if (left) ingest_.drop("at_shutdown", left);
+  queue_.close();
 
   const std::string saved = store_.save(checkpoint());
   const std::string policy = (fs::path(options_.run_dir) / "policy.pt").string();

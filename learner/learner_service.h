@@ -16,7 +16,8 @@
 // Every dropped chunk is counted by reason in Status.dropped: the transport's
 // receive checks, the validator's reasons, "stale" (older than the lag
 // allows), "future" (a version this learner never published) and
-// "queue_full".
+// "queue_full", and "at_shutdown" (still queued when the run ended), so the
+// final status has chunks_received = chunks_trained + the non-transport drops.
 
 #include <cstdint>
 #include <string>

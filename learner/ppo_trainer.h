@@ -84,6 +84,7 @@ class PpoTrainer {
   void set_env_steps(uint64_t steps) { env_steps_ = steps; }  // on resume
   double learning_rate() const;
   torch::optim::Adam& optimizer() { return optimizer_; }
+  Rng& rng() { return rng_; }  // the minibatch shuffle; saved in checkpoints
 
  private:
   struct Losses {

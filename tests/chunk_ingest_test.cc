@@ -16,7 +16,7 @@ class ChunkIngestTest : public ::testing::Test {
  protected:
   std::shared_ptr<const GridMap> map = test::open_6x3();
   IngestQueue queue{2};
-  ChunkIngest ingest{*map, 2, 8, queue};
+  ChunkIngest ingest{*map, test::kTestModelHash, 2, 8, queue};
   TrajectoryChunk good = test::east_walk_chunk(*map, 4, 2);  // policy version 3
 };
 

@@ -20,7 +20,7 @@ using graphprox::proto::TrajectoryChunk;
 class ChunkValidatorTest : public ::testing::Test {
  protected:
   std::shared_ptr<const GridMap> map = test::open_6x3();
-  ChunkValidator validator{*map, 2, 8};
+  ChunkValidator validator{*map, test::kTestModelHash, 2, 8};
   TrajectoryChunk good = test::east_walk_chunk(*map, 4, 2);
 
   // Applies `damage` to a copy of the good chunk and expects `reason`.
@@ -53,6 +53,11 @@ TEST_F(ChunkValidatorTest, AcceptsAGoodChunkWithEpisodeEnds) {
 
 TEST_F(ChunkValidatorTest, RejectsAnotherMap) {
   expect_rejected([](TrajectoryChunk& c) { c.set_map_hash(c.map_hash() ^ 1); }, "map_hash");
+}
+
+TEST_F(ChunkValidatorTest, RejectsAnotherModel) {
+  expect_rejected([](TrajectoryChunk& c) { c.set_model_hash(c.model_hash() ^ 1); }, "model_hash");
+  expect_rejected([](TrajectoryChunk& c) { c.clear_model_hash(); }, "model_hash");
 }
 
 TEST_F(ChunkValidatorTest, RejectsAnotherRobotCount) {

@@ -70,14 +70,16 @@ TEST_F(EnvelopeValidatorTest, OversizeIsCheckedBeforeEverythingElse) {
   EXPECT_EQ(count("run_id"), 0u);
 }
 
-TEST_F(EnvelopeValidatorTest, GapsCountMissingSamplesAndDuplicatesAreDropped) {
+TEST_F(EnvelopeValidatorTest, GapsCountMissingSamplesDuplicatesAndLateOnesAreDropped) {
   EXPECT_TRUE(validator.admit(good(1)));
   EXPECT_TRUE(validator.admit(good(4)));  // 2 and 3 missing
   EXPECT_FALSE(validator.admit(good(4)));
   EXPECT_FALSE(validator.admit(good(2)));  // late: reordered or replayed
+  EXPECT_FALSE(validator.admit(good(3)));
   EXPECT_TRUE(validator.admit(good(5)));
   EXPECT_EQ(count("gap"), 2u);
-  EXPECT_EQ(count("duplicate"), 2u);
+  EXPECT_EQ(count("duplicate"), 1u);
+  EXPECT_EQ(count("reordered"), 2u);
 }
 
 TEST_F(EnvelopeValidatorTest, RejectedSamplesDoNotAdvanceTheSequence) {

@@ -103,6 +103,7 @@ std::vector<double> learning_curve(Problem& p, uint64_t seed) {
   ro.num_envs = kEnvs;
   ro.chunk_steps = p.max_steps;
   ro.seed = seed;
+  ro.model_hash = 0x5eed;
   RolloutWorker worker(p.map, sim, p.tasks->clone(), ro);
   PpoConfig pc;
   pc.learning_rate = 2e-3;
@@ -110,7 +111,7 @@ std::vector<double> learning_curve(Problem& p, uint64_t seed) {
   pc.minibatches = 2;
   pc.entropy_coef = p.entropy_coef;
   PpoTrainer trainer(model, p.map, pc, seed);
-  const ChunkValidator validator(*p.map, robots, p.max_steps);
+  const ChunkValidator validator(*p.map, ro.model_hash, robots, p.max_steps);
 
   std::vector<double> success;
   uint64_t version = 1;

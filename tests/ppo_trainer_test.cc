@@ -1,7 +1,8 @@
 // PpoTrainer on fixed batches from a real rollout: an update lowers the
 // clipped surrogate and raises the probability of positive-advantage actions;
 // robots already done contribute nothing to any loss; the learning-rate
-// schedule follows the env steps trained; ValueNorm takes in the returns.
+// schedule follows the env steps trained; ValueNorm takes in the returns; a
+// trainer restored from a checkpoint's state continues bit for bit.
 // DISABLED_Bench prints the update throughput on the 40x40 warehouse.
 
 #include "learner/ppo_trainer.h"
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "actor/rollout_worker.h"
+#include "learner/trainer_state.h"
 #include "model/graphprox_net.h"
 #include "model/torch_runtime.h"
 #include "test_maps.h"
@@ -79,6 +81,73 @@ class PpoTrainerTest : public ::testing::Test {
   }
   ActorCritic model;
 };
+
+// A new network with `from`'s parameters and buffers.
+ActorCritic copy_of(const ActorCritic& from) {
+  ActorCritic to = GraphProxNet(small_config()).ptr();
+  torch::NoGradGuard no_grad;
+  const auto src = from->named_parameters();
+  for (auto& p : to->named_parameters()) p.value().copy_(src[p.key()]);
+  const auto src_buffers = from->named_buffers();
+  for (auto& b : to->named_buffers()) b.value().copy_(src_buffers[b.key()]);
+  return to;
+}
+
+bool same_parameters(const ActorCritic& a, const ActorCritic& b) {
+  const auto pb = b->named_parameters();
+  for (const auto& p : a->named_parameters())
+    if (!torch::equal(p.value(), pb[p.key()])) return false;
+  return true;
+}
+
+TEST_F(PpoTrainerTest, RestoredStateContinuesBitForBit) {
+  const RolloutBatch b1 = rollout(model, 31), b2 = rollout(model, 32), b3 = rollout(model, 33);
+  PpoConfig config;
+  config.learning_rate = 1e-3;
+  config.epochs = 2;
+  config.minibatches = 4;
+  PpoTrainer a(model, small_map(), config, 1);
+  a.update(b1);
+  graphprox::proto::Checkpoint saved;
+  save_trainer_state(a, saved);
+  const ActorCritic at_checkpoint = copy_of(model);
+  a.update(b2);
+  a.update(b3);
+
+  // Another seed: only the restored shuffle state can make the runs agree.
+  const ActorCritic resumed = copy_of(at_checkpoint);
+  PpoTrainer b(resumed, small_map(), config, 99);
+  restore_trainer_state(saved, b);
+  EXPECT_EQ(b.env_steps(), saved.env_steps());
+  EXPECT_DOUBLE_EQ(b.value_norm().running_mean, saved.value_norm_mean());
+  b.update(b2);
+  b.update(b3);
+  EXPECT_TRUE(same_parameters(model, resumed));
+  EXPECT_EQ(a.env_steps(), b.env_steps());
+  EXPECT_DOUBLE_EQ(a.value_norm().running_mean, b.value_norm().running_mean);
+
+  // Without the shuffle state (nor the optimiser's moments) the runs part.
+  const ActorCritic fresh = copy_of(at_checkpoint);
+  PpoTrainer c(fresh, small_map(), config, 99);
+  c.update(b2);
+  c.update(b3);
+  EXPECT_FALSE(same_parameters(model, fresh));
+}
+
+TEST_F(PpoTrainerTest, RestoreRefusesAStateThatDoesNotFit) {
+  PpoTrainer trainer(model, small_map(), PpoConfig{}, 1);
+  graphprox::proto::Checkpoint c;
+  save_trainer_state(trainer, c);
+  graphprox::proto::Checkpoint bad_rng = c;
+  bad_rng.add_trainer_rng(7);
+  EXPECT_THROW(restore_trainer_state(bad_rng, trainer), std::runtime_error);
+  graphprox::proto::Checkpoint bad_torch = c;
+  bad_torch.set_torch_rng("short");
+  EXPECT_THROW(restore_trainer_state(bad_torch, trainer), std::runtime_error);
+  graphprox::proto::Checkpoint bad_optimizer = c;
+  bad_optimizer.set_optimizer("not an archive");
+  EXPECT_THROW(restore_trainer_state(bad_optimizer, trainer), std::runtime_error);
+}
 
 TEST_F(PpoTrainerTest, UpdateLowersTheSurrogateOnARolloutBatch) {
   const RolloutBatch batch = rollout(model, 21);

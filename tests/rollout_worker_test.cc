@@ -49,6 +49,8 @@ SimConfig short_episodes() {
   return s;
 }
 
+constexpr uint64_t kModelHash = 0x3a11;
+
 RolloutWorker make_worker(uint64_t seed) {
   const auto map = small_map();
   RolloutOptions o;
@@ -56,6 +58,7 @@ RolloutWorker make_worker(uint64_t seed) {
   o.num_envs = kEnvs;
   o.chunk_steps = kSteps;
   o.seed = seed;
+  o.model_hash = kModelHash;
   return RolloutWorker(map, short_episodes(),
                        std::make_unique<RandomTaskSource>(map, kRobots, seed), o);
 }
@@ -103,7 +106,7 @@ TEST_F(RolloutWorkerTest, ChunksReplayTheSimulatorAndTheModel) {
   const ActorCritic model = small_model(1);
   worker.set_policy(model, 4);
   const auto map = small_map();
-  const ChunkValidator validator(*map, kRobots, kSteps);
+  const ChunkValidator validator(*map, kModelHash, kRobots, kSteps);
   std::vector<std::vector<TrajectoryChunk>> per_env(kEnvs);
   for (int round = 0; round < 4; ++round) {
     const auto& chunks = worker.collect();

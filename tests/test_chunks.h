@@ -11,6 +11,9 @@
 
 namespace gp::test {
 
+// The model fingerprint the test chunks carry.
+inline constexpr uint64_t kTestModelHash = 0x7e57;
+
 // 6x3 open map; node id = y * 6 + x (no obstacles).
 inline std::shared_ptr<const GridMap> open_6x3() {
   return map_from_rows({"......", "......", "......"});
@@ -21,6 +24,7 @@ inline graphprox::proto::TrajectoryChunk east_walk_chunk(const GridMap& map, int
                                                          int robots) {
   graphprox::proto::TrajectoryChunk c;
   c.set_map_hash(map.fingerprint());
+  c.set_model_hash(kTestModelHash);
   c.set_num_robots(static_cast<uint32_t>(robots));
   c.set_steps(static_cast<uint32_t>(steps));
   c.set_policy_version(3);

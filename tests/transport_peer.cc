@@ -118,8 +118,9 @@ int send_latest(DdsNode& node, const PeerArgs& a) {
 }
 
 // Sequence numbers and expected verdicts, in order: 1 ok, 2 ok, 3 oversize,
-// 3 run_id, 3 unknown_kind, 3 wrong_kind, 3 malformed, 2 duplicate,
-// 3 duplicate, 7 ok with a gap of 3, 8 ok.
+// 3 run_id, 3 unknown_kind, 3 wrong_kind, 3 malformed (its sequence number
+// counts: the envelope was sound), 2 reordered, 3 duplicate, 7 ok with a gap
+// of 3, 8 ok.
 int send_bad(DdsNode& node, const PeerArgs& a) {
   EnvelopeWriter w = node.raw_writer(Topic::kTrajectory);
   if (!w.wait_for_readers(1, a.timeout_s)) return say("error no reader"), 1;

@@ -179,8 +179,8 @@ TEST_F(TransportTest, BadEnvelopesAreRejectedAndCountedByReason) {
   }
   EXPECT_EQ(sequences, (std::vector<uint64_t>{1, 2, 7, 8}));
   const std::map<std::string, uint64_t> expected = {
-      {"accepted", 4},   {"oversize", 1},  {"run_id", 1},    {"unknown_kind", 1},
-      {"wrong_kind", 1}, {"malformed", 1}, {"duplicate", 2}, {"gap", 3}};
+      {"accepted", 4},  {"oversize", 1},  {"run_id", 1},    {"unknown_kind", 1}, {"wrong_kind", 1},
+      {"malformed", 1}, {"duplicate", 1}, {"reordered", 1}, {"gap", 3}};
   EXPECT_EQ(reader.counters(), expected);
   EXPECT_EQ(node.counters(), expected);
   EXPECT_TRUE(child.wait_for_line("sent", kWait));

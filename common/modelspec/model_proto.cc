@@ -1,5 +1,8 @@
 #include "modelspec/model_proto.h"
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+
 #include <cstdint>
 
 namespace gp {
@@ -174,6 +177,19 @@ ModelSpec model_spec_from_proto(const pb::ModelConfig& m, MissingFields missing)
     top.fail(to_string(spec.kind), e.what());
   }
   return spec;
+}
+
+uint64_t model_fingerprint(const ModelSpec& spec) {
+  std::string bytes;
+  {
+    google::protobuf::io::StringOutputStream stream(&bytes);
+    google::protobuf::io::CodedOutputStream out(&stream);
+    out.SetSerializationDeterministic(true);
+    to_proto(spec).SerializeToCodedStream(&out);
+  }
+  uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  return h ? h : 1;
 }
 
 }  // namespace gp

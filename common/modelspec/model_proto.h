@@ -3,6 +3,7 @@
 // PolicyWeights). Reading checks every field: a run config may leave fields
 // out (the component's defaults apply), a weights message must give them all.
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -41,5 +42,9 @@ enum class MissingFields {
 // ModelSpecError for the first bad or (with kReject) missing field.
 ModelSpec model_spec_from_proto(const ::graphprox::proto::ModelConfig& message,
                                 MissingFields missing);
+
+// FNV-1a of the deterministic serialisation of to_proto(spec): equal specs
+// give equal fingerprints (TrajectoryChunk.model_hash). Never 0.
+uint64_t model_fingerprint(const ModelSpec& spec);
 
 }  // namespace gp

@@ -26,7 +26,7 @@ bool EnvelopeValidator::admit(const EnvelopeView& e) {
   auto [it, first] = last_sequence_.try_emplace(e.writer, e.sequence);
   if (!first) {
     if (e.sequence <= it->second) {
-      counters_.add(ReceiveEvent::kDuplicate);
+      counters_.add(e.sequence == it->second ? ReceiveEvent::kDuplicate : ReceiveEvent::kReordered);
       return false;
     }
     if (e.sequence > it->second + 1) counters_.add(ReceiveEvent::kGap, e.sequence - it->second - 1);

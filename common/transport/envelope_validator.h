@@ -35,7 +35,8 @@ class EnvelopeValidator {
 
   // True when the payload should be parsed. Otherwise the reason was
   // counted. Checks in order: oversize, run_id, unknown/wrong kind,
-  // malformed (sequence 0), duplicate; a gap is counted and the sample kept.
+  // malformed (sequence 0), duplicate (the sender's last sequence number
+  // again), reordered (below it); a gap is counted and the sample kept.
   // Sequence numbers are tracked per writer, so a restarted sender (a new
   // DDS writer) starts afresh; the first sample seen from a writer is never
   // a gap (a volatile reader that joins late misses the earlier ones).

@@ -18,6 +18,8 @@ const char* receive_event_name(ReceiveEvent event) {
       return "malformed";
     case ReceiveEvent::kDuplicate:
       return "duplicate";
+    case ReceiveEvent::kReordered:
+      return "reordered";
     case ReceiveEvent::kGap:
       return "gap";
   }

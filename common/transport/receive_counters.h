@@ -17,13 +17,14 @@ enum class ReceiveEvent {
   kUnknownKind,  // kind is not a PayloadKind: dropped
   kWrongKind,    // a PayloadKind, but not the one this topic carries: dropped
   kMalformed,    // payload does not parse, or sequence number 0: dropped
-  kDuplicate,    // sequence number not above the sender's last: dropped
+  kDuplicate,    // sequence number equal to the sender's last: dropped
+  kReordered,    // sequence number below the sender's last (late or replayed): dropped
   kGap,          // sequence numbers skipped (counts the missing ones); the sample is kept
 };
-inline constexpr int kReceiveEvents = 8;
+inline constexpr int kReceiveEvents = 9;
 
 // "accepted", "oversize", "run_id", "unknown_kind", "wrong_kind", "malformed",
-// "duplicate", "gap".
+// "duplicate", "reordered", "gap".
 const char* receive_event_name(ReceiveEvent event);
 
 class ReceiveCounters {

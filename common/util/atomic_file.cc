@@ -3,7 +3,11 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +21,20 @@ namespace {
   throw std::runtime_error(path + ": " + what + ": " + std::strerror(err));
 }
 
+// The crash tests' fault: GRAPHPROX_KILL_DURING_WRITE="<text>#<n>" makes the
+// n-th write (from 1) whose path contains <text> SIGKILL this process once
+// half its data is in the temporary file.
+bool kill_during_this_write(const std::string& path) {
+  static const char* spec = std::getenv("GRAPHPROX_KILL_DURING_WRITE");
+  static std::atomic<long> matching{0};
+  if (!spec || !*spec) return false;
+  const std::string s = spec;
+  const size_t hash = s.rfind('#');
+  const std::string text = hash == std::string::npos ? s : s.substr(0, hash);
+  const long nth = hash == std::string::npos ? 1 : std::atol(s.c_str() + hash + 1);
+  return path.find(text) != std::string::npos && ++matching == nth;
+}
+
 }  // namespace
 
 void write_file_atomically(const std::string& path, std::string_view data) {
@@ -24,9 +42,15 @@ void write_file_atomically(const std::string& path, std::string_view data) {
   const std::string tmp = path + ".tmp." + std::to_string(getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail(path, "cannot create", errno);
+  const bool kill_halfway = kill_during_this_write(path);
   size_t written = 0;
   while (written < data.size()) {
-    const ssize_t n = ::write(fd, data.data() + written, data.size() - written);
+    if (kill_halfway && written >= data.size() / 2) {
+      ::fsync(fd);
+      ::kill(::getpid(), SIGKILL);
+    }
+    const size_t chunk = kill_halfway ? std::max<size_t>(1, data.size() / 2) : data.size();
+    const ssize_t n = ::write(fd, data.data() + written, std::min(chunk, data.size() - written));
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       const int err = errno;

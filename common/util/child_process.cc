@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <filesystem>
 #include <stdexcept>
 #include <thread>
 
@@ -188,6 +189,12 @@ ChildExit ChildProcess::stop(std::chrono::milliseconds grace) {
     reap(0);
   }
   return *exit_;
+}
+
+std::string own_executable_dir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
 }
 
 }  // namespace gp

@@ -72,4 +72,8 @@ class ChildProcess {
   bool eof_ = false;
 };
 
+// The folder of this process's executable (graphprox train starts the
+// learner and actors from beside itself); "." when it cannot be read.
+std::string own_executable_dir();
+
 }  // namespace gp

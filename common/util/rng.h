@@ -3,6 +3,7 @@
 // implementation-defined, so runs would not reproduce across standard
 // libraries; these do. Every simulator instance owns one Rng.
 
+#include <array>
 #include <cstdint>
 
 namespace gp {
@@ -52,6 +53,12 @@ class Rng {
 
   // Uniform in [0, 1).
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+  // The whole state, to save and restore a generator mid-stream.
+  std::array<uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  void set_state(const std::array<uint64_t, 4>& s) {
+    for (int i = 0; i < 4; ++i) s_[i] = s[static_cast<size_t>(i)];
+  }
 
  private:
   static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

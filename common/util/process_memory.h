@@ -1,0 +1,19 @@
+#pragma once
+// Resident memory of a process from /proc (Linux), for the load and soak
+// benchmarks.
+
+#include <sys/types.h>
+
+#include <cstdint>
+
+namespace gp {
+
+struct ProcessMemory {
+  uint64_t rss_bytes = 0;   // VmRSS: resident now
+  uint64_t peak_bytes = 0;  // VmHWM: the most it has been resident
+};
+
+// Zeros when the process is gone or /proc cannot be read.
+ProcessMemory process_memory(pid_t pid);
+
+}  // namespace gp
