@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <string>
@@ -14,6 +15,7 @@
 #include "transport/dds_error.h"
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
+#include "util/process_memory.h"
 
 namespace gp {
 namespace {
@@ -106,7 +108,7 @@ int run_actor(const ActorOptions& o) {
                      worker.policy_version(), newest_version);
       }
       worker.set_policy(newest->net, newest_version);
-      if (first_weights_s == 0.0) first_weights_s = seconds_since(start);
+      if (first_weights_s == 0.0) first_weights_s = std::max(process_age_s(), 1e-3);
       spdlog::debug("actor {}: policy version {}", o.actor_id, newest_version);
     }
     const bool learner_present = chunks.matched_readers() > 0;

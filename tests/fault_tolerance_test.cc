@@ -132,6 +132,7 @@ TEST_F(FaultTest, KilledActorIsReportedLostAndARestartedOneRejoinsWithTheNewestW
       << logs();
 
   const uint64_t version_at_restart = watcher_->status->policy_version();
+  const auto started = std::chrono::steady_clock::now();
   ChildProcess again = actor(1, "actor1-again.log");
   const auto beat = watcher_->wait_heartbeat(
       [&](const Heartbeat& h) {
@@ -141,11 +142,14 @@ TEST_F(FaultTest, KilledActorIsReportedLostAndARestartedOneRejoinsWithTheNewestW
       kWait);
   ASSERT_TRUE(beat) << logs();
   EXPECT_GE(beat->policy_version(), version_at_restart);
+  const double seen_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::printf(
-      "rejoin: restarted actor held version %llu (learner at %llu when it started) "
-      "%.3f s after it started\n",
+      "rejoin: the restarted actor held version %llu (the learner's status said %llu "
+      "at the restart) %.3f s after its process started; its heartbeat saying so arrived "
+      "%.2f s after the process was started (heartbeats every 1 s)\n",
       static_cast<unsigned long long>(beat->policy_version()),
-      static_cast<unsigned long long>(version_at_restart), beat->first_weights_s());
+      static_cast<unsigned long long>(version_at_restart), beat->first_weights_s(), seen_s);
   ::testing::Test::RecordProperty("rejoin_s", std::to_string(beat->first_weights_s()));
 
   ASSERT_TRUE(watcher_->wait_status(

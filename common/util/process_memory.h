@@ -1,6 +1,6 @@
 #pragma once
-// Resident memory of a process from /proc (Linux), for the load and soak
-// benchmarks.
+// Resident memory and age of a process from /proc (Linux), for the load and
+// soak benchmarks and the actors' rejoin time.
 
 #include <sys/types.h>
 
@@ -15,5 +15,9 @@ struct ProcessMemory {
 
 // Zeros when the process is gone or /proc cannot be read.
 ProcessMemory process_memory(pid_t pid);
+
+// Seconds since this process was started (exec included, 10 ms resolution);
+// 0 when /proc cannot be read.
+double process_age_s();
 
 }  // namespace gp
