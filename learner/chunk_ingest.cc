@@ -14,6 +14,7 @@ void ChunkIngest::offer(graphprox::proto::TrajectoryChunk chunk) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++received_;
+    ++received_by_actor_[chunk.actor_id()];
   }
   if (const auto rejection = validator_.check(chunk)) {
     drop(rejection->reason);
@@ -35,6 +36,11 @@ void ChunkIngest::drop(const std::string& reason, uint64_t n) {
 uint64_t ChunkIngest::received() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return received_;
+}
+
+std::map<uint32_t, uint64_t> ChunkIngest::received_by_actor() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return received_by_actor_;
 }
 
 std::map<std::string, uint64_t> ChunkIngest::dropped() const {

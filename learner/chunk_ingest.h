@@ -34,6 +34,9 @@ class ChunkIngest {
 
   void drop(const std::string& reason, uint64_t n = 1);
   uint64_t received() const;
+  // Chunks received per actor id since this process started (not restored on
+  // resume): shows which actors reached the learner, e.g. across hosts.
+  std::map<uint32_t, uint64_t> received_by_actor() const;
   std::map<std::string, uint64_t> dropped() const;
   // Continues the counts of a resumed run.
   void restore(uint64_t received, const std::map<std::string, uint64_t>& dropped);
@@ -44,6 +47,7 @@ class ChunkIngest {
   std::atomic<uint64_t> newest_version_{0};
   mutable std::mutex mutex_;
   uint64_t received_ = 0;
+  std::map<uint32_t, uint64_t> received_by_actor_;
   std::map<std::string, uint64_t> dropped_;
 };
 

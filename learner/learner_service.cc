@@ -61,7 +61,12 @@ void receive_loop(transport::DdsNode& node, ChunkIngest& ingest, Shared& shared)
     ingest.take_from(chunks, 64, 0.05);
     for (auto& h : heartbeats.take_all(256, 0.0)) {
       std::lock_guard<std::mutex> lock(shared.mutex);
-      shared.actor_seen[h.message.actor_id()] = Clock::now();
+      const auto [it, first] = shared.actor_seen.emplace(h.message.actor_id(), Clock::now());
+      if (first) {
+        spdlog::info("actor {} joined: host {}, pid {}", h.message.actor_id(), h.message.host(),
+                     h.message.pid());
+      }
+      it->second = Clock::now();
     }
   }
 }
@@ -247,6 +252,11 @@ void Learner::write_summary(const std::string& why) {
   w.key("rolling_all_success_rate").value(s.all_success_rate());
   w.key("chunks_trained").value(static_cast<unsigned long long>(chunks_trained_));
   w.key("chunks_received").value(static_cast<unsigned long long>(s.chunks_received()));
+  // Per actor id, since this learner process started.
+  w.key("chunks_received_by_actor").begin_object();
+  for (const auto& [actor, n] : ingest_.received_by_actor())
+    w.key(std::to_string(actor)).value(static_cast<unsigned long long>(n));
+  w.end_object();
   if (fs::exists(init_policy_file())) {
     try {
       const Json p = read_json_file(init_policy_file());
@@ -459,6 +469,10 @@ int Learner::run() {
   export_policy(setup_, setup_.model, *model_, version_, policy);
   write_summary(exit_status == 0 ? why : "failed");
   spdlog::info("final checkpoint {}, policy {}", saved, policy);
+  std::string by_actor;
+  for (const auto& [actor, n] : ingest_.received_by_actor())
+    by_actor += (by_actor.empty() ? "" : ", ") + std::to_string(actor) + ": " + std::to_string(n);
+  spdlog::info("chunks received by actor: {}", by_actor.empty() ? "none" : by_actor);
   graphprox::proto::Control stop;
   stop.set_command(graphprox::proto::Control::COMMAND_STOP);
   stop.set_reason(why);

@@ -75,3 +75,14 @@ if(GRAPHPROX_WITH_TORCH)
   graphprox_test(committed_policies_test DEPS graphprox_util)
   add_dependencies(committed_policies_test graphprox)
 endif()
+
+# Several hosts as network namespaces joined by a bridge (needs root; exits 77,
+# skipped, where namespaces cannot be made). A bash script against the built
+# learner and actor.
+if(GRAPHPROX_WITH_TORCH)
+  add_test(NAME multihost_netns_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_netns_test.sh
+      ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(multihost_netns_test PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS "multihost;e2e")
+endif()

@@ -1,5 +1,6 @@
 // ChunkIngest, the learner's receive path after DDS: good chunks are queued,
-// every refusal is counted by its reason, and a resumed run keeps its counts.
+// every refusal is counted by its reason, chunks are counted by actor, and a
+// resumed run keeps its counts.
 
 #include "learner/chunk_ingest.h"
 
@@ -45,6 +46,20 @@ TEST_F(ChunkIngestTest, CountsEachRefusalByReason) {
   EXPECT_EQ(dropped.at("stale"), 2u);
   EXPECT_EQ(dropped.size(), 4u);  // and the map's reason
   EXPECT_EQ(queue.size(), 2u);
+}
+
+TEST_F(ChunkIngestTest, CountsChunksByActorRefusedOrNot) {
+  ingest.set_newest_version(3);
+  TrajectoryChunk from_two = good;
+  from_two.set_actor_id(2);
+  ingest.offer(good);
+  ingest.offer(from_two);
+  from_two.set_map_hash(good.map_hash() + 1);  // refused, still received
+  ingest.offer(from_two);
+  const auto by_actor = ingest.received_by_actor();
+  ASSERT_EQ(by_actor.size(), 2u);
+  EXPECT_EQ(by_actor.at(good.actor_id()), 1u);
+  EXPECT_EQ(by_actor.at(2), 2u);
 }
 
 TEST_F(ChunkIngestTest, RestoreContinuesTheCountsOfAResumedRun) {

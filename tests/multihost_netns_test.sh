@@ -1,0 +1,245 @@
+#!/usr/bin/env bash
+# Training across three "hosts": network namespaces joined by a bridge, the
+# learner in h1 and one actor each in h2 and h3, every process with a Cyclone
+# config made from deploy/cyclonedds/multihost.xml.in (the host's interface,
+# multicast off, the three addresses as peers). Passes when the learner
+# finishes its env-step budget (exit 0, policy.pt written) with chunks from
+# both actors, the three processes were in three different network
+# namespaces, and the traffic went through the bridge.
+#
+#   tests/multihost_netns_test.sh BIN_DIR SOURCE_DIR
+#
+# Needs root (ip netns); exits 77 (ctest: skipped) when it cannot make
+# namespaces. Nothing is added to the caller's namespace: the bridge lives in
+# a namespace of its own, addresses exist only inside the host namespaces.
+# Everything made is removed on every path (trap), and every wait is bounded.
+set -euo pipefail
+
+if [[ $# -ne 2 ]]; then
+  echo "usage: $0 BIN_DIR SOURCE_DIR" >&2
+  exit 2
+fi
+bin_dir=$1
+src_dir=$2
+budget=${GP_MULTIHOST_BUDGET:-6144} # env steps: a run of seconds, not minutes
+run_limit_s=${GP_MULTIHOST_LIMIT:-150} # the learner's wall-time bound (below ctest's TIMEOUT)
+
+skip() {
+  echo "SKIP: $*"
+  exit 77
+}
+
+[[ $(id -u) -eq 0 ]] || skip "needs root to create network namespaces (ip netns)"
+command -v ip > /dev/null || skip "iproute2 ('ip') is not installed"
+for b in graphprox-learner graphprox-actor; do
+  [[ -x "$bin_dir/$b" ]] || { echo "FAIL: $bin_dir/$b not found" >&2; exit 1; }
+done
+
+# Unique per run (pid) so parallel runs never collide; netns names are files
+# in /run/netns, interface names are per namespace, so only these need to be.
+tag="gp-mh$$"
+sw="$tag-sw"
+hosts=("$tag-h1" "$tag-h2" "$tag-h3")
+subnet="10.77.$(($$ % 250 + 1))"
+domain=$((30 + $$ % 190))
+run_id="multihost-$$"
+work=$(mktemp -d "${TMPDIR:-/tmp}/gp-multihost.XXXXXX")
+
+created=()    # namespaces to remove
+started=()    # pids of the processes this test started
+cleanup() {
+  local rc=$?
+  set +e
+  trap - EXIT INT TERM
+  # SIGTERM first: the services then delete their DDS entities and exit.
+  for pid in "${started[@]}"; do kill -TERM "$pid" 2> /dev/null; done
+  for _ in $(seq 50); do
+    local alive=0
+    for pid in "${started[@]}"; do kill -0 "$pid" 2> /dev/null && alive=1; done
+    [[ $alive -eq 0 ]] && break
+    sleep 0.1
+  done
+  for pid in "${started[@]}"; do kill -KILL "$pid" 2> /dev/null; done
+  local ns p
+  for ns in "${created[@]}"; do
+    # Anything still inside one of our namespaces was started by this test.
+    for p in $(ip netns pids "$ns" 2> /dev/null); do kill -KILL "$p" 2> /dev/null; done
+    ip netns del "$ns" 2> /dev/null || echo "warning: could not remove namespace $ns" >&2
+  done
+  if [[ $rc -ne 0 && $rc -ne 77 ]]; then
+    for f in "$work"/*.log; do
+      [[ -f "$f" ]] || continue
+      echo "----- $(basename "$f") (last 40 lines)"
+      tail -n 40 "$f"
+    done
+    echo "(logs kept in $work)"
+  else
+    rm -rf "$work"
+  fi
+  exit "$rc"
+}
+trap cleanup EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+# ------------------------------------------------------------------ network
+if ! err=$(ip netns add "$sw" 2>&1); then
+  skip "cannot create a network namespace (ip netns add: $err)"
+fi
+created+=("$sw")
+ip -n "$sw" link set lo up
+ip -n "$sw" link add br0 type bridge
+ip -n "$sw" link set br0 up
+for i in 1 2 3; do
+  ns=${hosts[$((i - 1))]}
+  ip netns add "$ns"
+  created+=("$ns")
+  ip -n "$ns" link set lo up
+  # Both ends are made inside our namespaces: p<i> on the bridge, eth0 in the host.
+  ip -n "$sw" link add "p$i" type veth peer name eth0 netns "$ns"
+  ip -n "$sw" link set "p$i" master br0 up
+  ip -n "$ns" addr add "$subnet.$i/24" dev eth0
+  ip -n "$ns" link set eth0 up
+done
+# The caller's namespace must not have gained any of it.
+if ip -o addr show | grep -qF "inet $subnet."; then
+  fail "an address of $subnet.0/24 showed up outside the namespaces"
+fi
+for ns in "${hosts[@]}"; do
+  links=$(ip -n "$ns" -o link show | awk -F': ' '{print $2}' | sed 's/@.*//' | sort | tr '\n' ' ')
+  [[ "$links" == "eth0 lo " ]] || fail "$ns has interfaces '$links', expected only eth0 and lo"
+done
+
+# One Cyclone file per host from the template, as deploy/ makes them.
+peers="$subnet.1,$subnet.2,$subnet.3"
+for i in 1 2 3; do
+  "$src_dir/deploy/cyclonedds/make_config.sh" --interface eth0 --peers "$peers" \
+    --out "$work/cyclonedds-h$i.xml"
+  grep -q "<AllowMulticast>false</AllowMulticast>" "$work/cyclonedds-h$i.xml" ||
+    fail "the rendered Cyclone config does not turn multicast off"
+done
+
+# A tiny run (the shape of tests/training_e2e_test.cc's).
+cat > "$work/run.textproto" << EOF
+run_id: "$run_id"
+map { warehouse { width: 16 height: 12 } }
+robots: 4
+sim { max_steps: 48 }
+actor { envs: 2 chunk_steps: 16 }
+ppo { batch_chunks: 4 epochs: 2 minibatches: 2 env_step_budget: $budget }
+EOF
+
+bridge_bytes() { # rx+tx bytes of bridge port p$1
+  ip netns exec "$sw" sh -c "cat /sys/class/net/p$1/statistics/rx_bytes /sys/class/net/p$1/statistics/tx_bytes" |
+    awk '{s += $1} END {print s}'
+}
+declare -A bytes_before
+for i in 1 2 3; do bytes_before[$i]=$(bridge_bytes "$i"); done
+
+# ------------------------------------------------------------------ the run
+# Started through `env` so the pid we hold is the service's own (ip netns exec
+# and env both exec in place).
+start_in() { # start_in HOST_INDEX LOG PROGRAM ARGS...
+  local i=$1 log=$2
+  shift 2
+  ip netns exec "${hosts[$((i - 1))]}" env \
+    CYCLONEDDS_URI="file://$work/cyclonedds-h$i.xml" GRAPHPROX_DDS_DOMAIN="$domain" \
+    "$@" > "$log" 2>&1 &
+  started+=("$!")
+}
+
+# Waits (bounded) for a pid this shell started; sets $status to its exit
+# status or "timeout". Not in $(...): a subshell cannot wait for our children.
+wait_bounded() { # wait_bounded PID SECONDS
+  local pid=$1 limit=$2 t=0
+  while kill -0 "$pid" 2> /dev/null; do
+    if ((t >= limit * 10)); then
+      status=timeout
+      return
+    fi
+    sleep 0.1
+    t=$((t + 1))
+  done
+  status=0
+  wait "$pid" || status=$?
+}
+
+t0=$(date +%s.%N)
+start_in 1 "$work/learner.log" "$bin_dir/graphprox-learner" --config "$work/run.textproto" \
+  --run-dir "$work/run" --max-wall "$run_limit_s"
+learner=${started[0]}
+start_in 2 "$work/actor1.log" "$bin_dir/graphprox-actor" --config "$work/run.textproto" --actor-id 1
+actor1=${started[1]}
+start_in 3 "$work/actor2.log" "$bin_dir/graphprox-actor" --config "$work/run.textproto" --actor-id 2
+actor2=${started[2]}
+
+# Each process in its own network namespace, none in ours.
+sleep 0.5
+declare -A seen_ns
+own_ns=$(readlink /proc/$$/ns/net)
+for who in "learner:$learner:1" "actor1:$actor1:2" "actor2:$actor2:3"; do
+  IFS=: read -r name pid i <<< "$who"
+  ns=$(readlink "/proc/$pid/ns/net") || fail "$name (pid $pid) exited at once"
+  [[ "$ns" != "$own_ns" ]] || fail "$name runs in the test's own network namespace"
+  [[ -z "${seen_ns[$ns]:-}" ]] || fail "$name shares a network namespace with ${seen_ns[$ns]}"
+  seen_ns[$ns]=$name
+  named=$(ip netns identify "$pid")
+  [[ "$named" == "${hosts[$((i - 1))]}" ]] || fail "$name is in namespace '$named', expected ${hosts[$((i - 1))]}"
+  echo "$name: pid $pid in namespace $named ($ns), address $subnet.$i"
+done
+
+wait_bounded "$learner" $((run_limit_s + 30))
+t1=$(date +%s.%N)
+[[ "$status" == 0 ]] || fail "learner ended with '$status'"
+# The learner tells the actors to stop at the end of the run.
+for a in "$actor1" "$actor2"; do
+  wait_bounded "$a" 20
+  [[ "$status" == 0 ]] || fail "actor pid $a ended with '$status'"
+done
+
+# ------------------------------------------------------------------ checks
+run="$work/run"
+[[ -s "$run/policy.pt" ]] || fail "no policy.pt in the run dir"
+grep -q "CYCLONEDDS_URI=file://$work/cyclonedds-h1.xml" "$work/learner.log" ||
+  fail "the learner did not use its Cyclone file"
+grep -q "finishing: env-step budget reached" "$work/learner.log" ||
+  fail "the learner did not end on its env-step budget"
+last=$(tail -n 1 "$run/metrics.jsonl")
+field() { # a number from the last status line
+  sed -n "s/.*\"$1\": *\([0-9.e+-]*\).*/\1/p" <<< "$last"
+}
+env_steps=$(field env_steps)
+chunks=$(field chunks_received)
+wall=$(field wall_s)
+sps=$(field samples_per_s)
+[[ -n "$env_steps" && "$env_steps" -ge "$budget" ]] || fail "env_steps '$env_steps' below the budget $budget"
+[[ -n "$chunks" && "$chunks" -gt 0 ]] || fail "chunks_received is '$chunks'"
+
+for id in 1 2; do
+  sent=$(sed -n "s/.*actor $id stops .*: \([0-9]*\) chunks sent.*/\1/p" "$work/actor$id.log")
+  [[ -n "$sent" && "$sent" -gt 0 ]] || fail "actor $id sent no chunks (log: '$sent')"
+  # The learner saw this actor by heartbeat, with the pid we started in h$((id + 1)).
+  pid=${started[$id]}
+  grep -q "actor $id joined: host .*, pid $pid\$" "$work/learner.log" ||
+    fail "the learner never logged actor $id (pid $pid) joining"
+  got=$(sed -n "s/.*\"$id\": *\([0-9]*\).*/\1/p" "$run/summary.json" | head -n 1)
+  [[ -n "$got" && "$got" -gt 0 ]] || fail "summary.json has no chunks from actor $id"
+  echo "actor $id: $sent chunks sent, $got received by the learner"
+done
+
+for i in 1 2 3; do
+  delta=$(($(bridge_bytes "$i") - bytes_before[$i]))
+  ((delta > 10000)) || fail "bridge port p$i carried only $delta bytes"
+  echo "bridge port p$i (${hosts[$((i - 1))]}): $delta bytes"
+done
+
+run_s=$(awk -v a="$t0" -v b="$t1" 'BEGIN {printf "%.1f", b - a}')
+steps_per_s=$(awk -v s="$env_steps" -v w="$wall" 'BEGIN {if (w > 0) printf "%.0f", s / w; else print "n/a"}')
+echo "multihost run: learner exit 0 after ${run_s} s wall (learner wall_s $wall): $env_steps env steps" \
+  "($steps_per_s env-steps/s), $chunks chunks received, last samples_per_s $sps"
+echo "PASS"
