@@ -76,6 +76,11 @@ if(GRAPHPROX_WITH_TORCH)
   add_dependencies(committed_policies_test graphprox)
 endif()
 
+# The multi-host deploy scripts in dry-run mode (no hosts needed).
+add_test(NAME deploy_dry_run_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_dry_run_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy_dry_run_test PROPERTIES TIMEOUT 60 LABELS "multihost")
+
 # Several hosts as network namespaces joined by a bridge (needs root; exits 77,
 # skipped, where namespaces cannot be made). A bash script against the built
 # learner and actor.
