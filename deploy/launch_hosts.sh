@@ -229,7 +229,7 @@ case "$action" in
   stop)
     while read -r role id host pid rdir log; do
       [[ "$role" == learner ]] || continue
-      on "$host" "kill -TERM $pid" || true
+      on "$host" "kill -TERM $pid 2> /dev/null" || true
       t=0
       while ((dry_run == 0)) && alive "$host" "$pid" && ((t < timeout_s)); do
         sleep 1
@@ -239,7 +239,7 @@ case "$action" in
     # The learner stops its actors; whatever still runs (no learner seen) gets SIGTERM.
     while read -r role id host pid rdir log; do
       [[ "$role" == actor ]] || continue
-      if ((dry_run)) || alive "$host" "$pid"; then on "$host" "kill -TERM $pid" || true; fi
+      if ((dry_run)) || alive "$host" "$pid"; then on "$host" "kill -TERM $pid 2> /dev/null" || true; fi
     done < "$state/processes"
     ;;
   collect)

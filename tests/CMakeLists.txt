@@ -90,4 +90,11 @@ if(GRAPHPROX_WITH_TORCH)
       ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
   set_tests_properties(multihost_netns_test PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS "multihost;e2e")
+  # The same hosts, started, stopped and collected by deploy/launch_hosts.sh
+  # (ssh and scp replaced by stand-ins that enter the namespaces).
+  add_test(NAME multihost_launcher_netns_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_netns_test.sh
+      ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} --via-launcher)
+  set_tests_properties(multihost_launcher_netns_test PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS "multihost;e2e")
 endif()

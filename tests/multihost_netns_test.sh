@@ -7,7 +7,13 @@
 # both actors, the three processes were in three different network
 # namespaces, and the traffic went through the bridge.
 #
-#   tests/multihost_netns_test.sh BIN_DIR SOURCE_DIR
+#   tests/multihost_netns_test.sh BIN_DIR SOURCE_DIR [--via-launcher]
+#
+# With --via-launcher the processes are started by deploy/launch_hosts.sh
+# instead (its Cyclone files, the interface found by `ip route get`), with
+# stand-ins for ssh and scp that enter a namespace and copy into a per-host
+# folder; the run is ended by `launch_hosts.sh stop` (SIGTERM to the learner)
+# and its files fetched by `collect`.
 #
 # Needs root (ip netns); exits 77 (ctest: skipped) when it cannot make
 # namespaces. Nothing is added to the caller's namespace: the bridge lives in
@@ -15,13 +21,18 @@
 # Everything made is removed on every path (trap), and every wait is bounded.
 set -euo pipefail
 
-if [[ $# -ne 2 ]]; then
-  echo "usage: $0 BIN_DIR SOURCE_DIR" >&2
+if [[ $# -lt 2 || $# -gt 3 || ($# -eq 3 && "$3" != --via-launcher) ]]; then
+  echo "usage: $0 BIN_DIR SOURCE_DIR [--via-launcher]" >&2
   exit 2
 fi
 bin_dir=$1
 src_dir=$2
+via_launcher=0
+[[ $# -eq 3 ]] && via_launcher=1
 budget=${GP_MULTIHOST_BUDGET:-6144} # env steps: a run of seconds, not minutes
+# Through the launcher the run is stopped by SIGTERM after this many steps.
+stop_after=${GP_MULTIHOST_STOP_AFTER:-1536}
+((via_launcher)) && budget=100000000
 run_limit_s=${GP_MULTIHOST_LIMIT:-150} # the learner's wall-time bound (below ctest's TIMEOUT)
 
 skip() {
@@ -33,6 +44,17 @@ skip() {
 command -v ip > /dev/null || skip "iproute2 ('ip') is not installed"
 for b in graphprox-learner graphprox-actor; do
   [[ -x "$bin_dir/$b" ]] || { echo "FAIL: $bin_dir/$b not found" >&2; exit 1; }
+done
+
+# Namespaces of an earlier run that was killed outright (SIGKILL, e.g. a
+# ctest timeout: no trap ran), removed once their owner is gone and they
+# are empty.
+for ns in $(ip netns list 2> /dev/null | awk '{print $1}' | grep -E '^gp-mh[0-9]+-(sw|h[123])$' || true); do
+  owner=${ns#gp-mh}
+  owner=${owner%%-*}
+  if ! kill -0 "$owner" 2> /dev/null && [[ -z "$(ip netns pids "$ns" 2> /dev/null)" ]]; then
+    ip netns del "$ns" 2> /dev/null && echo "removed $ns, left by an earlier run"
+  fi
 done
 
 # Unique per run (pid) so parallel runs never collide; netns names are files
@@ -67,11 +89,11 @@ cleanup() {
     ip netns del "$ns" 2> /dev/null || echo "warning: could not remove namespace $ns" >&2
   done
   if [[ $rc -ne 0 && $rc -ne 77 ]]; then
-    for f in "$work"/*.log; do
-      [[ -f "$f" ]] || continue
-      echo "----- $(basename "$f") (last 40 lines)"
+    local f
+    while IFS= read -r f; do
+      echo "----- ${f#"$work"/} (last 40 lines)"
       tail -n 40 "$f"
-    done
+    done < <(find "$work" -name '*.log' -not -path "$work/state/*" | sort)
     echo "(logs kept in $work)"
   else
     rm -rf "$work"
@@ -142,19 +164,9 @@ declare -A bytes_before
 for i in 1 2 3; do bytes_before[$i]=$(bridge_bytes "$i"); done
 
 # ------------------------------------------------------------------ the run
-# Started through `env` so the pid we hold is the service's own (ip netns exec
-# and env both exec in place).
-start_in() { # start_in HOST_INDEX LOG PROGRAM ARGS...
-  local i=$1 log=$2
-  shift 2
-  ip netns exec "${hosts[$((i - 1))]}" env \
-    CYCLONEDDS_URI="file://$work/cyclonedds-h$i.xml" GRAPHPROX_DDS_DOMAIN="$domain" \
-    "$@" > "$log" 2>&1 &
-  started+=("$!")
-}
-
-# Waits (bounded) for a pid this shell started; sets $status to its exit
-# status or "timeout". Not in $(...): a subshell cannot wait for our children.
+# Waits (bounded) for a pid; sets $status to its exit status (127 for a pid
+# that is not our child) or "timeout". Not in $(...): a subshell cannot wait
+# for our children.
 wait_bounded() { # wait_bounded PID SECONDS
   local pid=$1 limit=$2 t=0
   while kill -0 "$pid" 2> /dev/null; do
@@ -166,16 +178,63 @@ wait_bounded() { # wait_bounded PID SECONDS
     t=$((t + 1))
   done
   status=0
-  wait "$pid" || status=$?
+  wait "$pid" 2> /dev/null || status=$?
 }
 
 t0=$(date +%s.%N)
-start_in 1 "$work/learner.log" "$bin_dir/graphprox-learner" --config "$work/run.textproto" \
-  --run-dir "$work/run" --max-wall "$run_limit_s"
+if ((via_launcher == 0)); then
+  # Started through `env` so the pid we hold is the service's own (ip netns
+  # exec and env both exec in place).
+  start_in() { # start_in HOST_INDEX LOG PROGRAM ARGS...
+    local i=$1 log=$2
+    shift 2
+    ip netns exec "${hosts[$((i - 1))]}" env \
+      CYCLONEDDS_URI="file://$work/cyclonedds-h$i.xml" GRAPHPROX_DDS_DOMAIN="$domain" \
+      "$@" > "$log" 2>&1 &
+    started+=("$!")
+  }
+  start_in 1 "$work/learner.log" "$bin_dir/graphprox-learner" --config "$work/run.textproto" \
+    --run-dir "$work/run" --max-wall "$run_limit_s"
+  start_in 2 "$work/actor1.log" "$bin_dir/graphprox-actor" --config "$work/run.textproto" --actor-id 1
+  start_in 3 "$work/actor2.log" "$bin_dir/graphprox-actor" --config "$work/run.textproto" --actor-id 2
+  learner_log=$work/learner.log
+  actor_logs=("" "$work/actor1.log" "$work/actor2.log")
+  run="$work/run"
+  cyclone_h1="$work/cyclonedds-h1.xml"
+else
+  # Stand-ins: "ssh HOST CMD" runs CMD in namespace HOST from its home folder,
+  # "scp SRC DST" copies between HOST:PATH (PATH under that home) and here.
+  # shellcheck disable=SC2016 # the stand-ins' own variables
+  printf '%s\n' '#!/usr/bin/env bash' 'set -euo pipefail' 'host=$1' 'shift' \
+    "cd \"$work/home/\$host\"" 'exec ip netns exec "$host" sh -c "$*"' > "$work/fake-ssh"
+  # shellcheck disable=SC2016
+  printf '%s\n' '#!/usr/bin/env bash' 'set -euo pipefail' \
+    "map() { if [[ \"\$1\" == *:* ]]; then echo \"$work/home/\${1%%:*}/\${1#*:}\"; else echo \"\$1\"; fi; }" \
+    'cp "$(map "$1")" "$(map "$2")"' > "$work/fake-scp"
+  chmod +x "$work/fake-ssh" "$work/fake-scp"
+  specs=()
+  for i in 1 2 3; do
+    mkdir -p "$work/home/${hosts[$((i - 1))]}"
+    specs+=("${hosts[$((i - 1))]}=$subnet.$i")
+  done
+  launch=("$src_dir/deploy/launch_hosts.sh")
+  common=(--state "$work/state" --ssh "$work/fake-ssh" --scp "$work/fake-scp")
+  "${launch[@]}" start --learner "${specs[0]}" --actors "${specs[1]},${specs[2]}" \
+    --config "$work/run.textproto" --bin-dir "$bin_dir" --domain "$domain" \
+    --learner-args "--max-wall $run_limit_s" "${common[@]}" > "$work/launch.log" 2>&1 ||
+    fail "launch_hosts.sh start failed: $(cat "$work/launch.log")"
+  while read -r _ _ _ pid _ _; do started+=("$pid"); done < "$work/state/processes"
+  [[ ${#started[@]} -eq 3 ]] || fail "launch_hosts.sh recorded ${#started[@]} processes, expected 3"
+  remote="graphprox/$run_id"
+  learner_log="$work/home/${hosts[0]}/$remote/learner.log"
+  actor_logs=("" "$work/home/${hosts[1]}/$remote/actor-1.log" "$work/home/${hosts[2]}/$remote/actor-2.log")
+  run="$work/home/${hosts[0]}/$remote/run"
+  cyclone_h1="$work/home/${hosts[0]}/$remote/cyclonedds-$subnet.1.xml"
+  grep -q '<NetworkInterface name="eth0"/>' "$cyclone_h1" ||
+    fail "the launcher did not find eth0 as the learner host's interface"
+fi
 learner=${started[0]}
-start_in 2 "$work/actor1.log" "$bin_dir/graphprox-actor" --config "$work/run.textproto" --actor-id 1
 actor1=${started[1]}
-start_in 3 "$work/actor2.log" "$bin_dir/graphprox-actor" --config "$work/run.textproto" --actor-id 2
 actor2=${started[2]}
 
 # Each process in its own network namespace, none in ours.
@@ -193,22 +252,48 @@ for who in "learner:$learner:1" "actor1:$actor1:2" "actor2:$actor2:3"; do
   echo "$name: pid $pid in namespace $named ($ns), address $subnet.$i"
 done
 
-wait_bounded "$learner" $((run_limit_s + 30))
-t1=$(date +%s.%N)
-[[ "$status" == 0 ]] || fail "learner ended with '$status'"
-# The learner tells the actors to stop at the end of the run.
-for a in "$actor1" "$actor2"; do
-  wait_bounded "$a" 20
-  [[ "$status" == 0 ]] || fail "actor pid $a ended with '$status'"
-done
+if ((via_launcher == 0)); then
+  wait_bounded "$learner" $((run_limit_s + 30))
+  t1=$(date +%s.%N)
+  [[ "$status" == 0 ]] || fail "learner ended with '$status'"
+  # The learner tells the actors to stop at the end of the run.
+  for a in "$actor1" "$actor2"; do
+    wait_bounded "$a" 20
+    [[ "$status" == 0 ]] || fail "actor pid $a ended with '$status'"
+  done
+  end_reason="env-step budget reached"
+else
+  # Train a little, check `status`, then `stop`: SIGTERM to the learner.
+  steps=0
+  for _ in $(seq $((run_limit_s * 5))); do
+    steps=$(tail -n 1 "$run/metrics.jsonl" 2> /dev/null | sed -n 's/.*"env_steps": *\([0-9]*\).*/\1/p' || true)
+    ((${steps:-0} >= stop_after)) && break
+    kill -0 "$learner" 2> /dev/null || fail "the learner ended before it was stopped"
+    sleep 0.2
+  done
+  ((${steps:-0} >= stop_after)) || fail "no $stop_after env steps within $run_limit_s s"
+  st=$("${launch[@]}" status "${common[@]}" 2>&1)
+  echo "$st"
+  [[ $(grep -c ": running |" <<< "$st") -eq 3 ]] || fail "launch_hosts.sh status did not show 3 running"
+  "${launch[@]}" stop --timeout 60 "${common[@]}" || fail "launch_hosts.sh stop failed"
+  t1=$(date +%s.%N)
+  # Not our children (nohup under the stand-in ssh): no exit status to read.
+  for pid in "$learner" "$actor1" "$actor2"; do
+    wait_bounded "$pid" 20
+    [[ "$status" != timeout ]] || fail "pid $pid still runs after stop"
+  done
+  "${launch[@]}" collect "${common[@]}" || fail "launch_hosts.sh collect failed"
+  for f in learner.log actor-1.log actor-2.log metrics.jsonl summary.json policy.pt; do
+    [[ -s "$work/state/$f" ]] || fail "collect did not fetch $f"
+  done
+  end_reason="signal 15"
+fi
 
 # ------------------------------------------------------------------ checks
-run="$work/run"
 [[ -s "$run/policy.pt" ]] || fail "no policy.pt in the run dir"
-grep -q "CYCLONEDDS_URI=file://$work/cyclonedds-h1.xml" "$work/learner.log" ||
+grep -q "CYCLONEDDS_URI=file://$cyclone_h1" "$learner_log" ||
   fail "the learner did not use its Cyclone file"
-grep -q "finishing: env-step budget reached" "$work/learner.log" ||
-  fail "the learner did not end on its env-step budget"
+grep -q "finishing: $end_reason" "$learner_log" || fail "the learner did not end on '$end_reason'"
 last=$(tail -n 1 "$run/metrics.jsonl")
 field() { # a number from the last status line
   sed -n "s/.*\"$1\": *\([0-9.e+-]*\).*/\1/p" <<< "$last"
@@ -217,15 +302,17 @@ env_steps=$(field env_steps)
 chunks=$(field chunks_received)
 wall=$(field wall_s)
 sps=$(field samples_per_s)
-[[ -n "$env_steps" && "$env_steps" -ge "$budget" ]] || fail "env_steps '$env_steps' below the budget $budget"
+min_steps=$budget
+((via_launcher)) && min_steps=$stop_after
+[[ -n "$env_steps" && "$env_steps" -ge "$min_steps" ]] || fail "env_steps '$env_steps' below $min_steps"
 [[ -n "$chunks" && "$chunks" -gt 0 ]] || fail "chunks_received is '$chunks'"
 
 for id in 1 2; do
-  sent=$(sed -n "s/.*actor $id stops .*: \([0-9]*\) chunks sent.*/\1/p" "$work/actor$id.log")
+  sent=$(sed -n "s/.*actor $id stops .*: \([0-9]*\) chunks sent.*/\1/p" "${actor_logs[$id]}")
   [[ -n "$sent" && "$sent" -gt 0 ]] || fail "actor $id sent no chunks (log: '$sent')"
   # The learner saw this actor by heartbeat, with the pid we started in h$((id + 1)).
   pid=${started[$id]}
-  grep -q "actor $id joined: host .*, pid $pid\$" "$work/learner.log" ||
+  grep -q "actor $id joined: host .*, pid $pid\$" "$learner_log" ||
     fail "the learner never logged actor $id (pid $pid) joining"
   got=$(sed -n "s/.*\"$id\": *\([0-9]*\).*/\1/p" "$run/summary.json" | head -n 1)
   [[ -n "$got" && "$got" -gt 0 ]] || fail "summary.json has no chunks from actor $id"
@@ -240,6 +327,6 @@ done
 
 run_s=$(awk -v a="$t0" -v b="$t1" 'BEGIN {printf "%.1f", b - a}')
 steps_per_s=$(awk -v s="$env_steps" -v w="$wall" 'BEGIN {if (w > 0) printf "%.0f", s / w; else print "n/a"}')
-echo "multihost run: learner exit 0 after ${run_s} s wall (learner wall_s $wall): $env_steps env steps" \
-  "($steps_per_s env-steps/s), $chunks chunks received, last samples_per_s $sps"
+echo "multihost run: learner ended ($end_reason) after ${run_s} s wall (learner wall_s $wall):" \
+  "$env_steps env steps ($steps_per_s env-steps/s), $chunks chunks received, last samples_per_s $sps"
 echo "PASS"
