@@ -12,8 +12,9 @@
 # With --via-launcher the processes are started by deploy/launch_hosts.sh
 # instead (its Cyclone files, the interface found by `ip route get`), with
 # stand-ins for ssh and scp that enter a namespace and copy into a per-host
-# folder; the run is ended by `launch_hosts.sh stop` (SIGTERM to the learner)
-# and its files fetched by `collect`.
+# folder; `graphprox monitor` in h3 must see the learner's status, then the
+# run is ended by `launch_hosts.sh stop` (SIGTERM to the learner) and its
+# files fetched by `collect`.
 #
 # Needs root (ip netns); exits 77 (ctest: skipped) when it cannot make
 # namespaces. Nothing is added to the caller's namespace: the bridge lives in
@@ -272,6 +273,13 @@ else
     sleep 0.2
   done
   ((${steps:-0} >= stop_after)) || fail "no $stop_after env steps within $run_limit_s s"
+  # `graphprox monitor` on another host (actor 2's) sees the learner's status.
+  mon=$(ip netns exec "${hosts[2]}" env GRAPHPROX_DDS_DOMAIN="$domain" \
+    CYCLONEDDS_URI="file://$work/home/${hosts[2]}/$remote/cyclonedds-$subnet.3.xml" \
+    timeout 60 "$bin_dir/graphprox" monitor --run-id "$run_id" --once --json --timeout 30 2>&1) ||
+    fail "graphprox monitor in ${hosts[2]} failed: $mon"
+  grep -q "\"run_id\": *\"$run_id\"" <<< "$mon" || fail "graphprox monitor printed no status: $mon"
+  echo "graphprox monitor in ${hosts[2]}: $(grep -o '"env_steps": *[0-9]*' <<< "$mon" | head -n 1)"
   st=$("${launch[@]}" status "${common[@]}" 2>&1)
   echo "$st"
   [[ $(grep -c ": running |" <<< "$st") -eq 3 ]] || fail "launch_hosts.sh status did not show 3 running"
