@@ -253,6 +253,30 @@ for who in "learner:$learner:1" "actor1:$actor1:2" "actor2:$actor2:3"; do
   echo "$name: pid $pid in namespace $named ($ns), address $subnet.$i"
 done
 
+# Multicast really off: once DDS is up in each process, no namespace has
+# joined Cyclone's discovery group or bound its multicast port.
+wait_for_line() { # wait_for_line FILE PATTERN SECONDS
+  local t=0
+  until grep -q -- "$2" "$1" 2> /dev/null; do
+    ((t < $3 * 10)) || fail "no '$2' in $(basename "$1") within $3 s"
+    sleep 0.1
+    t=$((t + 1))
+  done
+}
+wait_for_line "$learner_log" "policy version 0 published" 60
+wait_for_line "${actor_logs[1]}" "actor 1 of run" 60
+wait_for_line "${actor_logs[2]}" "actor 2 of run" 60
+spdp_port=$((7400 + 250 * domain))
+for ns in "${hosts[@]}"; do
+  if ip -n "$ns" maddr show dev eth0 | grep -q "239\.255\.0\.1"; then
+    fail "$ns joined the DDS multicast group 239.255.0.1"
+  fi
+  if ip netns exec "$ns" ss -uanH | awk '{print $4}' | grep -q ":$spdp_port\$"; then
+    fail "$ns has the DDS multicast discovery port $spdp_port open"
+  fi
+done
+echo "multicast off: no namespace joined 239.255.0.1 or opened UDP $spdp_port"
+
 if ((via_launcher == 0)); then
   wait_bounded "$learner" $((run_limit_s + 30))
   t1=$(date +%s.%N)

@@ -32,6 +32,7 @@ set -euo pipefail
 
 [[ $# -ge 1 ]] || { echo "usage: sbatch deploy/slurm/graphprox.sbatch CONFIG [RUN_DIR]" >&2; exit 2; }
 : "${SLURM_JOB_ID:?not inside a Slurm job (submit with sbatch)}"
+[[ -f "$1" ]] || { echo "graphprox.sbatch: no config file '$1'" >&2; exit 2; }
 src=${SLURM_SUBMIT_DIR:-$PWD}
 config=$(realpath "$1")
 run_dir=$(realpath -m "${2:-$src/runs/slurm-$SLURM_JOB_ID}")
