@@ -148,10 +148,11 @@ for i in 1 2 3; do
 done
 
 # A tiny run (the shape of tests/training_e2e_test.cc's).
+robots=4
 cat > "$work/run.textproto" << EOF
 run_id: "$run_id"
 map { warehouse { width: 16 height: 12 } }
-robots: 4
+robots: $robots
 sim { max_steps: 48 }
 actor { envs: 2 chunk_steps: 16 }
 ppo { batch_chunks: 4 epochs: 2 minibatches: 2 env_step_budget: $budget }
@@ -357,8 +358,12 @@ for i in 1 2 3; do
   echo "bridge port p$i (${hosts[$((i - 1))]}): $delta bytes"
 done
 
+echo "started at $(date -d "@$t0" +%T.%3N), learner gone at $(date -d "@$t1" +%T.%3N); the learner's log:"
+grep -E "dds: domain|published|joined|finishing|final checkpoint|chunks received by actor" "$learner_log"
 run_s=$(awk -v a="$t0" -v b="$t1" 'BEGIN {printf "%.1f", b - a}')
-steps_per_s=$(awk -v s="$env_steps" -v w="$wall" 'BEGIN {if (w > 0) printf "%.0f", s / w; else print "n/a"}')
-echo "multihost run: learner ended ($end_reason) after ${run_s} s wall (learner wall_s $wall):" \
-  "$env_steps env steps ($steps_per_s env-steps/s), $chunks chunks received, last samples_per_s $sps"
+rates=$(awk -v s="$env_steps" -v w="$wall" -v r="$robots" \
+  'BEGIN {if (w > 0) printf "%.0f env-steps/s, %.0f robot-transitions/s", s / w, s * r / w; else print "n/a"}')
+echo "multihost run: learner ended ($end_reason) ${run_s} s after the start (learner wall_s $wall):" \
+  "$env_steps env steps, $rates over the learner's wall time, $chunks chunks received," \
+  "samples_per_s of the last status $sps"
 echo "PASS"
