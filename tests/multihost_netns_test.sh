@@ -5,7 +5,8 @@
 # multicast off, the three addresses as peers). Passes when the learner
 # finishes its env-step budget (exit 0, policy.pt written) with chunks from
 # both actors, the three processes were in three different network
-# namespaces, and the traffic went through the bridge.
+# namespaces, none of them joined the DDS multicast group, and the traffic
+# went through the bridge.
 #
 #   tests/multihost_netns_test.sh BIN_DIR SOURCE_DIR [--via-launcher]
 #
@@ -43,7 +44,9 @@ skip() {
 
 [[ $(id -u) -eq 0 ]] || skip "needs root to create network namespaces (ip netns)"
 command -v ip > /dev/null || skip "iproute2 ('ip') is not installed"
-for b in graphprox-learner graphprox-actor; do
+needed=(graphprox-learner graphprox-actor)
+((via_launcher)) && needed+=(graphprox)
+for b in "${needed[@]}"; do
   [[ -x "$bin_dir/$b" ]] || { echo "FAIL: $bin_dir/$b not found" >&2; exit 1; }
 done
 
