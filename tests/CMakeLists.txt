@@ -86,3 +86,26 @@ if(GRAPHPROX_WITH_TORCH)
   graphprox_test(committed_policies_test DEPS graphprox_util)
   add_dependencies(committed_policies_test graphprox)
 endif()
+
+# The multi-host deploy scripts in dry-run mode (no hosts needed).
+add_test(NAME deploy_dry_run_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_dry_run_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy_dry_run_test PROPERTIES TIMEOUT 60 LABELS "multihost")
+
+# Several hosts as network namespaces joined by a bridge (needs root; exits 77,
+# skipped, where namespaces cannot be made). A bash script against the built
+# learner and actor.
+if(GRAPHPROX_WITH_TORCH)
+  add_test(NAME multihost_netns_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_netns_test.sh
+      ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(multihost_netns_test PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS "multihost;e2e")
+  # The same hosts, started, stopped and collected by deploy/launch_hosts.sh
+  # (ssh and scp replaced by stand-ins that enter the namespaces).
+  add_test(NAME multihost_launcher_netns_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_netns_test.sh
+      ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} --via-launcher)
+  set_tests_properties(multihost_launcher_netns_test PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS "multihost;e2e")
+endif()
