@@ -13,11 +13,13 @@ option(GRAPHPROX_WERROR "Treat compiler warnings as errors" OFF)
 option(GRAPHPROX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(GRAPHPROX_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GRAPHPROX_WITH_TORCH "Build the LibTorch models (common/model) and their tests" ON)
+option(GRAPHPROX_FUZZ "Build the libFuzzer targets in fuzz/ (clang; see fuzz/README.md)" OFF)
 set(GRAPHPROX_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/mapf-benchmark"
     CACHE PATH "MovingAI benchmark files used by tests and examples")
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 include(cmake/Warnings.cmake)
+include(cmake/Fuzzing.cmake)
 
 find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
@@ -38,6 +40,9 @@ endif()
 add_subdirectory(actor)
 add_subdirectory(learner)
 add_subdirectory(cli)
+if(GRAPHPROX_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(GRAPHPROX_BUILD_TESTS)
   enable_testing()

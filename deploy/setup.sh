@@ -23,6 +23,7 @@ packages=(
   libcli11-dev
   libgtest-dev libgmock-dev
   clang-format git
+  clang libclang-rt-14-dev ccache
 )
 
 missing=()

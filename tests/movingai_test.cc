@@ -341,6 +341,17 @@ TEST(MovingAiMapErrors, BadWidthLine) {
   expect_map_error("type octile\nwidth 1\nheight 1\nmap\n.\n", 2, "expected 'height N'");
 }
 
+// Found by fuzz/fuzz_map: a header of 65536 x 65536 made the reader reserve
+// 4 GiB before reading a row.
+TEST(MovingAiMapErrors, HeaderAboveTheCellLimit) {
+  expect_map_error("type octile\nheight 65536\nwidth 65536\nmap\n.\n", 3,
+                   "width 65536 x height 65536 = 4294967296 cells, at most 16777216");
+  expect_map_error("type octile\nheight 4097\nwidth 4096\nmap\n", 3, "at most 16777216");
+  // At the limit the header is fine: the missing rows are the error.
+  expect_map_error("type octile\nheight 1\nwidth 65536\nmap\n", 5, "map has 0 rows");
+  expect_map_error("type octile\nheight 4096\nwidth 4096\nmap\n", 5, "map has 0 rows");
+}
+
 TEST(MovingAiMapErrors, BadMapLine) {
   expect_map_error("type octile\nheight 1\nwidth 1\nmaps\n.\n", 4, "expected 'map'");
   expect_map_error("type octile\nheight 1\nwidth 1\n.\n", 4, "expected 'map'");

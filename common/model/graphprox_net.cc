@@ -91,11 +91,18 @@ MeanOperator mean_operator(const torch::Tensor& edge_index, int64_t v) {
 // (F > 0, a multiple of 8) or not (F = 0), so that the accumulator stays in
 // vector registers (GCC's auto-vectoriser spilled it to the stack: 3x slower). Compiled twice (AVX2
 // and baseline x86-64, picked at load time); without FMA both give the same bits.
+// Clang 14 (the fuzz build) cannot multiversion a template: baseline only.
+#if defined(__clang__)
+#define GRAPHPROX_AVX2_CLONES
+#else
+#define GRAPHPROX_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
 template <int F>
-__attribute__((target_clones("avx2", "default"))) void spmm_rows(
-    const int64_t* __restrict ptr, const int64_t* __restrict col, const float* __restrict w,
-    int64_t begin, int64_t end, int64_t v, int64_t f_runtime, const float* __restrict x,
-    int64_t ldx, float* __restrict y, int64_t ldy, const float* __restrict add, int64_t ldadd) {
+GRAPHPROX_AVX2_CLONES void spmm_rows(const int64_t* __restrict ptr, const int64_t* __restrict col,
+                                     const float* __restrict w, int64_t begin, int64_t end,
+                                     int64_t v, int64_t f_runtime, const float* __restrict x,
+                                     int64_t ldx, float* __restrict y, int64_t ldy,
+                                     const float* __restrict add, int64_t ldadd) {
   constexpr int64_t kMax = F > 0 ? F : 1;
   const int64_t f = F > 0 ? F : f_runtime;
   for (int64_t r = begin; r < end; ++r) {

@@ -8,6 +8,7 @@
 
 #include "envelope.h"
 #include "transport/dds_error.h"
+#include "transport/envelope_decoder.h"
 
 namespace gp::transport {
 namespace {
@@ -80,15 +81,11 @@ EnvelopeReader::Outcome EnvelopeReader::take_one(google::protobuf::MessageLite& 
   view.kind = e.kind;
   view.payload_size = e.payload._length;
   view.writer = si.publication_handle;
-  if (!validator_->admit(view)) return Outcome::kRejected;
-  if (e.payload._length > INT32_MAX ||
-      !out.ParseFromArray(e.payload._buffer, static_cast<int>(e.payload._length))) {
-    counters_->add(ReceiveEvent::kMalformed);
+  if (!decode_envelope(*validator_, *counters_, view, e.payload._buffer, out)) {
     return Outcome::kRejected;
   }
   info.sender_id.assign(view.sender_id);
   info.sequence = view.sequence;
-  counters_->add(ReceiveEvent::kAccepted);
   return Outcome::kAccepted;
 }
 

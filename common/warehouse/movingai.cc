@@ -104,6 +104,14 @@ GridMap parse_movingai_map(std::istream& in, const std::string& source) {
   }
   const int height = read_size_line(in, source, line_no, "height");
   const int width = read_size_line(in, source, line_no, "width");
+  // The header alone must not make us allocate gigabytes (65536 x 65536).
+  const int64_t num_cells = int64_t{height} * width;
+  if (num_cells > kMaxMapCells) {
+    throw InputError(source, line_no,
+                     "width " + std::to_string(width) + " x height " + std::to_string(height) +
+                         " = " + std::to_string(num_cells) + " cells, at most " +
+                         std::to_string(kMaxMapCells));
+  }
   if (!read_line(in, line, line_no)) {
     throw InputError(source, line_no + 1, "missing 'map' line after the header");
   }

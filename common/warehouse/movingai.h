@@ -2,8 +2,9 @@
 // MovingAI benchmark formats (Stern et al., SoCS 2019; movingai.com/benchmarks).
 //
 // .map: "type octile", "height H", "width W", "map", then H rows of W
-// characters. '.', 'G' and 'S' (swamp) are passable; '@', 'O', 'T' and 'W'
-// (water, not walkable from land) are blocked. Anything else is rejected.
+// characters; H and W in 1..65536, W * H at most kMaxMapCells. '.', 'G' and
+// 'S' (swamp) are passable; '@', 'O', 'T' and 'W' (water, not walkable from
+// land) are blocked. Anything else is rejected.
 //
 // .scen: "version 1" (or "version 1.0"), then rows of 9 tab-separated fields:
 // bucket, map, map width, map height, start x, start y, goal x, goal y,
@@ -11,6 +12,7 @@
 //
 // Every reader throws InputError with "file:line: reason" for malformed input.
 
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -18,6 +20,10 @@
 #include "warehouse/grid_map.h"
 
 namespace gp {
+
+// 4096 x 4096 (the generator's largest floor; MovingAI's largest maps have
+// a few million cells).
+inline constexpr int64_t kMaxMapCells = int64_t{1} << 24;
 
 GridMap read_movingai_map(const std::string& path);
 // `source` names the stream in error messages and becomes the map's name.

@@ -1,0 +1,24 @@
+// Policy weights off the wire: bytes -> PolicyWeights -> what an actor runs
+// on received weights (actor/actor_service.cc): model_from_weights, then the
+// check that the network is its run's, for two actors with tiny networks of
+// each kind. WeightsError is the documented rejection.
+
+#include <cstdint>
+
+#include "fuzz_setting.h"
+#include "graphprox.pb.h"
+#include "model/policy_weights.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const std::vector<gp::ModelSpec> specs = gp::fuzz::actor_specs();
+  graphprox::proto::PolicyWeights weights;
+  if (!weights.ParseFromArray(data, static_cast<int>(size))) return 0;
+  for (const gp::ModelSpec& spec : specs) {
+    try {
+      gp::LoadedModel model = gp::model_from_weights(weights);
+      if (model.spec != spec) throw gp::WeightsError("the learner trains another model");
+    } catch (const gp::WeightsError&) {
+    }
+  }
+  return 0;
+}
