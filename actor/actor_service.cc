@@ -70,8 +70,7 @@ int run_actor(const ActorOptions& o) {
       newest = std::move(w);
     if (newest && (!worker.has_policy() || newest->message.version() > worker.policy_version())) {
       try {
-        LoadedModel model = model_from_weights(newest->message);
-        if (model.spec != setup.model) throw WeightsError("the learner trains another model");
+        LoadedModel model = model_from_weights(newest->message, setup.model);
         worker.set_policy(model.net, newest->message.version());
         spdlog::debug("actor {}: policy version {}", o.actor_id, newest->message.version());
       } catch (const WeightsError& e) {

@@ -65,6 +65,7 @@ void advantages(const gp::RolloutBatch& b) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  gp::fuzz::silence_protobuf_logs();
   static Learner learner;
   graphprox::proto::TrajectoryChunk chunk;
   if (!chunk.ParseFromArray(data, static_cast<int>(size))) return 0;

@@ -49,6 +49,7 @@ uint64_t dropped(const ReceiveCounters& c) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  gp::fuzz::silence_protobuf_logs();
   FuzzedDataProvider in(data, size);
   const auto kind = static_cast<proto::PayloadKind>(in.ConsumeIntegralInRange<int>(1, 5));
   gp::transport::TransportSettings settings;

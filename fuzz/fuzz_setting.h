@@ -4,6 +4,8 @@
 // robots and chunk length for fuzz_chunk, the run id and receiver kinds for
 // fuzz_envelope, the networks an actor expects for fuzz_weights.
 
+#include <google/protobuf/stubs/logging.h>
+
 #include <memory>
 #include <vector>
 
@@ -12,6 +14,13 @@
 #include "warehouse/warehouse_generator.h"
 
 namespace gp::fuzz {
+
+// Protobuf logs every string field with invalid UTF-8 it parses: fuzz input
+// has plenty, and the logging would fill the logs and slow the run.
+inline void silence_protobuf_logs() {
+  static const bool once = (google::protobuf::SetLogHandler(nullptr), true);
+  (void)once;
+}
 
 inline constexpr int kChunkRobots = 3;
 inline constexpr int kChunkSteps = 8;

@@ -11,7 +11,7 @@
 #
 #   GRAPHPROX_FUZZ_TARGETS  the targets to run (default: all built)
 #   GRAPHPROX_JOBS          parallel build jobs (default: 2)
-#   GRAPHPROX_WERROR        warnings are errors (CI sets ON)
+#   GRAPHPROX_WERROR        ON: warnings are errors (CI sets it)
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -20,12 +20,14 @@ build="$repo/build-fuzz"
 jobs="${GRAPHPROX_JOBS:-2}"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# Only when set, so a local run does not flip the cached value (a full rebuild).
+werror=()
+[[ -n "${GRAPHPROX_WERROR:-}" ]] && werror=(-DGRAPHPROX_WERROR="$GRAPHPROX_WERROR")
 
 echo "fuzz: building into $build"
 nice -n 10 cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
-  -DGRAPHPROX_FUZZ=ON -DGRAPHPROX_BUILD_TESTS=OFF -DGRAPHPROX_WITH_TORCH=ON \
-  -DGRAPHPROX_WERROR="${GRAPHPROX_WERROR:-OFF}" >/dev/null
+  -DGRAPHPROX_FUZZ=ON -DGRAPHPROX_BUILD_TESTS=OFF -DGRAPHPROX_WITH_TORCH=ON "${werror[@]}" >/dev/null
 nice -n 10 cmake --build "$build" --target graphprox_fuzzers -j "$jobs"
 
 targets=(${GRAPHPROX_FUZZ_TARGETS:-envelope chunk weights config map scen})

@@ -199,6 +199,24 @@ TEST_F(BadWeights, DifferentModelSettings) {
                   "model settings differ");
 }
 
+// Found by fuzz/fuzz_weights: an actor built the network a message named
+// before comparing it with its own, so a few bytes made it allocate gigabytes.
+TEST_F(BadWeights, AnActorChecksTheNetworkBeforeBuildingIt) {
+  auto huge = good_;
+  huge.mutable_model()->set_layers(64);
+  huge.mutable_model()->set_width(4096);
+  huge.mutable_model()->set_hidden(4096);
+  huge.mutable_model()->set_actor_radius(32);
+  huge.clear_tensors();
+  EXPECT_THROW(model_from_weights(huge, spec_), WeightsError);
+  ModelSpec other = spec_;
+  other.graphprox.hidden += 1;
+  EXPECT_THROW(model_from_weights(good_, other), WeightsError);
+  const LoadedModel loaded = model_from_weights(good_, spec_);
+  EXPECT_EQ(loaded.spec, spec_);
+  EXPECT_TRUE(bit_equal(*source_, *loaded.net));
+}
+
 TEST_F(BadWeights, OutOfRangeOrMissingSettings) {
   auto zero = good_;
   zero.mutable_model()->set_width(0);

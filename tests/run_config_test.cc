@@ -302,6 +302,18 @@ TEST_F(RunConfigTest, WrongTypeInsideOneLineBlocksNamesTheInnerField) {
   expect_bad_config("map { warehouse { width: 40 height: \"tall\" } }\nrobots: 3\n", 1, {"height"});
 }
 
+// Found by fuzz/fuzz_config: the field of a syntax error was looked up with
+// std::regex, which took 226 s (ASan build) on a 16 KB line and overflowed the
+// stack on a 200 KB one.
+TEST_F(RunConfigTest, SyntaxErrorOnAVeryLongLine) {
+  const std::string name(300000, 'a');
+  expect_bad_config(warehouse_config("robots: 3") + name + " x\n", 5, {name.substr(0, 64)});
+  expect_bad_config(warehouse_config("robots: 3") + name + ": x\n", 5, {name.substr(0, 64)});
+  expect_bad_config(
+      warehouse_config("robots: 3 sim { max_steps" + std::string(100000, ' ') + ": \"many\" }"), 4,
+      {"max_steps"});
+}
+
 TEST_F(RunConfigTest, ZeroRobots) {
   expect_bad_config(warehouse_config("robots: 0"), 4, {"robots", "at least 1", "got 0"});
 }

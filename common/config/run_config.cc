@@ -4,6 +4,7 @@
 #include <google/protobuf/text_format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -31,21 +32,40 @@ std::string line_text(const std::string& text, int line /* 1-based */) {
   return {};
 }
 
+bool is_name_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+bool is_space(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
+
+// The name [A-Za-z_][A-Za-z0-9_]* that ends right before `end` in `l`, or "".
+std::string name_ending_at(const std::string& l, size_t end) {
+  size_t begin = end;
+  while (begin > 0 && is_name_char(l[begin - 1])) --begin;
+  while (begin < end && std::isdigit(static_cast<unsigned char>(l[begin]))) ++begin;
+  return l.substr(begin, end - begin);
+}
+
 // The field an error at `column` (0-based) of line `l` is about: the last
 // "name:" or "name {" before the column (so "sim { max_steps: x }" names
 // max_steps, not sim), else the line's first word ("robots 3"); empty if none.
+// One pass over the line: a std::regex here took 226 s (ASan build) on a 16 KB
+// line and overflowed the stack on a longer one (found by fuzz/fuzz_config).
 std::string field_before(const std::string& l, int column) {
-  static const std::regex kField(R"(([A-Za-z_][A-Za-z0-9_]*)\s*[:{])");
-  static const std::regex kFirstWord(R"(^\s*([A-Za-z_][A-Za-z0-9_]*))");
-  const std::string before =
-      l.substr(0, std::min(l.size(), static_cast<size_t>(std::max(column, 0))));
-  std::string name;
-  for (std::sregex_iterator it(before.begin(), before.end(), kField), end; it != end; ++it) {
-    name = (*it)[1];
+  const size_t before = std::min(l.size(), static_cast<size_t>(std::max(column, 0)));
+  for (size_t k = before; k-- > 0;) {
+    if (l[k] != ':' && l[k] != '{') continue;
+    size_t end = k;
+    while (end > 0 && is_space(l[end - 1])) --end;
+    std::string name = name_ending_at(l, end);
+    if (!name.empty()) return name;
   }
-  std::smatch m;
-  if (name.empty() && std::regex_search(l, m, kFirstWord)) name = m[1];
-  return name;
+  size_t begin = 0;
+  while (begin < l.size() && is_space(l[begin])) ++begin;
+  if (begin == l.size() || std::isdigit(static_cast<unsigned char>(l[begin])) ||
+      !is_name_char(l[begin])) {
+    return {};
+  }
+  size_t end = begin;
+  while (end < l.size() && is_name_char(l[end])) ++end;
+  return l.substr(begin, end - begin);
 }
 
 // Collects the first syntax error with its location. Protobuf's messages do

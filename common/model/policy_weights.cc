@@ -161,4 +161,9 @@ LoadedModel model_from_weights(const PolicyWeights& w) {
   return out;
 }
 
+LoadedModel model_from_weights(const PolicyWeights& w, const ModelSpec& expected) {
+  if (weights_spec(w) != expected) throw WeightsError("the learner trains another model");
+  return model_from_weights(w);
+}
+
 }  // namespace gp

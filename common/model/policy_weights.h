@@ -49,7 +49,16 @@ struct LoadedModel {
 
 // A new network of the kind and settings the message names, holding its
 // weights. Draws the discarded initial parameters from LibTorch's global
-// generator.
+// generator. Builds whatever the message names (up to the settings' limits,
+// gigabytes): for files the user chose, not for messages off the wire.
 LoadedModel model_from_weights(const graphprox::proto::PolicyWeights& weights);
+
+// What an actor runs on received weights: as above, but the message must
+// name `expected` (network, settings and features), checked before anything
+// is built, so a message cannot make an actor allocate a network of its
+// choosing (found by fuzz/fuzz_weights: 44 bytes asked for a 64-layer GRU
+// net 4096 wide).
+LoadedModel model_from_weights(const graphprox::proto::PolicyWeights& weights,
+                               const ModelSpec& expected);
 
 }  // namespace gp
