@@ -88,14 +88,13 @@ int run_actor(const ActorOptions& o) {
         continue;
       }
       try {
-        LoadedModel model = model_from_weights(w->message);
-        if (model.spec != setup.model) {
+        if (weights_spec(w->message) != setup.model) {
           ++rejected["weights_model"];
           spdlog::error("actor {}: rejected weights version {}: the learner trains another model",
                         o.actor_id, version);
           continue;
         }
-        newest = std::move(model);
+        newest = model_from_weights(w->message, setup.model);
         newest_version = version;
       } catch (const std::exception& e) {  // WeightsError, or anything LibTorch refused
         ++rejected["weights_invalid"];
