@@ -138,6 +138,10 @@ Action add_bench_command(CLI::App& app) {
   transport->add_option("--seconds", transport_args->seconds, "Writing time per case")
       ->check(CLI::Range(0.1, 600.0));
   transport->add_flag("--json", transport_args->json, "Print JSON");
+  transport->add_option("--security", transport_args->security_dir,
+                        "DDS Security on, with this deploy/security/make_security.sh folder");
+  transport->add_option("--identity", transport_args->identity,
+                        "Identity in the --security folder (default GRAPHPROX_SECURITY_IDENTITY)");
   // The reading child process (started by the command itself).
   transport->add_flag("--receive", transport_args->receive)->group("");
   transport->add_option("--run-id", transport_args->run_id)->group("");

@@ -16,7 +16,9 @@
 #include <vector>
 
 #include "transport/dds_node.h"
+#include "transport/security_settings.h"
 #include "util/child_process.h"
+#include "util/input_error.h"
 #include "util/json_writer.h"
 
 namespace gp::cli {
@@ -44,10 +46,29 @@ struct CaseResult {
   double seconds = 0;
 };
 
-tp::TransportSettings bench_settings(uint32_t domain_id) {
+tp::SecuritySettings bench_security(const BenchTransportArgs& a) {
+  if (a.security_dir.empty()) return {};
+  if (a.identity.empty()) {
+    throw InputError("--identity", 0,
+                     "give --identity NAME (or set GRAPHPROX_SECURITY_IDENTITY) with --security");
+  }
+  if (!tp::valid_identity_name(a.identity)) {
+    throw InputError("--identity", 0, "not an identity name: '" + a.identity + "'");
+  }
+  tp::SecuritySettings s = tp::security_from_dir(a.security_dir, a.identity);
+  const std::string missing = tp::first_missing_file(s);
+  if (!missing.empty()) {
+    throw InputError("--security", 0,
+                     "no such file: " + missing + " (deploy/security/make_security.sh makes it)");
+  }
+  return s;
+}
+
+tp::TransportSettings bench_settings(const BenchTransportArgs& a) {
   tp::TransportSettings s;
-  s.domain_id = domain_id;
+  s.domain_id = a.domain_id;
   s.max_chunk_bytes = 2 << 20;
+  s.security = bench_security(a);
   return s;
 }
 
@@ -62,7 +83,7 @@ proto::TrajectoryChunk payload(uint32_t env_id, size_t bytes) {
 // when the case's end marker arrives.
 int receive(const BenchTransportArgs& a) {
   prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive the writing side
-  tp::DdsNode node(a.run_id, "bench-reader", bench_settings(a.domain_id));
+  tp::DdsNode node(a.run_id, "bench-reader", bench_settings(a));
   tp::TrajectoryReader reader = node.reader<proto::TrajectoryChunk>();
   std::cout << "ready" << std::endl;
   size_t cases_done = 0;
@@ -89,9 +110,13 @@ int receive(const BenchTransportArgs& a) {
 
 // The reader as a child process: a copy of this executable.
 ChildProcess start_reader(const BenchTransportArgs& a) {
-  return ChildProcess({"/proc/self/exe", "bench", "transport", "--receive", "--run-id", a.run_id,
-                       "--domain", std::to_string(a.domain_id)},
-                      {{}, "", /*capture_stdout=*/true});
+  std::vector<std::string> argv = {
+      "/proc/self/exe", "bench",  "transport", "--receive",
+      "--run-id",       a.run_id, "--domain",  std::to_string(a.domain_id)};
+  if (!a.security_dir.empty()) {
+    argv.insert(argv.end(), {"--security", a.security_dir, "--identity", a.identity});
+  }
+  return ChildProcess(argv, {{}, "", /*capture_stdout=*/true});
 }
 
 // The reader's next stdout line; throws after the timeout.
@@ -125,7 +150,8 @@ CaseResult run_case(tp::TrajectoryWriter& writer, const BenchCase& spec, double 
 int write_side(const BenchTransportArgs& args) {
   BenchTransportArgs a = args;
   a.run_id = "bench-" + std::to_string(getpid());
-  tp::TransportSettings settings = bench_settings(0);
+  if (a.identity.empty()) a.identity = tp::identity_from_env();
+  tp::TransportSettings settings = bench_settings(a);  // bad security files fail here
   tp::apply_domain_override(settings);
   a.domain_id = settings.domain_id;
   ChildProcess reader = start_reader(a);
@@ -140,7 +166,8 @@ int write_side(const BenchTransportArgs& args) {
 
   if (args.json) {
     JsonWriter w;
-    w.begin_object().key("cases").begin_array();
+    w.begin_object().key("security").value(settings.security.enabled);
+    w.key("cases").begin_array();
     for (const CaseResult& r : results) {
       w.begin_object().key("case").value(r.spec.name);
       w.key("payload_bytes").value(static_cast<unsigned long long>(r.spec.payload_bytes));
@@ -154,9 +181,10 @@ int write_side(const BenchTransportArgs& args) {
     w.end_array().end_object();
     std::cout << w.str() << "\n";
   } else {
-    std::printf("DDS reliable keep-all, two processes on %s, domain %u, %.1f s per case\n",
+    std::printf("DDS reliable keep-all, two processes on %s, domain %u, %.1f s per case, %s\n",
                 tp::user_config_given() ? "CYCLONEDDS_URI's config" : "loopback",
-                settings.domain_id, args.seconds);
+                settings.domain_id, args.seconds,
+                settings.security.enabled ? "DDS Security on" : "no DDS Security");
     for (const CaseResult& r : results) {
       std::printf("%-12s %8zu B: %9.0f samples/s  %8.1f MB/s  (%llu sent, %llu received)\n",
                   r.spec.name, r.spec.payload_bytes, r.samples / r.seconds,

@@ -11,6 +11,10 @@ namespace gp::cli {
 struct BenchTransportArgs {
   double seconds = 3.0;  // writing time per case
   bool json = false;
+  // DDS Security from a deploy/security/make_security.sh folder ("" = off);
+  // both processes use `identity` (default GRAPHPROX_SECURITY_IDENTITY).
+  std::string security_dir;
+  std::string identity;
   // The receiving side (hidden flags; the writer passes them to its child).
   bool receive = false;
   std::string run_id;

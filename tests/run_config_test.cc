@@ -426,6 +426,95 @@ TEST_F(RunConfigTest, BadTransportSettings) {
   expect_bad_config(base + "transport { domain: 3 }\n", 5, {"domain"});
 }
 
+// A make_security.sh layout with empty files: loading checks only that they exist.
+class SecurityConfigTest : public RunConfigTest {
+ protected:
+  void SetUp() override {
+    RunConfigTest::SetUp();
+    unsetenv("GRAPHPROX_SECURITY_IDENTITY");
+    for (const char* f : {"sec/ca.pem", "sec/governance.p7s", "sec/permissions.p7s",
+                          "sec/identities/host-a/cert.pem", "sec/identities/host-a/key.pem",
+                          "sec/identities/host-b/cert.pem", "sec/identities/host-b/key.pem",
+                          "other/permissions.p7s"}) {
+      write(f, "");
+    }
+  }
+  void TearDown() override {
+    unsetenv("GRAPHPROX_SECURITY_IDENTITY");
+    RunConfigTest::TearDown();
+  }
+  std::string config(const std::string& security) {
+    return write("run.textproto", warehouse_config("robots: 3") + "transport {\n  security {\n" +
+                                      security + "  }\n}\n");
+  }
+};
+
+TEST_F(SecurityConfigTest, OffByDefaultAndWhenDisabled) {
+  EXPECT_FALSE(
+      parse_run_config(warehouse_config("robots: 3"), "x.textproto").transport.security.enabled);
+  // Disabled: nothing is checked, not even a folder that does not exist.
+  EXPECT_FALSE(
+      load_run_config(config("enabled: false dir: \"nowhere\"\n")).transport.security.enabled);
+}
+
+TEST_F(SecurityConfigTest, FilesFromTheFolderAndIdentity) {
+  const auto s = load_run_config(config("enabled: true dir: \"sec\" identity: \"host-a\"\n"))
+                     .transport.security;
+  EXPECT_TRUE(s.enabled);
+  EXPECT_EQ(s.identity, "host-a");
+  EXPECT_EQ(s.identity_ca, path("sec/ca.pem"));  // relative to the config's folder
+  EXPECT_EQ(s.permissions_ca, path("sec/ca.pem"));
+  EXPECT_EQ(s.identity_certificate, path("sec/identities/host-a/cert.pem"));
+  EXPECT_EQ(s.private_key, path("sec/identities/host-a/key.pem"));
+  EXPECT_EQ(s.governance, path("sec/governance.p7s"));
+  EXPECT_EQ(s.permissions, path("sec/permissions.p7s"));
+
+  // An explicit file wins over the folder's.
+  const auto e = load_run_config(config("enabled: true dir: \"sec\" identity: \"host-a\"\n"
+                                        "permissions: \"other/permissions.p7s\"\n"))
+                     .transport.security;
+  EXPECT_EQ(e.permissions, path("other/permissions.p7s"));
+}
+
+TEST_F(SecurityConfigTest, EnvironmentPicksTheIdentity) {
+  setenv("GRAPHPROX_SECURITY_IDENTITY", "host-b", 1);
+  const auto s = load_run_config(config("enabled: true dir: \"sec\" identity: \"host-a\"\n"
+                                        "identity_certificate: \"sec/ca.pem\"\n"))
+                     .transport.security;
+  EXPECT_EQ(s.identity, "host-b");
+  EXPECT_EQ(s.identity_certificate, path("sec/identities/host-b/cert.pem"));
+  EXPECT_EQ(s.private_key, path("sec/identities/host-b/key.pem"));
+
+  setenv("GRAPHPROX_SECURITY_IDENTITY", "host-c", 1);
+  expect_error_at(
+      test::expect_input_error([&] { load_run_config(config("enabled: true dir: \"sec\"\n")); }),
+      path("run.textproto"), 6,
+      {"transport.security.identity_certificate", "no such file",
+       path("sec/identities/host-c/cert.pem"), "GRAPHPROX_SECURITY_IDENTITY"});
+}
+
+TEST_F(SecurityConfigTest, MissingFilesNameFileLineAndField) {
+  const std::string file = path("run.textproto");
+  const auto expect_bad = [&](const std::string& security, int line,
+                              const std::vector<std::string>& parts) {
+    const std::string cfg = config(security);
+    expect_error_at(test::expect_input_error([&] { load_run_config(cfg); }), file, line, parts);
+  };
+  // The security block opens on line 6; its first field is on line 7.
+  expect_bad("enabled: true\n  dir: \"missing\"\n", 8,
+             {"transport.security.dir", "no such folder", path("missing")});
+  expect_bad("enabled: true dir: \"sec\" identity: \"host-z\"\n", 6,
+             {"transport.security.identity_certificate", "no such file",
+              path("sec/identities/host-z/cert.pem"), "make_security.sh"});
+  expect_bad("enabled: true dir: \"sec\"\n", 6,
+             {"transport.security.identity", "required", "GRAPHPROX_SECURITY_IDENTITY"});
+  expect_bad("enabled: true dir: \"sec\" identity: \"../x\"\n", 7,
+             {"transport.security.identity", "got '../x'"});
+  expect_bad("enabled: true dir: \"sec\" identity: \"host-a\"\n  governance: \"gov.p7s\"\n", 8,
+             {"transport.security.governance", "no such file", path("gov.p7s")});
+  expect_bad("enabled: true\n", 6, {"transport.security.identity_ca", "required"});
+}
+
 TEST_F(RunConfigTest, PpoAndActorSettings) {
   const RunSetup d = parse_run_config(warehouse_config("robots: 5"), "inline.textproto");
   EXPECT_EQ(d.ppo.clip, PpoConfig{}.clip);

@@ -7,11 +7,16 @@
 //   send-latest       write weights 1..3, a status and a stop, then linger until SIGTERM
 //   send-bad          a scripted mix of bad envelopes between good ones (see below)
 //   heartbeat         a heartbeat every --period seconds until SIGTERM
+//   listen            read trajectory, weights, status and heartbeats for --timeout s, count them
+//   inject            for --timeout s, every --period s write a chunk, weights and a stop
+//                     that a learner or actor of the run would notice if it took them
+// --security-dir DIR --identity NAME join with DDS Security (deploy/security/ layout).
 
 #include <sys/prctl.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <iostream>
@@ -19,6 +24,7 @@
 #include <thread>
 
 #include "transport/dds_node.h"
+#include "transport/security_settings.h"
 #include "transport/stop_signals.h"
 
 namespace gp::transport {
@@ -178,6 +184,63 @@ int heartbeat(DdsNode& node, const PeerArgs& a) {
   return 0;
 }
 
+// Counts what arrives on the topics a stranger would want to read.
+int listen(DdsNode& node, const PeerArgs& a) {
+  TrajectoryReader chunks = node.reader<proto::TrajectoryChunk>();
+  WeightsReader weights = node.reader<proto::PolicyWeights>();
+  StatusReader status = node.reader<proto::Status>();
+  HeartbeatReader beats = node.reader<proto::Heartbeat>();
+  say("ready");
+  uint64_t n_chunks = 0, n_weights = 0, n_status = 0, n_beats = 0, actor_version = 0;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(a.timeout_s);
+  while (!stop_requested() && std::chrono::steady_clock::now() < deadline) {
+    n_chunks += chunks.take_all(1000, 0.02).size();
+    n_weights += weights.take_all(10, 0).size();
+    n_status += status.take_all(100, 0).size();
+    for (const auto& h : beats.take_all(1000, 0)) {
+      ++n_beats;
+      actor_version = std::max(actor_version, h.message.policy_version());
+    }
+  }
+  say("listened trajectory=" + std::to_string(n_chunks) + " weights=" + std::to_string(n_weights) +
+      " status=" + std::to_string(n_status) + " heartbeat=" + std::to_string(n_beats) +
+      " actor_version=" + std::to_string(actor_version));
+  return 0;
+}
+
+// Writes what would disturb a run if taken: chunks claiming an unpublished
+// policy version (the learner would count them), weights of a far newer
+// version (actors would load them) and a stop (actors would exit).
+int inject(DdsNode& node, const PeerArgs& a) {
+  TrajectoryWriter chunks = node.writer<proto::TrajectoryChunk>();
+  WeightsWriter weights = node.writer<proto::PolicyWeights>();
+  ControlWriter control = node.writer<proto::Control>();
+  say("ready");
+  uint64_t written = 0;
+  uint32_t most_matched = 0;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(a.timeout_s);
+  while (!stop_requested() && std::chrono::steady_clock::now() < deadline) {
+    proto::TrajectoryChunk c = chunk(static_cast<uint32_t>(written), a.bytes);
+    c.set_policy_version(999999);
+    chunks.write(c);
+    proto::PolicyWeights w;
+    w.set_version(999999);
+    weights.write(w);
+    proto::Control stop;
+    stop.set_command(proto::Control::COMMAND_STOP);
+    stop.set_reason("injected");
+    control.write(stop);
+    ++written;
+    most_matched = std::max({most_matched, chunks.matched_readers(), weights.matched_readers(),
+                             control.matched_readers()});
+    std::this_thread::sleep_for(std::chrono::duration<double>(a.period_s));
+  }
+  say("injected " + std::to_string(written) + " matched=" + std::to_string(most_matched));
+  return 0;
+}
+
 int run(const PeerArgs& a) {
   DdsNode node(a.run_id, "peer-" + std::to_string(getpid()), a.settings);
   int status = 1;
@@ -186,6 +249,8 @@ int run(const PeerArgs& a) {
   if (a.mode == "send-latest") status = send_latest(node, a);
   if (a.mode == "send-bad") status = send_bad(node, a);
   if (a.mode == "heartbeat") status = heartbeat(node, a);
+  if (a.mode == "listen") status = listen(node, a);
+  if (a.mode == "inject") status = inject(node, a);
   node.shutdown();
   return status;
 }
@@ -209,8 +274,16 @@ int main(int argc, char** argv) {
   app.add_option("--bytes", a.bytes);
   app.add_option("--period", a.period_s);
   app.add_option("--timeout", a.timeout_s);
+  std::string security_dir, identity;
+  app.add_option("--security-dir", security_dir);
+  app.add_option("--identity", identity);
   CLI11_PARSE(app, argc, argv);
   try {
+    if (!security_dir.empty()) {
+      a.settings.security = gp::transport::security_from_dir(security_dir, identity);
+      const std::string missing = gp::transport::first_missing_file(a.settings.security);
+      if (!missing.empty()) return say("error no such file: " + missing), 1;
+    }
     return run(a);
   } catch (const std::exception& e) {
     std::cout << "error " << e.what() << std::endl;

@@ -190,6 +190,69 @@ double checked_seconds(const Locator& loc, const std::string& field, double v, d
   return v;
 }
 
+// transport.security, when enabled: this process's six files, from dir and
+// identity (GRAPHPROX_SECURITY_IDENTITY overrides the identity, and with it
+// identity_certificate and private_key) and the explicit fields.
+transport::SecuritySettings load_security(const proto::SecurityConfig& c,
+                                          const std::string& config_path, const Locator& loc) {
+  const std::string p = "transport.security.";
+  const std::string env_identity = transport::identity_from_env();
+  const std::string identity = env_identity.empty() ? c.identity() : env_identity;
+  const std::string origin =
+      env_identity.empty() ? "" : " (identity from GRAPHPROX_SECURITY_IDENTITY)";
+  if (!identity.empty() && !transport::valid_identity_name(identity)) {
+    loc.fail(p + "identity", "use 1 to 64 of A-Z a-z 0-9 . _ - (not starting with .), got '" +
+                                 identity + "'" + origin);
+  }
+  const std::string dir = resolve_path(config_path, c.dir());
+  if (!c.dir().empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+      loc.fail(p + "dir", "no such folder '" + dir + "'");
+  }
+  transport::SecuritySettings out = transport::security_from_dir(dir, identity);
+  struct File {
+    const char* field;
+    bool given;
+    const std::string& value;
+    std::string& path;
+    bool per_identity;  // identities/<identity>/...
+  };
+  const File files[] = {
+      {"identity_ca", c.has_identity_ca(), c.identity_ca(), out.identity_ca, false},
+      {"identity_certificate", c.has_identity_certificate(), c.identity_certificate(),
+       out.identity_certificate, true},
+      {"private_key", c.has_private_key(), c.private_key(), out.private_key, true},
+      {"permissions_ca", c.has_permissions_ca(), c.permissions_ca(), out.permissions_ca, false},
+      {"governance", c.has_governance(), c.governance(), out.governance, false},
+      {"permissions", c.has_permissions(), c.permissions(), out.permissions, false},
+  };
+  for (const File& f : files) {
+    const std::string field = p + f.field;
+    const bool explicit_file = f.given && !(f.per_identity && !env_identity.empty());
+    if (explicit_file) {
+      if (f.value.empty()) loc.fail(field, "empty path");
+      f.path = resolve_path(config_path, f.value);
+      require_file(loc, field, f.path);
+      continue;
+    }
+    if (c.dir().empty()) {
+      loc.fail(field, "required when security is enabled (or give transport.security.dir)");
+    }
+    if (f.per_identity && identity.empty()) {
+      loc.fail(p + "identity", "required with dir: this process's identity in " + dir +
+                                   "/identities (or set GRAPHPROX_SECURITY_IDENTITY)");
+    }
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(f.path, ec)) {
+      loc.fail(field, "no such file '" + f.path + "' (from transport.security.dir" +
+                          (f.per_identity ? " and identity '" + identity + "'" + origin : "") +
+                          "; deploy/security/make_security.sh makes it)");
+    }
+  }
+  return out;
+}
+
 void load_transport(RunSetup& s, const Locator& loc) {
   const proto::TransportConfig& t = s.config.transport();
   transport::TransportSettings& out = s.transport;
@@ -228,6 +291,7 @@ void load_transport(RunSetup& s, const Locator& loc) {
     out.max_weights_bytes = bytes(p + "max_weights_bytes", t.max_weights_bytes());
   if (t.has_max_message_bytes())
     out.max_message_bytes = bytes(p + "max_message_bytes", t.max_message_bytes());
+  if (t.security().enabled()) out.security = load_security(t.security(), s.config_path, loc);
 }
 
 void load_map(RunSetup& s, const Locator& loc) {

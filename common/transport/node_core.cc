@@ -6,6 +6,7 @@
 
 #include "envelope.h"
 #include "transport/dds_error.h"
+#include "transport/participant_qos.h"
 
 namespace gp::transport {
 namespace {
@@ -34,8 +35,17 @@ NodeCore::NodeCore(std::string run_id_in, std::string sender_id_in,
   }
   domain = std::make_unique<DomainRef>(settings.domain_id);
   try {
-    participant = check_dds(dds_create_participant(settings.domain_id, nullptr, nullptr),
-                            "dds_create_participant");
+    const QosPtr participant_qos_or_null = participant_qos(settings.security);
+    participant =
+        dds_create_participant(settings.domain_id, participant_qos_or_null.get(), nullptr);
+    if (participant < 0 && settings.security.enabled) {
+      // Cyclone logs the plugin's reason (bad certificate, unsigned document, ...) itself.
+      throw TransportError("dds_create_participant with DDS Security (certificate " +
+                               settings.security.identity_certificate + ", permissions " +
+                               settings.security.permissions + ")",
+                           participant);
+    }
+    check_dds(participant, "dds_create_participant");
     QosPtr qos(dds_create_qos());
     const char* parts[] = {partition.c_str()};
     dds_qset_partition(qos.get(), 1, parts);
@@ -55,6 +65,10 @@ NodeCore::NodeCore(std::string run_id_in, std::string sender_id_in,
   }
   spdlog::debug("dds: node '{}' on domain {}, partition {}", sender_id, settings.domain_id,
                 partition);
+  if (settings.security.enabled) {
+    spdlog::info("dds: node '{}' with DDS Security on (certificate {})", sender_id,
+                 settings.security.identity_certificate);
+  }
 }
 
 void NodeCore::shutdown() {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "graphprox.pb.h"
+#include "transport/security_settings.h"
 
 namespace gp::transport {
 
@@ -24,6 +25,7 @@ struct TransportSettings {
   uint64_t max_chunk_bytes = 4ull << 20;
   uint64_t max_weights_bytes = 64ull << 20;
   uint64_t max_message_bytes = 1ull << 20;  // status, heartbeat, control
+  SecuritySettings security;                // DDS Security; off by default
 
   // Largest payload accepted for a kind; 0 for PAYLOAD_UNKNOWN and others.
   uint64_t max_payload_bytes(proto::PayloadKind kind) const;
