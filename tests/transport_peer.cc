@@ -191,12 +191,16 @@ int listen(DdsNode& node, const PeerArgs& a) {
   StatusReader status = node.reader<proto::Status>();
   HeartbeatReader beats = node.reader<proto::Heartbeat>();
   say("ready");
-  uint64_t n_chunks = 0, n_weights = 0, n_status = 0, n_beats = 0, actor_version = 0;
+  uint64_t n_chunks = 0, n_weights = 0, n_status = 0, n_beats = 0;
+  uint64_t weights_version = 0, actor_version = 0;
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(a.timeout_s);
   while (!stop_requested() && std::chrono::steady_clock::now() < deadline) {
     n_chunks += chunks.take_all(1000, 0.02).size();
-    n_weights += weights.take_all(10, 0).size();
+    for (const auto& w : weights.take_all(10, 0)) {
+      ++n_weights;
+      weights_version = std::max(weights_version, w.message.version());
+    }
     n_status += status.take_all(100, 0).size();
     for (const auto& h : beats.take_all(1000, 0)) {
       ++n_beats;
@@ -205,6 +209,7 @@ int listen(DdsNode& node, const PeerArgs& a) {
   }
   say("listened trajectory=" + std::to_string(n_chunks) + " weights=" + std::to_string(n_weights) +
       " status=" + std::to_string(n_status) + " heartbeat=" + std::to_string(n_beats) +
+      " weights_version=" + std::to_string(weights_version) +
       " actor_version=" + std::to_string(actor_version));
   return 0;
 }
@@ -237,7 +242,7 @@ int inject(DdsNode& node, const PeerArgs& a) {
                              control.matched_readers()});
     std::this_thread::sleep_for(std::chrono::duration<double>(a.period_s));
   }
-  say("injected " + std::to_string(written) + " matched=" + std::to_string(most_matched));
+  say("injected=" + std::to_string(written) + " matched=" + std::to_string(most_matched));
   return 0;
 }
 
