@@ -23,6 +23,7 @@ packages=(
   libcli11-dev
   libgtest-dev libgmock-dev
   clang-format git
+  openssl
 )
 
 missing=()
