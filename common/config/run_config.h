@@ -41,8 +41,9 @@ struct RunSetup {
   int eval_episodes = 100;
   uint64_t eval_seed = 1;
   uint64_t seed = 0;
-  transport::TransportSettings
-      transport;  // transport.*; GRAPHPROX_DDS_DOMAIN is applied by the node's owner
+  // transport.*; GRAPHPROX_SECURITY_IDENTITY is applied here (it picks the
+  // security files), GRAPHPROX_DDS_DOMAIN by the node's owner.
+  transport::TransportSettings transport;
   PpoConfig ppo;
   ActorConfig actor;
   ModelSpec model;  // model.*: the network to train and its features, validated
