@@ -24,6 +24,7 @@ packages=(
   libgtest-dev libgmock-dev
   clang-format git
   clang libclang-rt-14-dev ccache
+  openssl
 )
 
 missing=()
