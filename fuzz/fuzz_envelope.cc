@@ -36,12 +36,13 @@ std::unique_ptr<google::protobuf::MessageLite> message_of(proto::PayloadKind kin
   }
 }
 
+// Every refusal: all events but acceptance and gaps (a gap counts missing
+// samples, not this one).
 uint64_t dropped(const ReceiveCounters& c) {
   uint64_t n = 0;
-  for (ReceiveEvent e :
-       {ReceiveEvent::kOversize, ReceiveEvent::kRunId, ReceiveEvent::kUnknownKind,
-        ReceiveEvent::kWrongKind, ReceiveEvent::kMalformed, ReceiveEvent::kDuplicate}) {
-    n += c.get(e);
+  for (int i = 0; i < gp::transport::kReceiveEvents; ++i) {
+    const auto e = static_cast<ReceiveEvent>(i);
+    if (e != ReceiveEvent::kAccepted && e != ReceiveEvent::kGap) n += c.get(e);
   }
   return n;
 }
