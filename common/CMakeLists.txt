@@ -2,7 +2,7 @@
 # dependencies point one way: util <- warehouse <- {sim, planners} <- config <- eval,
 # {sim, planners} <- features (the model inputs) <- modelspec (which model, its
 # settings) <- config, and modelspec <- model (LibTorch, top-level CMakeLists);
-# util <- transport (DDS, used by config for its settings).
+# util <- transport (DDS, used by config for its settings); util <- viz (SVG pictures).
 function(graphprox_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
@@ -20,9 +20,10 @@ add_subdirectory(features)
 add_subdirectory(modelspec)
 add_subdirectory(config)
 add_subdirectory(eval)
+add_subdirectory(viz)
 
 # The whole of common/, for the services and the command line.
 add_library(graphprox_common INTERFACE)
 target_link_libraries(graphprox_common INTERFACE graphprox_eval graphprox_config graphprox_modelspec
                                                  graphprox_features graphprox_planners graphprox_sim
-                                                 graphprox_warehouse graphprox_transport graphprox_util)
+                                                 graphprox_warehouse graphprox_transport graphprox_viz graphprox_util)
