@@ -14,6 +14,7 @@ using Action = std::function<int()>;
 Action add_eval_command(CLI::App& app);
 Action add_bench_command(CLI::App& app);
 Action add_plan_command(CLI::App& app);
+Action add_render_command(CLI::App& app);
 Action add_monitor_command(CLI::App& app);
 Action add_train_command(CLI::App& app);
 Action add_package_command(CLI::App& app);

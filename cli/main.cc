@@ -1,5 +1,4 @@
-// graphprox: the user's command line (eval, plan, bench; train, monitor,
-// render come with later parts).
+// graphprox: the user's command line.
 
 #include <spdlog/spdlog.h>
 
@@ -22,6 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   const gp::cli::Action eval = gp::cli::add_eval_command(app);
   const gp::cli::Action plan = gp::cli::add_plan_command(app);
+  const gp::cli::Action render = gp::cli::add_render_command(app);
   const gp::cli::Action bench = gp::cli::add_bench_command(app);
   const gp::cli::Action train = gp::cli::add_train_command(app);
   const gp::cli::Action monitor = gp::cli::add_monitor_command(app);
@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
 #endif
     if (app.got_subcommand("eval")) return eval();
     if (app.got_subcommand("plan")) return plan();
+    if (app.got_subcommand("render")) return render();
     if (app.got_subcommand("bench")) return bench();
     if (app.got_subcommand("train")) return train();
     if (app.got_subcommand("monitor")) return monitor();

@@ -1,10 +1,17 @@
 // graphprox monitor: the learner's status (and the actors' heartbeats) as
-// they arrive on DDS. --once --json prints one status as JSON and exits.
+// they arrive on DDS. On a terminal a dashboard redrawn in place (progress to
+// the budget, ETA, success sparkline, actors); otherwise, or with --plain, one
+// line per status. --once --json prints one status as JSON and exits.
 
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <cstdlib>
 #include <iostream>
 #include <map>
 
 #include "cli/commands.h"
+#include "cli/monitor_view.h"
 #include "config/run_config.h"
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
@@ -16,27 +23,31 @@ namespace {
 
 struct MonitorArgs {
   std::string config, run_id = "graphprox";
-  bool once = false, json = false;
+  bool once = false, json = false, plain = false;
   double timeout_s = 30.0;
 };
 
-void print_status(const graphprox::proto::Status& s, bool json) {
-  if (json) {
-    std::cout << proto_to_json_line(s) << std::endl;
-    return;
-  }
-  std::printf(
-      "[%7.0fs] %-8s v%llu updates %llu env steps %llu | success %.1f%% all %.1f%% makespan "
-      "%.1f collisions %.2f path %.1f return %.3f (%llu episodes) | %.0f samples/s lag "
-      "%.1f/%.1f/%.1f | pi %.4f v %.4f H %.3f kl %.4f clip %.3f ev %.3f | actors %u (%u lost)\n",
-      s.wall_s(), s.phase().c_str(), static_cast<unsigned long long>(s.policy_version()),
-      static_cast<unsigned long long>(s.updates()), static_cast<unsigned long long>(s.env_steps()),
-      s.success_rate(), s.all_success_rate(), s.makespan(), s.collisions(), s.avg_path_length(),
-      s.episode_return(), static_cast<unsigned long long>(s.episodes()), s.samples_per_s(),
-      s.lag_min(), s.lag_mean(), s.lag_max(), s.policy_loss(), s.value_loss(), s.entropy(),
-      s.approx_kl(), s.clip_fraction(), s.explained_variance(), s.actors_alive(), s.actors_lost());
-  std::fflush(stdout);
+int terminal_width() {
+  winsize ws{};
+  if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0) return ws.ws_col;
+  return 100;
 }
+
+// Draws the dashboard over the previous one: the cursor goes back up the
+// lines drawn last time and everything below is cleared first.
+class Redrawer {
+ public:
+  void draw(const std::string& text) {
+    if (lines_ > 0) std::printf("\x1b[%dA\r\x1b[J", lines_);
+    std::fputs(text.c_str(), stdout);
+    std::fflush(stdout);
+    lines_ = 0;
+    for (char c : text) lines_ += c == '\n';
+  }
+
+ private:
+  int lines_ = 0;
+};
 
 int run_monitor(const MonitorArgs& a, const CLI::App& cmd) {
   transport::TransportSettings settings;
@@ -47,11 +58,19 @@ int run_monitor(const MonitorArgs& a, const CLI::App& cmd) {
     if (!cmd.count("--run-id")) run_id = setup.run_id;
   }
   transport::apply_domain_override(settings);
+  const bool live = !a.json && !a.plain && isatty(STDOUT_FILENO);
+  const bool colour = live && std::getenv("NO_COLOR") == nullptr;
   transport::install_stop_signals();
   transport::DdsNode node(run_id, "monitor", settings);
   transport::StatusReader status = node.reader<graphprox::proto::Status>();
   transport::HeartbeatReader beats = node.reader<graphprox::proto::Heartbeat>();
   std::map<uint32_t, graphprox::proto::Heartbeat> actors;
+  MonitorView view;
+  Redrawer screen;
+  if (live) {
+    screen.draw("waiting for a status from run '" + run_id + "' on DDS domain " +
+                std::to_string(settings.domain_id) + " ...\n");
+  }
   double waited = 0.0;
   while (!transport::stop_requested()) {
     auto s = status.take(0.2);
@@ -67,31 +86,14 @@ int run_monitor(const MonitorArgs& a, const CLI::App& cmd) {
       continue;
     }
     waited = 0.0;
-    print_status(s->message, a.json);
-    if (!a.json) {
-      // The learner's view of every actor (lost ones too), with what each
-      // actor's own heartbeat says it refused.
-      for (const auto& actor : s->message.actors()) {
-        std::string refused;
-        const auto h = actors.find(actor.actor_id());
-        if (h != actors.end())
-          for (const auto& [reason, n] : h->second.dropped())
-            refused += " " + reason + "=" + std::to_string(n);
-        std::printf(
-            "           actor %u pid %u on %s: %s, v%llu, %.0f env steps/s, %llu chunks, %u "
-            "restarts%s%s\n",
-            actor.actor_id(), actor.pid(), actor.host().c_str(), actor.state().c_str(),
-            static_cast<unsigned long long>(actor.policy_version()), actor.env_steps_per_s(),
-            static_cast<unsigned long long>(actor.chunks_sent()), actor.restarts(),
-            refused.empty() ? "" : ", refused", refused.c_str());
-      }
-      if (!s->message.dropped().empty()) {
-        std::printf("           dropped:");
-        for (const auto& [reason, n] : std::map<std::string, uint64_t>(s->message.dropped().begin(),
-                                                                       s->message.dropped().end()))
-          std::printf(" %s=%llu", reason.c_str(), static_cast<unsigned long long>(n));
-        std::printf("\n");
-      }
+    view.add(s->message, actors);
+    if (a.json) {
+      std::cout << proto_to_json_line(s->message) << std::endl;
+    } else if (live) {
+      screen.draw(view.dashboard(terminal_width(), colour));
+    } else {
+      std::fputs(view.lines().c_str(), stdout);
+      std::fflush(stdout);
     }
     if (a.once || s->message.finished()) break;
   }
@@ -108,6 +110,7 @@ Action add_monitor_command(CLI::App& app) {
   cmd->add_option("--run-id", args->run_id, "Run id (default: the config's, else graphprox)");
   cmd->add_flag("--once", args->once, "Print one status and exit");
   cmd->add_flag("--json", args->json, "Status as JSON lines");
+  cmd->add_flag("--plain", args->plain, "One line per status even on a terminal");
   cmd->add_option("--timeout", args->timeout_s, "With --once: seconds to wait for a status")
       ->check(CLI::PositiveNumber);
   return [args, cmd] { return run_monitor(*args, *cmd); };

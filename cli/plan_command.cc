@@ -3,7 +3,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -22,8 +21,6 @@
 
 namespace gp::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 struct PlanArgs {
   std::string method, out;
@@ -56,23 +53,15 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   Task task;
   setup.make_tasks(seed)->make(0, task);
   WarehouseSim sim(setup.map, setup.sim, setup.robots, seed);
-  sim.reset(task, 0);
-  const int n = sim.num_robots();
-  Plan plan;
-  plan.paths.resize(n);
-  for (int i = 0; i < n; ++i) plan.paths[i].push_back(sim.positions()[i]);
-  std::vector<uint8_t> actions(n);
-  spdlog::info("{}: {} robots on {}", controller->name(), n, setup.map_source);
-  const auto begin = Clock::now();
+  spdlog::info("{}: {} robots on {}", controller->name(), setup.robots, setup.map_source);
   // Episode 0's method seed, as evaluate() gives it, so `plan` reproduces
   // episode 0 of `graphprox eval --seed S`.
-  controller->begin_episode(sim, method_seed(seed, 0));
-  while (!sim.over()) {
-    controller->act(sim, actions.data());
-    sim.step(actions.data());
-    for (int i = 0; i < n; ++i) plan.paths[i].push_back(sim.positions()[i]);
-  }
-  const double solve_s = std::chrono::duration<double>(Clock::now() - begin).count();
+  const RecordedEpisode episode = record_episode(sim, *controller, task, 0, method_seed(seed, 0));
+  const EpisodeTrace& trace = episode.trace;
+  Plan plan;
+  plan.paths.resize(trace.robots());
+  for (int t = 0; t < trace.frames(); ++t)
+    for (int i = 0; i < trace.robots(); ++i) plan.paths[i].push_back(trace.positions(t)[i]);
   for (auto& p : plan.paths) trim(p);
   const PlanCheck check = validate_plan(*setup.map, task, plan, /*require_goals=*/false);
   if (!check.ok) throw std::logic_error("the recorded plan breaks the rules: " + check.error);
@@ -83,16 +72,16 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   } catch (const std::runtime_error& e) {
     throw InputError(a.out, 0, std::string("--out: ") + e.what());
   }
-  const EpisodeMetrics& m = sim.metrics();
+  const EpisodeMetrics& m = trace.metrics();
   std::printf("%s: %d/%d arrived, makespan %d, sum of costs %lld, collisions %lld, solve %.3f s\n",
               controller->name().c_str(), m.arrived, m.robots, m.makespan,
               static_cast<long long>(m.sum_of_costs), static_cast<long long>(m.collisions()),
-              solve_s);
+              episode.solve_s);
   std::fflush(stdout);
   if (!m.all_arrived()) {
     std::cerr << "warning: " << m.robots - m.arrived << " of " << m.robots
               << " robots did not reach their goal within " << m.max_steps << " steps"
-              << (controller->timed_out() ? " (the planner hit its time limit)" : "") << "\n";
+              << (episode.timed_out ? " (the planner hit its time limit)" : "") << "\n";
   }
   spdlog::info("wrote {}", a.out);
   return 0;

@@ -2,7 +2,7 @@
 # dependencies point one way: util <- warehouse <- {sim, planners} <- config <- eval,
 # {sim, planners} <- features (the model inputs) <- modelspec (which model, its
 # settings) <- config, and modelspec <- model (LibTorch, top-level CMakeLists);
-# util <- transport (DDS, used by config for its settings); util <- viz (SVG pictures).
+# util <- transport (DDS, used by config for its settings); sim <- viz (SVG pictures).
 function(graphprox_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include "json_reader.h"
 #include "run_command.h"
+#include "svg_summary.h"
 #include "test_support.h"
 
 #include <cctype>
@@ -390,6 +391,71 @@ TEST_F(CliTest, PlanWritesAValidJointPlanForCbsAndPibt) {
     ASSERT_EQ(r.status, 0) << r.output;
     expect_valid_plan_json(parse_json(read_file(out)), method, 25);
   }
+}
+
+TEST_F(CliTest, RenderDrawsAnEpisodeAsAWellFormedAnimatedSvg) {
+  const std::string out = path("episode.svg");
+  const RunResult r = run({"render", "--method", "pibt", "--map", kMap, "--scen", kScen, "--agents",
+                           "40", "--max-steps", "80", "--seed", "3", "--out", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const gp::test::Json svg = gp::test::svg_summary(out);
+  EXPECT_EQ(svg["root"].string, "{http://www.w3.org/2000/svg}svg");
+  // One moving element per robot, each robot once, and its goal.
+  EXPECT_EQ(svg["robots"].number, 40);
+  EXPECT_EQ(svg["moving_robots"].number, 40);
+  ASSERT_EQ(svg["robot_ids"].array.size(), 40u);
+  for (int i = 0; i < 40; ++i) EXPECT_EQ(svg["robot_ids"].array[i].number, i);
+  EXPECT_EQ(svg["goals"].number, 40);
+  EXPECT_GT(svg["trails"].number, 0);
+  EXPECT_TRUE(svg["animation_problems"].array.empty()) << svg["animation_problems"].array[0].string;
+  EXPECT_EQ(svg["durations"].array.size(), 1u) << "every animation loops together";
+  // A status line per frame; the printed summary agrees with the last one.
+  const auto& lines = svg["status_lines"].array;
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.front().string.rfind("step 0/", 0), 0u) << lines.front().string;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("(\\d+)/40 arrived, makespan (\\d+)")))
+      << r.output;
+  EXPECT_EQ(lines.size(), static_cast<size_t>(std::stoi(m[2]) + 1)) << r.output;
+  EXPECT_TRUE(contains(lines.back().string, m[1].str() + "/40 arrived")) << lines.back().string;
+
+  // A still frame has no animation.
+  const std::string still = path("still.svg");
+  const RunResult s =
+      run({"render", "--method", "pibt", "--map", kMap, "--scen", kScen, "--agents", "40",
+           "--max-steps", "80", "--seed", "3", "--frame", "10", "--out", still});
+  ASSERT_EQ(s.status, 0) << s.output;
+  const gp::test::Json st = gp::test::svg_summary(still);
+  EXPECT_EQ(st["robots"].number, 40);
+  EXPECT_EQ(st["animations"].number, 0);
+  ASSERT_EQ(st["status_lines"].array.size(), 1u);
+  EXPECT_EQ(st["status_lines"].array[0].string.rfind("step 10/", 0), 0u);
+}
+
+TEST_F(CliTest, RenderRejectsBadInputAndWritesNothing) {
+  const std::string out = path("x.svg");
+  const std::vector<std::string> base{"render",   "--method", "random",      "--map", kMap,
+                                      "--agents", "5",        "--max-steps", "20"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run(args);
+  };
+  const RunResult past = with({"--frame", "21", "--out", out});
+  EXPECT_EQ(past.status, 2) << past.output;
+  EXPECT_TRUE(contains(past.output, "--frame")) << past.output;
+  const RunResult step = with({"--step-seconds", "0", "--out", out});
+  EXPECT_EQ(step.status, 2) << step.output;
+  const RunResult method =
+      run({"render", "--method", "oracle", "--map", kMap, "--agents", "5", "--out", out});
+  EXPECT_EQ(method.status, 2) << method.output;
+  const RunResult no_policy =
+      run({"render", "--method", "graphprox", "--map", kMap, "--agents", "5", "--out", out});
+  EXPECT_EQ(no_policy.status, 2) << no_policy.output;
+  EXPECT_FALSE(fs::exists(out));
+  const RunResult folder = with({"--out", path("missing/x.svg")});
+  EXPECT_EQ(folder.status, 2) << folder.output;
+  EXPECT_TRUE(contains(folder.output, "missing/x.svg")) << folder.output;
 }
 
 TEST_F(CliTest, PlanRejectsBadInput) {

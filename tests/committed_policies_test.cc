@@ -7,10 +7,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "json_reader.h"
 #include "run_command.h"
+#include "svg_summary.h"
 
 namespace gp {
 namespace {
@@ -58,6 +60,28 @@ TEST(CommittedPolicies, EachEvaluatesAFewEpisodesOfItsConfig) {
     EXPECT_EQ(m["episodes"].number, 2);
     EXPECT_GE(m["success_rate"]["mean"].number, 0.0);
     EXPECT_LE(m["success_rate"]["mean"].number, 100.0);
+  }
+}
+
+TEST(CommittedPolicies, EachRendersAnEpisodeOfItsConfig) {
+  for (const fs::path& dir : committed()) {
+    SCOPED_TRACE(dir.string());
+    const test::Json summary = test::parse_json(slurp(dir / "summary.json"));
+    const std::string method = summary["model"].string == "mappo_cnn" ? "mappo" : "graphprox";
+    const fs::path out =
+        fs::temp_directory_path() / ("committed-" + std::to_string(getpid()) + ".svg");
+    const test::RunResult r = test::run_command(
+        {std::string(GRAPHPROX_BIN_DIR) + "/graphprox", "render", "--method", method, "--policy",
+         (dir / "policy.pt").string(), "--config", (dir / "config.textproto").string(),
+         "--max-steps", "100", "--out", out.string()});
+    ASSERT_EQ(r.status, 0) << r.output;
+    const test::Json svg = test::svg_summary(out.string());
+    fs::remove(out);
+    const std::string config = slurp(dir / "config.textproto");
+    std::smatch robots;
+    ASSERT_TRUE(std::regex_search(config, robots, std::regex("\\brobots: (\\d+)")));
+    EXPECT_EQ(svg["moving_robots"].number, std::stoi(robots[1]));
+    EXPECT_TRUE(svg["animation_problems"].array.empty());
   }
 }
 

@@ -34,6 +34,24 @@ uint64_t method_seed(uint64_t seed, uint64_t episode) {
   return derive_seed(seed ^ 0x5bd1e995ULL, episode);
 }
 
+RecordedEpisode record_episode(WarehouseSim& sim, Controller& controller, const Task& task,
+                               uint64_t episode, uint64_t seed) {
+  RecordedEpisode r;
+  std::vector<uint8_t> actions(sim.num_robots());
+  sim.reset(task, episode);
+  r.trace.start(sim);
+  const auto begin = Clock::now();
+  controller.begin_episode(sim, seed);
+  while (!sim.over()) {
+    controller.act(sim, actions.data());
+    sim.step(actions.data());
+    r.trace.record(sim);
+  }
+  r.solve_s = seconds_since(begin);
+  r.timed_out = controller.timed_out();
+  return r;
+}
+
 MethodSummary evaluate(const RunSetup& setup, Controller& controller, const EvalOptions& options) {
   auto tasks = setup.make_tasks(options.seed);
   WarehouseSim sim(setup.map, setup.sim, setup.robots, options.seed);

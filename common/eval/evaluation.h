@@ -10,6 +10,7 @@
 #include "config/run_config.h"
 #include "eval/controller.h"
 #include "sim/episode_metrics.h"
+#include "sim/episode_trace.h"
 #include "util/stats.h"
 
 namespace gp {
@@ -45,6 +46,17 @@ struct EvalOptions {
 // `seed`; independent of the task's. Plan and render use it too, so their
 // episode 0 is the evaluation's.
 uint64_t method_seed(uint64_t seed, uint64_t episode);
+
+// One episode of `task` driven by `controller`, every frame recorded: what
+// plan and render show. `episode` and `seed` are as evaluate() gives them for
+// episode e (e and method_seed(seed, e)), so the two reproduce it.
+struct RecordedEpisode {
+  EpisodeTrace trace;
+  double solve_s = 0.0;  // begin_episode() plus every act()
+  bool timed_out = false;
+};
+RecordedEpisode record_episode(WarehouseSim& sim, Controller& controller, const Task& task,
+                               uint64_t episode, uint64_t seed);
 
 // Episode e of every method runs task e of setup.make_tasks(seed).
 MethodSummary evaluate(const RunSetup& setup, Controller& controller, const EvalOptions& options);

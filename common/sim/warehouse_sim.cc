@@ -18,6 +18,7 @@ WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config,
   for (auto* v : {&pos_, &goal_, &target_, &arrival_step_, &moves_}) v->assign(n_, 0);
   done_.assign(n_, 0);
   stays_.assign(n_, 0);
+  blocked_.assign(n_, 0);
   reward_.assign(n_, 0.0f);
   worklist_.assign(n_, 0);
   occ_.assign(map_->num_nodes(), -1);
@@ -72,6 +73,7 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
   t_ = 0;
   over_ = false;
   last_collisions_ = 0;
+  std::fill(blocked_.begin(), blocked_.end(), 0);
   metrics_ = EpisodeMetrics{};
   metrics_.episode = episode;
   metrics_.robots = n_;
@@ -160,6 +162,7 @@ void WarehouseSim::step(const uint8_t* actions) {
       }
     }
     if (blocked) reward_[i] += config_.reward.collision;
+    blocked_[i] = blocked;
     stays_[i] = !moving || blocked;
   }
   // Cascade: whoever targets the node of a robot that stays, stays too.

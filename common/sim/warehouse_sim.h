@@ -71,6 +71,10 @@ class WarehouseSim {
   int robot_at(int node) const { return occ_[node]; }
   // Collisions prevented in the last step.
   int last_step_collisions() const { return last_collisions_; }
+  // 1 for robots whose own move the last step blocked by a vertex or edge
+  // conflict (the robots that took the collision reward); a robot held back
+  // only by the cascade is not blocked.
+  const uint8_t* last_step_blocked() const { return blocked_.data(); }
 
   // Metrics so far; final once over().
   const EpisodeMetrics& metrics() const { return metrics_; }
@@ -98,7 +102,7 @@ class WarehouseSim {
 
   // Per robot.
   std::vector<int32_t> pos_, goal_, target_, arrival_step_, moves_;
-  std::vector<uint8_t> done_, stays_;
+  std::vector<uint8_t> done_, stays_, blocked_;
   std::vector<float> reward_;
   std::vector<int32_t> worklist_;
   std::vector<int32_t> dist_;       // progress shaping: num_robots x num_nodes, else empty

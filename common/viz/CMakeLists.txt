@@ -1,3 +1,1 @@
-graphprox_library(graphprox_viz
-  SOURCES svg.cc
-  DEPS graphprox_util)
+graphprox_library(graphprox_viz SOURCES svg.cc episode_svg.cc DEPS graphprox_sim graphprox_util)

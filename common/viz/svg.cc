@@ -82,6 +82,15 @@ std::string palette(int i) {
   return hsl(hue, 0.78, lightness);
 }
 
+std::string ink_on(const std::string& colour) {
+  unsigned r = 0, g = 0, b = 0;
+  if (colour.size() != 7 || std::sscanf(colour.c_str(), "#%2x%2x%2x", &r, &g, &b) != 3)
+    return "#000000";
+  // Relative luminance with the sRGB weights, on the gamma-encoded values.
+  const double y = (0.2126 * r + 0.7152 * g + 0.0722 * b) / 255.0;
+  return y > 0.55 ? "#000000" : "#ffffff";
+}
+
 std::string open_document(double width, double height) {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
          "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +

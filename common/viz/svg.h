@@ -21,6 +21,9 @@ std::string num(double v, int decimals = 2);
 // hundreds of robots stay distinguishable from their neighbours.
 std::string palette(int i);
 
+// "#000000" or "#ffffff", whichever reads better on the colour "#rrggbb".
+std::string ink_on(const std::string& colour);
+
 // The document's opening tag with a viewBox of width x height (user units
 // are pixels at 100 %), and its closing tag.
 std::string open_document(double width, double height);

@@ -1,0 +1,104 @@
+// graphprox render: one episode (task 0 of the seeded tasks, as `plan` and
+// episode 0 of `eval` run it) drawn as an animated SVG (viz/episode_svg.h).
+
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "cli/commands.h"
+#include "cli/setup_flags.h"
+#include "config/run_config.h"
+#include "eval/evaluation.h"
+#include "sim/warehouse_sim.h"
+#include "util/atomic_file.h"
+#include "util/input_error.h"
+#include "viz/episode_svg.h"
+
+namespace gp::cli {
+namespace {
+
+struct RenderArgs {
+  std::string method, out, title;
+  SetupFlags setup;
+  long long seed = -1;
+  EpisodeSvgOptions svg;
+};
+
+// A .map file by its name; generator settings as they are.
+std::string map_label(const RunSetup& setup) {
+  const std::filesystem::path p(setup.map_source);
+  return p.extension() == ".map" ? p.filename().string() : setup.map_source;
+}
+
+int run_render(RenderArgs a, CLI::App& cmd) {
+  const RunSetup setup = make_setup(a.setup, cmd);
+  if (cmd.count("--seed") && a.seed < 0) throw InputError("--seed", 0, "must be >= 0");
+  const uint64_t seed = cmd.count("--seed") ? static_cast<uint64_t>(a.seed) : setup.eval_seed;
+  std::unique_ptr<Controller> controller = make_method(a.method, setup, a.setup, cmd);
+  try {
+    check_can_write(a.out);
+  } catch (const std::runtime_error& e) {
+    throw InputError(a.out, 0, std::string("--out: ") + e.what());
+  }
+
+  Task task;
+  setup.make_tasks(seed)->make(0, task);
+  WarehouseSim sim(setup.map, setup.sim, setup.robots, seed);
+  spdlog::info("{}: {} robots on {}", controller->name(), setup.robots, setup.map_source);
+  const RecordedEpisode episode = record_episode(sim, *controller, task, 0, method_seed(seed, 0));
+  const EpisodeTrace& trace = episode.trace;
+  if (a.svg.still_frame >= trace.frames()) {
+    throw InputError("--frame", 0,
+                     std::to_string(a.svg.still_frame) + " is past the episode's last step " +
+                         std::to_string(trace.frames() - 1));
+  }
+  a.svg.title = a.title.empty()
+                    ? controller->name() + " · " + map_label(setup) + " · " +
+                          std::to_string(setup.robots) + " robots · seed " + std::to_string(seed)
+                    : a.title;
+  const std::string svg = episode_svg(*setup.map, trace, a.svg);
+  try {
+    write_file_atomically(a.out, svg);
+  } catch (const std::runtime_error& e) {
+    throw InputError(a.out, 0, std::string("--out: ") + e.what());
+  }
+  const EpisodeMetrics& m = trace.metrics();
+  std::printf("%s: %d/%d arrived, makespan %d, collisions %lld, %d steps drawn, %.1f kB\n",
+              controller->name().c_str(), m.arrived, m.robots, m.makespan,
+              static_cast<long long>(m.collisions()), trace.frames() - 1, svg.size() / 1000.0);
+  std::fflush(stdout);
+  spdlog::info("wrote {}", a.out);
+  return 0;
+}
+
+}  // namespace
+
+Action add_render_command(CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Draw one episode as an animated SVG (plays in a loop in any browser)");
+  cmd->add_option("--method", args->method, "Method (" + method_names() + ")")->required();
+  add_setup_flags(*cmd, args->setup);
+  cmd->add_option("--seed", args->seed, "Task and method seed (default: config, else 1)");
+  cmd->add_option("--out", args->out, "Where to write the SVG")->required();
+  cmd->add_option("--title", args->title, "First header line (default: method, map, robots, seed)");
+  cmd->add_option("--step-seconds", args->svg.step_seconds,
+                  "Playback time of one step (default 0.2)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--hold-seconds", args->svg.hold_seconds,
+                  "Time the last step stays before the loop restarts (default 2)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--trail", args->svg.trail_moves, "Trail length in moves, 0 for none (default 4)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--frame", args->svg.still_frame,
+                  "Draw a still picture of this step instead of the animation")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--cell-px", args->svg.cell_px,
+                  "Pixels per cell (default: from the map's width, 6 to 24)")
+      ->check(CLI::Range(2, 200));
+  return [args, cmd] { return run_render(*args, *cmd); };
+}
+
+}  // namespace gp::cli

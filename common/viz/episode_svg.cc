@@ -1,0 +1,392 @@
+#include "viz/episode_svg.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "viz/svg.h"
+
+namespace gp {
+namespace {
+
+using svg::num;
+
+constexpr double kHeaderPx = 52.0;
+constexpr double kLegendPx = 30.0;
+constexpr double kMinWidthPx = 560.0;
+const char* const kBlockedColour = "#e0201b";
+
+int pick_cell_px(const GridMap& map) {
+  // About 1600 px across for wide maps, at most 24 px per cell; even, so
+  // cell centres fall on whole pixels.
+  const int c = std::clamp(1600 / std::max(map.width(), 1), 6, 24);
+  return c - c % 2;
+}
+
+// One path outlining every cell of `kind`, merged into horizontal runs.
+std::string cells_path(const GridMap& map, Cell kind, int c) {
+  std::string d;
+  for (int y = 0; y < map.height(); ++y) {
+    for (int x = 0; x < map.width();) {
+      if (map.cell(x, y) != kind) {
+        ++x;
+        continue;
+      }
+      int end = x;
+      while (end < map.width() && map.cell(end, y) == kind) ++end;
+      const std::string w = std::to_string((end - x) * c);
+      d += "M" + std::to_string(x * c) + " " + std::to_string(y * c) + "h" + w + "v" +
+           std::to_string(c) + "h-" + w + "z";
+      x = end;
+    }
+  }
+  return d;
+}
+
+// Frame t plays at t * step; the last frame holds until the loop restarts.
+struct Timeline {
+  int frames;
+  double step, dur;
+  std::string key(int t) const { return num(t * step / dur, 6); }
+  std::string timing() const { return " dur=\"" + num(dur, 3) + "s\" repeatCount=\"indefinite\""; }
+};
+
+using Point = std::array<double, 2>;
+
+// Frames where a piecewise-linear motion changes velocity: linear
+// interpolation between them reproduces every frame exactly.
+template <class ValueAt>
+std::vector<int> breakpoints(int frames, ValueAt value) {
+  std::vector<int> keep{0};
+  for (int t = 1; t + 1 < frames; ++t) {
+    const Point a = value(t - 1), b = value(t), d = value(t + 1);
+    if (b[0] - a[0] != d[0] - b[0] || b[1] - a[1] != d[1] - b[1]) keep.push_back(t);
+  }
+  if (frames > 1) keep.push_back(frames - 1);
+  return keep;
+}
+
+// values/keyTimes of a linear animation through `value` at the breakpoints,
+// holding the last value to the end.
+template <class ValueAt, class Format>
+std::string linear_animation(const Timeline& tl, ValueAt value, Format format) {
+  std::string values, keys;
+  for (int t : breakpoints(tl.frames, value)) {
+    values += format(value(t)) + ";";
+    keys += tl.key(t) + ";";
+  }
+  values += format(value(tl.frames - 1));
+  keys += "1";
+  return " values=\"" + values + "\" keyTimes=\"" + keys + "\"" + tl.timing();
+}
+
+// A discrete 0/1 opacity animation: `on(t)` for the interval starting at frame t.
+template <class On>
+std::string opacity_animation(const Timeline& tl, On on) {
+  std::string values, keys;
+  int last = -1;
+  for (int t = 0; t < tl.frames; ++t) {
+    const int v = on(t) ? 1 : 0;
+    if (v == last) continue;
+    values += std::string(values.empty() ? "" : ";") + std::to_string(v);
+    keys += std::string(keys.empty() ? "" : ";") + tl.key(t);
+    last = v;
+  }
+  return "<animate attributeName=\"opacity\" calcMode=\"discrete\" values=\"" + values +
+         "\" keyTimes=\"" + keys + "\"" + tl.timing() + "/>";
+}
+
+std::string status_line(const EpisodeTrace& trace, int t) {
+  const int last = trace.frames() - 1;
+  const int64_t collisions = trace.collisions(t);
+  std::string s = "step " + std::to_string(t) + "/" + std::to_string(last) + " · ";
+  if (trace.lifelong()) {
+    s += std::to_string(trace.arrived(t)) + " goals reached";
+  } else {
+    s += std::to_string(trace.arrived(t)) + "/" + std::to_string(trace.robots()) + " arrived";
+  }
+  s += " · " + std::to_string(collisions) + (collisions == 1 ? " collision" : " collisions");
+  if (t == last && !trace.lifelong()) {
+    const EpisodeMetrics& m = trace.metrics();
+    if (m.all_arrived()) {
+      s += " · makespan " + std::to_string(m.makespan);
+    } else if (m.steps >= m.max_steps) {
+      s += " · time limit";
+    }
+  }
+  return s;
+}
+
+class EpisodeDrawing {
+ public:
+  EpisodeDrawing(const GridMap& map, const EpisodeTrace& trace, const EpisodeSvgOptions& o)
+      : map_(map), trace_(trace), o_(o), still_(o.still_frame >= 0) {
+    c_ = o.cell_px > 0 ? o.cell_px : pick_cell_px(map);
+    floor_w_ = double(map.width()) * c_;
+    floor_h_ = double(map.height()) * c_;
+    width_ = std::max(floor_w_, kMinWidthPx);
+    const int frames = trace.frames();
+    tl_ = {frames, o.step_seconds,
+           std::max((frames - 1) * o.step_seconds + o.hold_seconds, o.step_seconds)};
+  }
+
+  std::string draw() {
+    std::string out = svg::open_document(width_, kHeaderPx + floor_h_ + kLegendPx);
+    out += "<title>" + svg::escape(o_.title) + "</title>\n";
+    out +=
+        "<style>.head{font-size:15px;font-weight:bold;fill:#222}"
+        ".status{font-size:13px;fill:#333}.legend{font-size:12px;fill:#333}"
+        ".label{font-size:" +
+        num(c_ * 0.5, 1) + "px;fill:#fff;text-anchor:middle;dominant-baseline:central}</style>\n";
+    out += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+    header(out);
+    out += "<g transform=\"translate(0 " + num(kHeaderPx) + ")\">\n";
+    floor(out);
+    for (int i = 0; i < trace_.robots(); ++i) goal(out, i);
+    for (int i = 0; i < trace_.robots(); ++i) trail(out, i);
+    for (int i = 0; i < trace_.robots(); ++i) robot(out, i);
+    out += "</g>\n";
+    legend(out);
+    out += svg::kCloseDocument;
+    return out;
+  }
+
+ private:
+  int frame_shown() const { return still_ ? o_.still_frame : 0; }
+  Point centre(int node) const {
+    return {(map_.x_of(node) + 0.5) * c_, (map_.y_of(node) + 0.5) * c_};
+  }
+  static std::string xy(const Point& p) { return num(p[0], 1) + " " + num(p[1], 1); }
+  std::string translate(const Point& p) const { return "translate(" + xy(p) + ")"; }
+  Point position(int robot, int t) const { return centre(trace_.positions(t)[robot]); }
+
+  void header(std::string& out) const {
+    out += "<text class=\"head\" x=\"8\" y=\"20\">" + svg::escape(o_.title) + "</text>\n";
+    // The status line of every frame, stacked; a discrete translate shows
+    // the current one through a clip.
+    constexpr double kLine = 20.0;
+    out += "<clipPath id=\"status-clip\"><rect x=\"0\" y=\"28\" width=\"" + num(width_) +
+           "\" height=\"" + num(kLine) + "\"/></clipPath>\n<g clip-path=\"url(#status-clip)\">";
+    if (still_) {
+      out += "<text class=\"status\" x=\"8\" y=\"42\">" +
+             svg::escape(status_line(trace_, o_.still_frame)) + "</text></g>\n";
+    } else {
+      std::string values, keys;
+      for (int t = 0; t < trace_.frames(); ++t) {
+        values += std::string(t ? ";" : "") + "0 " + num(-kLine * t, 1);
+        keys += std::string(t ? ";" : "") + tl_.key(t);
+      }
+      out +=
+          "<g><animateTransform attributeName=\"transform\" type=\"translate\" "
+          "calcMode=\"discrete\" values=\"" +
+          values + "\" keyTimes=\"" + keys + "\"" + tl_.timing() + "/>\n";
+      for (int t = 0; t < trace_.frames(); ++t)
+        out += "<text class=\"status\" x=\"8\" y=\"" + num(42 + kLine * t, 1) + "\">" +
+               svg::escape(status_line(trace_, t)) + "</text>\n";
+      out += "</g></g>\n";
+      // Playback progress.
+      out += "<rect x=\"0\" y=\"" + num(kHeaderPx - 4) +
+             "\" height=\"3\" width=\"0\" fill=\"#5b8def\"><animate attributeName=\"width\" "
+             "values=\"0;" +
+             num(width_) + ";" + num(width_) + "\" keyTimes=\"0;" + tl_.key(trace_.frames() - 1) +
+             ";1\"" + tl_.timing() + "/></rect>\n";
+    }
+  }
+
+  void floor(std::string& out) const {
+    const std::string w = num(floor_w_), h = num(floor_h_);
+    out += "<rect class=\"aisle\" width=\"" + w + "\" height=\"" + h + "\" fill=\"#f4f0e6\"/>\n";
+    if (c_ >= 10) {
+      out += "<pattern id=\"cells\" width=\"" + std::to_string(c_) + "\" height=\"" +
+             std::to_string(c_) + "\" patternUnits=\"userSpaceOnUse\"><path d=\"M" +
+             std::to_string(c_) + " 0H0V" + std::to_string(c_) +
+             "\" fill=\"none\" stroke=\"#e2dccd\" stroke-width=\"1\"/></pattern>\n<rect width=\"" +
+             w + "\" height=\"" + h + "\" fill=\"url(#cells)\"/>\n";
+    }
+    out += "<path class=\"shelf\" fill=\"#7b5d40\" d=\"" + cells_path(map_, Cell::kObstacle, c_) +
+           "\"/>\n";
+    const std::string stations = cells_path(map_, Cell::kStation, c_);
+    if (!stations.empty())
+      out += "<path class=\"station\" fill=\"#b9dcf2\" stroke=\"#4a8cc2\" stroke-width=\"1\" d=\"" +
+             stations + "\"/>\n";
+  }
+
+  void goal(std::string& out, int i) const {
+    const double s = c_ * 0.6;
+    const std::string colour = svg::palette(i);
+    const int shown = frame_shown();
+    out += "<rect class=\"goal\" data-robot=\"" + std::to_string(i) + "\" x=\"" + num(-s / 2, 1) +
+           "\" y=\"" + num(-s / 2, 1) + "\" width=\"" + num(s, 1) + "\" height=\"" + num(s, 1) +
+           "\" fill=\"" + colour + "\" fill-opacity=\"0.3\" stroke=\"" + colour +
+           "\" stroke-width=\"" + num(std::max(1.0, c_ * 0.12), 1) + "\" transform=\"" +
+           translate(centre(trace_.goals(shown)[i])) + "\">";
+    if (!still_ && trace_.lifelong()) {
+      // Lifelong goals jump when reached.
+      std::string values, keys;
+      int last = -1;
+      for (int t = 0; t < trace_.frames(); ++t) {
+        const int g = trace_.goals(t)[i];
+        if (g == last) continue;
+        values += std::string(values.empty() ? "" : ";") + xy(centre(g));
+        keys += std::string(keys.empty() ? "" : ";") + tl_.key(t);
+        last = g;
+      }
+      out +=
+          "<animateTransform attributeName=\"transform\" type=\"translate\" "
+          "calcMode=\"discrete\" values=\"" +
+          values + "\" keyTimes=\"" + keys + "\"" + tl_.timing() + "/>";
+    }
+    out += "</rect>\n";
+  }
+
+  // The robot's path through the cells it moved to; the dash offset shows
+  // only the last trail_moves moves behind it.
+  void trail(std::string& out, int i) const {
+    const int last = still_ ? o_.still_frame : trace_.frames() - 1;
+    std::vector<double> travelled(last + 1, 0.0);
+    std::string points = xy(position(i, 0));
+    for (int t = 1; t <= last; ++t) {
+      const bool moved = trace_.positions(t)[i] != trace_.positions(t - 1)[i];
+      travelled[t] = travelled[t - 1] + (moved ? c_ : 0.0);
+      if (moved) points += " " + xy(position(i, t));
+    }
+    if (travelled[last] == 0.0 || o_.trail_moves == 0) return;
+    const double dash = double(o_.trail_moves) * c_;
+    const double gap = travelled[last] + dash + c_;
+    out += "<polyline class=\"trail\" data-robot=\"" + std::to_string(i) +
+           "\" fill=\"none\" stroke=\"" + svg::palette(i) + "\" stroke-opacity=\"0.55\" " +
+           "stroke-width=\"" + num(std::max(1.5, c_ * 0.28), 1) +
+           "\" stroke-linecap=\"round\" stroke-linejoin=\"round\" stroke-dasharray=\"" + num(dash) +
+           " " + num(gap) + "\" stroke-dashoffset=\"" + num(dash - travelled[still_ ? last : 0]) +
+           "\" points=\"" + points + "\">";
+    if (!still_) {
+      out += "<animate attributeName=\"stroke-dashoffset\"" +
+             linear_animation(
+                 tl_,
+                 [&](int t) {
+                   return Point{dash - travelled[t], 0.0};
+                 },
+                 [](const Point& p) { return num(p[0], 1); }) +
+             "/>";
+    }
+    out += "</polyline>\n";
+  }
+
+  void robot(std::string& out, int i) const {
+    const int shown = frame_shown();
+    out += "<g class=\"robot\" data-robot=\"" + std::to_string(i) + "\" transform=\"" +
+           translate(position(i, shown)) + "\"><title>robot " + std::to_string(i) + ": start (" +
+           std::to_string(map_.x_of(trace_.positions(0)[i])) + ", " +
+           std::to_string(map_.y_of(trace_.positions(0)[i])) + "), goal (" +
+           std::to_string(map_.x_of(trace_.goals(0)[i])) + ", " +
+           std::to_string(map_.y_of(trace_.goals(0)[i])) + ")</title>";
+    out += "<circle r=\"" + num(c_ * 0.42, 2) + "\" fill=\"" + svg::palette(i) +
+           "\" stroke=\"#1d1d1d\" stroke-width=\"" + num(std::max(0.6, c_ * 0.06), 2) + "\"/>";
+    if (c_ >= 16) out += "<text class=\"label\">" + std::to_string(i) + "</text>";
+    arrived_mark(out, i);
+    blocked_ring(out, i);
+    if (!still_) {
+      out +=
+          "<animateTransform attributeName=\"transform\" type=\"translate\" calcMode=\"linear\"" +
+          linear_animation(
+              tl_, [&](int t) { return position(i, t); }, xy) +
+          "/>";
+    }
+    out += "</g>\n";
+  }
+
+  // Classic mode: a white ring inside the robot from the frame it reached its goal.
+  void arrived_mark(std::string& out, int i) const {
+    if (trace_.lifelong()) return;
+    int arrival = -1;
+    for (int t = 0; t < trace_.frames() && arrival < 0; ++t)
+      if (trace_.positions(t)[i] == trace_.goals(t)[i]) arrival = t;
+    if (arrival < 0 || (still_ && arrival > o_.still_frame)) return;
+    const std::string dot = "<circle class=\"arrived\" r=\"" + num(c_ * 0.3, 2) +
+                            "\" fill=\"none\" stroke=\"#ffffff\" stroke-width=\"" +
+                            num(std::max(1.0, c_ * 0.09), 2) + "\"";
+    if (still_) {
+      out += dot + "/>";
+    } else {
+      out += dot + " opacity=\"0\">" + opacity_animation(tl_, [&](int t) { return t >= arrival; }) +
+             "</circle>";
+    }
+  }
+
+  // A red ring while a conflict blocks the robot's move: over the step that
+  // was blocked and the one after, so a single block is visible.
+  void blocked_ring(std::string& out, int i) const {
+    auto blocked_at = [&](int t) { return t < trace_.frames() && trace_.blocked(t)[i] != 0; };
+    auto on = [&](int t) { return blocked_at(t) || blocked_at(t + 1); };
+    bool ever = false;
+    for (int t = 1; t < trace_.frames() && !ever; ++t) ever = blocked_at(t);
+    if (!ever || (still_ && !blocked_at(o_.still_frame))) return;
+    const std::string ring = "<circle class=\"blocked\" r=\"" + num(c_ * 0.62, 2) +
+                             "\" fill=\"none\" stroke=\"" + kBlockedColour + "\" stroke-width=\"" +
+                             num(std::max(1.2, c_ * 0.14), 2) + "\"";
+    if (still_) {
+      out += ring + "/>";
+    } else {
+      out += ring + " opacity=\"0\">" + opacity_animation(tl_, on) + "</circle>";
+    }
+  }
+
+  void legend(std::string& out) const {
+    const double y = kHeaderPx + floor_h_ + 19;
+    double x = 8;
+    auto swatch = [&](const std::string& shape, const std::string& text) {
+      out += "<g transform=\"translate(" + num(x) + " " + num(y - 4) + ")\">" + shape +
+             "</g><text class=\"legend\" x=\"" + num(x + 12) + "\" y=\"" + num(y) + "\">" + text +
+             "</text>\n";
+      x += 24 + 7.0 * text.size();
+    };
+    swatch("<rect x=\"-6\" y=\"-6\" width=\"12\" height=\"12\" fill=\"#7b5d40\"/>", "shelf");
+    swatch("<rect x=\"-6\" y=\"-6\" width=\"12\" height=\"12\" fill=\"#f4f0e6\" stroke=\"#ccc\"/>",
+           "aisle");
+    swatch(
+        "<rect x=\"-6\" y=\"-6\" width=\"12\" height=\"12\" fill=\"#b9dcf2\" "
+        "stroke=\"#4a8cc2\"/>",
+        "station");
+    swatch("<circle r=\"5.5\" fill=\"" + svg::palette(0) + "\" stroke=\"#1d1d1d\"/>", "robot");
+    swatch("<rect x=\"-4.5\" y=\"-4.5\" width=\"9\" height=\"9\" fill=\"" + svg::palette(0) +
+               "\" fill-opacity=\"0.3\" stroke=\"" + svg::palette(0) + "\" stroke-width=\"2\"/>",
+           "its goal");
+    if (!trace_.lifelong())
+      swatch("<circle r=\"5.5\" fill=\"" + svg::palette(0) +
+                 "\" stroke=\"#1d1d1d\"/><circle r=\"3.5\" fill=\"none\" stroke=\"#fff\" "
+                 "stroke-width=\"1.3\"/>",
+             "arrived");
+    swatch(std::string("<circle r=\"6\" fill=\"none\" stroke=\"") + kBlockedColour +
+               "\" stroke-width=\"2\"/>",
+           "move blocked by a conflict");
+  }
+
+  const GridMap& map_;
+  const EpisodeTrace& trace_;
+  const EpisodeSvgOptions& o_;
+  const bool still_;
+  int c_ = 0;
+  double floor_w_ = 0, floor_h_ = 0, width_ = 0;
+  Timeline tl_{};
+};
+
+}  // namespace
+
+std::string episode_svg(const GridMap& map, const EpisodeTrace& trace,
+                        const EpisodeSvgOptions& options) {
+  if (trace.frames() == 0) throw std::invalid_argument("episode_svg: the trace is empty");
+  if (options.still_frame >= trace.frames())
+    throw std::invalid_argument("episode_svg: frame " + std::to_string(options.still_frame) +
+                                " is past the episode's last frame " +
+                                std::to_string(trace.frames() - 1));
+  if (!(options.step_seconds > 0.0) || !(options.hold_seconds >= 0.0) || options.trail_moves < 0 ||
+      options.cell_px < 0)
+    throw std::invalid_argument(
+        "episode_svg: step time must be > 0, hold time, trail length and "
+        "cell size >= 0");
+  return EpisodeDrawing(map, trace, options).draw();
+}
+
+}  // namespace gp

@@ -1,0 +1,35 @@
+#pragma once
+// An episode as an animated SVG: the floor (shelves, aisles, stations), every
+// robot in its own colour with its goal in the same colour, a short trail
+// behind each robot, a red ring on a robot whose move a conflict blocked, a
+// white ring inside a robot that arrived, and a step counter. SMIL animation, so it
+// plays (in a loop) in any browser, also inside an <img>.
+//
+// Each robot is one moving element: <g class="robot" data-robot="i"> with one
+// animateTransform; its trail is a <polyline class="trail"> whose dash offset
+// follows the robot, and its goal a <rect class="goal">.
+
+#include <string>
+
+#include "sim/episode_trace.h"
+#include "warehouse/grid_map.h"
+
+namespace gp {
+
+struct EpisodeSvgOptions {
+  std::string title;          // the first header line
+  double step_seconds = 0.2;  // playback time of one step
+  double hold_seconds = 2.0;  // the last frame stays this long before the loop restarts
+  int trail_moves = 4;        // trail length, in moves
+  // >= 0: a still picture of that frame instead of the animation.
+  int still_frame = -1;
+  // Pixels per cell; 0 picks one from the map's size (wider maps get smaller cells).
+  int cell_px = 0;
+};
+
+// Throws std::invalid_argument for an empty trace, a still frame outside the
+// trace, or options out of range.
+std::string episode_svg(const GridMap& map, const EpisodeTrace& trace,
+                        const EpisodeSvgOptions& options);
+
+}  // namespace gp
