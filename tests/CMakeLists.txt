@@ -31,6 +31,7 @@ graphprox_test(run_config_test DEPS graphprox_config)
 graphprox_test(evaluation_test DEPS graphprox_eval)
 graphprox_test(cli_test DEPS graphprox_util)
 add_dependencies(cli_test graphprox)
+graphprox_test(curve_plot_test DEPS graphprox_viz)
 
 graphprox_test(cbs_test DEPS graphprox_planners graphprox_sim)
 

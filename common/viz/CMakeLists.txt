@@ -1,3 +1,3 @@
 graphprox_library(graphprox_viz
-  SOURCES svg.cc
+  SOURCES svg.cc ticks.cc curve_plot.cc
   DEPS graphprox_util)
