@@ -32,6 +32,7 @@ graphprox_test(evaluation_test DEPS graphprox_eval)
 graphprox_test(cli_test DEPS graphprox_util)
 add_dependencies(cli_test graphprox)
 graphprox_test(curve_plot_test DEPS graphprox_viz)
+graphprox_test(training_log_test DEPS graphprox_cli)
 
 graphprox_test(cbs_test DEPS graphprox_planners graphprox_sim)
 
