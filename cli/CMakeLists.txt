@@ -2,7 +2,7 @@
 add_library(graphprox_cli STATIC eval_command.cc plan_command.cc bench_command.cc learned_methods.cc
                                bench_planners.cc bench_transport.cc monitor_command.cc setup_flags.cc
                                train_command.cc package_command.cc report_command.cc
-                               training_log.cc)
+                               plot_command.cc training_log.cc)
 target_include_directories(graphprox_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(graphprox_cli PUBLIC graphprox_common CLI11::CLI11)
 graphprox_warnings(graphprox_cli)

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   const gp::cli::Action train = gp::cli::add_train_command(app);
   const gp::cli::Action monitor = gp::cli::add_monitor_command(app);
   const gp::cli::Action package = gp::cli::add_package_command(app);
+  const gp::cli::Action plot = gp::cli::add_plot_command(app);
   std::string command_line = "graphprox";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("train")) return train();
     if (app.got_subcommand("monitor")) return monitor();
     if (app.got_subcommand("package")) return package();
+    if (app.got_subcommand("plot")) return plot();
     if (app.got_subcommand("report")) return report();
 #ifdef GRAPHPROX_WITH_TORCH
     if (app.got_subcommand("export")) return export_policy();

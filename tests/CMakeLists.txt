@@ -33,6 +33,8 @@ graphprox_test(cli_test DEPS graphprox_util)
 add_dependencies(cli_test graphprox)
 graphprox_test(curve_plot_test DEPS graphprox_viz)
 graphprox_test(training_log_test DEPS graphprox_cli)
+graphprox_test(plot_cli_test DEPS graphprox_util)
+add_dependencies(plot_cli_test graphprox)
 
 graphprox_test(cbs_test DEPS graphprox_planners graphprox_sim)
 
