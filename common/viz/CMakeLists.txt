@@ -1,1 +1,3 @@
-graphprox_library(graphprox_viz SOURCES svg.cc episode_svg.cc DEPS graphprox_sim graphprox_util)
+graphprox_library(graphprox_viz
+  SOURCES svg.cc episode_svg.cc ticks.cc curve_plot.cc
+  DEPS graphprox_sim graphprox_util)
