@@ -49,21 +49,7 @@ HEADING = "####"  # the markers sit under "### Every field" in "## Configuration
 # by (message, field). A stop-gap: the proto's own comment is the place (a
 # proto comment, once written, wins over the entry here, and --check notes
 # the entry as removable). Entries naming no reachable field fail --check.
-FALLBACK = {
-    ("RunConfig", "sim"): "the simulator: time limit, lifelong goals, rewards",
-    ("RunConfig", "eval"): "evaluation: episodes and their seed",
-    ("RunConfig", "planners"): "budgets of CBS and the other searches, greedy's epsilon",
-    ("RunConfig", "ppo"): "training: multi-agent PPO settings of the learner",
-    ("RunConfig", "transport"): "Cyclone DDS settings of the run's processes (learner, actors, monitors)",
-    ("RunConfig", "actor"): "each actor's shard: environments, chunk length, collects",
-    ("MapSource", "warehouse"): "a generated warehouse floor",
-    ("TaskSource", "random"): "random distinct starts and goals (the default): `random {}`",
-    ("TaskSource", "scenario"): "the rows of a MovingAI .scen file",
-    ("SimulatorConfig", "reward"): "the reward weights; each unset weight takes its default",
-    ("ModelConfig", "graphprox"): "train the GraphProx GNN (the default network)",
-    ("ModelConfig", "mappo_cnn"): "train the vanilla MAPPO CNN baseline",
-    ("ModelConfig", "features"): "the featuriser settings the network reads (either network)",
-}
+FALLBACK = {}
 
 SCALARS = {
     "double", "float", "int32", "int64", "uint32", "uint64", "sint32", "sint64",
