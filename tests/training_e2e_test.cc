@@ -13,6 +13,7 @@
 
 #include "json_reader.h"
 #include "run_command.h"
+#include "svg_summary.h"
 #include "test_support.h"
 #include "util/child_process.h"
 
@@ -274,6 +275,47 @@ TEST_F(TrainingTest, MonitorSeesALateActorAndSigtermFinishesCleanly) {
   EXPECT_TRUE(ae->exited && ae->status == 0) << ae->describe();
   EXPECT_NE(slurp(path("actor.log")).find("stop from the learner"), std::string::npos)
       << slurp(path("actor.log"));
+}
+
+// A fresh run as a user watches it: the monitor's dashboard redrawn in place
+// on a terminal (script(1) gives it one), plain lines when piped, then the
+// run's learning curves plotted and an episode of its policy rendered.
+TEST_F(TrainingTest, FreshRunIsWatchedLiveThenPlottedAndRendered) {
+  const std::string cfg = config(1024);
+  const std::string run_dir = path("run");
+  const std::string monitor = kBin + "/graphprox monitor --config " + test::shell_quote(cfg);
+  ChildProcess live({"script", "-qefc", monitor, "/dev/null"}, {env_, path("live.log")});
+  ChildProcess plain({kBin + "/graphprox", "monitor", "--config", cfg}, {env_, path("plain.log")});
+  const auto [end, out] =
+      run({kBin + "/graphprox", "train", "--config", cfg, "--actors", "1", "--run-dir", run_dir});
+  ASSERT_TRUE(end.exited && end.status == 0) << end.describe() << "\n" << out;
+  for (ChildProcess* m : {&live, &plain}) {
+    const auto e = m->wait_for(milliseconds(60000));
+    const ChildExit me = e ? *e : m->stop(milliseconds(2000));
+    EXPECT_TRUE(me.exited && me.status == 0) << me.describe();
+  }
+  const std::string screen = slurp(path("live.log"));
+  EXPECT_NE(screen.find("GraphProx run " + run_id_), std::string::npos) << screen;
+  EXPECT_NE(screen.find("progress  ["), std::string::npos) << screen;
+  EXPECT_NE(screen.find("ETA"), std::string::npos) << screen;
+  EXPECT_NE(screen.find("\x1b[J"), std::string::npos) << "never redrawn in place:\n" << screen;
+  EXPECT_NE(screen.find("· finished ·"), std::string::npos) << screen;
+  const std::string lines = slurp(path("plain.log"));
+  EXPECT_EQ(lines.find('\x1b'), std::string::npos) << lines;
+  EXPECT_NE(lines.find("finished"), std::string::npos) << lines;
+
+  const std::string plot = path("curves.svg");
+  const auto [pe, po] = run({kBin + "/graphprox", "plot", run_dir, "--out", plot});
+  ASSERT_TRUE(pe.exited && pe.status == 0) << po;
+  EXPECT_EQ(test::svg_summary(plot)["root"].string, "{http://www.w3.org/2000/svg}svg");
+
+  const std::string episode = path("episode.svg");
+  const auto [re, ro] = run({kBin + "/graphprox", "render", "--method", "graphprox", "--policy",
+                             run_dir + "/policy.pt", "--config", cfg, "--out", episode});
+  ASSERT_TRUE(re.exited && re.status == 0) << ro;
+  const test::Json svg = test::svg_summary(episode);
+  EXPECT_EQ(svg["moving_robots"].number, 4);
+  EXPECT_TRUE(svg["animation_problems"].array.empty());
 }
 
 TEST_F(TrainingTest, BadConfigFailsBeforeStartingAnything) {

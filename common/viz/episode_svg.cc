@@ -15,7 +15,8 @@ using svg::num;
 
 constexpr double kHeaderPx = 52.0;
 constexpr double kLegendPx = 30.0;
-constexpr double kMinWidthPx = 560.0;
+constexpr double kMinWidthPx = 480.0;
+constexpr double kTitleCharPx = 9.0;  // of the 15 px bold header font, generously
 const char* const kBlockedColour = "#e0201b";
 
 int pick_cell_px(const GridMap& map) {
@@ -98,6 +99,12 @@ std::string opacity_animation(const Timeline& tl, On on) {
          "\" keyTimes=\"" + keys + "\"" + tl.timing() + "/>";
 }
 
+size_t code_points(const std::string& s) {
+  size_t n = 0;
+  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+  return n;
+}
+
 std::string status_line(const EpisodeTrace& trace, int t) {
   const int last = trace.frames() - 1;
   const int64_t collisions = trace.collisions(t);
@@ -126,7 +133,8 @@ class EpisodeDrawing {
     c_ = o.cell_px > 0 ? o.cell_px : pick_cell_px(map);
     floor_w_ = double(map.width()) * c_;
     floor_h_ = double(map.height()) * c_;
-    width_ = std::max(floor_w_, kMinWidthPx);
+    const double legend_w = legend(legend_);
+    width_ = std::max({floor_w_, kMinWidthPx, legend_w, 16 + kTitleCharPx * code_points(o.title)});
     const int frames = trace.frames();
     tl_ = {frames, o.step_seconds,
            std::max((frames - 1) * o.step_seconds + o.hold_seconds, o.step_seconds)};
@@ -148,7 +156,7 @@ class EpisodeDrawing {
     for (int i = 0; i < trace_.robots(); ++i) trail(out, i);
     for (int i = 0; i < trace_.robots(); ++i) robot(out, i);
     out += "</g>\n";
-    legend(out);
+    out += legend_;
     out += svg::kCloseDocument;
     return out;
   }
@@ -246,32 +254,37 @@ class EpisodeDrawing {
   void trail(std::string& out, int i) const {
     const int last = still_ ? o_.still_frame : trace_.frames() - 1;
     std::vector<double> travelled(last + 1, 0.0);
-    std::string points = xy(position(i, 0));
+    std::vector<Point> cells{position(i, 0)};  // where it was after each move
     for (int t = 1; t <= last; ++t) {
       const bool moved = trace_.positions(t)[i] != trace_.positions(t - 1)[i];
       travelled[t] = travelled[t - 1] + (moved ? c_ : 0.0);
-      if (moved) points += " " + xy(position(i, t));
+      if (moved) cells.push_back(position(i, t));
     }
     if (travelled[last] == 0.0 || o_.trail_moves == 0) return;
-    const double dash = double(o_.trail_moves) * c_;
-    const double gap = travelled[last] + dash + c_;
+    // A still needs only its last moves; the animation the whole path.
+    const size_t first =
+        still_ && cells.size() > size_t(o_.trail_moves) + 1 ? cells.size() - o_.trail_moves - 1 : 0;
+    std::string points;
+    for (size_t k = first; k < cells.size(); ++k) points += (k > first ? " " : "") + xy(cells[k]);
     out += "<polyline class=\"trail\" data-robot=\"" + std::to_string(i) +
            "\" fill=\"none\" stroke=\"" + svg::palette(i) + "\" stroke-opacity=\"0.55\" " +
            "stroke-width=\"" + num(std::max(1.5, c_ * 0.28), 1) +
-           "\" stroke-linecap=\"round\" stroke-linejoin=\"round\" stroke-dasharray=\"" + num(dash) +
-           " " + num(gap) + "\" stroke-dashoffset=\"" + num(dash - travelled[still_ ? last : 0]) +
-           "\" points=\"" + points + "\">";
-    if (!still_) {
-      out += "<animate attributeName=\"stroke-dashoffset\"" +
-             linear_animation(
-                 tl_,
-                 [&](int t) {
-                   return Point{dash - travelled[t], 0.0};
-                 },
-                 [](const Point& p) { return num(p[0], 1); }) +
-             "/>";
+           "\" stroke-linecap=\"round\" stroke-linejoin=\"round\" points=\"" + points + "\"";
+    if (still_) {
+      out += "/>\n";
+      return;
     }
-    out += "</polyline>\n";
+    const double dash = double(o_.trail_moves) * c_;
+    const double gap = travelled[last] + dash + c_;
+    out += " stroke-dasharray=\"" + num(dash) + " " + num(gap) + "\" stroke-dashoffset=\"" +
+           num(dash) + "\"><animate attributeName=\"stroke-dashoffset\"" +
+           linear_animation(
+               tl_,
+               [&](int t) {
+                 return Point{dash - travelled[t], 0.0};
+               },
+               [](const Point& p) { return num(p[0], 1); }) +
+           "/></polyline>\n";
   }
 
   void robot(std::string& out, int i) const {
@@ -333,7 +346,8 @@ class EpisodeDrawing {
     }
   }
 
-  void legend(std::string& out) const {
+  // Draws the legend below the floor; returns its width.
+  double legend(std::string& out) const {
     const double y = kHeaderPx + floor_h_ + 19;
     double x = 8;
     auto swatch = [&](const std::string& shape, const std::string& text) {
@@ -361,6 +375,7 @@ class EpisodeDrawing {
     swatch(std::string("<circle r=\"6\" fill=\"none\" stroke=\"") + kBlockedColour +
                "\" stroke-width=\"2\"/>",
            "move blocked by a conflict");
+    return x;
   }
 
   const GridMap& map_;
@@ -369,6 +384,7 @@ class EpisodeDrawing {
   const bool still_;
   int c_ = 0;
   double floor_w_ = 0, floor_h_ = 0, width_ = 0;
+  std::string legend_;
   Timeline tl_{};
 };
 
