@@ -15,16 +15,13 @@
 #include "transport/dds_error.h"
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
+#include "util/clock.h"
 #include "util/process_memory.h"
 
 namespace gp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 std::string host_name() {
   char buf[256] = {};

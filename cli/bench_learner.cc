@@ -6,7 +6,6 @@
 
 #include "cli/bench_learner.h"
 
-#include <google/protobuf/util/json_util.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,6 +20,7 @@
 #include "actor/rollout_worker.h"
 #include "cli/bench_config.h"
 #include "cli/chunk_publisher.h"
+#include "cli/status_log.h"
 #include "config/run_config.h"
 #include "learner/chunk_ingest.h"
 #include "learner/ppo_trainer.h"
@@ -30,6 +30,7 @@
 #include "modelspec/model_proto.h"
 #include "transport/dds_node.h"
 #include "util/child_process.h"
+#include "util/clock.h"
 #include "util/input_error.h"
 #include "util/json_writer.h"
 #include "util/stats.h"
@@ -43,10 +44,6 @@ using Clock = std::chrono::steady_clock;
 using graphprox::proto::TrajectoryChunk;
 
 constexpr double kTimeout = 60.0;
-
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // ---------------------------------------------------------------- train
 
@@ -71,7 +68,8 @@ TrainFigures bench_train(const RunSetup& setup, int updates, std::vector<Traject
     for (const TrajectoryChunk& c : worker.collect()) chunks.push_back(c);
   }
   TrainFigures f;
-  f.rollout_env_steps_per_s = static_cast<double>(worker.env_steps() - steps_before) / since(start);
+  f.rollout_env_steps_per_s =
+      static_cast<double>(worker.env_steps() - steps_before) / seconds_since(start);
   chunks.resize(want);
 
   RolloutBatch batch(setup.robots);
@@ -82,7 +80,7 @@ TrainFigures bench_train(const RunSetup& setup, int updates, std::vector<Traject
   for (int i = 0; i < updates; ++i) {
     const auto t0 = Clock::now();
     f.transitions = trainer.update(batch).samples;
-    times.push_back(since(t0));
+    times.push_back(seconds_since(t0));
   }
   f.chunks = static_cast<int>(want);
   f.epochs = setup.ppo.epochs;
@@ -141,7 +139,7 @@ IngestFigures ingest_phase(const BenchLearnerArgs& a, const RunSetup& setup,
   Clock::time_point first{}, last{};
   const auto start = Clock::now();
   while (reports < publishers.size() || f.taken < f.sent) {
-    if (since(start) > a.ingest_seconds + 2 * kTimeout) {
+    if (seconds_since(start) > a.ingest_seconds + 2 * kTimeout) {
       throw std::runtime_error("ingest phase timed out: " + std::to_string(f.taken) + " of " +
                                std::to_string(f.sent) + " chunks taken");
     }
@@ -215,20 +213,17 @@ EndToEnd bench_end_to_end(const BenchLearnerArgs& a, const RunSetup& setup, int 
                              (exit ? exit->describe() : "did not finish") + "; see " +
                              dir.string() + ".log");
   }
-  std::ifstream in(dir / "metrics.jsonl");
-  std::string line;
-  graphprox::proto::Status s, first;
+  const std::vector<graphprox::proto::Status> log =
+      read_status_log((dir / "metrics.jsonl").string());
+  const graphprox::proto::Status& s = log.back();
+  graphprox::proto::Status first;
   bool have_first = false;
-  google::protobuf::util::JsonParseOptions options;
-  options.ignore_unknown_fields = true;
-  while (std::getline(in, line)) {
-    graphprox::proto::Status row;
-    if (!google::protobuf::util::JsonStringToMessage(line, &row, options).ok()) continue;
-    if (!have_first && row.updates() > 0) {
+  for (const auto& row : log) {
+    if (row.updates() > 0) {
       first = row;
       have_first = true;
+      break;
     }
-    s = row;
   }
   if (!have_first)
     throw std::runtime_error("no training status in " + (dir / "metrics.jsonl").string());

@@ -2,7 +2,6 @@
 
 #include "cli/bench_service.h"
 
-#include <google/protobuf/util/json_util.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -18,11 +17,13 @@
 
 #include "actor/rollout_worker.h"
 #include "cli/bench_config.h"
+#include "cli/status_log.h"
 #include "config/run_config.h"
 #include "model/make_model.h"
 #include "model/torch_runtime.h"
 #include "transport/dds_node.h"
 #include "util/child_process.h"
+#include "util/clock.h"
 #include "util/input_error.h"
 #include "util/json_writer.h"
 #include "util/process_memory.h"
@@ -40,10 +41,6 @@ using std::chrono::milliseconds;
 constexpr double kTimeout = 60.0;
 constexpr double kMiB = 1024.0 * 1024.0;
 
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 // A fresh folder under the temp dir for one benchmark's run dir and logs.
 fs::path scratch_dir(const std::string& what) {
   const fs::path dir =
@@ -57,20 +54,7 @@ std::string domain_env(uint32_t domain) { return "GRAPHPROX_DDS_DOMAIN=" + std::
 
 // The last status line of a learner's metrics log.
 Status final_status(const fs::path& run_dir) {
-  std::ifstream in(run_dir / "metrics.jsonl");
-  google::protobuf::util::JsonParseOptions options;
-  options.ignore_unknown_fields = true;
-  Status last;
-  bool any = false;
-  for (std::string line; std::getline(in, line);) {
-    Status row;
-    if (google::protobuf::util::JsonStringToMessage(line, &row, options).ok()) {
-      last = row;
-      any = true;
-    }
-  }
-  if (!any) throw std::runtime_error("no status in " + (run_dir / "metrics.jsonl").string());
-  return last;
+  return read_status_log((run_dir / "metrics.jsonl").string()).back();
 }
 
 uint64_t transport_refusals(const Status& s) {
@@ -98,7 +82,7 @@ ChildProcess start_learner(const std::string& config, const fs::path& dir, uint3
 // Waits for the learner's first status; throws naming its log otherwise.
 Status first_status(tp::StatusReader& status, ChildProcess& learner, const fs::path& dir) {
   const auto start = Clock::now();
-  while (since(start) < kTimeout && learner.running())
+  while (seconds_since(start) < kTimeout && learner.running())
     if (auto s = status.take(0.2)) return s->message;
   throw std::runtime_error("the learner published no status; see " +
                            (dir / "learner.log").string());
@@ -149,16 +133,17 @@ int flood(BenchFloodArgs a) {
   const auto start = Clock::now();
   Clock::time_point last_sample = start - std::chrono::hours(1);
   const auto sample = [&] {
-    if (since(last_sample) < 0.5) return;
+    if (seconds_since(last_sample) < 0.5) return;
     last_sample = Clock::now();
     const ProcessMemory m = process_memory(learner.pid());
-    f.rss.emplace_back(since(start), m.rss_bytes);
+    f.rss.emplace_back(seconds_since(start), m.rss_bytes);
     f.peak_rss = std::max(f.peak_rss, m.peak_bytes);
   };
   std::vector<bool> reported(publishers.size(), false);
   size_t reports = 0;
   while (reports < publishers.size()) {
-    if (since(start) > a.seconds + 2 * kTimeout) throw std::runtime_error("publishers timed out");
+    if (seconds_since(start) > a.seconds + 2 * kTimeout)
+      throw std::runtime_error("publishers timed out");
     if (!learner.running())
       throw std::runtime_error("the learner ended; see " + (dir / "learner.log").string());
     for (auto s = status.take(0.05); s; s = status.take(0.0)) f.last = s->message;
@@ -176,11 +161,11 @@ int flood(BenchFloodArgs a) {
       }
     }
   }
-  f.publish_s = since(start);
+  f.publish_s = seconds_since(start);
   // Every sample was acknowledged; wait until the learner has taken them all.
   const auto settle = Clock::now();
   while (f.last.chunks_received() + transport_refusals(f.last) < f.sent &&
-         since(settle) < kTimeout) {
+         seconds_since(settle) < kTimeout) {
     for (auto s = status.take(0.1); s; s = status.take(0.0)) f.last = s->message;
     sample();
   }
@@ -303,11 +288,12 @@ int soak(BenchSoakArgs a) {
   const auto start = Clock::now();
   double next = 0.0;
   while (learner.running()) {
-    if (since(start) > a.seconds + 3 * kTimeout) throw std::runtime_error("the soak run overran");
+    if (seconds_since(start) > a.seconds + 3 * kTimeout)
+      throw std::runtime_error("the soak run overran");
     for (auto s = status.take(0.2); s; s = status.take(0.0)) last = s->message;
-    if (since(start) < next) continue;
+    if (seconds_since(start) < next) continue;
     next += a.sample_period_s;
-    times.push_back(since(start));
+    times.push_back(seconds_since(start));
     steps.push_back(last.env_steps());
     std::printf("%8.0f %12llu", times.back(), static_cast<unsigned long long>(last.env_steps()));
     for (Series& s : series) {

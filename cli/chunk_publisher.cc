@@ -12,6 +12,7 @@
 #include "config/run_config.h"
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
+#include "util/clock.h"
 #include "util/input_error.h"
 
 namespace gp::cli {
@@ -22,10 +23,6 @@ using graphprox::proto::TrajectoryChunk;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kTimeout = 60.0;
-
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 }  // namespace
 
@@ -70,7 +67,7 @@ int publish_chunks(const PublisherArgs& a) {
   std::cout << "ready" << std::endl;
   uint64_t sent = 0, version = 0;
   const auto start = Clock::now();
-  while (since(start) < a.seconds && !tp::stop_requested()) {
+  while (seconds_since(start) < a.seconds && !tp::stop_requested()) {
     if (status)
       for (auto s = status->take(0.0); s; s = status->take(0.0))
         version = s->message.policy_version();

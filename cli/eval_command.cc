@@ -6,10 +6,10 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/output_file.h"
 #include "cli/setup_flags.h"
 #include "config/run_config.h"
 #include "eval/evaluation.h"
-#include "util/atomic_file.h"
 #include "util/input_error.h"
 
 namespace gp::cli {
@@ -40,11 +40,7 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
     controllers.push_back(make_method(m, setup, a.setup, cmd));
   }
   // Checked before hours of evaluation; an earlier file is replaced only at the end.
-  try {
-    if (!a.json.empty()) check_can_write(a.json);
-  } catch (const std::runtime_error& e) {
-    throw InputError(a.json, 0, std::string("--json: ") + e.what());
-  }
+  if (!a.json.empty()) check_output(a.json, "--json");
 
   std::cout << "map: " << setup.map_source << " (" << setup.map->width() << "x"
             << setup.map->height() << ", " << setup.map->num_nodes() << " free cells)\n"
@@ -58,11 +54,7 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
   }
   std::cout << format_table(summaries);
   if (!a.json.empty()) {
-    try {
-      write_file_atomically(a.json, eval_json(setup, options, summaries));
-    } catch (const std::runtime_error& e) {
-      throw InputError(a.json, 0, std::string("--json: ") + e.what());
-    }
+    write_output(a.json, eval_json(setup, options, summaries), "--json");
     spdlog::info("wrote {}", a.json);
   }
   return 0;

@@ -8,16 +8,14 @@
 #include <stdexcept>
 
 #include "cli/commands.h"
+#include "cli/output_file.h"
 #include "cli/setup_flags.h"
 #include "config/run_config.h"
 #include "eval/controller.h"
 #include "eval/evaluation.h"
 #include "planners/plan.h"
 #include "planners/plan_validator.h"
-#include "sim/warehouse_sim.h"
-#include "util/atomic_file.h"
 #include "util/input_error.h"
-#include "util/rng.h"
 
 namespace gp::cli {
 namespace {
@@ -40,23 +38,15 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
     throw InputError(setup.config_path.empty() ? "--config" : setup.config_path, 0,
                      "plan: lifelong goals have no single joint plan; turn them off");
   }
-  if (cmd.count("--seed") && a.seed < 0) throw InputError("--seed", 0, "must be >= 0");
-  const uint64_t seed = cmd.count("--seed") ? static_cast<uint64_t>(a.seed) : setup.eval_seed;
+  const uint64_t seed = seed_flag(a.seed, setup, cmd);
   std::unique_ptr<Controller> controller = make_method(a.method, setup, a.setup, cmd);
   // Checked before the search; an earlier file is replaced only at the end.
-  try {
-    check_can_write(a.out);
-  } catch (const std::runtime_error& e) {
-    throw InputError(a.out, 0, std::string("--out: ") + e.what());
-  }
+  check_output(a.out);
 
-  Task task;
-  setup.make_tasks(seed)->make(0, task);
-  WarehouseSim sim(setup.map, setup.sim, setup.robots, seed);
-  spdlog::info("{}: {} robots on {}", controller->name(), setup.robots, setup.map_source);
-  // Episode 0's method seed, as evaluate() gives it, so `plan` reproduces
-  // episode 0 of `graphprox eval --seed S`.
-  const RecordedEpisode episode = record_episode(sim, *controller, task, 0, method_seed(seed, 0));
+  // Episode 0 of `graphprox eval --seed S`.
+  const EpisodeZero run = record_episode_zero(setup, *controller, seed);
+  const Task& task = run.task;
+  const RecordedEpisode& episode = run.recorded;
   const EpisodeTrace& trace = episode.trace;
   Plan plan;
   plan.paths.resize(trace.robots());
@@ -66,12 +56,7 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   const PlanCheck check = validate_plan(*setup.map, task, plan, /*require_goals=*/false);
   if (!check.ok) throw std::logic_error("the recorded plan breaks the rules: " + check.error);
 
-  try {
-    write_file_atomically(a.out,
-                          plan_json(*setup.map, setup.map_source, controller->name(), task, plan));
-  } catch (const std::runtime_error& e) {
-    throw InputError(a.out, 0, std::string("--out: ") + e.what());
-  }
+  write_output(a.out, plan_json(*setup.map, setup.map_source, controller->name(), task, plan));
   const EpisodeMetrics& m = trace.metrics();
   std::printf("%s: %d/%d arrived, makespan %d, sum of costs %lld, collisions %lld, solve %.3f s\n",
               controller->name().c_str(), m.arrived, m.robots, m.makespan,

@@ -14,8 +14,8 @@
 #include <stdexcept>
 
 #include "cli/commands.h"
+#include "cli/output_file.h"
 #include "cli/training_log.h"
-#include "util/atomic_file.h"
 #include "util/input_error.h"
 #include "viz/curve_plot.h"
 
@@ -142,11 +142,7 @@ int run_plot(const PlotArgs& a) {
     }
     runs.push_back(std::move(r));
   }
-  try {
-    check_can_write(a.out);  // before reading any log; an earlier file is replaced only at the end
-  } catch (const std::runtime_error& e) {
-    throw InputError(a.out, 0, std::string("--out: ") + e.what());
-  }
+  check_output(a.out);  // before reading any log
   for (Run& r : runs) {
     r.log = read_training_log(find_training_log(r.path));
     spdlog::info("{}: {} rows from {}{}", r.name, r.log.rows.size(), r.log.path,
@@ -180,11 +176,7 @@ int run_plot(const PlotArgs& a) {
     }
     plot.panels.push_back(std::move(panel));
   }
-  try {
-    write_file_atomically(a.out, viz::curve_plot_svg(plot));
-  } catch (const std::runtime_error& e) {
-    throw InputError(a.out, 0, std::string("--out: ") + e.what());
-  }
+  write_output(a.out, viz::curve_plot_svg(plot));
   std::cout << "wrote " << a.out << ": " << runs.size() << (runs.size() == 1 ? " run, " : " runs, ")
             << metrics.size() << " panels\n";
   return 0;

@@ -8,11 +8,10 @@
 #include <stdexcept>
 
 #include "cli/commands.h"
+#include "cli/output_file.h"
 #include "cli/setup_flags.h"
 #include "config/run_config.h"
 #include "eval/evaluation.h"
-#include "sim/warehouse_sim.h"
-#include "util/atomic_file.h"
 #include "util/input_error.h"
 #include "viz/episode_svg.h"
 
@@ -34,21 +33,11 @@ std::string map_label(const RunSetup& setup) {
 
 int run_render(RenderArgs a, CLI::App& cmd) {
   const RunSetup setup = make_setup(a.setup, cmd);
-  if (cmd.count("--seed") && a.seed < 0) throw InputError("--seed", 0, "must be >= 0");
-  const uint64_t seed = cmd.count("--seed") ? static_cast<uint64_t>(a.seed) : setup.eval_seed;
+  const uint64_t seed = seed_flag(a.seed, setup, cmd);
   std::unique_ptr<Controller> controller = make_method(a.method, setup, a.setup, cmd);
-  try {
-    check_can_write(a.out);
-  } catch (const std::runtime_error& e) {
-    throw InputError(a.out, 0, std::string("--out: ") + e.what());
-  }
+  check_output(a.out);
 
-  Task task;
-  setup.make_tasks(seed)->make(0, task);
-  WarehouseSim sim(setup.map, setup.sim, setup.robots, seed);
-  spdlog::info("{}: {} robots on {}", controller->name(), setup.robots, setup.map_source);
-  const RecordedEpisode episode = record_episode(sim, *controller, task, 0, method_seed(seed, 0));
-  const EpisodeTrace& trace = episode.trace;
+  const EpisodeTrace trace = record_episode_zero(setup, *controller, seed).recorded.trace;
   if (a.svg.still_frame >= trace.frames()) {
     throw InputError("--frame", 0,
                      std::to_string(a.svg.still_frame) + " is past the episode's last step " +
@@ -59,11 +48,7 @@ int run_render(RenderArgs a, CLI::App& cmd) {
                           std::to_string(setup.robots) + " robots · seed " + std::to_string(seed)
                     : a.title;
   const std::string svg = episode_svg(*setup.map, trace, a.svg);
-  try {
-    write_file_atomically(a.out, svg);
-  } catch (const std::runtime_error& e) {
-    throw InputError(a.out, 0, std::string("--out: ") + e.what());
-  }
+  write_output(a.out, svg);
   const EpisodeMetrics& m = trace.metrics();
   std::printf("%s: %d/%d arrived, makespan %d, collisions %lld, %d steps drawn, %.1f kB\n",
               controller->name().c_str(), m.arrived, m.robots, m.makespan,

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/output_file.h"
 #include "util/atomic_file.h"
 #include "util/input_error.h"
 #include "util/json_reader.h"
@@ -283,7 +284,7 @@ int run_report(const ReportArgs& a) {
   }
   out << kMetricDefinitions;
   if (!a.notes.empty()) out << "\n" << read_file(a.notes);
-  write_file_atomically(a.out, out.str());
+  write_output(a.out, out.str());
   std::cout << "wrote " << a.out << "\n";
   return 0;
 }

@@ -1,6 +1,9 @@
 #include "cli/setup_flags.h"
 
+#include <spdlog/spdlog.h>
+
 #include "cli/learned_methods.h"
+#include "sim/warehouse_sim.h"
 #include "util/input_error.h"
 
 namespace gp::cli {
@@ -98,6 +101,21 @@ std::unique_ptr<Controller> make_method(const std::string& method, const RunSetu
   sampling.temperature = flags.policy_temperature;
   sampling.shield = method != learned_kind(method);
   return make_learned_controller(method, candidates.front(), sampling);
+}
+
+uint64_t seed_flag(long long seed, const RunSetup& setup, const CLI::App& cmd) {
+  if (!cmd.count("--seed")) return setup.eval_seed;
+  if (seed < 0) throw InputError("--seed", 0, "must be >= 0, got " + std::to_string(seed));
+  return static_cast<uint64_t>(seed);
+}
+
+EpisodeZero record_episode_zero(const RunSetup& setup, Controller& controller, uint64_t seed) {
+  EpisodeZero e;
+  setup.make_tasks(seed)->make(0, e.task);
+  WarehouseSim sim(setup.map, setup.sim, setup.robots, seed);
+  spdlog::info("{}: {} robots on {}", controller.name(), setup.robots, setup.map_source);
+  e.recorded = record_episode(sim, controller, e.task, 0, method_seed(seed, 0));
+  return e;
 }
 
 }  // namespace gp::cli

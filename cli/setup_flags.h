@@ -10,6 +10,7 @@
 
 #include "config/run_config.h"
 #include "eval/controller.h"
+#include "eval/evaluation.h"
 
 namespace gp::cli {
 
@@ -40,5 +41,17 @@ std::unique_ptr<Controller> make_method(const std::string& method, const RunSetu
 
 // Every method name make_method accepts, comma separated, for --help.
 std::string method_names();
+
+// --seed when the command line gives one (InputError when negative), else
+// the config's evaluation seed.
+uint64_t seed_flag(long long seed, const RunSetup& setup, const CLI::App& cmd);
+
+// Episode 0 of `graphprox eval --seed S`, recorded frame by frame: task 0 of
+// the seed's tasks with episode 0's method seed. What plan and render show.
+struct EpisodeZero {
+  Task task;
+  RecordedEpisode recorded;
+};
+EpisodeZero record_episode_zero(const RunSetup& setup, Controller& controller, uint64_t seed);
 
 }  // namespace gp::cli

@@ -29,6 +29,7 @@
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
 #include "util/atomic_file.h"
+#include "util/clock.h"
 #include "util/input_error.h"
 #include "util/json_reader.h"
 #include "util/json_writer.h"
@@ -43,10 +44,6 @@ using Clock = std::chrono::steady_clock;
 using graphprox::proto::Checkpoint;
 using graphprox::proto::Status;
 using graphprox::proto::TrajectoryChunk;
-
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // An actor as its heartbeats show it.
 struct ActorRecord {

@@ -26,6 +26,9 @@
 
 namespace {
 
+using gp::test::contains;
+using gp::test::slurp;
+
 namespace fs = std::filesystem;
 
 const std::string kBinary = std::string(GRAPHPROX_BIN_DIR) + "/graphprox";
@@ -45,17 +48,6 @@ RunResult run(const std::vector<std::string>& args, bool with_stderr = true) {
   return gp::test::run_command(argv, with_stderr);
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
-
-bool contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
-}
-
 class CliTest : public gp::test::TempDirTest {
  protected:
   void SetUp() override {
@@ -71,7 +63,7 @@ class CliTest : public gp::test::TempDirTest {
              "--episodes", "10", "--seed", std::to_string(seed), "--json", out});
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_TRUE(contains(r.output, "random")) << r.output;  // the table
-    return parse_json(read_file(out));
+    return parse_json(slurp(out));
   }
 };
 
@@ -179,7 +171,7 @@ TEST_F(CliTest, EvalWithAShippedConfig) {
   const RunResult r =
       run({"eval", "--method", "random", "--config", config, "--episodes", "3", "--json", out});
   ASSERT_EQ(r.status, 0) << r.output;
-  const Json j = parse_json(read_file(out));
+  const Json j = parse_json(slurp(out));
   EXPECT_EQ(j["tasks"]["robots"].number, 30);
   EXPECT_EQ(j["tasks"]["episodes"].number, 3);
   EXPECT_EQ(j["methods"]["random"]["episodes"].number, 3);
@@ -192,7 +184,7 @@ TEST_F(CliTest, EvalWithAgentsOnTopOfAConfig) {
   const RunResult r = run({"eval", "--method", "random", "--config", config, "--agents", "7",
                            "--episodes", "1", "--json", out});
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(parse_json(read_file(out))["tasks"]["robots"].number, 7);
+  EXPECT_EQ(parse_json(slurp(out))["tasks"]["robots"].number, 7);
 }
 
 TEST_F(CliTest, EvalReplacesItsJsonOnlyAtTheEndAndChecksItFirst) {
@@ -201,7 +193,7 @@ TEST_F(CliTest, EvalReplacesItsJsonOnlyAtTheEndAndChecksItFirst) {
   const RunResult r = run({"eval", "--method", "random", "--config", config, "--agents", "3",
                            "--episodes", "1", "--json", out});
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(parse_json(read_file(out))["tasks"]["robots"].number, 3);
+  EXPECT_EQ(parse_json(slurp(out))["tasks"]["robots"].number, 3);
   // Nowhere to write: refused before any episode, naming the path.
   const std::string nowhere = path("missing-dir/out.json");
   const RunResult bad =
@@ -389,7 +381,7 @@ TEST_F(CliTest, PlanWritesAValidJointPlanForCbsAndPibt) {
     const RunResult r = run({"plan", "--method", method, "--map", kMap, "--scen", kScen, "--agents",
                              "25", "--out", out, "--time-limit", "60"});
     ASSERT_EQ(r.status, 0) << r.output;
-    expect_valid_plan_json(parse_json(read_file(out)), method, 25);
+    expect_valid_plan_json(parse_json(slurp(out)), method, 25);
   }
 }
 
@@ -484,7 +476,7 @@ TEST_F(CliTest, EvalRunsEveryBaselineAndPlannersCollideNever) {
                            std::string(GRAPHPROX_SOURCE_DIR) + "/configs/warehouse40-30.textproto",
                            "--episodes", "3", "--time-limit", "60", "--json", out});
   ASSERT_EQ(r.status, 0) << r.output;
-  const Json j = parse_json(read_file(out));
+  const Json j = parse_json(slurp(out));
   for (const char* m : {"random", "greedy", "pibt", "cbs"}) {
     ASSERT_TRUE(j["methods"].has(m)) << m;
     for (const char* key : kStatKeys) expect_mean_std(j["methods"][m], key);

@@ -13,20 +13,16 @@
 #include "json_reader.h"
 #include "run_command.h"
 #include "svg_summary.h"
+#include "test_support.h"
 
 namespace gp {
 namespace {
 
+using gp::test::slurp;
+
 namespace fs = std::filesystem;
 
 const fs::path kPolicies = fs::path(GRAPHPROX_SOURCE_DIR) / "configs" / "policies";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<fs::path> committed() {
   std::vector<fs::path> out;

@@ -13,20 +13,12 @@
 namespace gp {
 namespace {
 
+using gp::test::contains;
+using gp::test::slurp;
+
 const std::string kBinary = std::string(GRAPHPROX_BIN_DIR) + "/graphprox";
 const std::string kConfig = std::string(GRAPHPROX_SOURCE_DIR) + "/configs/warehouse40-30.textproto";
 const std::string kScript = std::string(GRAPHPROX_SOURCE_DIR) + "/deploy/python/load_policy.py";
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
 
 class ExportTest : public test::TempDirTest {
  protected:

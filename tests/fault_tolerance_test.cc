@@ -27,6 +27,8 @@
 namespace gp {
 namespace {
 
+using gp::test::slurp;
+
 namespace fs = std::filesystem;
 using graphprox::proto::Checkpoint;
 using graphprox::proto::Heartbeat;
@@ -35,13 +37,6 @@ using std::chrono::milliseconds;
 
 const std::string kBin = GRAPHPROX_BIN_DIR;
 constexpr double kWait = 90.0;  // seconds: only bounds a hung run
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class FaultTest : public test::TempDirTest {
  protected:

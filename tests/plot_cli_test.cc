@@ -16,6 +16,9 @@
 
 namespace {
 
+using gp::test::contains;
+using gp::test::slurp;
+
 namespace fs = std::filesystem;
 
 const std::string kBinary = std::string(GRAPHPROX_BIN_DIR) + "/graphprox";
@@ -56,17 +59,6 @@ std::vector<std::string> summarise(const std::string& svg) {
   std::istringstream in(r.output);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
-
-bool contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
 }
 
 class PlotCliTest : public gp::test::TempDirTest {

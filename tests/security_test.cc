@@ -20,19 +20,14 @@
 namespace gp {
 namespace {
 
+using gp::test::slurp;
+
 using std::chrono::milliseconds;
 
 const std::string kBin = GRAPHPROX_BIN_DIR;
 const std::string kPeer = TRANSPORT_PEER;
 const std::string kMakeSecurity =
     std::string(GRAPHPROX_SOURCE_DIR) + "/deploy/security/make_security.sh";
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string last_line(const std::string& text) {
   std::istringstream in(text);

@@ -1,6 +1,6 @@
 #pragma once
 // Shared test scaffolding: a fixture with a fresh temporary folder per test,
-// and a check that a call throws InputError.
+// a check that a call throws InputError, and reading what a program wrote.
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 #include "util/input_error.h"
@@ -50,6 +51,18 @@ inline InputError expect_input_error(const std::function<void()>& f) {
   }
   ADD_FAILURE() << "expected InputError, nothing was thrown";
   return InputError("", 0, "nothing thrown");
+}
+
+// The whole file; "" when it cannot be read (the test then fails on what it expected).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
 }
 
 }  // namespace gp::test

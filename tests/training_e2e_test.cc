@@ -20,18 +20,13 @@
 namespace gp {
 namespace {
 
+using gp::test::slurp;
+
 namespace fs = std::filesystem;
 using std::chrono::milliseconds;
 
 const std::string kBin = GRAPHPROX_BIN_DIR;
 const std::string kScript = std::string(GRAPHPROX_SOURCE_DIR) + "/deploy/python/load_policy.py";
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;

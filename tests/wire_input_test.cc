@@ -20,6 +20,8 @@
 namespace gp {
 namespace {
 
+using gp::test::slurp;
+
 using graphprox::proto::Heartbeat;
 using graphprox::proto::Status;
 using std::chrono::milliseconds;
@@ -27,13 +29,6 @@ using std::chrono::milliseconds;
 const std::string kBin = GRAPHPROX_BIN_DIR;
 const std::string kAttacker = WIRE_ATTACKER;
 constexpr double kWait = 90.0;  // seconds: only bounds a hung run
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 uint64_t count(const google::protobuf::Map<std::string, uint64_t>& m, const std::string& k) {
   const auto it = m.find(k);

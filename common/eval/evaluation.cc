@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "util/clock.h"
 #include "util/json_writer.h"
 #include "util/machine.h"
 #include "util/rng.h"
@@ -12,10 +13,6 @@ namespace gp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 std::string pm(const MeanStd& v, int decimals) {
   if (std::isnan(v.mean)) return "n/a";
