@@ -50,9 +50,13 @@ int run_render(RenderArgs a, CLI::App& cmd) {
   const std::string svg = episode_svg(*setup.map, trace, a.svg);
   write_output(a.out, svg);
   const EpisodeMetrics& m = trace.metrics();
-  std::printf("%s: %d/%d arrived, makespan %d, collisions %lld, %d steps drawn, %.1f kB\n",
-              controller->name().c_str(), m.arrived, m.robots, m.makespan,
-              static_cast<long long>(m.collisions()), trace.frames() - 1, svg.size() / 1000.0);
+  const std::string outcome = trace.lifelong()
+                                  ? std::to_string(m.goals_reached) + " goals reached"
+                                  : std::to_string(m.arrived) + "/" + std::to_string(m.robots) +
+                                        " arrived, makespan " + std::to_string(m.makespan);
+  std::printf("%s: %s, collisions %lld, %d steps drawn, %.1f kB\n", controller->name().c_str(),
+              outcome.c_str(), static_cast<long long>(m.collisions()), trace.frames() - 1,
+              svg.size() / 1000.0);
   std::fflush(stdout);
   spdlog::info("wrote {}", a.out);
   return 0;
