@@ -79,7 +79,8 @@ Action add_render_command(CLI::App& app) {
   cmd->add_option("--hold-seconds", args->svg.hold_seconds,
                   "Time the last step stays before the loop restarts (default 2)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--trail", args->svg.trail_moves, "Trail length in moves, 0 for none (default 4)")
+  cmd->add_option("--trail", args->svg.trail_steps,
+                  "Trail: where each robot was this many steps back, 0 for none (default 4)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--frame", args->svg.still_frame,
                   "Draw a still picture of this step instead of the animation")

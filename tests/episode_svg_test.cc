@@ -103,6 +103,14 @@ TEST_F(EpisodeSvgTest, StraightRunsNeedOnlyTheirEndsAsKeyframes) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(svg, m, robot2));
   EXPECT_EQ(m[1].str(), "12 60;60 60;60 60;60 60");
+  // Its trail covers the stretch of the last 4 steps: 0, 24, 48, 48, 48 then
+  // 24 px as the tail catches up; the dash starts where it was 4 steps back.
+  const std::regex trail2(
+      "class=\"trail\" data-robot=\"2\"[^>]*><animate attributeName=\"stroke-dasharray\" "
+      "values=\"([^\"]*)\"[^>]*/><animate attributeName=\"stroke-dashoffset\" values=\"([^\"]*)\"");
+  ASSERT_TRUE(std::regex_search(svg, m, trail2)) << svg;
+  EXPECT_EQ(m[1].str(), "0 72;48 72;48 72;24 72;24 72");
+  EXPECT_EQ(m[2].str(), "0;0;-24;-24");
 }
 
 TEST_F(EpisodeSvgTest, StillFrameHasNoAnimation) {

@@ -249,39 +249,53 @@ class EpisodeDrawing {
     out += "</rect>\n";
   }
 
-  // The robot's path through the cells it moved to; the dash offset shows
-  // only the last trail_moves moves behind it.
+  // The robot's path through the cells it moved to, dashed so that only the
+  // stretch it covered in the last trail_steps steps shows: a moving robot
+  // draws a tail, a waiting one loses it.
   void trail(std::string& out, int i) const {
     const int last = still_ ? o_.still_frame : trace_.frames() - 1;
+    const int k = o_.trail_steps;
     std::vector<double> travelled(last + 1, 0.0);
     std::vector<Point> cells{position(i, 0)};  // where it was after each move
+    std::vector<int> moved_at{0};              // the frame of each of those
     for (int t = 1; t <= last; ++t) {
       const bool moved = trace_.positions(t)[i] != trace_.positions(t - 1)[i];
       travelled[t] = travelled[t - 1] + (moved ? c_ : 0.0);
-      if (moved) cells.push_back(position(i, t));
+      if (moved) cells.push_back(position(i, t)), moved_at.push_back(t);
     }
-    if (travelled[last] == 0.0 || o_.trail_moves == 0) return;
-    // A still needs only its last moves; the animation the whole path.
-    const size_t first =
-        still_ && cells.size() > size_t(o_.trail_moves) + 1 ? cells.size() - o_.trail_moves - 1 : 0;
-    std::string points;
-    for (size_t k = first; k < cells.size(); ++k) points += (k > first ? " " : "") + xy(cells[k]);
-    out += "<polyline class=\"trail\" data-robot=\"" + std::to_string(i) +
-           "\" fill=\"none\" stroke=\"" + svg::palette(i) + "\" stroke-opacity=\"0.55\" " +
-           "stroke-width=\"" + num(std::max(1.5, c_ * 0.28), 1) +
-           "\" stroke-linecap=\"round\" stroke-linejoin=\"round\" points=\"" + points + "\"";
+    if (travelled[last] == 0.0 || k == 0) return;
+    auto back = [&](int t) { return t - k < 0 ? 0.0 : travelled[t - k]; };
+    const std::string head = "<polyline class=\"trail\" data-robot=\"" + std::to_string(i) +
+                             "\" fill=\"none\" stroke=\"" + svg::palette(i) +
+                             "\" stroke-opacity=\"0.55\" stroke-width=\"" +
+                             num(std::max(1.5, c_ * 0.28), 1) + "\" stroke-linejoin=\"round\"";
     if (still_) {
-      out += "/>\n";
+      // The cells of the moves made in the last k steps, and the one before them.
+      std::string points;
+      size_t first = cells.size() - 1;
+      while (first > 0 && moved_at[first] > last - k) --first;
+      if (first + 1 == cells.size()) return;  // no move in the last k steps
+      for (size_t j = first; j < cells.size(); ++j) points += (j > first ? " " : "") + xy(cells[j]);
+      out += head + " points=\"" + points + "\"/>\n";
       return;
     }
-    const double dash = double(o_.trail_moves) * c_;
-    const double gap = travelled[last] + dash + c_;
-    out += " stroke-dasharray=\"" + num(dash) + " " + num(gap) + "\" stroke-dashoffset=\"" +
-           num(dash) + "\"><animate attributeName=\"stroke-dashoffset\"" +
+    std::string points;
+    for (size_t j = 0; j < cells.size(); ++j) points += (j ? " " : "") + xy(cells[j]);
+    // Butt caps: a zero-length dash with round caps would draw a dot.
+    const std::string gap = num(travelled[last] + c_);
+    out += head + " stroke-linecap=\"butt\" stroke-dasharray=\"0 " + gap + "\" points=\"" + points +
+           "\"><animate attributeName=\"stroke-dasharray\"" +
            linear_animation(
                tl_,
                [&](int t) {
-                 return Point{dash - travelled[t], 0.0};
+                 return Point{travelled[t] - back(t), 0.0};
+               },
+               [&](const Point& p) { return num(p[0], 1) + " " + gap; }) +
+           "/><animate attributeName=\"stroke-dashoffset\"" +
+           linear_animation(
+               tl_,
+               [&](int t) {
+                 return Point{-back(t), 0.0};
                },
                [](const Point& p) { return num(p[0], 1); }) +
            "/></polyline>\n";
@@ -397,7 +411,7 @@ std::string episode_svg(const GridMap& map, const EpisodeTrace& trace,
     throw std::invalid_argument("episode_svg: frame " + std::to_string(options.still_frame) +
                                 " is past the episode's last frame " +
                                 std::to_string(trace.frames() - 1));
-  if (!(options.step_seconds > 0.0) || !(options.hold_seconds >= 0.0) || options.trail_moves < 0 ||
+  if (!(options.step_seconds > 0.0) || !(options.hold_seconds >= 0.0) || options.trail_steps < 0 ||
       options.cell_px < 0)
     throw std::invalid_argument(
         "episode_svg: step time must be > 0, hold time, trail length and "

@@ -6,8 +6,9 @@
 // plays (in a loop) in any browser, also inside an <img>.
 //
 // Each robot is one moving element: <g class="robot" data-robot="i"> with one
-// animateTransform; its trail is a <polyline class="trail"> whose dash offset
-// follows the robot, and its goal a <rect class="goal">.
+// animateTransform; its trail is a <polyline class="trail"> of its path whose
+// dash shows where it was over the last few steps (a robot that waits loses
+// its tail), and its goal a <rect class="goal">.
 
 #include <string>
 
@@ -20,7 +21,7 @@ struct EpisodeSvgOptions {
   std::string title;          // the first header line
   double step_seconds = 0.2;  // playback time of one step
   double hold_seconds = 2.0;  // the last frame stays this long before the loop restarts
-  int trail_moves = 4;        // trail length, in moves
+  int trail_steps = 4;        // the trail shows where the robot was this many steps back
   // >= 0: a still picture of that frame instead of the animation.
   int still_frame = -1;
   // Pixels per cell; 0 picks one from the map's size (wider maps get smaller cells).
