@@ -8,7 +8,6 @@
 
 #include <cstdlib>
 #include <iostream>
-#include <map>
 
 #include "cli/commands.h"
 #include "cli/monitor_view.h"
@@ -64,7 +63,6 @@ int run_monitor(const MonitorArgs& a, const CLI::App& cmd) {
   transport::DdsNode node(run_id, "monitor", settings);
   transport::StatusReader status = node.reader<graphprox::proto::Status>();
   transport::HeartbeatReader beats = node.reader<graphprox::proto::Heartbeat>();
-  std::map<uint32_t, graphprox::proto::Heartbeat> actors;
   MonitorView view;
   Redrawer screen;
   if (live) {
@@ -74,7 +72,7 @@ int run_monitor(const MonitorArgs& a, const CLI::App& cmd) {
   double waited = 0.0;
   while (!transport::stop_requested()) {
     auto s = status.take(0.2);
-    for (auto& h : beats.take_all(256, 0.0)) actors[h.message.actor_id()] = h.message;
+    for (auto& h : beats.take_all(256, 0.0)) view.add(h.message);
     if (!s) {
       waited += 0.2;
       if (a.once && waited >= a.timeout_s) {
@@ -86,7 +84,7 @@ int run_monitor(const MonitorArgs& a, const CLI::App& cmd) {
       continue;
     }
     waited = 0.0;
-    view.add(s->message, actors);
+    view.add(s->message);
     if (a.json) {
       std::cout << proto_to_json_line(s->message) << std::endl;
     } else if (live) {

@@ -41,8 +41,16 @@ std::string drops_text(const google::protobuf::Map<std::string, uint64_t>& dropp
 
 }  // namespace
 
-void MonitorView::add(const graphprox::proto::Status& status,
-                      const std::map<uint32_t, graphprox::proto::Heartbeat>& heartbeats) {
+void MonitorView::add(const graphprox::proto::Heartbeat& heartbeat) {
+  heartbeats_[heartbeat.actor_id()] = heartbeat;
+}
+
+std::string MonitorView::refused_by(uint32_t id) const {
+  const auto h = heartbeats_.find(id);
+  return h == heartbeats_.end() ? "" : drops_text(h->second.dropped());
+}
+
+void MonitorView::add(const graphprox::proto::Status& status) {
   // A restarted learner counts its wall time from 0 again: start the rate afresh.
   if (!rate_window_.empty() && status.wall_s() < rate_window_.back().first) rate_window_.clear();
   rate_window_.emplace_back(status.wall_s(), status.env_steps());
@@ -54,7 +62,6 @@ void MonitorView::add(const graphprox::proto::Status& status,
     if (success_.size() > kSuccessHistory) success_.pop_front();
   }
   last_ = status;
-  heartbeats_ = heartbeats;
   ++statuses_;
 }
 
@@ -133,10 +140,8 @@ std::string MonitorView::dashboard(int width, bool colour) const {
             " restarts";
   out.push_back(actors);
   for (const auto& a : s.actors()) {
-    std::string refused;
-    const auto h = heartbeats_.find(a.actor_id());
-    if (h != heartbeats_.end() && !h->second.dropped().empty())
-      refused = " · refused " + drops_text(h->second.dropped());
+    std::string refused = refused_by(a.actor_id());
+    if (!refused.empty()) refused = " · refused " + refused;
     const std::string state = a.alive() ? st.green(a.state()) : st.red(a.state());
     out.push_back(printf_string("  %3u  pid %-7u %-14s ", a.actor_id(), a.pid(), a.host().c_str()) +
                   state +
@@ -169,10 +174,8 @@ std::string MonitorView::lines() const {
   // The learner's view of every actor (lost ones too), with what each
   // actor's own heartbeat says it refused.
   for (const auto& a : s.actors()) {
-    std::string refused;
-    const auto h = heartbeats_.find(a.actor_id());
-    if (h != heartbeats_.end() && !h->second.dropped().empty())
-      refused = ", refused " + drops_text(h->second.dropped());
+    std::string refused = refused_by(a.actor_id());
+    if (!refused.empty()) refused = ", refused " + refused;
     text += printf_string(
                 "           actor %u pid %u on %s: %s, v%llu, %.0f env steps/s, %llu chunks, %u "
                 "restarts",

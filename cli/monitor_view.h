@@ -15,11 +15,10 @@ namespace gp::cli {
 
 class MonitorView {
  public:
-  // `heartbeats` are the newest of each actor (their refusals are shown).
-  void add(const graphprox::proto::Status& status,
-           const std::map<uint32_t, graphprox::proto::Heartbeat>& heartbeats);
+  void add(const graphprox::proto::Status& status);
+  // An actor's heartbeat; the newest of each actor says what it refused.
+  void add(const graphprox::proto::Heartbeat& heartbeat);
   bool empty() const { return statuses_ == 0; }
-  const graphprox::proto::Status& last() const { return last_; }
 
   // Environment steps per second over the last minute of statuses; falls
   // back to the run's average, 0 before any step.
@@ -35,6 +34,9 @@ class MonitorView {
   std::string lines() const;
 
  private:
+  // What actor `id`'s newest heartbeat says it refused ("reason=n ..."), or "".
+  std::string refused_by(uint32_t id) const;
+
   graphprox::proto::Status last_;
   std::map<uint32_t, graphprox::proto::Heartbeat> heartbeats_;
   std::deque<std::pair<double, uint64_t>> rate_window_;  // (learner wall s, env steps)

@@ -44,32 +44,32 @@ int columns(const std::string& line) {
 TEST(MonitorViewTest, RateAndEtaFollowTheLastMinute) {
   MonitorView view;
   EXPECT_TRUE(view.empty());
-  view.add(status(10, 1000, 0, 0), {});
+  view.add(status(10, 1000, 0, 0));
   EXPECT_DOUBLE_EQ(view.env_steps_per_s(), 100.0);  // the run's average, one status so far
-  view.add(status(20, 3000, 0, 0), {});
+  view.add(status(20, 3000, 0, 0));
   EXPECT_DOUBLE_EQ(view.env_steps_per_s(), 200.0);
   EXPECT_DOUBLE_EQ(view.eta_s(), 7000.0 / 200.0);
   // Statuses older than a minute leave the window.
-  for (int t = 30; t <= 100; t += 10) view.add(status(t, 3000 + 100 * (t - 20), 0, 0), {});
+  for (int t = 30; t <= 100; t += 10) view.add(status(t, 3000 + 100 * (t - 20), 0, 0));
   EXPECT_DOUBLE_EQ(view.env_steps_per_s(), 100.0);
   // A restarted learner starts the window afresh.
-  view.add(status(5, 9000, 0, 0), {});
+  view.add(status(5, 9000, 0, 0));
   EXPECT_DOUBLE_EQ(view.env_steps_per_s(), 1800.0);
   Status done = status(6, 10000, 3, 100);
   done.set_finished(true);
-  view.add(done, {});
+  view.add(done);
   EXPECT_DOUBLE_EQ(view.eta_s(), 0.0);
   Status unbounded = status(7, 10000, 3, 100);
   unbounded.set_env_step_budget(0);
-  view.add(unbounded, {});
+  view.add(unbounded);
   EXPECT_LT(view.eta_s(), 0.0);
 }
 
 TEST(MonitorViewTest, DashboardShowsProgressSuccessActorsAndDrops) {
   MonitorView view;
-  view.add(status(10, 1000, 0, 0), {});
+  view.add(status(10, 1000, 0, 0));
   EXPECT_NE(view.dashboard(100, false).find("no episode finished yet"), std::string::npos);
-  for (int i = 1; i <= 4; ++i) view.add(status(10 + 10 * i, 1000 + 1000 * i, i, 25.0 * i), {});
+  for (int i = 1; i <= 4; ++i) view.add(status(10 + 10 * i, 1000 + 1000 * i, i, 25.0 * i));
   Status s = status(60, 6000, 5, 100);
   auto* a = s.add_actors();
   a->set_actor_id(3);
@@ -83,7 +83,8 @@ TEST(MonitorViewTest, DashboardShowsProgressSuccessActorsAndDrops) {
   Heartbeat h;
   h.set_actor_id(3);
   (*h.mutable_dropped())["weights_invalid"] = 1;
-  view.add(s, {{3u, h}});
+  view.add(h);
+  view.add(s);
   const std::string text = view.dashboard(120, false);
   EXPECT_NE(text.find("GraphProx run run-a · training"), std::string::npos) << text;
   EXPECT_NE(text.find(" 60.0%  6,000 / 10,000 env steps"), std::string::npos) << text;
