@@ -14,7 +14,7 @@ option(GRAPHPROX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(GRAPHPROX_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GRAPHPROX_WITH_TORCH "Build the LibTorch models (common/model) and their tests" ON)
 option(GRAPHPROX_FUZZ "Build the libFuzzer targets in fuzz/ (clang; see fuzz/README.md)" OFF)
-set(GRAPHPROX_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/mapf-benchmark"
+set(GRAPHPROX_DATA_DIR "${CMAKE_SOURCE_DIR}/data/mapf-benchmark"
     CACHE PATH "MovingAI benchmark files used by tests and examples")
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

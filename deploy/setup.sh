@@ -48,7 +48,14 @@ else
   echo "setup: all ${#packages[@]} packages present"
 fi
 
+# ccache, when present, with paths taken relative to the repository, so that
+# clones and worktrees in other folders share one cache.
+launcher=()
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR="$repo" CCACHE_NOHASHDIR=1
+fi
 cmake -S "$repo" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release \
-  -DGRAPHPROX_WERROR="${GRAPHPROX_WERROR:-OFF}"
+  -DGRAPHPROX_WERROR="${GRAPHPROX_WERROR:-OFF}" "${launcher[@]}"
 cmake --build "$build_dir" -j "$jobs"
 echo "setup: built into $build_dir (binaries in $build_dir/bin)"

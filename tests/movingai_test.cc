@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 
 const fs::path kDataDir = GRAPHPROX_DATA_DIR;
 
-// What ../shared/data/mapf-benchmark/README.md says about its files.
+// What data/mapf-benchmark/README.md says about its files.
 struct MapFacts {
   int width, height, free_cells;
 };
