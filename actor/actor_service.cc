@@ -16,6 +16,7 @@
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
 #include "util/clock.h"
+#include "util/machine.h"
 #include "util/process_memory.h"
 
 namespace gp {
@@ -23,17 +24,26 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string host_name() {
-  char buf[256] = {};
-  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
-  return buf;
+constexpr double kWaitNoteS = 5.0;  // how often a waiting actor says what it waits for
+
+// What a waiting actor waits for, in words a user can act on.
+std::string waiting_note(const std::string& state, const RunSetup& setup,
+                         const transport::DdsNode& node) {
+  const std::string where = "run '" + setup.run_id + "', DDS domain " +
+                            std::to_string(setup.transport.domain_id) + ", partition " +
+                            node.partition();
+  if (state == "waiting_for_weights")
+    return "waiting for the learner's first weights (" + where +
+           "): is graphprox-learner running with this run id, domain and partition?";
+  return "holding weights but no learner reads trajectories (" + where +
+         "): waiting for the learner to come back";
 }
 
 }  // namespace
 
 int run_actor(const ActorOptions& o) {
   RunSetup setup = load_run_config(o.config_path);
-  transport::apply_domain_override(setup.transport);
+  transport::apply_environment_overrides(setup.transport);
   transport::install_stop_signals();
   RolloutWorker worker(setup, o.actor_id, setup.model.features);
 
@@ -55,6 +65,7 @@ int run_actor(const ActorOptions& o) {
   int collects_at_version = 0;
   std::string state = "waiting_for_weights";
   std::string stop_reason;
+  Clock::time_point waiting_since = start, last_wait_note = start;
 
   while (!transport::stop_requested()) {
     if (o.max_wall_s > 0 && seconds_since(start) >= o.max_wall_s) {
@@ -138,6 +149,15 @@ int run_actor(const ActorOptions& o) {
       heartbeat.write(h);
       last_beat = Clock::now();
       steps_at_beat = worker.env_steps();
+    }
+    if (state == "waiting_for_weights" || state == "waiting_for_learner") {
+      if (seconds_since(last_wait_note) >= kWaitNoteS) {
+        spdlog::info("actor {}: {:.0f} s {}", o.actor_id, seconds_since(waiting_since),
+                     waiting_note(state, setup, node));
+        last_wait_note = Clock::now();
+      }
+    } else {
+      waiting_since = last_wait_note = Clock::now();
     }
     if (state != "running") {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));

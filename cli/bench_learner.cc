@@ -282,7 +282,7 @@ int bench(BenchLearnerArgs a) {
   configure_torch_runtime(1);
   const RunSetup setup = load_run_config(a.config);
   tp::TransportSettings settings = setup.transport;
-  tp::apply_domain_override(settings);
+  tp::apply_environment_overrides(settings);
   const uint32_t domain = settings.domain_id;
 
   std::vector<TrajectoryChunk> chunks;

@@ -104,7 +104,7 @@ int flood(BenchFloodArgs a) {
   configure_torch_runtime(1);
   const RunSetup setup = load_run_config(a.config);
   tp::TransportSettings settings = setup.transport;
-  tp::apply_domain_override(settings);
+  tp::apply_environment_overrides(settings);
   const fs::path dir = scratch_dir("flood");
 
   torch::manual_seed(setup.seed);
@@ -259,7 +259,7 @@ int soak(BenchSoakArgs a) {
   if (a.config.empty()) a.config = default_bench_config();
   const RunSetup setup = load_run_config(a.config);
   tp::TransportSettings settings = setup.transport;
-  tp::apply_domain_override(settings);
+  tp::apply_environment_overrides(settings);
   const fs::path dir = scratch_dir("soak");
   ChildProcess learner =
       start_learner(a.config, dir, settings.domain_id, {"--max-wall", std::to_string(a.seconds)});

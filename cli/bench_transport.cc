@@ -152,7 +152,7 @@ int write_side(const BenchTransportArgs& args) {
   a.run_id = "bench-" + std::to_string(getpid());
   if (a.identity.empty()) a.identity = tp::identity_from_env();
   tp::TransportSettings settings = bench_settings(a);  // bad security files fail here
-  tp::apply_domain_override(settings);
+  tp::apply_environment_overrides(settings);
   a.domain_id = settings.domain_id;
   ChildProcess reader = start_reader(a);
   if (read_line(reader) != "ready") throw std::runtime_error("the reader process did not start");

@@ -1,8 +1,15 @@
-// graphprox train: the main job on one host. Starts graphprox-learner and N
-// graphprox-actor processes (next to this binary), shows the learner's
-// status as it arrives, restarts actors that crash, and on Ctrl-C/SIGTERM
-// asks the learner to finish (final checkpoint and export; it then tells the
-// actors to stop) so every process exits cleanly.
+// graphprox train: the main job on one host. Starts graphprox-learner (next
+// to this binary), waits until it holds the run, then N graphprox-actor
+// processes; shows the learner's status as it arrives, restarts actors that
+// crash, and on Ctrl-C/SIGTERM asks the learner to finish (final checkpoint
+// and export; it then tells the actors to stop) so every process exits
+// cleanly. A second Ctrl-C aborts: every process is killed.
+//
+// The children lead process groups of their own, so a terminal's Ctrl-C
+// (sent to the whole foreground group) reaches only this launcher, which
+// tells the learner once. Each run folder gets a DDS partition of its own
+// unless --partition says otherwise, so two runs with the same run id on one
+// host never train on each other's data.
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -12,6 +19,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <thread>
 
@@ -21,6 +29,7 @@
 #include "transport/stop_signals.h"
 #include "util/child_process.h"
 #include "util/input_error.h"
+#include "util/machine.h"
 
 namespace gp::cli {
 namespace {
@@ -29,7 +38,7 @@ namespace fs = std::filesystem;
 using std::chrono::milliseconds;
 
 struct TrainArgs {
-  std::string config, run_dir;
+  std::string config, run_dir, partition;
   int actors = 2;
   bool resume = false;
   std::string init_policy;
@@ -64,16 +73,63 @@ std::string progress_line(const graphprox::proto::Status& s) {
   return line;
 }
 
+// The partition of a run folder on this host: the run's own name plus a
+// hash of the host and the folder's absolute path (FNV-1a), so two runs of
+// one config on one host (two terminals, two users) stay apart, while a
+// resumed run keeps its partition.
+std::string run_folder_partition(const std::string& run_id, const fs::path& run_dir) {
+  std::error_code ec;
+  fs::path where = fs::weakly_canonical(fs::absolute(run_dir), ec);
+  if (ec) where = fs::absolute(run_dir).lexically_normal();
+  const std::string key = host_name() + ":" + where.string();
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : key) h = (h ^ c) * 1099511628211ull;
+  char tail[17];
+  std::snprintf(tail, sizeof tail, "%08llx", static_cast<unsigned long long>(h & 0xffffffffu));
+  return transport::default_partition(run_id) + "." + tail;
+}
+
+// The last line of a log that says what went wrong ("error: ...", an
+// [error] log line, or "internal error: ..."); empty when there is none.
+std::string last_error_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, found;
+  while (std::getline(in, line)) {
+    if (line.rfind("error: ", 0) == 0 || line.rfind("internal error: ", 0) == 0 ||
+        line.find("[error] ") != std::string::npos)
+      found = line;
+  }
+  return found;
+}
+
+// Says how the learner ended and, when it failed, why (its log's last error).
+void report_learner_end(const ChildExit& e, const fs::path& log) {
+  std::cout << "learner: " << e.describe();
+  if (!(e.exited && e.status == 0)) {
+    const std::string why = last_error_line(log);
+    if (!why.empty()) std::cout << "\n  " << why;
+    std::cout << "\n  (the whole log: " << log.string() << ")";
+  }
+  std::cout << std::endl;
+}
+
 int run_train(const TrainArgs& a) {
   RunSetup setup = load_run_config(a.config);  // bad configs fail here, before any process
-  transport::apply_domain_override(setup.transport);
+  transport::apply_environment_overrides(setup.transport);
   const std::string run_dir = a.run_dir.empty() ? "runs/" + setup.run_id : a.run_dir;
   std::error_code ec;
   fs::create_directories(fs::path(run_dir) / "logs", ec);
   if (ec) throw InputError(run_dir, 0, "cannot create the run dir: " + ec.message());
+  if (!a.partition.empty()) {
+    setup.transport.partition = a.partition;  // --partition, then GRAPHPROX_DDS_PARTITION
+  } else if (setup.transport.partition.empty()) {
+    setup.transport.partition = run_folder_partition(setup.run_id, run_dir);
+  }
   const fs::path bin = own_executable_dir();
-  const std::string domain_env =
-      "GRAPHPROX_DDS_DOMAIN=" + std::to_string(setup.transport.domain_id);
+  const std::vector<std::string> child_env = {
+      "GRAPHPROX_DDS_DOMAIN=" + std::to_string(setup.transport.domain_id),
+      "GRAPHPROX_DDS_PARTITION=" + setup.transport.partition};
+  const fs::path learner_log = fs::path(run_dir) / "logs/learner.log";
 
   std::vector<std::string> learner_argv = {(bin / "graphprox-learner").string(),
                                            "--config",
@@ -90,29 +146,53 @@ int run_train(const TrainArgs& a) {
   if (a.max_wall_s > 0)
     learner_argv.insert(learner_argv.end(), {"--max-wall", std::to_string(a.max_wall_s)});
 
-  transport::install_stop_signals();
-  ChildProcess learner(learner_argv,
-                       {{domain_env}, (fs::path(run_dir) / "logs/learner.log").string()});
+  transport::install_stop_signals(transport::SecondSignal::kCount);
+  ChildOptions learner_options{child_env, learner_log.string()};
+  learner_options.own_process_group = true;
+  ChildProcess learner(learner_argv, learner_options);
   const auto start_actor = [&](int id) {
-    return ChildProcess(
-        {(bin / "graphprox-actor").string(), "--config", a.config, "--actor-id",
-         std::to_string(id)},
-        {{domain_env},
-         (fs::path(run_dir) / "logs" / ("actor-" + std::to_string(id) + ".log")).string()});
+    ChildOptions o{
+        child_env,
+        (fs::path(run_dir) / "logs" / ("actor-" + std::to_string(id) + ".log")).string()};
+    o.own_process_group = true;
+    return ChildProcess({(bin / "graphprox-actor").string(), "--config", a.config, "--actor-id",
+                         std::to_string(id)},
+                        o);
   };
-  std::vector<ChildProcess> actors;
-  for (int i = 0; i < a.actors; ++i) actors.push_back(start_actor(i));
-  std::cout << "run '" << setup.run_id << "': learner + " << a.actors << " actors, DDS domain "
-            << setup.transport.domain_id << ", logs in " << run_dir << "/logs\n";
+  std::cout << "run '" << setup.run_id << "': DDS domain " << setup.transport.domain_id
+            << ", partition " << setup.transport.partition << ", logs in " << run_dir << "/logs\n"
+            << "watch it with: graphprox monitor --run-dir " << run_dir << std::endl;
 
   transport::DdsNode node(setup.run_id, "train", setup.transport);
   transport::StatusReader status = node.reader<graphprox::proto::Status>();
+  std::vector<ChildProcess> actors;
   int restarts = 0;
   bool stopping = false;
+  // Actors start once the learner's own status arrives: it has checked the
+  // run folder and that no other learner holds the run.
+  bool learner_ready = false;
   while (true) {
-    if (auto s = status.take(0.2)) std::cout << progress_line(s->message) << std::endl;
+    if (auto s = status.take(0.2)) {
+      if (!learner_ready && s->message.learner().pid() == static_cast<uint32_t>(learner.pid())) {
+        learner_ready = true;
+        for (int i = 0; i < a.actors && !stopping; ++i) actors.push_back(start_actor(i));
+        std::cout << "learner ready (pid " << learner.pid() << "): started " << actors.size()
+                  << " actors" << std::endl;
+      }
+      if (learner_ready) std::cout << progress_line(s->message) << std::endl;
+    }
+    if (transport::stop_signal_count() >= 2) {
+      std::cout << "aborting: killing the learner and the actors (no final checkpoint)"
+                << std::endl;
+      learner.stop(milliseconds(0));
+      for (ChildProcess& actor : actors) actor.stop(milliseconds(0));
+      node.shutdown();
+      return 130;
+    }
     if (transport::stop_requested() && !stopping) {
-      std::cout << "stopping: asking the learner to finish (final checkpoint and export)\n";
+      std::cout << "stopping: asking the learner to finish (final checkpoint and export); "
+                   "Ctrl-C again aborts"
+                << std::endl;
       learner.signal(SIGTERM);
       stopping = true;
     }
@@ -141,7 +221,8 @@ int run_train(const TrainArgs& a) {
       std::cout << "actor " << i << ": " << end.describe() << "\n";
     }
   }
-  std::cout << "learner: " << learner_exit.describe() << "; actor restarts: " << restarts << "\n";
+  report_learner_end(learner_exit, learner_log);
+  std::cout << "actor restarts: " << restarts << "\n";
   if (learner_exit.exited && learner_exit.status == 0) {
     std::cout << "policy: " << (fs::path(run_dir) / "policy.pt").string() << "\n";
   }
@@ -158,6 +239,9 @@ Action add_train_command(CLI::App& app) {
   cmd->add_option("--actors", args->actors, "Actor processes (default 2)")
       ->check(CLI::Range(1, 60));
   cmd->add_option("--run-dir", args->run_dir, "Run folder (default runs/<run id>)");
+  cmd->add_option("--partition", args->partition,
+                  "DDS partition of the run (default: one of the run folder's own; give "
+                  "graphprox.<run id> to let actors started elsewhere join)");
   CLI::Option* resume =
       cmd->add_flag("--resume", args->resume, "Continue from the newest checkpoint in the run dir");
   cmd->add_option("--init-policy", args->init_policy,

@@ -1,7 +1,7 @@
 # The learner: chunk validation, batches rebuilt from chunks, GAE, value
 # normalisation (torch-free) and the PPO trainer (LibTorch, only with
 # GRAPHPROX_WITH_TORCH). Depends on common, never on actor.
-set(GRAPHPROX_LEARNER_SOURCES chunk_validator.cc chunk_ingest.cc checkpoint_store.cc
+set(GRAPHPROX_LEARNER_SOURCES chunk_validator.cc chunk_ingest.cc checkpoint_store.cc rival_learners.cc
                               rollout_batch.cc gae.cc value_norm.cc)
 set(GRAPHPROX_LEARNER_DEPS graphprox_common)
 if(GRAPHPROX_WITH_TORCH)

@@ -19,6 +19,7 @@
 #include "learner/episode_window.h"
 #include "learner/ingest_queue.h"
 #include "learner/ppo_trainer.h"
+#include "learner/rival_learners.h"
 #include "learner/rollout_batch.h"
 #include "learner/trainer_state.h"
 #include "model/make_model.h"
@@ -53,18 +54,46 @@ struct ActorRecord {
   bool lost = false;      // reported lost; cleared by its next heartbeat
 };
 
+// How long a starting learner listens for another learner's status before
+// it publishes anything (discovery on loopback takes well under a second).
+constexpr double kRivalWaitS = 1.5;
+// How often a learner without data says what it waits for.
+constexpr double kWaitNoteS = 10.0;
+
 // What the receive thread and the training loop share besides the ingest.
 struct Shared {
   std::mutex mutex;
   std::map<uint32_t, ActorRecord> actors;  // by actor id
   std::atomic<bool> stop{false};
+  // Set when an older learner turned up on this run's partition: this one yields.
+  std::atomic<bool> displaced{false};
+  LearnerIdentity displaced_by;  // under mutex
 };
 
-void receive_loop(transport::DdsNode& node, ChunkIngest& ingest, Shared& shared) {
+// Statuses of other learners on the partition: the younger of two yields.
+void watch_rivals(transport::StatusReader& statuses, const LearnerIdentity& self, Shared& shared) {
+  for (auto& s : statuses.take_all(16, 0.0)) {
+    if (!is_rival(s.message, self)) continue;
+    const LearnerIdentity& other = s.message.learner();
+    if (keeps_run(self, other)) {
+      spdlog::warn("another learner ({}) joined this run's partition; it is younger and yields",
+                   describe(other));
+    } else if (!shared.displaced.load()) {
+      std::lock_guard<std::mutex> lock(shared.mutex);
+      shared.displaced_by = other;
+      shared.displaced.store(true);
+    }
+  }
+}
+
+void receive_loop(transport::DdsNode& node, ChunkIngest& ingest, Shared& shared,
+                  const LearnerIdentity& self) {
   transport::TrajectoryReader chunks = node.reader<TrajectoryChunk>();
   transport::HeartbeatReader heartbeats = node.reader<graphprox::proto::Heartbeat>();
+  transport::StatusReader statuses = node.reader<Status>();
   while (!shared.stop.load()) {
     ingest.take_from(chunks, 64, 0.05);
+    watch_rivals(statuses, self, shared);
     for (auto& h : heartbeats.take_all(256, 0.0)) {
       std::lock_guard<std::mutex> lock(shared.mutex);
       auto [it, first] = shared.actors.try_emplace(h.message.actor_id());
@@ -94,7 +123,7 @@ class Learner {
         queue_(std::max<size_t>(4 * static_cast<size_t>(setup_.ppo.batch_chunks), 64)),
         ingest_(*setup_.map, model_fingerprint(setup_.model), setup_.robots,
                 setup_.actor.chunk_steps, queue_) {
-    transport::apply_domain_override(setup_.transport);
+    transport::apply_environment_overrides(setup_.transport);
     torch::manual_seed(setup_.seed);
     model_ = make_model(setup_.model);
     trainer_ = std::make_unique<PpoTrainer>(model_, setup_.map, setup_.ppo, setup_.seed,
@@ -114,9 +143,6 @@ class Learner {
                        "holds checkpoints of an earlier run; pass --resume to continue it, or "
                        "choose another --run-dir");
     }
-    keep_config_copy();
-    metrics_.open((fs::path(o.run_dir) / "metrics.jsonl").string(), std::ios::app);
-    if (!metrics_) throw InputError(o.run_dir, 0, "cannot write metrics.jsonl in the run dir");
   }
 
   int run();
@@ -135,6 +161,7 @@ class Learner {
     return (fs::path(options_.run_dir) / "init_policy.json").string();
   }
   void keep_config_copy();
+  void write_dds_file();
   void write_summary(const std::string& why);
   void publish_weights();
   void train_on(std::vector<TrajectoryChunk> chunks);
@@ -144,11 +171,13 @@ class Learner {
   bool finished(std::string& why);
 
   LearnerOptions options_;
+  LearnerIdentity identity_ = this_learner(options_.run_dir);
   RunSetup setup_;
   CheckpointStore store_;
   ActorCritic model_;
   std::unique_ptr<PpoTrainer> trainer_;
   std::ofstream metrics_;
+  std::string init_policy_json_;  // <run dir>/init_policy.json of a run started from a policy
   std::unique_ptr<transport::DdsNode> node_;
   std::unique_ptr<transport::WeightsWriter> weights_;
   std::unique_ptr<transport::StatusWriter> status_;
@@ -223,7 +252,7 @@ void Learner::init_from_policy() {
   w.key("env_steps").value(env_steps);
   w.key("wall_s").value(wall_s);
   w.end_object();
-  write_file_atomically(init_policy_file(), w.str() + "\n");
+  init_policy_json_ = w.str() + "\n";  // written once the run is known to be this learner's
   spdlog::info("initial weights from {} (version {})", path, file.weights.version());
 }
 
@@ -238,6 +267,20 @@ void Learner::keep_config_copy() {
     write_file_atomically(copy.string() + ".previous", before);
   }
   write_file_atomically(copy.string(), text);
+}
+
+// <run dir>/dds.json: where the run is on DDS, so that `graphprox monitor
+// --run-dir` finds it whatever partition and domain it was given.
+void Learner::write_dds_file() {
+  JsonWriter w;
+  w.begin_object();
+  w.key("run_id").value(setup_.run_id);
+  w.key("domain_id").value(static_cast<unsigned long long>(setup_.transport.domain_id));
+  w.key("partition").value(node_->partition());
+  w.key("learner_host").value(identity_.host());
+  w.key("learner_pid").value(static_cast<unsigned long long>(identity_.pid()));
+  w.end_object();
+  write_file_atomically((fs::path(options_.run_dir) / "dds.json").string(), w.str() + "\n");
 }
 
 // <run dir>/summary.json: what the run trained and where, for `graphprox
@@ -405,6 +448,7 @@ Status Learner::status(const std::string& phase) {
   s.set_env_step_budget(setup_.ppo.env_step_budget);
   s.set_finished(phase == "finished");
   s.set_phase(phase);
+  *s.mutable_learner() = identity_;
   return s;
 }
 
@@ -419,6 +463,11 @@ void Learner::publish_status(const std::string& phase) {
 }
 
 bool Learner::finished(std::string& why) {
+  if (shared_.displaced.load()) {
+    std::lock_guard<std::mutex> lock(shared_.mutex);
+    why = "another, older learner trains this run (" + describe(shared_.displaced_by) + ")";
+    return true;
+  }
   if (transport::stop_requested()) {
     why = "signal " + std::to_string(transport::stop_signal());
     return true;
@@ -443,18 +492,31 @@ bool Learner::finished(std::string& why) {
 int Learner::run() {
   transport::install_stop_signals();
   node_ = std::make_unique<transport::DdsNode>(setup_.run_id, "learner", setup_.transport);
+  {
+    transport::StatusReader statuses = node_->reader<Status>();
+    if (auto rival = find_rival(statuses, identity_, kRivalWaitS))
+      refuse_rival(*rival, setup_.run_id, *node_);
+  }
+  // Only now, with the run known to be this learner's, is the run dir written.
+  keep_config_copy();
+  write_dds_file();
+  if (!init_policy_json_.empty()) write_file_atomically(init_policy_file(), init_policy_json_);
+  metrics_.open((fs::path(options_.run_dir) / "metrics.jsonl").string(), std::ios::app);
+  if (!metrics_) throw InputError(options_.run_dir, 0, "cannot write metrics.jsonl in the run dir");
   weights_ =
       std::make_unique<transport::WeightsWriter>(node_->writer<graphprox::proto::PolicyWeights>());
   status_ = std::make_unique<transport::StatusWriter>(node_->writer<Status>());
   transport::ControlWriter control = node_->writer<graphprox::proto::Control>();
+  publish_status("starting");
   publish_weights();
-  spdlog::info("learner of run '{}' on DDS domain {}: policy version {} published", setup_.run_id,
-               setup_.transport.domain_id, version_);
+  spdlog::info("learner of run '{}' on DDS domain {}, partition {}: policy version {} published",
+               setup_.run_id, setup_.transport.domain_id, node_->partition(), version_);
 
   const size_t batch = static_cast<size_t>(setup_.ppo.batch_chunks);
-  std::thread receiver([&] { receive_loop(*node_, ingest_, shared_); });
+  std::thread receiver([&] { receive_loop(*node_, ingest_, shared_, identity_); });
 
   Clock::time_point last_status = Clock::now(), last_checkpoint = Clock::now();
+  Clock::time_point last_wait_note = Clock::now();
   std::string why;
   int exit_status = 0;
   try {
@@ -472,9 +534,17 @@ int Learner::run() {
         publish_status(updates_ ? "training" : "waiting");
         last_status = Clock::now();
       }
-      if (seconds_since(last_checkpoint) >= options_.checkpoint_period_s) {
+      if (seconds_since(last_checkpoint) >= options_.checkpoint_period_s && updates_ > 0) {
         store_.save(checkpoint());
         last_checkpoint = Clock::now();
+      }
+      if (ingest_.received() == 0 && seconds_since(last_wait_note) >= kWaitNoteS) {
+        spdlog::info(
+            "{:.0f} s without a trajectory chunk: waiting for actors (run '{}', DDS domain {}, "
+            "partition {}); start graphprox-actor --config with the same run id, domain and "
+            "partition",
+            seconds_since(start_), setup_.run_id, setup_.transport.domain_id, node_->partition());
+        last_wait_note = Clock::now();
       }
     }
     spdlog::info("finishing: {}", why);
@@ -489,12 +559,28 @@ int Learner::run() {
   const size_t left = queue_.size();
   if (left) ingest_.drop("at_shutdown", left);
   queue_.close();
+  if (shared_.displaced.load()) {
+    // The run is the older learner's: no checkpoint, no export, and no STOP
+    // (which would stop its actors).
+    spdlog::error("stopping without a checkpoint or a policy: {}", why);
+    node_->shutdown();
+    return 1;
+  }
 
-  const std::string saved = store_.save(checkpoint());
-  const std::string policy = (fs::path(options_.run_dir) / "policy.pt").string();
-  export_policy(setup_, setup_.model, *model_, version_, policy);
-  write_summary(exit_status == 0 ? why : "failed");
-  spdlog::info("final checkpoint {}, policy {}", saved, policy);
+  if (updates_ == 0) {
+    // Nothing was trained: an untrained policy.pt would pass for a result.
+    spdlog::error(
+        "no policy written: not one update was made ({} chunks received; were any actors "
+        "running on DDS domain {}, partition {}?)",
+        ingest_.received(), setup_.transport.domain_id, node_->partition());
+    exit_status = 1;
+  } else {
+    const std::string saved = store_.save(checkpoint());
+    const std::string policy = (fs::path(options_.run_dir) / "policy.pt").string();
+    export_policy(setup_, setup_.model, *model_, version_, policy);
+    write_summary(exit_status == 0 ? why : "failed");
+    spdlog::info("final checkpoint {}, policy {}", saved, policy);
+  }
   std::string by_actor;
   for (const auto& [actor, n] : ingest_.received_by_actor())
     by_actor += (by_actor.empty() ? "" : ", ") + std::to_string(actor) + ": " + std::to_string(n);

@@ -172,9 +172,10 @@ TEST_F(FaultTest, KilledActorIsReportedLostAndARestartedOneRejoinsWithTheNewestW
 }
 
 TEST_F(FaultTest, TrainRestartsAKilledActorAndCountsTheRestart) {
-  ChildProcess train(
-      {kBin + "/graphprox", "train", "--config", config_, "--actors", "2", "--run-dir", run_dir_},
-      {env_, path("train.log")});
+  // On the run's standard partition, where the watcher listens.
+  ChildProcess train({kBin + "/graphprox", "train", "--config", config_, "--actors", "2",
+                      "--run-dir", run_dir_, "--partition", "graphprox." + run_id_},
+                     {env_, path("train.log")});
   std::map<uint32_t, uint32_t> pids;
   ASSERT_TRUE(watcher_->wait(
       [&] {

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "dds_run_fixture.h"
 #include "json_reader.h"
 #include "run_command.h"
 #include "svg_summary.h"
@@ -25,55 +26,11 @@ using gp::test::slurp;
 namespace fs = std::filesystem;
 using std::chrono::milliseconds;
 
-const std::string kBin = GRAPHPROX_BIN_DIR;
 const std::string kScript = std::string(GRAPHPROX_SOURCE_DIR) + "/deploy/python/load_policy.py";
+using test::kBin;
+using test::lines_of;
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(line);
-  return out;
-}
-
-class TrainingTest : public test::TempDirTest {
- protected:
-  void SetUp() override {
-    test::TempDirTest::SetUp();
-    // A domain per test process: ctest runs tests in parallel.
-    domain_ = 20 + static_cast<int>(getpid() % 200);
-    run_id_ = "e2e-" + std::to_string(getpid());
-    env_ = {"GRAPHPROX_DDS_DOMAIN=" + std::to_string(domain_)};
-  }
-
-  std::string config(uint64_t budget) {
-    return write("run" + std::to_string(budget) + ".textproto",
-                 "run_id: \"" + run_id_ +
-                     "\"\n"
-                     "map { warehouse { width: 16 height: 12 } }\n"
-                     "robots: 4\n"
-                     "sim { max_steps: 48 }\n"
-                     "actor { envs: 2 chunk_steps: 16 }\n"
-                     "ppo { batch_chunks: 4 epochs: 2 minibatches: 2 env_step_budget: " +
-                     std::to_string(budget) + " }\n");
-  }
-
-  // Runs a program to completion (bounded), returning its exit and output.
-  std::pair<ChildExit, std::string> run(const std::vector<std::string>& argv,
-                                        milliseconds limit = milliseconds(240000)) {
-    const std::string log = path("out-" + std::to_string(runs_++) + ".log");
-    ChildProcess p(argv, {env_, log});
-    auto e = p.wait_for(limit);
-    const ChildExit end = e ? *e : p.stop(milliseconds(2000));
-    if (!e) ADD_FAILURE() << argv[0] << " did not finish in time";
-    return {end, slurp(log)};
-  }
-
-  int domain_ = 0;
-  std::string run_id_;
-  std::vector<std::string> env_;
-  int runs_ = 0;
-};
+using TrainingTest = test::DdsRunTest;
 
 TEST_F(TrainingTest, TrainRunsToItsBudgetAndExportsAPolicy) {
   const std::string run_dir = path("run");
@@ -241,11 +198,14 @@ TEST_F(TrainingTest, MonitorSeesALateActorAndSigtermFinishesCleanly) {
   const std::string run_dir = path("run");
   ChildProcess learner({kBin + "/graphprox-learner", "--config", cfg, "--run-dir", run_dir},
                        {env_, path("learner.log")});
-  // Before any actor: a status in "waiting".
+  // Before any actor: a status in "starting" or "waiting", naming the learner.
   auto [m0, first] =
       run({kBin + "/graphprox", "monitor", "--config", cfg, "--once", "--json", "--timeout", "60"});
   ASSERT_TRUE(m0.exited && m0.status == 0) << first << slurp(path("learner.log"));
-  EXPECT_EQ(test::parse_json(lines_of(first).back())["phase"].string, "waiting");
+  const test::Json s0 = test::parse_json(lines_of(first).back());
+  EXPECT_TRUE(s0["phase"].string == "waiting" || s0["phase"].string == "starting")
+      << s0["phase"].string;
+  EXPECT_EQ(s0["learner"]["pid"].number, learner.pid());
 
   ChildProcess actor({kBin + "/graphprox-actor", "--config", cfg, "--actor-id", "7"},
                      {env_, path("actor.log")});
@@ -278,9 +238,11 @@ TEST_F(TrainingTest, MonitorSeesALateActorAndSigtermFinishesCleanly) {
 TEST_F(TrainingTest, FreshRunIsWatchedLiveThenPlottedAndRendered) {
   const std::string cfg = config(1024);
   const std::string run_dir = path("run");
-  const std::string monitor = kBin + "/graphprox monitor --config " + test::shell_quote(cfg);
+  // Started before the run: they wait for the run folder to say where the run is.
+  const std::string monitor = kBin + "/graphprox monitor --run-dir " + test::shell_quote(run_dir);
   ChildProcess live({"script", "-qefc", monitor, "/dev/null"}, {env_, path("live.log")});
-  ChildProcess plain({kBin + "/graphprox", "monitor", "--config", cfg}, {env_, path("plain.log")});
+  ChildProcess plain({kBin + "/graphprox", "monitor", "--run-dir", run_dir},
+                     {env_, path("plain.log")});
   const auto [end, out] =
       run({kBin + "/graphprox", "train", "--config", cfg, "--actors", "1", "--run-dir", run_dir});
   ASSERT_TRUE(end.exited && end.status == 0) << end.describe() << "\n" << out;

@@ -219,6 +219,23 @@ TEST_F(TransportTest, AnotherRunIsInvisible) {
   EXPECT_EQ(mine.counters().at("run_id"), 0u);
 }
 
+// Two runs with the same run id in different partitions (what `graphprox
+// train` gives each local run) are as far apart as two runs.
+TEST_F(TransportTest, SameRunIdInAnotherPartitionIsInvisible) {
+  TransportSettings elsewhere = settings;
+  elsewhere.partition = default_partition(run_id) + ".other-host-1";
+  DdsNode mine(run_id, "learner", settings);
+  DdsNode other(run_id, "actor-1", elsewhere);
+  EXPECT_EQ(mine.partition(), "graphprox." + run_id);
+  EXPECT_EQ(other.partition(), "graphprox." + run_id + ".other-host-1");
+  TrajectoryReader reader = mine.reader<proto::TrajectoryChunk>();
+  TrajectoryWriter writer = other.writer<proto::TrajectoryChunk>();
+  EXPECT_FALSE(writer.wait_for_readers(1, 0.5));
+  writer.write(chunk(0));
+  EXPECT_FALSE(reader.take(0.3));
+  EXPECT_EQ(mine.counters().at("accepted"), 0u);
+}
+
 TEST_F(TransportTest, ShutdownIsIdempotentAndLaterUseFailsCleanly) {
   DdsNode node(run_id, "learner", settings);
   TrajectoryWriter writer = node.writer<proto::TrajectoryChunk>();
@@ -307,15 +324,26 @@ TEST(TransportConfig, MultiHostTemplateIsAConfigCycloneAccepts) {
 TEST(TransportConfig, DomainOverrideFromTheEnvironment) {
   TransportSettings s;
   setenv("GRAPHPROX_DDS_DOMAIN", "17", 1);
-  apply_domain_override(s);
+  apply_environment_overrides(s);
   EXPECT_EQ(s.domain_id, 17u);
   setenv("GRAPHPROX_DDS_DOMAIN", "231", 1);
-  EXPECT_THROW(apply_domain_override(s), gp::InputError);
+  EXPECT_THROW(apply_environment_overrides(s), gp::InputError);
   setenv("GRAPHPROX_DDS_DOMAIN", "x", 1);
-  EXPECT_THROW(apply_domain_override(s), gp::InputError);
+  EXPECT_THROW(apply_environment_overrides(s), gp::InputError);
   unsetenv("GRAPHPROX_DDS_DOMAIN");
-  apply_domain_override(s);
+  apply_environment_overrides(s);
   EXPECT_EQ(s.domain_id, 17u);
+}
+
+TEST(TransportConfig, PartitionOverrideFromTheEnvironment) {
+  TransportSettings s;
+  EXPECT_EQ(partition_of("r1", s), "graphprox.r1");
+  setenv("GRAPHPROX_DDS_PARTITION", "graphprox.r1.host-42", 1);
+  apply_environment_overrides(s);
+  EXPECT_EQ(partition_of("r1", s), "graphprox.r1.host-42");
+  setenv("GRAPHPROX_DDS_PARTITION", "graphprox.*", 1);
+  EXPECT_THROW(apply_environment_overrides(s), gp::InputError);
+  unsetenv("GRAPHPROX_DDS_PARTITION");
 }
 
 }  // namespace

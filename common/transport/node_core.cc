@@ -25,10 +25,11 @@ NodeCore::NodeCore(std::string run_id_in, std::string sender_id_in,
                    const TransportSettings& settings_in)
     : run_id(std::move(run_id_in)),
       sender_id(std::move(sender_id_in)),
-      partition("graphprox." + run_id),
+      partition(partition_of(run_id, settings_in)),
       settings(settings_in) {
   check_name("run id", run_id);
   check_name("sender id", sender_id);
+  check_name("partition", partition);
   if (settings.domain_id > TransportSettings::kMaxDomainId) {
     throw std::invalid_argument("domain id " + std::to_string(settings.domain_id) + " above " +
                                 std::to_string(TransportSettings::kMaxDomainId));

@@ -5,11 +5,16 @@
 
 namespace gp::transport {
 
-// Installs the handlers (idempotent). A second signal while a stop is
-// pending takes the default action, so a stuck process still dies on a
-// repeated Ctrl-C.
-void install_stop_signals();
+// What a second SIGINT/SIGTERM does while a stop is pending.
+enum class SecondSignal {
+  kDefaultAction,  // dies the default way, so a stuck process still ends on a repeated Ctrl-C
+  kCount,          // only counted (stop_signal_count): the caller decides, e.g. a launcher
+};
+
+// Installs the handlers (idempotent).
+void install_stop_signals(SecondSignal second = SecondSignal::kDefaultAction);
 bool stop_requested();
-int stop_signal();  // the signal received, 0 if none
+int stop_signal();        // the first signal received, 0 if none
+int stop_signal_count();  // signals received so far
 
 }  // namespace gp::transport

@@ -21,7 +21,21 @@ uint64_t TransportSettings::max_payload_bytes(proto::PayloadKind kind) const {
   }
 }
 
-void apply_domain_override(TransportSettings& settings) {
+std::string default_partition(const std::string& run_id) { return "graphprox." + run_id; }
+
+std::string partition_of(const std::string& run_id, const TransportSettings& settings) {
+  return settings.partition.empty() ? default_partition(run_id) : settings.partition;
+}
+
+void apply_environment_overrides(TransportSettings& settings) {
+  if (const char* part = std::getenv("GRAPHPROX_DDS_PARTITION"); part && *part) {
+    const std::string p = part;
+    if (p.size() > 128 || p.find_first_of("*?\\") != std::string::npos) {
+      throw InputError("GRAPHPROX_DDS_PARTITION", 0,
+                       "must be 1 to 128 characters without * ? \\, got '" + p + "'");
+    }
+    settings.partition = p;
+  }
   const char* env = std::getenv("GRAPHPROX_DDS_DOMAIN");
   if (env == nullptr || *env == '\0') return;
   char* end = nullptr;

@@ -18,6 +18,10 @@ struct TransportSettings {
   static constexpr uint32_t kMaxDomainId = 230;
 
   uint32_t domain_id = 0;
+  // The DDS partition every entity of a node joins; empty means the run's
+  // own, "graphprox.<run id>" (default_partition). `graphprox train` gives
+  // each local run one of its own (GRAPHPROX_DDS_PARTITION).
+  std::string partition;
   double max_blocking_time_s = 10.0;  // 1 MB samples need seconds, not the 100 ms default
   double heartbeat_period_s = 1.0;
   uint32_t trajectory_queue = 64;  // keep-all resource limit, writer and reader
@@ -31,9 +35,17 @@ struct TransportSettings {
   uint64_t max_payload_bytes(proto::PayloadKind kind) const;
 };
 
-// GRAPHPROX_DDS_DOMAIN, when set, overrides the domain id (so tests and
-// parallel runs on one host stay apart). Throws when
-// it is not a number in 0..kMaxDomainId (InputError naming the variable).
-void apply_domain_override(TransportSettings& settings);
+// "graphprox.<run id>": the partition of a run whose processes were started
+// separately (several hosts, systemd, by hand).
+std::string default_partition(const std::string& run_id);
+
+// The partition `settings` put a node of `run_id` in.
+std::string partition_of(const std::string& run_id, const TransportSettings& settings);
+
+// Environment overrides, so tests and parallel runs on one host stay apart:
+// GRAPHPROX_DDS_DOMAIN (a number in 0..kMaxDomainId) replaces the domain id,
+// GRAPHPROX_DDS_PARTITION (1 to 128 characters without * ? \) the
+// partition. Throws InputError naming the variable for a bad value.
+void apply_environment_overrides(TransportSettings& settings);
 
 }  // namespace gp::transport

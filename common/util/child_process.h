@@ -21,6 +21,10 @@ struct ChildOptions {
   std::string log_file;
   // stdout goes to a pipe read with read_line() (stderr stays as above).
   bool capture_stdout = false;
+  // The child leads a process group of its own, so signals sent to the
+  // caller's group (a terminal's Ctrl-C) do not reach it: the caller decides
+  // what its children are told.
+  bool own_process_group = false;
 };
 
 // How a child ended: exit status, or the signal that killed it.

@@ -12,4 +12,7 @@ std::string machine_description();
 // The current time, UTC, as 2026-12-15T03:20:00Z.
 std::string utc_timestamp();
 
+// This host's name (gethostname); "unknown" when it cannot be read.
+std::string host_name();
+
 }  // namespace gp

@@ -18,7 +18,7 @@ usage: make_security.sh [--new-ca] [--run-id ID] [--days N] OUT_DIR NAME [NAME..
   OUT_DIR       folder for the CA, identities, governance and permissions (made if missing)
   NAME          an identity to issue (one per host or process): 1-64 of A-Z a-z 0-9 . _ -
   --new-ca      replace an existing CA and re-issue every identity in OUT_DIR
-  --run-id ID   grant access to run ID's partition only (graphprox.ID); default every run
+  --run-id ID   grant access to run ID's partitions only (graphprox.ID, graphprox.ID.*); default every run
   --days N      validity of new certificates and of the grants (default 3650)
 EOF
   exit 2
@@ -139,11 +139,17 @@ cat >"$out/governance.xml" <<'EOF'
 </dds>
 EOF
 
-partition="graphprox.${run_id:-*}"
+# With a run id: its own partition and the per-run-folder ones that
+# `graphprox train` gives it (graphprox.ID.<hash>).
+if [[ -n "${run_id:-}" ]]; then
+  part_list="<partition>graphprox.$run_id</partition><partition>graphprox.$run_id.*</partition>"
+else
+  part_list="<partition>graphprox.*</partition>"
+fi
 not_before="$(date -u -d "-1 day" +%Y-%m-%dT%H:%M:%S)"  # a day back for clock skew
 not_after="$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)"
 topics="<topics><topic>trajectory</topic><topic>weights</topic><topic>status</topic><topic>heartbeat</topic><topic>control</topic></topics>"
-parts="<partitions><partition>$partition</partition></partitions>"
+parts="<partitions>$part_list</partitions>"
 {
   cat <<'EOF'
 <?xml version="1.0" encoding="UTF-8"?>

@@ -1,0 +1,43 @@
+#pragma once
+// Another learner on this run's partition. Two learners on one run id,
+// domain and partition would each take the other's actors' chunks and the
+// actors would switch between their weights, silently. A learner therefore
+// names itself in every status (proto LearnerIdentity), refuses to start
+// while another live learner's status is on its partition, and, should two
+// start at once, the younger yields to the older.
+
+#include <optional>
+#include <string>
+
+#include "graphprox.pb.h"
+#include "transport/dds_node.h"
+
+namespace gp {
+
+using graphprox::proto::LearnerIdentity;
+
+// This process: host, pid, a random instance number, start time, run dir.
+LearnerIdentity this_learner(const std::string& run_dir);
+
+// True when `status` comes from a live learner other than `self` (statuses
+// without an identity, such as test tools', and finished learners' are not).
+bool is_rival(const graphprox::proto::Status& status, const LearnerIdentity& self);
+
+// Of two rivals, whether `a` keeps the run: the one started first, then the
+// lower instance number, so both sides reach the same verdict.
+bool keeps_run(const LearnerIdentity& a, const LearnerIdentity& b);
+
+// "pid 4242 on host h, running since 2026-12-16T14:02:11Z, run dir runs/x"
+std::string describe(const LearnerIdentity& learner);
+
+// Waits `wait_s` (discovery on loopback takes well under that) for another
+// learner's status on `node`'s partition; returns it when one is there.
+std::optional<LearnerIdentity> find_rival(transport::StatusReader& statuses,
+                                          const LearnerIdentity& self, double wait_s);
+
+// The InputError a refused learner exits with: who holds the run, where, and
+// what to do instead.
+[[noreturn]] void refuse_rival(const LearnerIdentity& rival, const std::string& run_id,
+                               const transport::DdsNode& node);
+
+}  // namespace gp
