@@ -1,5 +1,6 @@
 // graphprox plan: one instance (task 0 of the seeded tasks), rolled out by a
-// method's Controller in the simulator, written as DESIGN.md's plan JSON.
+// method's Controller in the simulator, written as the plan JSON (docs/design.md,
+// "Plan JSON").
 
 #include <spdlog/spdlog.h>
 

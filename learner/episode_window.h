@@ -1,6 +1,7 @@
 #pragma once
 // Rolling episode metrics for the status topic: the last `capacity` episodes
-// the actors finished, summarised with the metric definitions of DESIGN.md.
+// the actors finished, summarised with the metric definitions of docs/design.md,
+// "Metric definitions".
 
 #include <cmath>
 #include <cstdint>

@@ -1,5 +1,5 @@
 // The `graphprox` binary, run as a user would: exit statuses, messages and
-// the eval JSON of DESIGN.md.
+// the eval JSON (docs/design.md, "Eval JSON").
 
 #include <gtest/gtest.h>
 

@@ -99,7 +99,7 @@ TEST(Greedy, ManyRobotsNeverTakeIllegalActions) {
 }
 
 TEST(Greedy, MostRobotsArriveOnAModestFloor) {
-  // DESIGN.md: about 99% with 30 robots on a 40x40 warehouse.
+  // docs/design.md, "The greedy floor": about 99% with 30 robots on a 40x40 warehouse.
   const auto map = warehouse(40);
   GreedyController greedy;
   double success = 0;

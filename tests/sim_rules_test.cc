@@ -1,4 +1,4 @@
-// One test per rule of the simulator (DESIGN.md, "The simulator's rules").
+// One test per rule of the simulator (docs/design.md, "The simulator's rules").
 
 #include <gtest/gtest.h>
 

@@ -66,7 +66,7 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
 // The table printed by `graphprox eval`.
 std::string format_table(const std::vector<MethodSummary>& summaries);
 
-// DESIGN.md's eval JSON: {"tasks": {...}, "methods": {"<name>": {...}}}.
+// The eval JSON (docs/design.md, "Eval JSON"): {"tasks": {...}, "methods": {"<name>": {...}}}.
 std::string eval_json(const RunSetup& setup, const EvalOptions& options,
                       const std::vector<MethodSummary>& summaries);
 

@@ -1,5 +1,6 @@
 #pragma once
-// The greedy baseline (method "greedy"), the sanity floor of DESIGN.md: each
+// The greedy baseline (method "greedy"), the sanity floor (docs/design.md, "The
+// greedy floor"): each
 // robot that is not done moves to a neighbour that no robot occupies now and
 // that is strictly closer to its goal by BFS distance (uniformly among such
 // neighbours), and waits when there is none. With probability epsilon it

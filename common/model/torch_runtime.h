@@ -5,7 +5,8 @@
 namespace gp {
 
 // Sets LibTorch's intra-op threads and the BLAS's own thread pool to
-// `threads` (one was faster than two on these 2-core machines, DESIGN.md),
+// `threads` (one was faster than two on these 2-core machines; docs/design.md,
+// "Measured facts the code relies on"),
 // raises glibc's mmap threshold to 32 MB and trim threshold to 256 MB, and
 // turns mmap allocations off (M_MMAP_MAX 0).
 //  - BLAS: LibTorch from Debian calls the system BLAS; OpenBLAS (pthread

@@ -31,7 +31,8 @@ struct Plan {
 // (kWait when equal); -1 if they are not adjacent.
 int action_between(const GridMap& map, int from, int to);
 
-// DESIGN.md's plan JSON: {"map": ..., "method": ..., "agents": [{"start": [x, y],
+// The plan JSON (docs/design.md, "Plan JSON"): {"map": ..., "method": ...,
+// "agents": [{"start": [x, y],
 // "goal": [x, y], "path": [[x, y], ...]}]} in MovingAI coordinates.
 std::string plan_json(const GridMap& map, const std::string& map_path, const std::string& method,
                       const Task& task, const Plan& plan);

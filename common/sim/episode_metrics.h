@@ -1,6 +1,6 @@
 #pragma once
-// What one finished episode measured. The definitions (DESIGN.md, "The
-// simulator's rules") are the same for every learned or classical method.
+// What one finished episode measured. The definitions (docs/design.md,
+// "Metric definitions") are the same for every learned or classical method.
 
 #include <cstdint>
 #include <limits>

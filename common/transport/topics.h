@@ -1,6 +1,6 @@
 #pragma once
-// The five GraphProx topics, what each carries and its QoS (DESIGN.md,
-// "Processes and data flow"). Every topic's sample type is the Envelope of
+// The five GraphProx topics, what each carries and its QoS (docs/design.md,
+// "Topics and QoS"). Every topic's sample type is the Envelope of
 // proto/envelope.idl; the payload kind says which Protobuf message is inside.
 
 #include <dds/dds.h>
