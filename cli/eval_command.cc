@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/output_file.h"
+#include "cli/progress.h"
 #include "cli/setup_flags.h"
 #include "config/run_config.h"
 #include "eval/evaluation.h"
@@ -21,6 +22,7 @@ struct EvalArgs {
   std::string json;
   int episodes = 0;
   long long seed = -1;
+  bool quiet = false;
 };
 
 int run_eval(const EvalArgs& a, CLI::App& cmd) {
@@ -48,9 +50,13 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
             << "episodes: " << options.episodes << ", time limit " << setup.sim.max_steps
             << " steps" << (setup.sim.lifelong_goals ? ", lifelong goals" : "") << "\n\n";
   std::vector<MethodSummary> summaries;
+  Progress progress("eval", a.quiet);
+  options.on_episode = [&](int e, const EpisodeResult& r) { progress.episode_done(e, r); };
   for (auto& c : controllers) {
     spdlog::info("evaluating {} on {} episodes", c->name(), options.episodes);
+    progress.begin(c->name(), options.episodes);
     summaries.push_back(evaluate(setup, *c, options));
+    progress.end();
   }
   std::cout << format_table(summaries);
   if (!a.json.empty()) {
@@ -73,6 +79,7 @@ Action add_eval_command(CLI::App& app) {
   cmd->add_option("--episodes", args->episodes, "Episodes per method (default: config, else 100)");
   cmd->add_option("--seed", args->seed, "Task seed (default: config, else 1)");
   cmd->add_option("--json", args->json, "Also write the results as JSON to this file");
+  add_quiet_flag(*cmd, args->quiet);
   return [args, cmd] { return run_eval(*args, *cmd); };
 }
 

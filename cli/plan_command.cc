@@ -1,18 +1,22 @@
 // graphprox plan: one instance (task 0 of the seeded tasks), rolled out by a
-// method's Controller in the simulator, written as DESIGN.md's plan JSON.
+// method's Controller in the simulator, written as the plan JSON of
+// planners/plan.h.
 
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include "cli/commands.h"
 #include "cli/output_file.h"
+#include "cli/progress.h"
 #include "cli/setup_flags.h"
 #include "config/run_config.h"
 #include "eval/controller.h"
 #include "eval/evaluation.h"
+#include "eval/planner_controller.h"
 #include "planners/plan.h"
 #include "planners/plan_validator.h"
 #include "util/input_error.h"
@@ -24,12 +28,27 @@ struct PlanArgs {
   std::string method, out;
   SetupFlags setup;
   long long seed = -1;
+  bool quiet = false;
 };
 
-// Drops trailing waits: a robot stays on its last cell, so the plan means the
-// same, and an arrived robot's path ends on the step it reached its goal.
-void trim(std::vector<int32_t>& path) {
-  while (path.size() > 1 && path[path.size() - 1] == path[path.size() - 2]) path.pop_back();
+// The executed episode as a plan: each robot's cells up to its arrival (it
+// stays on its goal afterwards), or every simulated step if it never
+// arrived; plan.h's plan JSON says why this keeps the tool's metrics.
+Plan plan_of(const EpisodeTrace& trace, PlanOutcome& outcome) {
+  Plan plan;
+  plan.paths.resize(trace.robots());
+  outcome.arrival.assign(trace.robots(), std::nullopt);
+  for (int i = 0; i < trace.robots(); ++i) {
+    auto& path = plan.paths[i];
+    for (int t = 0; t < trace.frames(); ++t) {
+      path.push_back(trace.positions(t)[i]);
+      if (path.back() == trace.goals(t)[i]) {
+        outcome.arrival[i] = t;
+        break;
+      }
+    }
+  }
+  return plan;
 }
 
 int run_plan(const PlanArgs& a, CLI::App& cmd) {
@@ -44,20 +63,43 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   check_output(a.out);
 
   // Episode 0 of `graphprox eval --seed S`.
+  Progress progress("plan", a.quiet);
+  progress.begin(controller->name(), 1);
   const EpisodeZero run = record_episode_zero(setup, *controller, seed);
   const Task& task = run.task;
   const RecordedEpisode& episode = run.recorded;
   const EpisodeTrace& trace = episode.trace;
-  Plan plan;
-  plan.paths.resize(trace.robots());
-  for (int t = 0; t < trace.frames(); ++t)
-    for (int i = 0; i < trace.robots(); ++i) plan.paths[i].push_back(trace.positions(t)[i]);
-  for (auto& p : plan.paths) trim(p);
+  const EpisodeMetrics& m = trace.metrics();
+  progress.episode_done(0, EpisodeResult{m, 0.0, episode.solve_s, episode.timed_out});
+  progress.end();
+
+  PlanOutcome outcome;
+  outcome.seed = seed;
+  outcome.max_steps = m.max_steps;
+  outcome.steps = trace.frames() - 1;
+  if (const auto* planner = dynamic_cast<const PlannerController*>(controller.get())) {
+    outcome.planner_solved = planner->last_result().solved;
+  }
+  outcome.timed_out = episode.timed_out;
+  outcome.arrived = m.arrived;
+  outcome.makespan = m.makespan;
+  outcome.sum_of_costs = m.sum_of_costs;
+  outcome.moves_of_arrived = m.moves_of_arrived;
+  outcome.vertex_collisions = m.vertex_collisions;
+  outcome.edge_collisions = m.edge_collisions;
+  outcome.illegal_actions = m.illegal_actions;
+  outcome.embed_grid = setup.config.map().has_warehouse();
+  const Plan plan = plan_of(trace, outcome);
   const PlanCheck check = validate_plan(*setup.map, task, plan, /*require_goals=*/false);
   if (!check.ok) throw std::logic_error("the recorded plan breaks the rules: " + check.error);
+  // The file's own promise: its paths give the measured costs.
+  if (outcome.steps != m.steps || plan.makespan() != m.makespan ||
+      plan.sum_of_costs() != m.sum_of_costs) {
+    throw std::logic_error("the recorded plan does not reproduce the episode's metrics");
+  }
 
-  write_output(a.out, plan_json(*setup.map, setup.map_source, controller->name(), task, plan));
-  const EpisodeMetrics& m = trace.metrics();
+  write_output(a.out,
+               plan_json(*setup.map, setup.map_source, controller->name(), task, plan, outcome));
   std::printf("%s: %d/%d arrived, makespan %d, sum of costs %lld, collisions %lld, solve %.3f s\n",
               controller->name().c_str(), m.arrived, m.robots, m.makespan,
               static_cast<long long>(m.sum_of_costs), static_cast<long long>(m.collisions()),
@@ -82,6 +124,7 @@ Action add_plan_command(CLI::App& app) {
   add_setup_flags(*cmd, args->setup);
   cmd->add_option("--seed", args->seed, "Task and method seed (default: config, else 1)");
   cmd->add_option("--out", args->out, "Where to write the plan JSON")->required();
+  add_quiet_flag(*cmd, args->quiet);
   return [args, cmd] { return run_plan(*args, *cmd); };
 }
 

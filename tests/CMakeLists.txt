@@ -32,11 +32,15 @@ graphprox_test(evaluation_test DEPS graphprox_eval)
 graphprox_test(episode_svg_test DEPS graphprox_viz)
 graphprox_test(cli_test DEPS graphprox_util)
 graphprox_test(monitor_view_test DEPS graphprox_cli)
+graphprox_test(progress_test DEPS graphprox_cli)
 add_dependencies(cli_test graphprox)
 graphprox_test(curve_plot_test DEPS graphprox_viz)
 graphprox_test(training_log_test DEPS graphprox_cli)
 graphprox_test(plot_cli_test DEPS graphprox_util)
 add_dependencies(plot_cli_test graphprox)
+# graphprox plan against the independent checker deploy/check_plan.py.
+graphprox_test(plan_check_test DEPS graphprox_util)
+add_dependencies(plan_check_test graphprox)
 
 graphprox_test(cbs_test DEPS graphprox_planners graphprox_sim)
 

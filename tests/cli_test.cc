@@ -470,6 +470,87 @@ TEST_F(CliTest, PlanRejectsBadInput) {
   EXPECT_TRUE(contains(bad_out.output, nowhere)) << bad_out.output;
 }
 
+// Progress goes to stderr, one line per finished episode off a terminal, and
+// changes neither stdout nor the JSON; --quiet and --log-level warn silence it.
+TEST_F(CliTest, EvalAndPlanShowProgressOnStderrOnly) {
+  const std::vector<std::string> eval{
+      "eval",       "--method", "random,greedy", "--map", kMap, "--agents", "5",
+      "--episodes", "3",        "--max-steps",   "30"};
+  auto split = [&](std::vector<std::string> args, const std::string& name) {
+    args.insert(args.begin(), kBinary);
+    std::string cmd;
+    for (const std::string& a : args) cmd += gp::test::shell_quote(a) + " ";
+    const std::string err = path(name + ".err");
+    const RunResult r = gp::test::run_command({"/bin/sh", "-c", cmd + "2>" + err}, false);
+    return std::make_pair(r, slurp(err));
+  };
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = eval;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  const auto [shown, shown_err] = split(with({"--json", path("a.json")}), "shown");
+  ASSERT_EQ(shown.status, 0) << shown.output << shown_err;
+  const auto [quiet, quiet_err] = split(with({"--json", path("b.json"), "--quiet"}), "quiet");
+  ASSERT_EQ(quiet.status, 0) << quiet.output << quiet_err;
+  // stdout is the same but for the timing columns (decision ms, solve s).
+  auto untimed = [](const std::string& out) {
+    std::istringstream in(out);
+    std::string result;
+    for (std::string l; std::getline(in, l);) {
+      if (l.rfind("|", 0) != 0) {
+        result += l + "\n";
+        continue;
+      }
+      std::vector<std::string> cells;
+      std::istringstream row(l);
+      for (std::string c; std::getline(row, c, '|');) {
+        c.erase(0, c.find_first_not_of(' '));
+        c.erase(c.find_last_not_of(' ') + 1);
+        cells.push_back(c);
+      }
+      for (size_t i = 0; i < cells.size(); ++i)
+        if (i != 8 && i != 9) result += cells[i] + "|";
+      result += "\n";
+    }
+    return result;
+  };
+  EXPECT_EQ(untimed(shown.output), untimed(quiet.output));
+  EXPECT_NE(untimed(shown.output).find("random|"), std::string::npos) << shown.output;
+  const std::regex line(
+      "eval: (random|greedy) episode (\\d)/3: success [\\d.]+% \\(\\d/5\\), "
+      "makespan \\d+, [\\d.]+ s");
+  std::vector<std::string> seen;
+  for (auto it = std::sregex_iterator(shown_err.begin(), shown_err.end(), line);
+       it != std::sregex_iterator(); ++it)
+    seen.push_back((*it)[1].str() + (*it)[2].str());
+  EXPECT_EQ(seen, (std::vector<std::string>{"random1", "random2", "random3", "greedy1", "greedy2",
+                                            "greedy3"}))
+      << shown_err;
+  EXPECT_EQ(quiet_err.find(" episode 1/"), std::string::npos) << quiet_err;
+  // The JSON is the same but for the time-dependent fields.
+  auto without_times = [](std::string j) {
+    return std::regex_replace(
+        j, std::regex("\"(decision_ms|solve_s|generated_utc)\": (\\{[^}]*\\}|\"[^\"]*\")"), "");
+  };
+  EXPECT_EQ(without_times(slurp(path("a.json"))), without_times(slurp(path("b.json"))));
+
+  const auto [warn, warn_err] = split({"--log-level", "warn", "plan", "--method", "greedy", "--map",
+                                       kMap, "--agents", "5", "--out", path("p.json")},
+                                      "warn");
+  ASSERT_EQ(warn.status, 0) << warn.output << warn_err;
+  EXPECT_EQ(warn_err.find(" episode 1/"), std::string::npos) << warn_err;
+  const auto [plan, plan_err] =
+      split({"plan", "--method", "greedy", "--map", kMap, "--agents", "5", "--out", path("q.json")},
+            "plan");
+  ASSERT_EQ(plan.status, 0) << plan.output << plan_err;
+  EXPECT_TRUE(std::regex_search(plan_err, std::regex("plan: greedy episode 1/1: success")))
+      << plan_err;
+  const std::regex solve_time("solve [\\d.]+ s");
+  EXPECT_EQ(std::regex_replace(plan.output, solve_time, ""),
+            std::regex_replace(warn.output, solve_time, ""));
+}
+
 TEST_F(CliTest, EvalRunsEveryBaselineAndPlannersCollideNever) {
   const std::string out = path("baselines.json");
   const RunResult r = run({"eval", "--method", "random,greedy,pibt,cbs", "--config",

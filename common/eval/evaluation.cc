@@ -77,6 +77,7 @@ MethodSummary evaluate(const RunSetup& setup, Controller& controller, const Eval
     r.decision_ms = steps ? 1000.0 * acting / steps : 0.0;
     r.timed_out = controller.timed_out();
     results.push_back(r);
+    if (options.on_episode) options.on_episode(e, r);
   }
   return summarise(controller.name(), std::move(results));
 }

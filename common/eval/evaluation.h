@@ -4,6 +4,7 @@
 // all-success rate, sum of costs, decision and solve time and timeouts.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,8 @@ struct MethodSummary {
 struct EvalOptions {
   int episodes = 100;
   uint64_t seed = 1;  // seeds the tasks and each method's own randomness
+  // Called after each episode (0-based index) with its result, e.g. to show progress.
+  std::function<void(int, const EpisodeResult&)> on_episode;
 };
 
 // Seed of a method's own randomness in episode e of an evaluation with

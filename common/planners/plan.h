@@ -4,6 +4,7 @@
 // path on the robot's goal.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,9 +32,70 @@ struct Plan {
 // (kWait when equal); -1 if they are not adjacent.
 int action_between(const GridMap& map, int from, int to);
 
-// DESIGN.md's plan JSON: {"map": ..., "method": ..., "agents": [{"start": [x, y],
-// "goal": [x, y], "path": [[x, y], ...]}]} in MovingAI coordinates.
+// How a plan fared when the simulator executed it (one episode of `graphprox
+// plan`): what the plan JSON records beside the paths.
+struct PlanOutcome {
+  uint64_t seed = 0;
+  int max_steps = 0;  // the episode's step limit
+  int steps = 0;      // steps simulated (the episode ends when all arrived or at max_steps)
+  // Per robot: the step it first stood on its goal, nullopt if it never did.
+  std::vector<std::optional<int>> arrival;
+  // Whole-instance planners (cbs): whether the search returned a solution.
+  // nullopt for methods that decide step by step (pibt, greedy, random, learned).
+  std::optional<bool> planner_solved;
+  bool timed_out = false;  // the method hit its own compute time limit
+  // As the tool measured them (sim/episode_metrics.h).
+  int arrived = 0, makespan = 0;
+  int64_t sum_of_costs = 0, moves_of_arrived = 0;
+  int64_t vertex_collisions = 0, edge_collisions = 0, illegal_actions = 0;
+  // Generated floors have no .map file: their rows are written into the JSON.
+  bool embed_grid = false;
+};
+
+// The plan JSON (version 2), written by `graphprox plan`. One object; the
+// "agents" array has one line per robot. Coordinates are MovingAI's: [x, y],
+// x the column, y the row, origin top-left.
+//
+//   "format": "graphprox-plan", "version": 2
+//   "map"           the map's path (or the generator's description)
+//   "map_size"      [width, height]
+//   "grid"          only for generated floors: the rows, '.' free, '@' obstacle
+//   "method", "seed"  what ran: episode 0 of `graphprox eval --seed S` is this plan
+//   "max_steps"     the step limit of the episode
+//   "goal_rule"     "stay": a robot that stands on its goal is done there and
+//                   never moves again (reaching it at t = 0 counts)
+//   "steps"         steps simulated: max(arrival) when every robot arrived,
+//                   else max_steps (the episode only ends early when all arrived)
+//   "finished"      every robot arrived within max_steps
+//   "planner_solved"  true/false for a whole-instance planner (cbs: did its
+//                   search return a solution; when not, the robots waited in
+//                   place for max_steps); null for step-by-step methods
+//   "timed_out"     the method hit its compute time limit (--time-limit)
+//   "metrics"       what the tool measured: robots, arrived, makespan,
+//                   sum_of_costs, moves_of_arrived, vertex_collisions,
+//                   edge_collisions, illegal_actions
+//   "agents"        per robot {"start": [x, y], "goal": [x, y],
+//                   "arrival": t or null, "path": [[x, y], ...]}
+//
+// path[t] is the robot's cell after step t (path[0] = start). An arrived
+// robot's path ends on its arrival step (it stays on its goal after that);
+// a robot that never arrived has steps + 1 cells, every simulated step. So
+// for every robot len(path) - 1 is its cost, and:
+//   arrival     first t with path[t] == goal, null if none
+//   makespan    max_steps if some arrival is null, else the largest arrival
+//               (0 when every robot starts on its goal)
+//   sum_of_costs  sum over robots of arrival, max_steps where it is null
+//   moves_of_arrived  moves (path[t] != path[t-1]) of the arrived robots;
+//               eval's avg path = moves_of_arrived / arrived
+//   success %   100 * arrived / robots
+// exactly as `graphprox eval` computes them (sim/episode_metrics.h). The
+// collision counts are conflicts the simulator prevented among intended
+// moves; the executed paths never conflict, so they cannot be recomputed.
+// deploy/check_plan.py is an independent checker of these files.
+//
+// Readers of version 1 (map, method, agents with start, goal and path) read
+// version 2 unchanged.
 std::string plan_json(const GridMap& map, const std::string& map_path, const std::string& method,
-                      const Task& task, const Plan& plan);
+                      const Task& task, const Plan& plan, const PlanOutcome& outcome);
 
 }  // namespace gp
