@@ -47,6 +47,7 @@ int run_render(RenderArgs a, CLI::App& cmd) {
                     ? controller->name() + " · " + map_label(setup) + " · " +
                           std::to_string(setup.robots) + " robots · seed " + std::to_string(seed)
                     : a.title;
+  a.svg.obstacle_label = setup.config.map().has_warehouse() ? "shelf" : "obstacle";
   const std::string svg = episode_svg(*setup.map, trace, a.svg);
   write_output(a.out, svg);
   const EpisodeMetrics& m = trace.metrics();

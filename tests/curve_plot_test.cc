@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <set>
@@ -174,6 +175,42 @@ TEST(CurvePlot, ALongLegendWrapsAboveThePanels) {
   }
   EXPECT_EQ(n, 12);
   EXPECT_GT(rows.size(), 1u);  // wrapped
+}
+
+TEST(Ticks, DataTicksEndTheAxisAtTheData) {
+  for (int target = 2; target <= 9; ++target) {
+    SCOPED_TRACE(target);
+    const svg::Ticks t = svg::data_ticks(0, 61440, target);
+    EXPECT_DOUBLE_EQ(t.hi, 61440);  // not 80k
+    EXPECT_DOUBLE_EQ(t.lo, 0);
+    ASSERT_GE(t.values.size(), 2u);
+    EXPECT_LE(t.values.back(), 61440);
+    EXPECT_LT(61440 - t.values.back(), t.step);  // no more than one step without a tick
+    // The nice ticks up to the data.
+    const std::vector<double> nice = svg::nice_ticks(0, 61440, target).values;
+    ASSERT_LE(t.values.size(), nice.size());
+    EXPECT_TRUE(std::equal(t.values.begin(), t.values.end(), nice.begin()));
+  }
+  // A range that already ends on a tick, and degenerate ones, are nice_ticks'.
+  EXPECT_EQ(labels(svg::data_ticks(0, 60000, 3)),
+            (std::vector<std::string>{"0", "20k", "40k", "60k"}));
+  EXPECT_DOUBLE_EQ(svg::data_ticks(5, 5, 4).hi, svg::nice_ticks(5, 5, 4).hi);
+}
+
+TEST(CurvePlot, TheXAxisEndsAtTheLastStep) {
+  CurvePlot plot;
+  plot.runs = {"run"};
+  plot.panels = {CurvePanel{"success rate", "%", {{{0, 10}, {30000, 50}, {61440, 90}}}}};
+  const std::string svg = curve_plot_svg(plot);
+  EXPECT_EQ(svg.find(">80k</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">60k</text>"), std::string::npos);
+  // The last point is on the plot area's right edge.
+  const std::string panel = panels_of(svg).at(0);
+  std::smatch r, pts;
+  ASSERT_TRUE(std::regex_search(
+      panel, r, std::regex(R"re(<rect x="([\d.]+)" y="[\d.]+" width="([\d.]+)")re")));
+  ASSERT_TRUE(std::regex_search(panel, pts, std::regex(R"re(points="[^"]* ([\d.]+),[\d.]+")re")));
+  EXPECT_NEAR(std::stod(pts[1]), std::stod(r[1]) + std::stod(r[2]), 0.1);
 }
 
 }  // namespace

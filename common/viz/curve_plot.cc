@@ -79,11 +79,11 @@ svg::Ticks x_ticks(const CurvePlot& plot, double plot_w) {
   if (!std::isfinite(hi)) hi = lo;
   svg::Ticks t;
   for (int target = static_cast<int>(plot_w / 60); target >= 2; --target) {
-    t = svg::nice_ticks(lo, hi, target);
+    t = svg::data_ticks(lo, hi, target);
     double widest = 0;
     for (double v : t.values)
       widest = std::max(widest, text_width(svg::tick_label(v, t), kTickSize));
-    const double spacing = plot_w / static_cast<double>(t.values.size() - 1);
+    const double spacing = plot_w * t.step / (t.hi - t.lo);
     if (widest + 12 <= spacing) break;
   }
   return t;

@@ -14,16 +14,28 @@ namespace {
 using svg::num;
 
 constexpr double kHeaderPx = 52.0;
-constexpr double kLegendPx = 30.0;
+constexpr double kLegendRowPx = 22.0;  // one row of legend entries
 constexpr double kMinWidthPx = 480.0;
-constexpr double kTitleCharPx = 9.0;  // of the 15 px bold header font, generously
+constexpr double kLegendCharPx = 7.0;  // of the 12 px legend font, generously
+constexpr double kTitleCharPx = 9.0;   // of the 15 px bold header font, generously
 const char* const kBlockedColour = "#e0201b";
 
 int pick_cell_px(const GridMap& map) {
-  // About 1600 px across for wide maps, at most 24 px per cell; even, so
+  // About 1600 px across for wide maps, at most 24 px per cell, but small
+  // floors get up to 64 px so they are at least kMinWidthPx across; even, so
   // cell centres fall on whole pixels.
-  const int c = std::clamp(1600 / std::max(map.width(), 1), 6, 24);
-  return c - c % 2;
+  const int w = std::max(map.width(), 1);
+  const int c = std::clamp(1600 / w, 6, 24);
+  if (w * c >= kMinWidthPx) return c - c % 2;
+  const int small = std::min(64, static_cast<int>(std::ceil(kMinWidthPx / w)));
+  return small + small % 2;
+}
+
+bool has_cells(const GridMap& map, Cell kind) {
+  for (int y = 0; y < map.height(); ++y)
+    for (int x = 0; x < map.width(); ++x)
+      if (map.cell(x, y) == kind) return true;
+  return false;
 }
 
 // One path outlining every cell of `kind`, merged into horizontal runs.
@@ -133,21 +145,26 @@ class EpisodeDrawing {
     c_ = o.cell_px > 0 ? o.cell_px : pick_cell_px(map);
     floor_w_ = double(map.width()) * c_;
     floor_h_ = double(map.height()) * c_;
-    const double legend_w = legend(legend_);
-    width_ = std::max({floor_w_, kMinWidthPx, legend_w, 16 + kTitleCharPx * code_points(o.title)});
+    const std::vector<LegendEntry> entries = legend_entries();
+    double widest = 0;
+    for (const LegendEntry& e : entries) widest = std::max(widest, e.width());
+    width_ =
+        std::max({floor_w_, kMinWidthPx, 16 + widest, 16 + kTitleCharPx * code_points(o.title)});
+    legend_rows_ = legend(entries, legend_);
     const int frames = trace.frames();
     tl_ = {frames, o.step_seconds,
            std::max((frames - 1) * o.step_seconds + o.hold_seconds, o.step_seconds)};
   }
 
   std::string draw() {
-    std::string out = svg::open_document(width_, kHeaderPx + floor_h_ + kLegendPx);
+    std::string out =
+        svg::open_document(width_, kHeaderPx + floor_h_ + 8 + kLegendRowPx * legend_rows_);
     out += "<title>" + svg::escape(o_.title) + "</title>\n";
     out +=
         "<style>.head{font-size:15px;font-weight:bold;fill:#222}"
         ".status{font-size:13px;fill:#333}.legend{font-size:12px;fill:#333}"
         ".label{font-size:" +
-        num(c_ * 0.5, 1) + "px;fill:#fff;text-anchor:middle;dominant-baseline:central}</style>\n";
+        num(label_px(), 1) + "px;text-anchor:middle}</style>\n";
     out += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
     header(out);
     out += "<g transform=\"translate(0 " + num(kHeaderPx) + ")\">\n";
@@ -213,8 +230,9 @@ class EpisodeDrawing {
              "\" fill=\"none\" stroke=\"#e2dccd\" stroke-width=\"1\"/></pattern>\n<rect width=\"" +
              w + "\" height=\"" + h + "\" fill=\"url(#cells)\"/>\n";
     }
-    out += "<path class=\"shelf\" fill=\"#7b5d40\" d=\"" + cells_path(map_, Cell::kObstacle, c_) +
-           "\"/>\n";
+    const std::string obstacles = cells_path(map_, Cell::kObstacle, c_);
+    if (!obstacles.empty())
+      out += "<path class=\"obstacle\" fill=\"#7b5d40\" d=\"" + obstacles + "\"/>\n";
     const std::string stations = cells_path(map_, Cell::kStation, c_);
     if (!stations.empty())
       out += "<path class=\"station\" fill=\"#b9dcf2\" stroke=\"#4a8cc2\" stroke-width=\"1\" d=\"" +
@@ -311,7 +329,11 @@ class EpisodeDrawing {
            std::to_string(map_.y_of(trace_.goals(0)[i])) + ")</title>";
     out += "<circle r=\"" + num(c_ * 0.42, 2) + "\" fill=\"" + svg::palette(i) +
            "\" stroke=\"#1d1d1d\" stroke-width=\"" + num(std::max(0.6, c_ * 0.06), 2) + "\"/>";
-    if (c_ >= 16) out += "<text class=\"label\">" + std::to_string(i) + "</text>";
+    // Digits are about 0.72 em tall and sit on the baseline: a baseline 0.36 em
+    // below the centre centres them.
+    if (c_ >= 16)
+      out += "<text class=\"label\" y=\"" + num(0.36 * label_px(), 2) + "\" fill=\"" +
+             svg::ink_on(svg::palette(i)) + "\">" + std::to_string(i) + "</text>";
     arrived_mark(out, i);
     blocked_ring(out, i);
     if (!still_) {
@@ -324,16 +346,23 @@ class EpisodeDrawing {
     out += "</g>\n";
   }
 
-  // Classic mode: a white ring inside the robot from the frame it reached its goal.
+  // Classic mode: the frame robot i first stood on its goal, -1 if it never
+  // did (up to the frame shown, for a still).
+  int arrival_frame(int i) const {
+    if (trace_.lifelong()) return -1;
+    const int last = still_ ? o_.still_frame : trace_.frames() - 1;
+    for (int t = 0; t <= last; ++t)
+      if (trace_.positions(t)[i] == trace_.goals(t)[i]) return t;
+    return -1;
+  }
+
+  // A ring inside the robot, in its number's ink, from the frame it reached its goal.
   void arrived_mark(std::string& out, int i) const {
-    if (trace_.lifelong()) return;
-    int arrival = -1;
-    for (int t = 0; t < trace_.frames() && arrival < 0; ++t)
-      if (trace_.positions(t)[i] == trace_.goals(t)[i]) arrival = t;
-    if (arrival < 0 || (still_ && arrival > o_.still_frame)) return;
+    const int arrival = arrival_frame(i);
+    if (arrival < 0) return;
     const std::string dot = "<circle class=\"arrived\" r=\"" + num(c_ * 0.3, 2) +
-                            "\" fill=\"none\" stroke=\"#ffffff\" stroke-width=\"" +
-                            num(std::max(1.0, c_ * 0.09), 2) + "\"";
+                            "\" fill=\"none\" stroke=\"" + svg::ink_on(svg::palette(i)) +
+                            "\" stroke-width=\"" + num(std::max(1.0, c_ * 0.09), 2) + "\"";
     if (still_) {
       out += dot + "/>";
     } else {
@@ -347,9 +376,7 @@ class EpisodeDrawing {
   void blocked_ring(std::string& out, int i) const {
     auto blocked_at = [&](int t) { return t < trace_.frames() && trace_.blocked(t)[i] != 0; };
     auto on = [&](int t) { return blocked_at(t) || blocked_at(t + 1); };
-    bool ever = false;
-    for (int t = 1; t < trace_.frames() && !ever; ++t) ever = blocked_at(t);
-    if (!ever || (still_ && !blocked_at(o_.still_frame))) return;
+    if (!ever_blocked(i) || (still_ && !blocked_at(o_.still_frame))) return;
     const std::string ring = "<circle class=\"blocked\" r=\"" + num(c_ * 0.62, 2) +
                              "\" fill=\"none\" stroke=\"" + kBlockedColour + "\" stroke-width=\"" +
                              num(std::max(1.2, c_ * 0.14), 2) + "\"";
@@ -360,37 +387,81 @@ class EpisodeDrawing {
     }
   }
 
-  // Draws the legend below the floor; returns its width.
-  double legend(std::string& out) const {
-    const double y = kHeaderPx + floor_h_ + 19;
-    double x = 8;
-    auto swatch = [&](const std::string& shape, const std::string& text) {
-      out += "<g transform=\"translate(" + num(x) + " " + num(y - 4) + ")\">" + shape +
-             "</g><text class=\"legend\" x=\"" + num(x + 12) + "\" y=\"" + num(y) + "\">" + text +
-             "</text>\n";
-      x += 24 + 7.0 * text.size();
-    };
-    swatch("<rect x=\"-6\" y=\"-6\" width=\"12\" height=\"12\" fill=\"#7b5d40\"/>", "shelf");
-    swatch("<rect x=\"-6\" y=\"-6\" width=\"12\" height=\"12\" fill=\"#f4f0e6\" stroke=\"#ccc\"/>",
-           "aisle");
-    swatch(
-        "<rect x=\"-6\" y=\"-6\" width=\"12\" height=\"12\" fill=\"#b9dcf2\" "
-        "stroke=\"#4a8cc2\"/>",
-        "station");
-    swatch("<circle r=\"5.5\" fill=\"" + svg::palette(0) + "\" stroke=\"#1d1d1d\"/>", "robot");
-    swatch("<rect x=\"-4.5\" y=\"-4.5\" width=\"9\" height=\"9\" fill=\"" + svg::palette(0) +
-               "\" fill-opacity=\"0.3\" stroke=\"" + svg::palette(0) + "\" stroke-width=\"2\"/>",
-           "its goal");
-    if (!trace_.lifelong())
-      swatch("<circle r=\"5.5\" fill=\"" + svg::palette(0) +
-                 "\" stroke=\"#1d1d1d\"/><circle r=\"3.5\" fill=\"none\" stroke=\"#fff\" "
-                 "stroke-width=\"1.3\"/>",
-             "arrived");
-    swatch(std::string("<circle r=\"6\" fill=\"none\" stroke=\"") + kBlockedColour +
-               "\" stroke-width=\"2\"/>",
-           "move blocked by a conflict");
-    return x;
+  bool ever_blocked(int i) const {
+    for (int t = 1; t < trace_.frames(); ++t)
+      if (trace_.blocked(t)[i]) return true;
+    return false;
   }
+  // Whether any robot shows a blocked ring (in the frame shown, for a still).
+  bool any_blocked_ring() const {
+    for (int i = 0; i < trace_.robots(); ++i) {
+      if (still_ ? trace_.blocked(o_.still_frame)[i] != 0 : ever_blocked(i)) return true;
+    }
+    return false;
+  }
+
+  struct LegendEntry {
+    std::string shape, text;
+    double width() const { return 24 + kLegendCharPx * static_cast<double>(code_points(text)); }
+  };
+
+  // What the picture shows, and only that.
+  std::vector<LegendEntry> legend_entries() const {
+    std::vector<LegendEntry> e;
+    if (has_cells(map_, Cell::kObstacle))
+      e.push_back({"<rect x=\"-6\" y=\"-6\" width=\"12\" height=\"12\" fill=\"#7b5d40\"/>",
+                   o_.obstacle_label});
+    e.push_back(
+        {"<rect x=\"-6\" y=\"-6\" width=\"12\" height=\"12\" fill=\"#f4f0e6\" "
+         "stroke=\"#ccc\"/>",
+         "aisle"});
+    if (has_cells(map_, Cell::kStation))
+      e.push_back(
+          {"<rect x=\"-6\" y=\"-6\" width=\"12\" height=\"12\" fill=\"#b9dcf2\" "
+           "stroke=\"#4a8cc2\"/>",
+           "station"});
+    const std::string colour = svg::palette(0);
+    e.push_back({"<circle r=\"5.5\" fill=\"" + colour + "\" stroke=\"#1d1d1d\"/>", "robot"});
+    e.push_back({"<rect x=\"-4.5\" y=\"-4.5\" width=\"9\" height=\"9\" fill=\"" + colour +
+                     "\" fill-opacity=\"0.3\" stroke=\"" + colour + "\" stroke-width=\"2\"/>",
+                 "its goal"});
+    bool arrived = false;
+    for (int i = 0; i < trace_.robots() && !arrived; ++i) arrived = arrival_frame(i) >= 0;
+    if (arrived)
+      e.push_back({"<circle r=\"5.5\" fill=\"" + colour +
+                       "\" stroke=\"#1d1d1d\"/><circle r=\"3.5\" fill=\"none\" stroke=\"" +
+                       svg::ink_on(colour) + "\" stroke-width=\"1.3\"/>",
+                   "arrived"});
+    if (any_blocked_ring())
+      e.push_back({std::string("<circle r=\"6\" fill=\"none\" stroke=\"") + kBlockedColour +
+                       "\" stroke-width=\"2\"/>",
+                   "move blocked by a conflict"});
+    return e;
+  }
+
+  // Draws the legend below the floor in rows that wrap at the picture's
+  // width; returns the number of rows.
+  int legend(const std::vector<LegendEntry>& entries, std::string& out) const {
+    out += "<g class=\"legend-entries\">\n";
+    const double right = width_ - 8;
+    double x = 8, y = kHeaderPx + floor_h_ + 19;
+    int rows = 1;
+    for (const LegendEntry& e : entries) {
+      if (x > 8 && x + e.width() - 12 > right) {
+        x = 8;
+        y += kLegendRowPx;
+        ++rows;
+      }
+      out += "<g transform=\"translate(" + num(x) + " " + num(y - 4) + ")\">" + e.shape +
+             "</g><text class=\"legend\" x=\"" + num(x + 12) + "\" y=\"" + num(y) + "\">" +
+             svg::escape(e.text) + "</text>\n";
+      x += e.width();
+    }
+    out += "</g>\n";
+    return rows;
+  }
+
+  double label_px() const { return c_ * 0.5; }
 
   const GridMap& map_;
   const EpisodeTrace& trace_;
@@ -399,6 +470,7 @@ class EpisodeDrawing {
   int c_ = 0;
   double floor_w_ = 0, floor_h_ = 0, width_ = 0;
   std::string legend_;
+  int legend_rows_ = 1;
   Timeline tl_{};
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// An episode as an animated SVG: the floor (shelves, aisles, stations), every
+// An episode as an animated SVG: the floor (obstacles, aisles, stations), every
 // robot in its own colour with its goal in the same colour, a short trail
 // behind each robot, a red ring on a robot whose move a conflict blocked, a
 // white ring inside a robot that arrived, and a step counter. SMIL animation, so it
@@ -8,7 +8,12 @@
 // Each robot is one moving element: <g class="robot" data-robot="i"> with one
 // animateTransform; its trail is a <polyline class="trail"> of its path whose
 // dash shows where it was over the last few steps (a robot that waits loses
-// its tail), and its goal a <rect class="goal">.
+// its tail), and its goal a <rect class="goal">. A robot's number is centred
+// on its disc by an explicit baseline offset (no dominant-baseline, which
+// renderers outside browsers ignore), in black or white, whichever contrasts
+// more with the disc (svg::ink_on). The legend, below the floor, lists only
+// what the picture shows and wraps to the floor's width, so the floor sets
+// the width of the picture.
 
 #include <string>
 
@@ -26,6 +31,9 @@ struct EpisodeSvgOptions {
   int still_frame = -1;
   // Pixels per cell; 0 picks one from the map's size (wider maps get smaller cells).
   int cell_px = 0;
+  // What the obstacles are, in the legend: "shelf" on a generated warehouse,
+  // "obstacle" (the default) on a MovingAI or other map.
+  std::string obstacle_label = "obstacle";
 };
 
 // Throws std::invalid_argument for an empty trace, a still frame outside the

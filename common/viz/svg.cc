@@ -1,5 +1,6 @@
 #include "viz/svg.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -82,13 +83,28 @@ std::string palette(int i) {
   return hsl(hue, 0.78, lightness);
 }
 
+double relative_luminance(const std::string& colour) {
+  unsigned rgb[3] = {0, 0, 0};
+  if (colour.size() != 7 ||
+      std::sscanf(colour.c_str(), "#%2x%2x%2x", &rgb[0], &rgb[1], &rgb[2]) != 3)
+    return 1.0;  // unreadable: treated as white, so ink_on gives black
+  // WCAG 2: linearised sRGB channels, weighted.
+  double linear[3];
+  for (int k = 0; k < 3; ++k) {
+    const double c = rgb[k] / 255.0;
+    linear[k] = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  }
+  return 0.2126 * linear[0] + 0.7152 * linear[1] + 0.0722 * linear[2];
+}
+
+double contrast_ratio(const std::string& a, const std::string& b) {
+  const double la = relative_luminance(a), lb = relative_luminance(b);
+  return (std::max(la, lb) + 0.05) / (std::min(la, lb) + 0.05);
+}
+
 std::string ink_on(const std::string& colour) {
-  unsigned r = 0, g = 0, b = 0;
-  if (colour.size() != 7 || std::sscanf(colour.c_str(), "#%2x%2x%2x", &r, &g, &b) != 3)
-    return "#000000";
-  // Relative luminance with the sRGB weights, on the gamma-encoded values.
-  const double y = (0.2126 * r + 0.7152 * g + 0.0722 * b) / 255.0;
-  return y > 0.55 ? "#000000" : "#ffffff";
+  return contrast_ratio(colour, "#000000") >= contrast_ratio(colour, "#ffffff") ? "#000000"
+                                                                                : "#ffffff";
 }
 
 std::string open_document(double width, double height) {

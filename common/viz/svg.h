@@ -21,7 +21,11 @@ std::string num(double v, int decimals = 2);
 // hundreds of robots stay distinguishable from their neighbours.
 std::string palette(int i);
 
-// "#000000" or "#ffffff", whichever reads better on the colour "#rrggbb".
+// WCAG 2 relative luminance of "#rrggbb" (0 black .. 1 white; 1 when unreadable).
+double relative_luminance(const std::string& colour);
+// WCAG 2 contrast ratio of two colours, 1 (none) to 21 (black on white).
+double contrast_ratio(const std::string& a, const std::string& b);
+// "#000000" or "#ffffff", whichever has the higher WCAG contrast on "#rrggbb".
 std::string ink_on(const std::string& colour);
 
 // The document's opening tag with a viewBox of width x height (user units

@@ -33,6 +33,17 @@ Ticks nice_ticks(double lo, double hi, int target) {
   return t;
 }
 
+Ticks data_ticks(double lo, double hi, int target) {
+  if (lo > hi) std::swap(lo, hi);
+  Ticks t = nice_ticks(lo, hi, target);
+  if (!std::isfinite(hi) || !(hi > lo) || t.hi <= hi) return t;  // widened, or ends at hi
+  const double slack = 1e-9 * t.step;
+  while (t.values.size() > 2 && t.values.back() > hi + slack) t.values.pop_back();
+  if (t.values.back() > hi + slack) return t;  // fewer than two ticks inside: keep them all
+  t.hi = std::max(hi, t.values.back());
+  return t;
+}
+
 std::string tick_label(double v, const Ticks& ticks) {
   if (std::fabs(v) < ticks.step * 1e-6) return "0";  // not -0 or 1e-17
   double scale = 1;

@@ -19,6 +19,12 @@ struct Ticks {
 // still gets an axis.
 Ticks nice_ticks(double lo, double hi, int target);
 
+// The same ticks for an axis that ends at the data: where nice_ticks would
+// run past `hi`, the ticks above it are dropped and the axis ends at hi
+// itself (a 61,440-step run gets 0..60k ticks on an axis ending at 61,440,
+// not one running to 80k).
+Ticks data_ticks(double lo, double hi, int target);
+
 // `v` labelled for an axis with the ticks' step: just enough decimals to tell
 // neighbouring ticks apart, with a k, M or G suffix from 1000 on ("0",
 // "500k", "1M", "1.5M"; "0.002", "-0.5").
