@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's pictures, made by the commands they illustrate from committed
-# inputs (policies in configs/policies/, configs, the MovingAI data beside the
-# repository), into docs/images/. Run from anywhere after deploy/setup.sh:
+# inputs (policies in configs/policies/, configs, the MovingAI files in
+# data/mapf-benchmark/), into docs/images/. Run from anywhere after deploy/setup.sh:
 #   bash deploy/make_pictures.sh
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
