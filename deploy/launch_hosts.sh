@@ -39,9 +39,12 @@ set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 
+# usage [STATUS]: to stdout for --help (status 0), else to stderr.
 usage() {
-  sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "${BASH_SOURCE[0]}" >&2
-  exit "${1:-2}"
+  local status=${1:-2}
+  ((status == 0)) || exec >&2
+  sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "${BASH_SOURCE[0]}"
+  exit "$status"
 }
 die() {
   echo "launch_hosts.sh: $*" >&2

@@ -2,7 +2,8 @@
 # The multi-host deploy scripts without any host: make_config.sh renders the
 # template, launch_hosts.sh --dry-run prints the right ssh/scp commands (and
 # runs nothing), graphprox.sbatch with GRAPHPROX_DRY_RUN=1 under a stand-in
-# scontrol prints the right srun steps, and bad input exits 2.
+# scontrol prints the right srun steps, bad input exits 2, and --help prints
+# to stdout and exits 0.
 #
 #   tests/deploy_dry_run_test.sh SOURCE_DIR
 set -euo pipefail
@@ -24,7 +25,12 @@ xml=$("$src/deploy/cyclonedds/make_config.sh" --interface ens5 --peers "10.0.0.1
 check "make_config: interface" has "$xml" '<NetworkInterface name="ens5"/>'
 check "make_config: multicast off by default" has "$xml" '<AllowMulticast>false</AllowMulticast>'
 check "make_config: peers" has "$xml" '<Peer address="10.0.0.1"/><Peer address="node2"/>'
-check "make_config: no placeholder left" test "$(count "$xml" '@')" -eq 0
+outside_comments() { perl -0777 -pe 's/<!--.*?-->//gs' <<< "$1"; }
+check "make_config: no placeholder left outside comments" test "$(count "$(outside_comments "$xml")" '@')" -eq 0
+# The template's own comment names the placeholders; it must come out as written.
+template_comment=$(sed -n '1,/-->/p' "$src/deploy/cyclonedds/multihost.xml.in")
+check "make_config: the comment keeps its placeholders" test "$(sed -n '1,/-->/p' <<< "$xml")" = "$template_comment"
+check "make_config: the comment names @INTERFACE@" has "$template_comment" "@INTERFACE@"
 xml=$("$src/deploy/cyclonedds/make_config.sh" --interface eth0 --peers a --multicast)
 check "make_config: --multicast" has "$xml" '<AllowMulticast>true</AllowMulticast>'
 if command -v python3 > /dev/null; then
@@ -35,6 +41,28 @@ check "make_config: --out" grep -q '<Peer address="a"/>' "$work/c.xml"
 status=0
 "$src/deploy/cyclonedds/make_config.sh" --interface 'eth0"/>' --peers a > /dev/null 2>&1 || status=$?
 check "make_config: refuses a bad interface name (2)" test "$status" -eq 2
+
+# ------------------------------------------------------------------ --help of the scripts
+# --help: the usage on stdout, nothing on stderr, exit 0; a usage error: the
+# usage on stderr, nothing on stdout, exit 2.
+help_ok() { # help_ok SCRIPT WORD
+  local out err status=0
+  out=$(bash "$1" --help 2> "$work/help.err") || status=$?
+  err=$(cat "$work/help.err")
+  [[ $status -eq 0 && -z "$err" ]] && has "$out" "$2"
+}
+usage_error() { # usage_error SCRIPT ARGS...
+  local out status=0
+  out=$(bash "$@" 2> "$work/usage.err") || status=$?
+  [[ $status -eq 2 && -z "$out" && -s "$work/usage.err" ]]
+}
+for script in deploy/cyclonedds/make_config.sh deploy/security/make_security.sh deploy/launch_hosts.sh; do
+  name=$(basename "$script")
+  check "$name --help: stdout, exit 0" help_ok "$src/$script" "$name"
+  check "$name --bogus: stderr, exit 2" usage_error "$src/$script" --bogus
+done
+check "make_security.sh without names: exit 2" usage_error "$src/deploy/security/make_security.sh" "$work/sec"
+check "make_security.sh made nothing on a usage error" test ! -e "$work/sec"
 
 # ------------------------------------------------------------------ launch_hosts.sh
 cd "$work"

@@ -13,9 +13,12 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 template="$here/multihost.xml.in"
 interface="" peers="" multicast=false out=""
 
+# usage [STATUS]: the header above; to stdout for --help (status 0), else to stderr.
 usage() {
-  sed -n '2,9s/^# \{0,1\}//p' "${BASH_SOURCE[0]}" >&2
-  exit "${1:-2}"
+  local status=${1:-2}
+  ((status == 0)) || exec >&2
+  sed -n '2,9s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
+  exit "$status"
 }
 
 while [[ $# -gt 0 ]]; do
@@ -46,9 +49,32 @@ for p in ${peers//,/ }; do
   peer_xml+="<Peer address=\"$p\"/>"
 done
 
+# Fills the placeholders outside XML comments only: the template's own
+# comment names them and must keep doing so. (The values are checked above:
+# no '&' or '\' that awk's gsub would read specially.)
 render() {
-  sed -e "s|@INTERFACE@|$interface|" -e "s|@MULTICAST@|$multicast|" \
-    -e "s|@PEERS@|$peer_xml|" "$template"
+  awk -v interface="$interface" -v multicast="$multicast" -v peers="$peer_xml" '
+    function fill(s) {
+      gsub(/@INTERFACE@/, interface, s)
+      gsub(/@MULTICAST@/, multicast, s)
+      gsub(/@PEERS@/, peers, s)
+      return s
+    }
+    {
+      line = $0; out = ""
+      while (line != "") {
+        if (in_comment) {
+          i = index(line, "-->")
+          if (i == 0) { out = out line; line = "" }
+          else { out = out substr(line, 1, i + 2); line = substr(line, i + 3); in_comment = 0 }
+        } else {
+          i = index(line, "<!--")
+          if (i == 0) { out = out fill(line); line = "" }
+          else { out = out fill(substr(line, 1, i - 1)) "<!--"; line = substr(line, i + 4); in_comment = 1 }
+        }
+      }
+      print out
+    }' "$template"
 }
 
 if [[ -z "$out" ]]; then

@@ -12,8 +12,11 @@
 # rewritten on every run and grant every identity under OUT_DIR/identities.
 set -euo pipefail
 
+# usage [STATUS]: to stdout for --help (status 0), else to stderr (status 2).
 usage() {
-  cat >&2 <<'EOF'
+  local status=${1:-2}
+  ((status == 0)) || exec >&2
+  cat <<'EOF'
 usage: make_security.sh [--new-ca] [--run-id ID] [--days N] OUT_DIR NAME [NAME...]
   OUT_DIR       folder for the CA, identities, governance and permissions (made if missing)
   NAME          an identity to issue (one per host or process): 1-64 of A-Z a-z 0-9 . _ -
@@ -21,7 +24,7 @@ usage: make_security.sh [--new-ca] [--run-id ID] [--days N] OUT_DIR NAME [NAME..
   --run-id ID   grant access to run ID's partition only (graphprox.ID); default every run
   --days N      validity of new certificates and of the grants (default 3650)
 EOF
-  exit 2
+  exit "$status"
 }
 
 die() {
@@ -37,7 +40,7 @@ while (($#)); do
     --new-ca) new_ca=1; shift ;;
     --run-id) (($# >= 2)) || usage; run_id="$2"; shift 2 ;;
     --days) (($# >= 2)) || usage; days="$2"; shift 2 ;;
-    -h | --help) usage ;;
+    -h | --help) usage 0 ;;
     --) shift; break ;;
     -*) echo "make_security: unknown option $1" >&2; usage ;;
     *) break ;;
