@@ -19,6 +19,7 @@ Action add_monitor_command(CLI::App& app);
 Action add_train_command(CLI::App& app);
 Action add_package_command(CLI::App& app);
 Action add_plot_command(CLI::App& app);
+Action add_check_command(CLI::App& app);
 // `command_line` is quoted in the page's header.
 Action add_report_command(CLI::App& app, std::string command_line);
 #ifdef GRAPHPROX_WITH_TORCH

@@ -13,12 +13,29 @@
 #include "model/torch_runtime.h"
 #endif
 
+namespace {
+
+const char* const kLogLevelHelp = "trace, debug, info, warn, error, off (default info)";
+
+// --log-level and --version on every subcommand too, so that they work after
+// its name (`graphprox eval --log-level warn ...`) and show in its --help.
+void add_common_flags(CLI::App& app, std::string& log_level, const std::string& version) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    sub->set_version_flag("--version", version);
+    sub->add_option("--log-level", log_level, kLogLevelHelp);
+    add_common_flags(*sub, log_level, version);
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"GraphProx: graph reinforcement learning for warehouse robot fleets"};
-  app.set_version_flag("--version", std::string("graphprox ") + gp::kVersion);
+  const std::string version = std::string("graphprox ") + gp::kVersion;
+  app.set_version_flag("--version", version);
   app.require_subcommand(1);
   std::string log_level = "info";
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+  app.add_option("--log-level", log_level, kLogLevelHelp);
   const gp::cli::Action eval = gp::cli::add_eval_command(app);
   const gp::cli::Action plan = gp::cli::add_plan_command(app);
   const gp::cli::Action render = gp::cli::add_render_command(app);
@@ -27,6 +44,7 @@ int main(int argc, char** argv) {
   const gp::cli::Action monitor = gp::cli::add_monitor_command(app);
   const gp::cli::Action package = gp::cli::add_package_command(app);
   const gp::cli::Action plot = gp::cli::add_plot_command(app);
+  const gp::cli::Action check = gp::cli::add_check_command(app);
   std::string command_line = "graphprox";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -46,6 +64,7 @@ int main(int argc, char** argv) {
 #ifdef GRAPHPROX_WITH_TORCH
   const gp::cli::Action export_policy = gp::cli::add_export_command(app);
 #endif
+  add_common_flags(app, log_level, version);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -66,6 +85,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("monitor")) return monitor();
     if (app.got_subcommand("package")) return package();
     if (app.got_subcommand("plot")) return plot();
+    if (app.got_subcommand("check")) return check();
     if (app.got_subcommand("report")) return report();
 #ifdef GRAPHPROX_WITH_TORCH
     if (app.got_subcommand("export")) return export_policy();

@@ -32,12 +32,13 @@ const std::string kRandomScen = (kDataDir / "random-32-32-20-random-1.scen").str
 
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
-// The message must start with "<file>:<line>: " (or "<file>: " for line 0)
-// and contain every one of `parts`.
+// The message must start with "<file>:<line>: " (or "<file>: " for line 0;
+// a syntax error has "<file>:<line>:<column>: ") and contain every one of `parts`.
 void expect_error_at(const InputError& e, const std::string& file, int line,
                      const std::vector<std::string>& parts) {
   const std::string what = e.what();
-  const std::string prefix = line > 0 ? file + ":" + std::to_string(line) + ": " : file + ": ";
+  std::string prefix = line > 0 ? file + ":" + std::to_string(line) + ": " : file + ": ";
+  if (e.column() > 0) prefix.insert(prefix.size() - 2, ":" + std::to_string(e.column()));
   EXPECT_EQ(what.rfind(prefix, 0), 0u)
       << "message '" << what << "' should start with '" << prefix << "'";
   EXPECT_EQ(e.file(), file) << what;
@@ -360,19 +361,19 @@ TEST_F(RunConfigTest, MapMissingEntirely) {
 TEST_F(RunConfigTest, BadModelSettings) {
   const std::string base = warehouse_config("robots: 3");  // 4 lines
   expect_bad_config(base + "model {\n  graphprox {\n    width: 0\n  }\n}\n", 7,
-                    {"model.graphprox.width: must be >= 1, got 0"});
+                    {"model.graphprox.width: must be in 1..4096, got 0"});
   expect_bad_config(base + "model { graphprox { hidden: 100000 } }\n", 5,
-                    {"model.graphprox.hidden: must be <= 4096, got 100000"});
+                    {"model.graphprox.hidden: must be in 1..4096, got 100000"});
   expect_bad_config(base + "model {\n  graphprox { update: \"lstm\" }\n}\n", 6,
                     {"model.graphprox.update", "lstm", "linear, gru"});
   expect_bad_config(base + "model {\n  graphprox { aggregation: \"max\" }\n}\n", 6,
                     {"model.graphprox.aggregation", "mean"});
   expect_bad_config(base + "model {\n  mappo_cnn {\n    channels: 0\n  }\n}\n", 7,
-                    {"model.mappo_cnn.channels: must be >= 1, got 0"});
+                    {"model.mappo_cnn.channels: must be in 1..1024, got 0"});
   expect_bad_config(base + "model {\n  mappo_cnn { window_radius: 2 conv_layers: 3 }\n}\n", 6,
                     {"model.mappo_cnn.conv_layers", "window_radius (2)", "got 3"});
   expect_bad_config(base + "model {\n  mappo_cnn { window_radius: 40 }\n}\n", 6,
-                    {"model.mappo_cnn.window_radius: must be <= 32, got 40"});
+                    {"model.mappo_cnn.window_radius: must be in 1..32, got 40"});
 }
 
 TEST_F(RunConfigTest, ModelNodeChannelsMustMatchTheFeatures) {
@@ -628,9 +629,9 @@ TEST_F(RunConfigTest, ScenarioWithFewerRowsThanRobots) {
 }
 
 TEST_F(RunConfigTest, SyntaxErrorHasALine) {
-  // The unclosed map block makes "robots" a field of MapSource.
-  expect_bad_config("map { warehouse { width: 40 height: 40 }\nrobots: 3\n", 2,
-                    {"robots", "MapSource"});
+  // The unclosed map block makes "robots" a field of MapSource: the brace is named.
+  expect_bad_config("map { warehouse { width: 40 height: 40 }\nrobots: 3\n", 1,
+                    {"map: `{` opened at line 1 is never closed", "robots", "MapSource"});
   expect_bad_config("run_id: \"x\"\nmap { warehouse { width: 40 height: 40 } }\nrobots 3\n", 3,
                     {"robots"});
   expect_bad_config("run_id: \"x\"\nmap { warehouse { width: 40 height: 40 } }\n}\nrobots: 3\n", 3,

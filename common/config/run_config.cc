@@ -4,7 +4,6 @@
 #include <google/protobuf/text_format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +11,8 @@
 #include <sstream>
 #include <vector>
 
+#include "config/count_ranges.h"
+#include "config/parse_error.h"
 #include "modelspec/model_proto.h"
 #include "util/input_error.h"
 #include "warehouse/warehouse_generator.h"
@@ -23,71 +24,25 @@ using google::protobuf::Descriptor;
 using google::protobuf::FieldDescriptor;
 using google::protobuf::TextFormat;
 
-std::string line_text(const std::string& text, int line /* 1-based */) {
-  std::istringstream in(text);
-  std::string l;
-  for (int i = 1; std::getline(in, l); ++i) {
-    if (i == line) return l;
-  }
-  return {};
-}
-
-bool is_name_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
-bool is_space(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
-
-// The name [A-Za-z_][A-Za-z0-9_]* that ends right before `end` in `l`, or "".
-std::string name_ending_at(const std::string& l, size_t end) {
-  size_t begin = end;
-  while (begin > 0 && is_name_char(l[begin - 1])) --begin;
-  while (begin < end && std::isdigit(static_cast<unsigned char>(l[begin]))) ++begin;
-  return l.substr(begin, end - begin);
-}
-
-// The field an error at `column` (0-based) of line `l` is about: the last
-// "name:" or "name {" before the column (so "sim { max_steps: x }" names
-// max_steps, not sim), else the line's first word ("robots 3"); empty if none.
-// One pass over the line: a std::regex here took 226 s (ASan build) on a 16 KB
-// line and overflowed the stack on a longer one (found by fuzz/fuzz_config).
-std::string field_before(const std::string& l, int column) {
-  const size_t before = std::min(l.size(), static_cast<size_t>(std::max(column, 0)));
-  for (size_t k = before; k-- > 0;) {
-    if (l[k] != ':' && l[k] != '{') continue;
-    size_t end = k;
-    while (end > 0 && is_space(l[end - 1])) --end;
-    std::string name = name_ending_at(l, end);
-    if (!name.empty()) return name;
-  }
-  size_t begin = 0;
-  while (begin < l.size() && is_space(l[begin])) ++begin;
-  if (begin == l.size() || std::isdigit(static_cast<unsigned char>(l[begin])) ||
-      !is_name_char(l[begin])) {
-    return {};
-  }
-  size_t end = begin;
-  while (end < l.size() && is_name_char(l[end])) ++end;
-  return l.substr(begin, end - begin);
-}
-
-// Collects the first syntax error with its location. Protobuf's messages do
-// not always name the field ("Expected integer, got: abc"), so the field
-// the error is about is added when there is one.
+// Keeps protobuf's first syntax error (0-based line and column, as reported).
 class FirstErrorCollector : public google::protobuf::io::ErrorCollector {
  public:
-  FirstErrorCollector(const std::string& text) : text_(text) {}
   void AddError(int line, google::protobuf::io::ColumnNumber column,
                 const std::string& message) override {
-    if (line_ > 0) return;
-    line_ = line + 1;
-    message_ = message + " (column " + std::to_string(column + 1) + ")";
-    const std::string field = field_before(line_text(text_, line_), column);
-    if (!field.empty()) message_ = field + ": " + message_;
+    if (seen_) return;
+    seen_ = true;
+    line_ = line;
+    column_ = column;
+    message_ = message;
   }
+  bool seen() const { return seen_; }
   int line() const { return line_; }
+  int column() const { return column_; }
   const std::string& message() const { return message_; }
 
  private:
-  const std::string& text_;
-  int line_ = 0;
+  bool seen_ = false;
+  int line_ = 0, column_ = 0;
   std::string message_;
 };
 
@@ -148,12 +103,12 @@ std::string fmt_number(double v) {
   return o.str();
 }
 
-int checked_uint(const Locator& loc, const std::string& field, uint64_t value, uint64_t lo,
-                 uint64_t hi) {
-  if (value < lo || value > hi) {
-    loc.fail(field, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
-                        std::to_string(value));
-  }
+// A whole-number field, checked against its range in config/count_ranges.h.
+int checked_uint(const Locator& loc, const std::string& field, uint64_t value) {
+  const std::optional<CountRange> range = count_range(field);
+  if (!range) throw std::logic_error("no range for " + field + " in config/count_ranges.cc");
+  if (!range->contains(value))
+    loc.fail(field, range->describe() + ", got " + std::to_string(value));
   return static_cast<int>(value);
 }
 
@@ -162,25 +117,23 @@ WarehouseSpec warehouse_spec(const proto::WarehouseGenerator& g, const Locator& 
   WarehouseSpec s;
   if (g.width() == 0) loc.fail(p + "width", "required (8..4096)");
   if (g.height() == 0) loc.fail(p + "height", "required (8..4096)");
-  s.width = checked_uint(loc, p + "width", g.width(), 8, 4096);
-  s.height = checked_uint(loc, p + "height", g.height(), 8, 4096);
-  if (g.has_aisle_width())
-    s.aisle_width = checked_uint(loc, p + "aisle_width", g.aisle_width(), 1, 64);
+  s.width = checked_uint(loc, p + "width", g.width());
+  s.height = checked_uint(loc, p + "height", g.height());
+  if (g.has_aisle_width()) s.aisle_width = checked_uint(loc, p + "aisle_width", g.aisle_width());
   s.cross_aisle_width = s.aisle_width;
   s.border_width = s.aisle_width;
   if (g.has_cross_aisle_width()) {
-    s.cross_aisle_width = checked_uint(loc, p + "cross_aisle_width", g.cross_aisle_width(), 1, 64);
+    s.cross_aisle_width = checked_uint(loc, p + "cross_aisle_width", g.cross_aisle_width());
   }
-  if (g.has_shelf_depth())
-    s.shelf_depth = checked_uint(loc, p + "shelf_depth", g.shelf_depth(), 1, 64);
+  if (g.has_shelf_depth()) s.shelf_depth = checked_uint(loc, p + "shelf_depth", g.shelf_depth());
   if (g.has_shelf_length()) {
-    s.shelf_length = checked_uint(loc, p + "shelf_length", g.shelf_length(), 1, 1024);
+    s.shelf_length = checked_uint(loc, p + "shelf_length", g.shelf_length());
   }
   if (g.has_border_width()) {
-    s.border_width = checked_uint(loc, p + "border_width", g.border_width(), 1, 64);
+    s.border_width = checked_uint(loc, p + "border_width", g.border_width());
   }
   if (g.has_station_spacing()) {
-    s.station_spacing = checked_uint(loc, p + "station_spacing", g.station_spacing(), 1, 4096);
+    s.station_spacing = checked_uint(loc, p + "station_spacing", g.station_spacing());
   }
   if (g.has_shelf_gap_prob()) {
     if (!(g.shelf_gap_prob() >= 0.0 && g.shelf_gap_prob() < 1.0)) {
@@ -189,7 +142,7 @@ WarehouseSpec warehouse_spec(const proto::WarehouseGenerator& g, const Locator& 
     }
     s.shelf_gap_prob = g.shelf_gap_prob();
   }
-  if (g.has_pillars()) s.pillars = checked_uint(loc, p + "pillars", g.pillars(), 0, 1u << 20);
+  if (g.has_pillars()) s.pillars = checked_uint(loc, p + "pillars", g.pillars());
   if (g.has_seed()) s.seed = g.seed();
   return s;
 }
@@ -278,8 +231,7 @@ void load_transport(RunSetup& s, const Locator& loc) {
   transport::TransportSettings& out = s.transport;
   const std::string p = "transport.";
   if (t.has_domain_id()) {
-    out.domain_id = checked_uint(loc, p + "domain_id", t.domain_id(), 0,
-                                 transport::TransportSettings::kMaxDomainId);
+    out.domain_id = checked_uint(loc, p + "domain_id", t.domain_id());
   }
   if (t.has_max_blocking_time_s()) {
     out.max_blocking_time_s =
@@ -290,27 +242,17 @@ void load_transport(RunSetup& s, const Locator& loc) {
         checked_seconds(loc, p + "heartbeat_period_s", t.heartbeat_period_s(), 0.01, 3600.0);
   }
   if (t.has_trajectory_queue()) {
-    out.trajectory_queue =
-        checked_uint(loc, p + "trajectory_queue", t.trajectory_queue(), 1, 65536);
+    out.trajectory_queue = checked_uint(loc, p + "trajectory_queue", t.trajectory_queue());
   }
   if (t.has_heartbeat_queue()) {
-    out.heartbeat_queue = checked_uint(loc, p + "heartbeat_queue", t.heartbeat_queue(), 1, 65536);
+    out.heartbeat_queue = checked_uint(loc, p + "heartbeat_queue", t.heartbeat_queue());
   }
-  // One sample must fit Cyclone's 32-bit sizes; 1 GiB is far above what is sensible.
-  const uint64_t kMaxBytes = 1ull << 30;
-  const auto bytes = [&](const std::string& field, uint64_t v) {
-    if (v < 64 || v > kMaxBytes) {
-      loc.fail(field,
-               "must be in 64.." + std::to_string(kMaxBytes) + " bytes, got " + std::to_string(v));
-    }
-    return v;
-  };
   if (t.has_max_chunk_bytes())
-    out.max_chunk_bytes = bytes(p + "max_chunk_bytes", t.max_chunk_bytes());
+    out.max_chunk_bytes = checked_uint(loc, p + "max_chunk_bytes", t.max_chunk_bytes());
   if (t.has_max_weights_bytes())
-    out.max_weights_bytes = bytes(p + "max_weights_bytes", t.max_weights_bytes());
+    out.max_weights_bytes = checked_uint(loc, p + "max_weights_bytes", t.max_weights_bytes());
   if (t.has_max_message_bytes())
-    out.max_message_bytes = bytes(p + "max_message_bytes", t.max_message_bytes());
+    out.max_message_bytes = checked_uint(loc, p + "max_message_bytes", t.max_message_bytes());
   if (t.security().enabled()) out.security = load_security(t.security(), s.config_path, loc);
 }
 
@@ -401,9 +343,8 @@ void load_ppo(RunSetup& s, const Locator& loc) {
     o.value_coef = checked_real(loc, f + "value_coef", p.value_coef(), 0, 1e3, false, false);
   if (p.has_entropy_coef())
     o.entropy_coef = checked_real(loc, f + "entropy_coef", p.entropy_coef(), 0, 1, false, false);
-  if (p.has_epochs()) o.epochs = checked_uint(loc, f + "epochs", p.epochs(), 1, 1000);
-  if (p.has_minibatches())
-    o.minibatches = checked_uint(loc, f + "minibatches", p.minibatches(), 1, 4096);
+  if (p.has_epochs()) o.epochs = checked_uint(loc, f + "epochs", p.epochs());
+  if (p.has_minibatches()) o.minibatches = checked_uint(loc, f + "minibatches", p.minibatches());
   if (p.has_max_grad_norm()) {
     o.max_grad_norm =
         checked_real(loc, f + "max_grad_norm", p.max_grad_norm(), 0, 1e6, false, false);
@@ -412,23 +353,44 @@ void load_ppo(RunSetup& s, const Locator& loc) {
   if (p.has_adam_eps())
     o.adam_eps = checked_real(loc, f + "adam_eps", p.adam_eps(), 0, 1, true, true);
   if (p.has_batch_chunks())
-    o.batch_chunks = checked_uint(loc, f + "batch_chunks", p.batch_chunks(), 1, 1000000);
+    o.batch_chunks = checked_uint(loc, f + "batch_chunks", p.batch_chunks());
   if (p.has_max_policy_lag())
-    o.max_policy_lag = checked_uint(loc, f + "max_policy_lag", p.max_policy_lag(), 0, 1000000);
+    o.max_policy_lag = checked_uint(loc, f + "max_policy_lag", p.max_policy_lag());
 }
 
 void load_actor(RunSetup& s, const Locator& loc) {
   const proto::ActorConfig& a = s.config.actor();
-  if (a.has_envs()) s.actor.envs = checked_uint(loc, "actor.envs", a.envs(), 1, 4096);
+  if (a.has_envs()) s.actor.envs = checked_uint(loc, "actor.envs", a.envs());
   if (a.has_chunk_steps())
-    s.actor.chunk_steps = checked_uint(loc, "actor.chunk_steps", a.chunk_steps(), 1, 100000);
+    s.actor.chunk_steps = checked_uint(loc, "actor.chunk_steps", a.chunk_steps());
   if (a.has_collects_per_version()) {
     s.actor.collects_per_version =
-        checked_uint(loc, "actor.collects_per_version", a.collects_per_version(), 1, 1000);
+        checked_uint(loc, "actor.collects_per_version", a.collects_per_version());
+  }
+}
+
+// Every whole number under `m` that has a range, checked against it (for
+// the model section, whose reader says only "must be >= 1").
+void check_counts(const google::protobuf::Message& m, const std::string& prefix,
+                  const Locator& loc) {
+  const google::protobuf::Reflection* r = m.GetReflection();
+  std::vector<const FieldDescriptor*> fields;
+  r->ListFields(m, &fields);
+  for (const FieldDescriptor* f : fields) {
+    const std::string path = prefix + f->name();
+    if (f->is_repeated() || !count_range(path)) {
+      if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && !f->is_repeated())
+        check_counts(r->GetMessage(m, f), path + ".", loc);
+    } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_UINT32) {
+      checked_uint(loc, path, r->GetUInt32(m, f));
+    } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_UINT64) {
+      checked_uint(loc, path, r->GetUInt64(m, f));
+    }
   }
 }
 
 void load_model(RunSetup& s, const Locator& loc) {
+  check_counts(s.config.model(), "model.", loc);
   try {
     s.model = model_spec_from_proto(s.config.model(), MissingFields::kUseDefaults);
   } catch (const ModelSpecError& e) {
@@ -471,13 +433,15 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
   RunSetup s;
   s.config_path = path;
   TextFormat::Parser parser;
-  FirstErrorCollector errors(text);
+  FirstErrorCollector errors;
   TextFormat::ParseInfoTree tree;
   parser.RecordErrorsTo(&errors);
   parser.WriteLocationsTo(&tree);
   if (!parser.ParseFromString(text, &s.config)) {
-    throw InputError(path, errors.line(),
-                     errors.message().empty() ? "cannot parse" : errors.message());
+    if (!errors.seen()) throw InputError(path, 0, "cannot parse");
+    const ConfigParseError e = explain_parse_error(
+        text, *proto::RunConfig::descriptor(), errors.line(), errors.column(), errors.message());
+    throw InputError(path, e.line, e.column, e.reason);
   }
   const Locator loc(tree, path);
   const proto::RunConfig& c = s.config;
@@ -495,8 +459,7 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
 
   if (c.has_sim()) {
     const proto::SimulatorConfig& sim = c.sim();
-    if (sim.has_max_steps())
-      s.sim.max_steps = checked_uint(loc, "sim.max_steps", sim.max_steps(), 1, 1000000);
+    if (sim.has_max_steps()) s.sim.max_steps = checked_uint(loc, "sim.max_steps", sim.max_steps());
     if (sim.has_lifelong_goals()) s.sim.lifelong_goals = sim.lifelong_goals();
     const proto::RewardWeights& r = sim.reward();
     if (r.has_step()) s.sim.reward.step = checked_weight(loc, "sim.reward.step", r.step());
@@ -520,8 +483,7 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
       s.planner_limits.time_limit_s = p.time_limit_s();
     }
     if (p.has_max_nodes()) {
-      s.planner_limits.max_nodes =
-          checked_uint(loc, "planners.max_nodes", p.max_nodes(), 1, 1000000000);
+      s.planner_limits.max_nodes = checked_uint(loc, "planners.max_nodes", p.max_nodes());
     }
     if (p.has_greedy_epsilon()) {
       if (!(p.greedy_epsilon() >= 0.0 && p.greedy_epsilon() <= 1.0)) {
@@ -534,7 +496,7 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
   s.planner_limits.max_steps = s.sim.max_steps;
   if (c.has_eval()) {
     if (c.eval().has_episodes()) {
-      s.eval_episodes = checked_uint(loc, "eval.episodes", c.eval().episodes(), 1, 1000000);
+      s.eval_episodes = checked_uint(loc, "eval.episodes", c.eval().episodes());
     }
     if (c.eval().has_seed()) s.eval_seed = c.eval().seed();
   }

@@ -12,14 +12,18 @@ class InputError : public std::runtime_error {
  public:
   // line <= 0 means "the file as a whole".
   InputError(std::string file, int line, const std::string& reason);
+  // "file:line:column: reason" (column 1-based; <= 0 means none), for syntax errors.
+  InputError(std::string file, int line, int column, const std::string& reason);
 
   const std::string& file() const { return file_; }
   int line() const { return line_; }
+  int column() const { return column_; }
   const std::string& reason() const { return reason_; }
 
  private:
   std::string file_;
   int line_;
+  int column_ = 0;
   std::string reason_;
 };
 
