@@ -15,6 +15,7 @@
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
 #include "util/input_error.h"
+#include "util/logging.h"
 #include "util/proto_json.h"
 
 namespace gp::cli {
@@ -58,7 +59,9 @@ int run_monitor(const MonitorArgs& a, const CLI::App& cmd) {
   }
   transport::apply_domain_override(settings);
   const bool live = !a.json && !a.plain && isatty(STDOUT_FILENO);
-  const bool colour = live && std::getenv("NO_COLOR") == nullptr;
+  const bool colour = live && !no_color();
+  // --once always gives up (after 30 s by default); a dashboard only when told.
+  const bool give_up = a.once || cmd.count("--timeout") > 0;
   transport::install_stop_signals();
   transport::DdsNode node(run_id, "monitor", settings);
   transport::StatusReader status = node.reader<graphprox::proto::Status>();
@@ -75,9 +78,10 @@ int run_monitor(const MonitorArgs& a, const CLI::App& cmd) {
     for (auto& h : beats.take_all(256, 0.0)) view.add(h.message);
     if (!s) {
       waited += 0.2;
-      if (a.once && waited >= a.timeout_s) {
+      if (give_up && waited >= a.timeout_s) {
         std::cerr << "error: no status from run '" << run_id << "' on DDS domain "
-                  << settings.domain_id << " within " << a.timeout_s << " s\n";
+                  << settings.domain_id << " within " << a.timeout_s
+                  << " s (is its learner running, with this run id and domain?)\n";
         node.shutdown();
         return 1;
       }
@@ -109,7 +113,9 @@ Action add_monitor_command(CLI::App& app) {
   cmd->add_flag("--once", args->once, "Print one status and exit");
   cmd->add_flag("--json", args->json, "Status as JSON lines");
   cmd->add_flag("--plain", args->plain, "One line per status even on a terminal");
-  cmd->add_option("--timeout", args->timeout_s, "With --once: seconds to wait for a status")
+  cmd->add_option("--timeout", args->timeout_s,
+                  "Give up (exit 1) when no status arrived for this many seconds (default: 30 "
+                  "with --once, else wait on)")
       ->check(CLI::PositiveNumber);
   return [args, cmd] { return run_monitor(*args, *cmd); };
 }

@@ -4,6 +4,7 @@
 
 #include "cli/learned_methods.h"
 #include "sim/warehouse_sim.h"
+#include "util/closest_name.h"
 #include "util/input_error.h"
 
 namespace gp::cli {
@@ -70,8 +71,25 @@ MethodOptions method_options(const RunSetup& setup, const SetupFlags& /*flags*/,
 
 std::string method_names() { return known_methods() + ", " + learned_method_names(); }
 
+namespace {
+// The one error for a method name nobody knows: every method, classical and learned.
+[[noreturn]] void unknown_method(const std::string& method) {
+  std::vector<std::string> names;
+  const std::string all = method_names();
+  for (size_t b = 0, e; b < all.size(); b = e + 2) {
+    e = std::min(all.find(", ", b), all.size());
+    names.push_back(all.substr(b, e - b));
+  }
+  const std::string near = closest_name(method, names);
+  throw InputError("--method", 0,
+                   "unknown method '" + method + "' (known: " + all + ")" +
+                       (near.empty() ? "" : "; did you mean '" + near + "'?"));
+}
+}  // namespace
+
 std::unique_ptr<Controller> make_method(const std::string& method, const RunSetup& setup,
                                         const SetupFlags& flags, const CLI::App& cmd) {
+  if (!is_learned_method(method) && !is_classical_method(method)) unknown_method(method);
   if (!is_learned_method(method)) return make_controller(method, method_options(setup, flags, cmd));
   // METHOD=FILE entries name their method; graphprox=FILE also serves
   // graphprox+shield unless that has its own entry; a bare FILE serves the

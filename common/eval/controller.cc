@@ -9,7 +9,22 @@
 
 namespace gp {
 
-std::string known_methods() { return "random, greedy, pibt, cbs"; }
+namespace {
+const char* const kMethods[] = {"random", "greedy", "pibt", "cbs"};
+}  // namespace
+
+std::string known_methods() {
+  std::string out;
+  for (const char* m : kMethods) out += (out.empty() ? "" : ", ") + std::string(m);
+  return out;
+}
+
+bool is_classical_method(const std::string& method) {
+  for (const char* m : kMethods) {
+    if (method == m) return true;
+  }
+  return false;
+}
 
 std::unique_ptr<Controller> make_controller(const std::string& method,
                                             const MethodOptions& options) {

@@ -62,5 +62,6 @@ std::unique_ptr<Controller> make_controller(const std::string& method,
 
 // Method names make_controller accepts, comma separated, for --help.
 std::string known_methods();
+bool is_classical_method(const std::string& method);  // one of known_methods()
 
 }  // namespace gp

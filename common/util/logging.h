@@ -7,7 +7,11 @@
 namespace gp {
 
 // level: trace, debug, info, warn, error, off. Throws InputError("--log-level")
-// for anything else.
+// for anything else. Levels are coloured on a terminal unless NO_COLOR is set.
 void setup_logging(const std::string& process_name, const std::string& level);
+
+// True when the environment asks for no colour: NO_COLOR set to any
+// non-empty value (https://no-color.org). Everything that prints colour asks.
+bool no_color();
 
 }  // namespace gp
