@@ -69,6 +69,8 @@ TEST(ConfigErrors, UnknownFieldThatBelongsToAnotherSectionNamesIt) {
 TEST(ConfigErrors, UnknownFieldWithNothingNearListsTheFieldsOfItsSection) {
   expect_error("map {\n  warehouse { width: 40 height: 40 }\n  colour: \"red\"\n}\nrobots: 3\n", 3,
                3, {"map.colour", "MapSource", "the fields here are file, warehouse"});
+  expect_error(kMap + "robots: 3\ntasks { random { count: 1 } }\n", 3, 18,
+               {"tasks.random.count", "RandomTasks", "it takes no fields"});
 }
 
 // ---------------------------------------------------------------- counts

@@ -104,7 +104,8 @@ bool explain_unknown_field(const std::string& message, const Descriptor& root,
         "; did you mean `" + elsewhere.front() + "`, written `" + written(elsewhere.front()) + "`?";
     return true;
   }
-  *reason += "; the fields here are " + join(fields, ", ");
+  *reason +=
+      fields.empty() ? "; it takes no fields" : "; the fields here are " + join(fields, ", ");
   return true;
 }
 
