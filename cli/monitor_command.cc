@@ -20,6 +20,7 @@
 #include "util/clock.h"
 #include "util/input_error.h"
 #include "util/json_reader.h"
+#include "util/logging.h"
 #include "util/proto_json.h"
 
 namespace gp::cli {
@@ -99,7 +100,9 @@ int run_monitor(const MonitorArgs& a, const CLI::App& cmd) {
   if (!a.run_dir.empty() && !locate_run(a.run_dir, run_id, settings)) return 0;
   if (!a.partition.empty()) settings.partition = a.partition;
   const bool live = !a.json && !a.plain && isatty(STDOUT_FILENO);
-  const bool colour = live && std::getenv("NO_COLOR") == nullptr;
+  const bool colour = live && !no_color();
+  // --once always gives up (after 30 s by default); a dashboard only when told.
+  const bool give_up = a.once || cmd.count("--timeout") > 0;
   transport::DdsNode node(run_id, "monitor", settings);
   transport::StatusReader status = node.reader<graphprox::proto::Status>();
   transport::HeartbeatReader beats = node.reader<graphprox::proto::Heartbeat>();
@@ -122,9 +125,11 @@ int run_monitor(const MonitorArgs& a, const CLI::App& cmd) {
                   << "own: watch it with --run-dir\n";
         noted *= 4;
       }
-      if (a.once && waited >= a.timeout_s) {
+      if (give_up && waited >= a.timeout_s) {
         std::cerr << "error: no status from run '" << run_id << "' on DDS domain "
-                  << settings.domain_id << " within " << a.timeout_s << " s\n";
+                  << settings.domain_id << ", partition " << node.partition() << " within "
+                  << a.timeout_s
+                  << " s (is its learner running, with this run id, domain and partition?)\n";
         node.shutdown();
         return 1;
       }
@@ -161,7 +166,9 @@ Action add_monitor_command(CLI::App& app) {
   cmd->add_flag("--once", args->once, "Print one status and exit");
   cmd->add_flag("--json", args->json, "Status as JSON lines");
   cmd->add_flag("--plain", args->plain, "One line per status even on a terminal");
-  cmd->add_option("--timeout", args->timeout_s, "With --once: seconds to wait for a status")
+  cmd->add_option("--timeout", args->timeout_s,
+                  "Give up (exit 1) when no status arrived for this many seconds (default: 30 "
+                  "with --once, else wait on)")
       ->check(CLI::PositiveNumber);
   return [args, cmd] { return run_monitor(*args, *cmd); };
 }
