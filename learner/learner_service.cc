@@ -58,7 +58,7 @@ struct ActorRecord {
 // it publishes anything (discovery on loopback takes well under a second).
 constexpr double kRivalWaitS = 1.5;
 // How often a learner without data says what it waits for.
-constexpr double kWaitNoteS = 10.0;
+constexpr double kWaitNoteS = 5.0;
 
 // What the receive thread and the training loop share besides the ingest.
 struct Shared {
