@@ -39,24 +39,32 @@ class DdsRunTest : public TempDirTest {
 
   // A 16x12 warehouse with 4 robots, 2 envs per actor, 16-step chunks and
   // `budget` environment steps.
+  std::string config_text(uint64_t budget) const {
+    return "run_id: \"" + run_id_ +
+           "\"\n"
+           "map { warehouse { width: 16 height: 12 } }\n"
+           "robots: 4\n"
+           "sim { max_steps: 48 }\n"
+           "actor { envs: 2 chunk_steps: 16 }\n"
+           "ppo { batch_chunks: 4 epochs: 2 minibatches: 2 env_step_budget: " +
+           std::to_string(budget) + " }\n";
+  }
   std::string config(uint64_t budget) {
-    return write("run" + std::to_string(budget) + ".textproto",
-                 "run_id: \"" + run_id_ +
-                     "\"\n"
-                     "map { warehouse { width: 16 height: 12 } }\n"
-                     "robots: 4\n"
-                     "sim { max_steps: 48 }\n"
-                     "actor { envs: 2 chunk_steps: 16 }\n"
-                     "ppo { batch_chunks: 4 epochs: 2 minibatches: 2 env_step_budget: " +
-                     std::to_string(budget) + " }\n");
+    return write("run" + std::to_string(budget) + ".textproto", config_text(budget));
   }
 
   // Runs a program to completion (bounded), returning its exit and output.
   std::pair<ChildExit, std::string> run(
       const std::vector<std::string>& argv,
       std::chrono::milliseconds limit = std::chrono::milliseconds(240000)) {
+    return run(argv, env_, limit);
+  }
+  // The same with `env` instead of the test's environment.
+  std::pair<ChildExit, std::string> run(const std::vector<std::string>& argv,
+                                        const std::vector<std::string>& env,
+                                        std::chrono::milliseconds limit) {
     const std::string log = path("out-" + std::to_string(runs_++) + ".log");
-    ChildProcess p(argv, {env_, log});
+    ChildProcess p(argv, {env, log});
     auto e = p.wait_for(limit);
     const ChildExit end = e ? *e : p.stop(std::chrono::milliseconds(2000));
     if (!e) ADD_FAILURE() << argv[0] << " did not finish in time";

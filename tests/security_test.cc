@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 
+#include "dds_run_fixture.h"
 #include "json_reader.h"
 #include "run_command.h"
 #include "test_support.h"
@@ -24,7 +25,7 @@ using gp::test::slurp;
 
 using std::chrono::milliseconds;
 
-const std::string kBin = GRAPHPROX_BIN_DIR;
+using test::kBin;
 const std::string kPeer = TRANSPORT_PEER;
 const std::string kMakeSecurity =
     std::string(GRAPHPROX_SOURCE_DIR) + "/deploy/security/make_security.sh";
@@ -48,13 +49,10 @@ std::map<std::string, uint64_t> fields(const std::string& line) {
   return out;
 }
 
-class SecurityTest : public test::TempDirTest {
+class SecurityTest : public test::DdsRunTest {
  protected:
   void SetUp() override {
-    test::TempDirTest::SetUp();
-    domain_ = 20 + static_cast<int>(getpid() % 200);
-    run_id_ = "sec-" + std::to_string(getpid());
-    env_ = {"GRAPHPROX_DDS_DOMAIN=" + std::to_string(domain_)};
+    test::DdsRunTest::SetUp();
     // The run's CA and identities, and a second CA issuing the same names.
     for (const std::string dir : {"sec", "other"}) {
       const test::RunResult r = test::run_command(
@@ -65,16 +63,7 @@ class SecurityTest : public test::TempDirTest {
 
   std::string config(uint64_t budget, const std::string& security_dir) {
     return write("run" + std::to_string(budget) + ".textproto",
-                 "run_id: \"" + run_id_ +
-                     "\"\n"
-                     "map { warehouse { width: 16 height: 12 } }\n"
-                     "robots: 4\n"
-                     "sim { max_steps: 48 }\n"
-                     "actor { envs: 2 chunk_steps: 16 }\n"
-                     "ppo { batch_chunks: 4 epochs: 2 minibatches: 2 env_step_budget: " +
-                     std::to_string(budget) +
-                     " }\n"
-                     "transport { security { enabled: true dir: \"" +
+                 config_text(budget) + "transport { security { enabled: true dir: \"" +
                      security_dir + "\" identity: \"learner\" } }\n");
   }
 
@@ -85,15 +74,10 @@ class SecurityTest : public test::TempDirTest {
     return env;
   }
 
+  using DdsRunTest::run;
   std::pair<ChildExit, std::string> run(const std::vector<std::string>& argv,
-                                        const std::vector<std::string>& env,
-                                        milliseconds limit = milliseconds(120000)) {
-    const std::string log = path("out-" + std::to_string(runs_++) + ".log");
-    ChildProcess p(argv, {env, log});
-    auto e = p.wait_for(limit);
-    const ChildExit end = e ? *e : p.stop(milliseconds(2000));
-    if (!e) ADD_FAILURE() << argv[0] << " did not finish in time";
-    return {end, slurp(log)};
+                                        const std::vector<std::string>& env) {
+    return DdsRunTest::run(argv, env, milliseconds(120000));
   }
 
   // The learner's status, read by a secured monitor.
@@ -127,11 +111,6 @@ class SecurityTest : public test::TempDirTest {
     EXPECT_TRUE(e && e->exited && e->status == 0) << (e ? e->describe() : "running") << last;
     return last;
   }
-
-  int domain_ = 0;
-  std::string run_id_;
-  std::vector<std::string> env_;
-  int runs_ = 0;
 };
 
 TEST_F(SecurityTest, TrainingRunsWithSecurityOn) {
