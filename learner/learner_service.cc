@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "config/run_config.h"
@@ -70,14 +71,17 @@ struct Shared {
   LearnerIdentity displaced_by;  // under mutex
 };
 
-// Statuses of other learners on the partition: the younger of two yields.
-void watch_rivals(transport::StatusReader& statuses, const LearnerIdentity& self, Shared& shared) {
+// Statuses of other live learners on the partition: the younger of two yields.
+void watch_rivals(transport::StatusReader& statuses, const LearnerIdentity& self, RivalWatch& watch,
+                  std::set<uint64_t>& warned, Shared& shared) {
   for (auto& s : statuses.take_all(16, 0.0)) {
-    if (!is_rival(s.message, self)) continue;
-    const LearnerIdentity& other = s.message.learner();
+    const std::optional<LearnerIdentity> rival = watch.live_rival(s.message);
+    if (!rival) continue;
+    const LearnerIdentity& other = *rival;
     if (keeps_run(self, other)) {
-      spdlog::warn("another learner ({}) joined this run's partition; it is younger and yields",
-                   describe(other));
+      if (warned.insert(other.instance()).second)
+        spdlog::warn("another learner ({}) joined this run's partition; it is younger and yields",
+                     describe(other));
     } else if (!shared.displaced.load()) {
       std::lock_guard<std::mutex> lock(shared.mutex);
       shared.displaced_by = other;
@@ -91,9 +95,11 @@ void receive_loop(transport::DdsNode& node, ChunkIngest& ingest, Shared& shared,
   transport::TrajectoryReader chunks = node.reader<TrajectoryChunk>();
   transport::HeartbeatReader heartbeats = node.reader<graphprox::proto::Heartbeat>();
   transport::StatusReader statuses = node.reader<Status>();
+  RivalWatch watch(self);
+  std::set<uint64_t> warned;  // younger rivals already logged
   while (!shared.stop.load()) {
     ingest.take_from(chunks, 64, 0.05);
-    watch_rivals(statuses, self, shared);
+    watch_rivals(statuses, self, watch, warned, shared);
     for (auto& h : heartbeats.take_all(256, 0.0)) {
       std::lock_guard<std::mutex> lock(shared.mutex);
       auto [it, first] = shared.actors.try_emplace(h.message.actor_id());

@@ -1,7 +1,9 @@
 #include "learner/rival_learners.h"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <ctime>
 #include <random>
@@ -56,12 +58,28 @@ std::string describe(const LearnerIdentity& learner) {
          learner.run_dir();
 }
 
+std::optional<LearnerIdentity> RivalWatch::live_rival(const graphprox::proto::Status& status) {
+  if (!is_rival(status, self_)) return std::nullopt;
+  const LearnerIdentity& other = status.learner();
+  const int seen = ++seen_[other.instance()];
+  if (other.host() == self_.host()) {
+    // ESRCH: gone; EPERM: running under another user.
+    const bool running = ::kill(static_cast<pid_t>(other.pid()), 0) == 0 || errno == EPERM;
+    if (!running) return std::nullopt;
+    return other;
+  }
+  if (seen >= 2) return other;
+  return std::nullopt;
+}
+
 std::optional<LearnerIdentity> find_rival(transport::StatusReader& statuses,
                                           const LearnerIdentity& self, double wait_s) {
+  RivalWatch watch(self);
   const auto start = std::chrono::steady_clock::now();
   for (double left = wait_s; left > 0; left = wait_s - seconds_since(start)) {
     auto s = statuses.take(left);
-    if (s && is_rival(s->message, self)) return s->message.learner();
+    if (!s) continue;
+    if (auto rival = watch.live_rival(s->message)) return rival;
   }
   return std::nullopt;
 }

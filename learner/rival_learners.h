@@ -6,6 +6,7 @@
 // while another live learner's status is on its partition, and, should two
 // start at once, the younger yields to the older.
 
+#include <map>
 #include <optional>
 #include <string>
 
@@ -30,8 +31,24 @@ bool keeps_run(const LearnerIdentity& a, const LearnerIdentity& b);
 // "pid 4242 on host h, running since 2026-12-16T14:02:11Z, run dir runs/x"
 std::string describe(const LearnerIdentity& learner);
 
-// Waits `wait_s` (discovery on loopback takes well under that) for another
-// learner's status on `node`'s partition; returns it when one is there.
+// Which rivals are alive. Statuses are transient-local, so a learner that
+// was killed leaves its last status readable until its DDS lease runs out
+// (10 s): a rival counts as alive once a second status of it arrives (a live
+// learner sends one every status period), or at once when it is on this host
+// and its pid is running.
+class RivalWatch {
+ public:
+  explicit RivalWatch(LearnerIdentity self) : self_(std::move(self)) {}
+  // The rival `status` comes from, when it is a live one.
+  std::optional<LearnerIdentity> live_rival(const graphprox::proto::Status& status);
+
+ private:
+  LearnerIdentity self_;
+  std::map<uint64_t, int> seen_;  // statuses per rival instance
+};
+
+// Waits `wait_s` (discovery on loopback takes well under that) for a live
+// rival's status on the reader's partition; returns it when one is there.
 std::optional<LearnerIdentity> find_rival(transport::StatusReader& statuses,
                                           const LearnerIdentity& self, double wait_s);
 

@@ -107,24 +107,29 @@ TEST_F(CliConventionsTest, VersionAfterAnySubcommand) {
   }
 }
 
+// An ANSI colour (SGR) sequence; cursor moves such as the progress line's
+// clear-to-end-of-line are not colour.
+bool has_colour(const std::string& text) {
+  return std::regex_search(text, std::regex("\x1b\\[[0-9;]*m"));
+}
+
 TEST_F(CliConventionsTest, NoColorTurnsOffColourInTheLogOnATerminal) {
   ASSERT_EQ(system("command -v script > /dev/null"), 0) << "script(1) is needed";
   const std::vector<std::string> args = small_eval();
   const RunResult coloured = run_on_terminal("", args);
   ASSERT_EQ(coloured.status, 0) << coloured.output;
   ASSERT_TRUE(contains(coloured.output, "evaluating random")) << coloured.output;
-  EXPECT_TRUE(contains(coloured.output, "\x1b[")) << "no colour on a terminal:\n"
-                                                  << coloured.output;
+  EXPECT_TRUE(has_colour(coloured.output)) << "no colour on a terminal:\n" << coloured.output;
 
   const RunResult plain = run_on_terminal("NO_COLOR=1", args);
   ASSERT_EQ(plain.status, 0) << plain.output;
   EXPECT_TRUE(contains(plain.output, "[info] evaluating random")) << plain.output;
-  EXPECT_FALSE(contains(plain.output, "\x1b[")) << plain.output;
+  EXPECT_FALSE(has_colour(plain.output)) << plain.output;
 
   // no-color.org: set to an empty string it asks for nothing.
   const RunResult empty = run_on_terminal("NO_COLOR=", args);
   ASSERT_EQ(empty.status, 0) << empty.output;
-  EXPECT_TRUE(contains(empty.output, "\x1b[")) << empty.output;
+  EXPECT_TRUE(has_colour(empty.output)) << empty.output;
 }
 
 TEST_F(CliConventionsTest, UnknownMethodListsEveryMethodLearnedOnesToo) {

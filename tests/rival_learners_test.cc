@@ -54,6 +54,26 @@ TEST(RivalLearners, TheOlderKeepsTheRunAndBothSidesAgree) {
   EXPECT_NE(keeps_run(twin_a, twin_b), keeps_run(twin_b, twin_a));
 }
 
+// A killed learner's last status stays readable until its DDS lease ends:
+// only a live rival counts.
+TEST(RivalLearners, ADeadLearnersLeftoverStatusIsNoRival) {
+  LearnerIdentity me = this_learner("runs/me");
+  LearnerIdentity dead = identity(7, 50), alive = identity(8, 50), remote = identity(9, 50);
+  dead.set_host(me.host());
+  dead.set_pid(999999999);  // above any pid_max: no such process
+  alive.set_host(me.host());
+  alive.set_pid(static_cast<uint32_t>(getpid()));
+  remote.set_host(me.host() + "-elsewhere");
+  RivalWatch watch(me);
+  EXPECT_FALSE(watch.live_rival(status_of(dead)));
+  EXPECT_FALSE(watch.live_rival(status_of(dead)));
+  ASSERT_TRUE(watch.live_rival(status_of(alive)));  // this host, running: at once
+  EXPECT_EQ(watch.live_rival(status_of(alive))->instance(), 8u);
+  EXPECT_FALSE(watch.live_rival(status_of(remote)));  // another host: its first status may be old
+  EXPECT_TRUE(watch.live_rival(status_of(remote)));   // a second one shows it alive
+  EXPECT_FALSE(watch.live_rival(status_of(me)));
+}
+
 TEST(RivalLearners, DescribeNamesPidHostStartAndFolder) {
   const std::string d = describe(identity(1, 1765894931000));
   EXPECT_EQ(d, "pid 42 on host h, running since 2025-12-16T14:22:11Z, run dir runs/x");
