@@ -1,15 +1,20 @@
 // graphprox export: the policy as one file stock PyTorch reads (see
-// model/policy_file.h), with a probe for checking a re-implementation.
+// model/policy_file.h), with a probe for checking a re-implementation, and
+// beside it the plain state dict and metadata current PyTorch loads by
+// default (model/plain_policy.h). --from takes a policy file or a learner
+// checkpoint.
 
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "cli/commands.h"
 #include "config/run_config.h"
 #include "model/make_model.h"
-#include "model/policy_file.h"
+#include "model/plain_policy.h"
+#include "model/policy_source.h"
 #include "model/policy_weights.h"
 #include "policy/export_policy.h"
 #include "util/input_error.h"
@@ -20,35 +25,60 @@ namespace {
 struct ExportArgs {
   std::string config, from, out;
   int probe_envs = 2;
+  std::string policy_mode;
+  double policy_temperature = 1.0;
 };
 
-// Where the weights come from: a policy file (re-export) or, without --from,
-// a freshly initialised network of the config's model, seeded by its seed.
-graphprox::proto::PolicyWeights source_weights(const ExportArgs& a, const RunSetup& setup) {
-  if (!a.from.empty()) return load_policy_file(a.from).weights;
+// Where the weights come from: a policy file (re-export) or checkpoint, or,
+// without --from, a freshly initialised network of the config's model,
+// seeded by its seed.
+PolicySource source_policy(const ExportArgs& a, const RunSetup& setup) {
+  if (!a.from.empty()) return load_policy_source(a.from);
+  PolicySource out;
   torch::manual_seed(setup.seed);
-  const ActorCritic net = make_model(setup.model);
-  return to_weights(*net, setup.model, 0);
+  out.model.spec = setup.model;
+  out.model.net = make_model(setup.model);
+  out.weights = to_weights(*out.model.net, setup.model, 0);
+  return out;
 }
 
-int run_export(const ExportArgs& a) {
+// <stem>.state_dict.pt and <stem>.json beside OUT (OUT without ".pt").
+std::string beside(const std::string& out, const std::string& suffix) {
+  const std::string pt = ".pt";
+  const bool has_pt =
+      out.size() > pt.size() && out.compare(out.size() - pt.size(), pt.size(), pt) == 0;
+  return (has_pt ? out.substr(0, out.size() - pt.size()) : out) + suffix;
+}
+
+int run_export(const ExportArgs& a, const CLI::App& cmd) {
   const RunSetup setup = load_run_config(a.config);
-  const graphprox::proto::PolicyWeights weights = source_weights(a, setup);
-  LoadedModel model;
+  const PolicySource source = source_policy(a, setup);
+  // The recorded decoding: the flags', else the source file's, else sample at 1.
+  PolicyDecoding decoding = source.decoding.value_or(PolicyDecoding{});
+  if (cmd.count("--policy-mode")) decoding.mode = a.policy_mode;
+  if (cmd.count("--policy-temperature")) decoding.temperature = a.policy_temperature;
+  const std::string state_dict = beside(a.out, ".state_dict.pt"), metadata = beside(a.out, ".json");
   try {
-    model = model_from_weights(weights);
-  } catch (const WeightsError& e) {
-    throw InputError(a.from, 0, e.what());
-  }
-  try {
-    export_policy(setup, model.spec, *model.net, weights.version(), a.out, a.probe_envs);
+    export_policy(setup, source.model.spec, *source.model.net, source.weights.version(), a.out,
+                  a.probe_envs, decoding);
   } catch (const std::runtime_error& e) {
     throw InputError(a.out, 0, e.what());
   }
-  std::cout << "wrote " << a.out << ": " << to_string(model.spec.kind) << " model, version "
-            << weights.version() << ", " << parameter_count(*model.net) << " parameters, probe of "
-            << a.probe_envs << " scenes x " << setup.robots << " robots on " << setup.map->width()
-            << "x" << setup.map->height() << "\n";
+  try {
+    save_state_dict_file(state_dict, source.weights);
+    save_policy_metadata(metadata, source.weights, decoding,
+                         std::filesystem::path(state_dict).filename().string());
+  } catch (const std::runtime_error& e) {
+    throw InputError(state_dict, 0, e.what());
+  }
+  std::cout << "wrote " << a.out << ": " << to_string(source.model.spec.kind) << " model, version "
+            << source.weights.version() << ", " << parameter_count(*source.model.net)
+            << " parameters, probe of " << a.probe_envs << " scenes x " << setup.robots
+            << " robots on " << setup.map->width() << "x" << setup.map->height() << ", decoding "
+            << decoding.mode;
+  if (decoding.mode == "sample") std::cout << " at temperature " << decoding.temperature;
+  std::cout << "\nwrote " << state_dict << " (torch.load(path, weights_only=True)) and " << metadata
+            << "\n";
   return 0;
 }
 
@@ -60,11 +90,20 @@ Action add_export_command(CLI::App& app) {
       "export", "Write a policy as one file PyTorch reads (torch.load), with a probe");
   cmd->add_option("--config", args->config, "Run configuration (.textproto)")->required();
   cmd->add_option("--from", args->from,
-                  "Policy file to re-export (default: a freshly initialised network)");
-  cmd->add_option("--out", args->out, "Output policy file")->required();
+                  "Policy file or learner checkpoint (checkpoint-*.pb) to export (default: a "
+                  "freshly initialised network)");
+  cmd->add_option("--out", args->out,
+                  "Output policy file; also writes <OUT minus .pt>.state_dict.pt and .json")
+      ->required();
   cmd->add_option("--probe-envs", args->probe_envs, "Scenes in the probe")
       ->check(CLI::Range(1, 64));
-  return [args] { return run_export(*args); };
+  cmd->add_option("--policy-mode", args->policy_mode,
+                  "Decoding to record: sample or argmax (default: --from's, else sample)")
+      ->check(CLI::IsMember({"sample", "argmax"}));
+  cmd->add_option("--policy-temperature", args->policy_temperature,
+                  "Sampling temperature to record (default: --from's, else 1)")
+      ->check(CLI::Range(0.01, 100.0));
+  return [args, cmd] { return run_export(*args, *cmd); };
 }
 
 }  // namespace gp::cli

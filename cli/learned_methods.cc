@@ -3,6 +3,8 @@
 #include "util/input_error.h"
 
 #ifdef GRAPHPROX_WITH_TORCH
+#include <spdlog/spdlog.h>
+
 #include "policy/learned_controller.h"
 #endif
 
@@ -24,8 +26,23 @@ std::string policy_kind(const std::string& path) { return load_policy(path).kind
 
 std::unique_ptr<Controller> make_learned_controller(const std::string& method,
                                                     const std::string& policy_path,
-                                                    PolicySampling sampling) {
-  return std::make_unique<LearnedController>(method, policy_path, sampling);
+                                                    const DecodingFlags& flags) {
+  LoadedPolicy policy = load_policy(policy_path);
+  const PolicyDecoding recorded = policy.decoding.value_or(PolicyDecoding{});
+  PolicySampling sampling;
+  sampling.mode =
+      flags.mode.value_or(recorded.mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample);
+  sampling.temperature = flags.temperature.value_or(recorded.temperature);
+  sampling.shield = flags.shield;
+  spdlog::info("{}: {} decoding{} ({})", method,
+               sampling.mode == PolicyMode::kArgmax ? "argmax" : "sample",
+               sampling.mode == PolicyMode::kArgmax
+                   ? ""
+                   : fmt::format(" at temperature {}", sampling.temperature),
+               flags.mode        ? "--policy-mode"
+               : policy.decoding ? "recorded in the policy file"
+                                 : "the default");
+  return std::make_unique<LearnedController>(method, std::move(policy), sampling);
 }
 
 #else
@@ -39,7 +56,7 @@ namespace {
 std::string policy_kind(const std::string& path) { no_torch(path); }
 
 std::unique_ptr<Controller> make_learned_controller(const std::string& method, const std::string&,
-                                                    PolicySampling) {
+                                                    const DecodingFlags&) {
   no_torch(method);
 }
 

@@ -4,6 +4,7 @@
 // and says it cannot run them.
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "eval/controller.h"
@@ -21,8 +22,17 @@ std::string learned_method_names();
 // InputError naming the file when it is not a policy file.
 std::string policy_kind(const std::string& path);
 
+// The decoding the command line asks for. What it leaves unset comes from the
+// policy file's recorded decoding, else sample at temperature 1 (the decoding
+// PPO trains with; argmax deadlocks head-on, RESULTS.md).
+struct DecodingFlags {
+  std::optional<PolicyMode> mode;
+  std::optional<double> temperature;
+  bool shield = false;
+};
+
 std::unique_ptr<Controller> make_learned_controller(const std::string& method,
                                                     const std::string& policy_path,
-                                                    PolicySampling sampling);
+                                                    const DecodingFlags& flags);
 
 }  // namespace gp::cli

@@ -1,7 +1,8 @@
 // graphprox package --run-dir D --out DIR: a finished run made small enough
-// to commit (configs/policies/): policy.pt, the config it was trained with,
-// summary.json, and curve.jsonl, the learning curve thinned to at most
-// --curve-points status rows of the fields a results page plots.
+// to commit (configs/policies/): policy.pt (checked, and recording the
+// decoding eval should use: --policy-mode, default sample), the config it was
+// trained with, summary.json, and curve.jsonl, the learning curve thinned to
+// at most --curve-points status rows of the fields a results page plots.
 
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,10 @@
 #include "util/json_reader.h"
 #include "util/json_writer.h"
 
+#ifdef GRAPHPROX_WITH_TORCH
+#include "model/policy_file.h"
+#endif
+
 namespace gp::cli {
 namespace {
 
@@ -22,7 +27,25 @@ namespace fs = std::filesystem;
 struct PackageArgs {
   std::string run_dir, out;
   int curve_points = 200;
+  std::string policy_mode = "sample";
+  double policy_temperature = 1.0;
 };
+
+// The run's policy file, loaded (and so checked) and written again recording
+// the decoding.
+void package_policy(const PackageArgs& a, const fs::path& from, const fs::path& to) {
+#ifdef GRAPHPROX_WITH_TORCH
+  const PolicyFile file = load_policy_file(from.string());
+  save_policy_file(to.string(), file.weights, file.probe,
+                   PolicyDecoding{a.policy_mode, a.policy_temperature});
+#else
+  (void)a;
+  (void)to;
+  throw InputError(from.string(), 0,
+                   "package rewrites the policy file: this build has no LibTorch "
+                   "(GRAPHPROX_WITH_TORCH=OFF)");
+#endif
+}
 
 // `episodes` tells `graphprox plot` which rows have episode metrics (0 before
 // any episode ended); curve files written before it was kept lack it.
@@ -83,12 +106,15 @@ int run_package(const PackageArgs& a) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw InputError(a.out, 0, "cannot create: " + ec.message());
-  write_file_atomically((out / "policy.pt").string(), read_file((run / "policy.pt").string()));
+  package_policy(a, run / "policy.pt", out / "policy.pt");
   write_file_atomically((out / "config.textproto").string(),
                         read_file((run / "config.textproto").string()));
   write_file_atomically((out / "summary.json").string(), summary);
   write_file_atomically((out / "curve.jsonl").string(), curve);
-  std::cout << "packaged " << a.run_dir << " into " << a.out << "\n";
+  std::cout << "packaged " << a.run_dir << " into " << a.out << " (policy decoding "
+            << a.policy_mode;
+  if (a.policy_mode == "sample") std::cout << " at temperature " << a.policy_temperature;
+  std::cout << ")\n";
   return 0;
 }
 
@@ -102,6 +128,13 @@ Action add_package_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "Folder to write (created)")->required();
   cmd->add_option("--curve-points", args->curve_points, "Status rows kept (default 200)")
       ->check(CLI::Range(2, 100000));
+  cmd->add_option("--policy-mode", args->policy_mode,
+                  "Decoding the policy file records for eval, plan and render: sample (default) "
+                  "or argmax")
+      ->check(CLI::IsMember({"sample", "argmax"}));
+  cmd->add_option("--policy-temperature", args->policy_temperature,
+                  "Sampling temperature it records (default 1)")
+      ->check(CLI::Range(0.01, 100.0));
   return [args] { return run_package(*args); };
 }
 

@@ -18,12 +18,13 @@ void add_setup_flags(CLI::App& cmd, SetupFlags& f) {
                  "Planner compute limit per instance, s (default: config, else 300)");
   cmd.add_option("--policy", f.policies,
                  "Exported policy for a learned method: FILE, or METHOD=FILE (repeatable)");
-  cmd.add_option(
-         "--policy-mode", f.policy_mode,
-         "Learned methods: take the policy's most likely action (argmax, default) or sample")
+  cmd.add_option("--policy-mode", f.policy_mode,
+                 "Learned methods: sample from the policy or take its most likely action (argmax) "
+                 "(default: what the policy file records, else sample)")
       ->check(CLI::IsMember({"sample", "argmax"}));
-  cmd.add_option("--policy-temperature", f.policy_temperature,
-                 "With --policy-mode sample: draw from softmax(logits / T) (default 1)")
+  cmd.add_option(
+         "--policy-temperature", f.policy_temperature,
+         "When sampling: draw from softmax(logits / T) (default: the policy file's, else 1)")
       ->check(CLI::Range(0.01, 100.0));
 }
 
@@ -96,11 +97,12 @@ std::unique_ptr<Controller> make_method(const std::string& method, const RunSetu
     throw InputError("--policy", 0,
                      "several policies for method " + method + "; give one, or name it with " +
                          method + "=FILE");
-  PolicySampling sampling;
-  sampling.mode = flags.policy_mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample;
-  sampling.temperature = flags.policy_temperature;
-  sampling.shield = method != learned_kind(method);
-  return make_learned_controller(method, candidates.front(), sampling);
+  DecodingFlags decoding;
+  if (cmd.count("--policy-mode"))
+    decoding.mode = flags.policy_mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample;
+  if (cmd.count("--policy-temperature")) decoding.temperature = flags.policy_temperature;
+  decoding.shield = method != learned_kind(method);
+  return make_learned_controller(method, candidates.front(), decoding);
 }
 
 uint64_t seed_flag(long long seed, const RunSetup& setup, const CLI::App& cmd) {

@@ -21,9 +21,9 @@ pol=configs/policies
 # notes.
 gp="graphprox=$pol/warehouse40-30-graphprox-parked/policy.pt"
 mappo="mappo=$pol/warehouse40-30-mappo-parked/policy.pt"
-# The policies sample their actions: argmax deadlocked on a validation seed
-# (seed 2, not an evaluation seed); see RESULTS.md.
-mode=(--policy-mode sample)
+# The policies sample their actions (the decoding their files record, so
+# eval's default; argmax deadlocked on a validation seed, seed 2, not an
+# evaluation seed; see RESULTS.md).
 mkdir -p results
 
 # Planners and learned policies are evaluated apart, on the same tasks (the
@@ -44,12 +44,12 @@ learned() {
   local methods=mappo,graphprox,mappo+shield,graphprox+shield
   case "$1" in
     paper) $bin eval --method $methods --config configs/warehouse40-30.textproto --episodes 100 \
-      --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" --json results/paper-learned.json ;;
+      --seed 1 --policy "$gp" --policy "$mappo" --json results/paper-learned.json ;;
     scale100) $bin eval --method $methods --config configs/warehouse40-100.textproto --episodes 100 \
-      --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" --json results/scale100-learned.json ;;
+      --seed 1 --policy "$gp" --policy "$mappo" --json results/scale100-learned.json ;;
     movingai100|movingai300) $bin eval --method mappo,graphprox,graphprox+shield \
       --config configs/movingai-warehouse-300.textproto --agents "${1#movingai}" --episodes 10 \
-      --seed 1 --policy "$gp" --policy "$mappo" "${mode[@]}" --json "results/$1-learned.json" ;;
+      --seed 1 --policy "$gp" --policy "$mappo" --json "results/$1-learned.json" ;;
   esac
 }
 all_sections=(paper scale100 cbs100 movingai100 movingai300)

@@ -23,9 +23,10 @@ target_compile_definitions(fuzz_scen
                            PRIVATE GRAPHPROX_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 if(GRAPHPROX_WITH_TORCH)
   graphprox_fuzzer(fuzz_weights DEPS graphprox_model)
+  graphprox_fuzzer(fuzz_policy_file DEPS graphprox_model)
   # Not a fuzzer: writes the seeds of serialised messages (fuzz/README.md).
   add_executable(write_seeds write_seeds.cc)
   target_include_directories(write_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(write_seeds PRIVATE graphprox_model)
+  target_link_libraries(write_seeds PRIVATE graphprox_model graphprox_features)
   graphprox_warnings(write_seeds)
 endif()

@@ -30,7 +30,7 @@ nice -n 10 cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DGRAPHPROX_FUZZ=ON -DGRAPHPROX_BUILD_TESTS=OFF -DGRAPHPROX_WITH_TORCH=ON "${werror[@]}" >/dev/null
 nice -n 10 cmake --build "$build" --target graphprox_fuzzers -j "$jobs"
 
-targets=(${GRAPHPROX_FUZZ_TARGETS:-envelope chunk weights config map scen})
+targets=(${GRAPHPROX_FUZZ_TARGETS:-envelope chunk weights policy_file config map scen})
 failed=()
 printf '%-10s %12s %10s %8s %8s  %s\n' target runs exec/s cov ft result
 for t in "${targets[@]}"; do
@@ -44,7 +44,7 @@ for t in "${targets[@]}"; do
   # Leaks: LibTorch and Protobuf keep global state that LeakSanitizer would
   # report at exit, so only the targets without LibTorch check for leaks.
   leaks=1
-  [[ "$t" == weights ]] && leaks=0
+  [[ "$t" == weights || "$t" == policy_file ]] && leaks=0
   (cd "$findings" && ASAN_OPTIONS="detect_leaks=$leaks:allocator_may_return_null=0" \
     UBSAN_OPTIONS=print_stacktrace=1 nice -n 10 "$bin" -max_total_time="$seconds" \
     -rss_limit_mb=2048 -timeout=10 -max_len=16384 -print_final_stats=1 \

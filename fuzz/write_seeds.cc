@@ -18,9 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "features/featuriser.h"
 #include "fuzz_setting.h"
 #include "graphprox.pb.h"
 #include "model/make_model.h"
+#include "model/policy_file.h"
 #include "model/policy_weights.h"
 
 namespace {
@@ -148,6 +150,29 @@ int write_seeds(const fs::path& dir) {
     const std::string bytes = gp::to_weights(*net, spec, 3).SerializeAsString();
     if (graphprox_weights.empty()) graphprox_weights = bytes;
     write(dir / "weights" / (std::string(gp::to_string(spec.kind)) + ".pb"), bytes);
+  }
+  // Policy files of the same tiny networks, with a probe of one scene of two
+  // robots on the chunk map (one of them recording no decoding, as old files).
+  {
+    gp::Featuriser featuriser(map);
+    const std::vector<int32_t> pos = {0, 9}, goal = {20, 3};
+    const std::vector<uint8_t> done = {0, 0};
+    const gp::SceneView scene{pos.data(), goal.data(), done.data(), 2};
+    gp::FeatureBatch batch;
+    featuriser.featurise(&scene, 1, batch);
+    bool with_decoding = true;
+    for (const gp::ModelSpec& spec : gp::fuzz::actor_specs()) {
+      gp::ActorCritic net = gp::make_model(spec);
+      const gp::PolicyProbe probe =
+          gp::make_probe(*net, gp::wrap_inputs(batch, featuriser.map_tensors()));
+      const fs::path file = dir / "policy_file" / (std::string(gp::to_string(spec.kind)) + ".pt");
+      fs::create_directories(file.parent_path());
+      gp::save_policy_file(
+          file.string(), gp::to_weights(*net, spec, 3), probe,
+          with_decoding ? std::optional<gp::PolicyDecoding>(gp::PolicyDecoding{}) : std::nullopt);
+      std::printf("%s: %ju bytes\n", file.c_str(), static_cast<uintmax_t>(fs::file_size(file)));
+      with_decoding = false;
+    }
   }
   proto::Status status;
   status.set_run_id(gp::fuzz::kRunId);

@@ -62,8 +62,20 @@ if(GRAPHPROX_WITH_TORCH)
   graphprox_test(policy_weights_test DEPS graphprox_model)
   graphprox_test(policy_file_test DEPS graphprox_model)
   graphprox_test(learned_controller_test DEPS graphprox_policy)
-  graphprox_test(export_test DEPS graphprox_util)
+  graphprox_test(export_test DEPS graphprox_model)
   add_dependencies(export_test graphprox)
+  graphprox_test(damaged_policy_test DEPS graphprox_model)
+  add_dependencies(damaged_policy_test graphprox)
+  # The Python featuriser and policy (deploy/python) against the C++ ones on
+  # scenes of a real episode that dump_scenes writes.
+  add_executable(dump_scenes dump_scenes.cc)
+  target_link_libraries(dump_scenes PRIVATE graphprox_policy CLI11::CLI11)
+  set_target_properties(dump_scenes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  graphprox_warnings(dump_scenes)
+  add_test(NAME python_policy_test
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_policy_test.py
+      $<TARGET_FILE:dump_scenes> ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/graphprox ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_policy_test PROPERTIES TIMEOUT 600)
   graphprox_test(mappo_cnn_test DEPS graphprox_model graphprox_config)
 endif()
 

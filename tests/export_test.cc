@@ -2,11 +2,13 @@
 // Python loader with Debian's python3-torch.
 
 #include <gtest/gtest.h>
+#include <torch/torch.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "graphprox.pb.h"
 #include "run_command.h"
 #include "test_support.h"
 
@@ -100,6 +102,116 @@ TEST_F(ExportTest, EvalRunsTheExportedPolicy) {
                  "--episodes", "1"});
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_TRUE(contains(r.output, policy)) << r.output;
+}
+
+// A learner checkpoint (as learner/checkpoint_store.cc writes it) of the
+// weights in `policy`.
+std::string write_checkpoint(const std::string& policy, const std::string& out, uint64_t version) {
+  const std::string bytes = slurp(policy);
+  c10::impl::GenericDict root =
+      torch::pickle_load(std::vector<char>(bytes.begin(), bytes.end())).toGenericDict();
+  const torch::Tensor blob = root.at("weights_proto").toTensor();
+  graphprox::proto::Checkpoint c;
+  c.set_run_id("export-test");
+  c.set_policy_version(version);
+  EXPECT_TRUE(c.mutable_weights()->ParseFromArray(blob.data_ptr(), static_cast<int>(blob.numel())));
+  c.mutable_weights()->set_version(version);
+  c.set_optimizer(std::string(1000, 'x'));
+  std::ofstream(out, std::ios::binary) << c.SerializeAsString();
+  return out;
+}
+
+TEST_F(ExportTest, ACheckpointExportsAndEvaluates) {
+  const std::string policy = path("policy.pt"), ckpt = path("checkpoint-000000000007.pb");
+  ASSERT_EQ(graphprox({"export", "--config", kConfig, "--out", policy}).status, 0);
+  write_checkpoint(policy, ckpt, 7);
+  const std::string out = path("from-ckpt.pt");
+  test::RunResult r = graphprox({"export", "--config", kConfig, "--from", ckpt, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "version 7")) << r.output;
+  // The same network as the policy it was made from: only the version differs.
+  const test::RunResult check = test::run_command({"/usr/bin/python3", kScript, out, "--check"});
+  EXPECT_EQ(check.status, 0) << check.output;
+  EXPECT_TRUE(contains(check.output, "policy version 7")) << check.output;
+
+  r = graphprox({"eval", "--method", "graphprox", "--policy", ckpt, "--config", kConfig,
+                 "--episodes", "1", "--max-steps", "10"});
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "sample decoding at temperature 1 (the default)")) << r.output;
+}
+
+TEST_F(ExportTest, ADamagedCheckpointIsAClearError) {
+  const std::string policy = path("policy.pt");
+  ASSERT_EQ(graphprox({"export", "--config", kConfig, "--out", policy}).status, 0);
+  const std::string whole = slurp(write_checkpoint(policy, path("c.pb"), 3));
+  const std::string cut = write("cut.pb", whole.substr(0, whole.size() / 2));
+  for (const std::vector<std::string>& cmd :
+       {std::vector<std::string>{"export", "--config", kConfig, "--from", cut, "--out",
+                                 path("x.pt")},
+        std::vector<std::string>{"eval", "--method", "graphprox", "--policy", cut, "--config",
+                                 kConfig, "--episodes", "1"}}) {
+    const test::RunResult r = graphprox(cmd);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_TRUE(contains(r.output, cut)) << r.output;
+    EXPECT_TRUE(contains(r.output, "truncated or damaged")) << r.output;
+  }
+  graphprox::proto::Checkpoint empty;
+  empty.set_run_id("r");
+  const std::string no_weights = write("empty.pb", empty.SerializeAsString());
+  const test::RunResult r = graphprox({"eval", "--method", "graphprox", "--policy", no_weights,
+                                       "--config", kConfig, "--episodes", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "holds no policy weights")) << r.output;
+}
+
+TEST_F(ExportTest, WritesAStateDictAndMetadataBesideThePolicy) {
+  const std::string out = path("policy.pt");
+  const test::RunResult r = graphprox({"export", "--config", kConfig, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string meta = slurp(path("policy.json"));
+  EXPECT_TRUE(contains(meta, "\"state_dict\": \"policy.state_dict.pt\"")) << meta;
+  EXPECT_TRUE(contains(meta, "\"mode\": \"sample\"")) << meta;
+  // Debian's torch 1.13 has the weights_only argument PyTorch 2.6 made the default.
+  const test::RunResult load =
+      test::run_command({"/usr/bin/python3", "-c",
+                         "import sys, torch; d = torch.load(sys.argv[1], weights_only=True); "
+                         "print(len(d), 'tensors')",
+                         path("policy.state_dict.pt")});
+  EXPECT_EQ(load.status, 0) << load.output;
+  EXPECT_TRUE(contains(load.output, " tensors")) << load.output;
+  const test::RunResult check =
+      test::run_command({"/usr/bin/python3", kScript, path("policy.json"), "--check"});
+  EXPECT_EQ(check.status, 0) << check.output;
+}
+
+TEST_F(ExportTest, EvalTakesTheDecodingThePolicyRecords) {
+  // Packaged with argmax recorded: eval then decodes by argmax unless told.
+  const std::string run = path("run");
+  ASSERT_EQ(graphprox({"export", "--config", kConfig, "--out", run + "/policy.pt"}).status, 0);
+  write("run/config.textproto", slurp(kConfig));
+  write("run/summary.json", "{}\n");
+  write("run/metrics.jsonl", "{\"updates\": 1, \"env_steps\": 10}\n");
+  test::RunResult r =
+      graphprox({"package", "--run-dir", run, "--out", path("pkg"), "--policy-mode", "argmax"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<std::string> eval = {
+      "eval",     "--method", "graphprox",  "--policy", path("pkg/policy.pt"),
+      "--config", kConfig,    "--episodes", "1",        "--max-steps",
+      "5"};
+  r = graphprox(eval);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "argmax decoding (recorded in the policy file)")) << r.output;
+  std::vector<std::string> flagged = eval;
+  flagged.insert(flagged.end(), {"--policy-mode", "sample", "--policy-temperature", "0.5"});
+  r = graphprox(flagged);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "sample decoding at temperature 0.5 (--policy-mode)")) << r.output;
+  // A fresh export records sample at temperature 1.
+  r = graphprox({"eval", "--method", "graphprox", "--policy", run + "/policy.pt", "--config",
+                 kConfig, "--episodes", "1", "--max-steps", "5"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "sample decoding at temperature 1 (recorded in the policy file)"))
+      << r.output;
 }
 
 }  // namespace

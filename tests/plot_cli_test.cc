@@ -174,11 +174,15 @@ TEST_F(PlotCliTest, AnEarlierPictureSurvivesAFailedRun) {
 }
 
 // `graphprox package` keeps `episodes` in curve.jsonl, and plot reads the
-// package (package copies the policy without loading it, so a stand-in does).
+// package (package checks the policy, so a freshly exported one).
 TEST_F(PlotCliTest, APackagedCurveKeepsEpisodes) {
   const std::string run = path("run");
   write("run/metrics.jsonl", slurp(kResumed + "/metrics.jsonl"));
-  write("run/policy.pt", "stand-in");
+  const gp::test::RunResult e =
+      gp::test::run_command({kBinary, "export", "--config",
+                             std::string(GRAPHPROX_SOURCE_DIR) + "/configs/quickstart.textproto",
+                             "--out", path("run/policy.pt")});
+  ASSERT_EQ(e.status, 0) << e.output;
   write("run/config.textproto", "");
   write("run/summary.json", "{\"env_steps\": 5000}\n");
   const gp::test::RunResult p = gp::test::run_command(

@@ -107,6 +107,37 @@ TEST_F(PolicyFileTest, RoundTripKeepsWeightsAndProbe) {
   EXPECT_EQ(back.probe.inputs.robot.size(1), 4);
 }
 
+TEST_F(PolicyFileTest, TheRecordedDecodingRoundTripsAndOldFilesHaveNone) {
+  const std::string file = save(GraphProxConfig{}, "p.pt");
+  PolicyFile back = load_policy_file(file);
+  ASSERT_TRUE(back.decoding.has_value());
+  EXPECT_EQ(*back.decoding, PolicyDecoding{});  // sample at temperature 1
+  EXPECT_EQ(back.probe_difference, 0.0);        // the same build reproduces it exactly
+
+  save_policy_file(path("argmax.pt"), back.weights, back.probe, PolicyDecoding{"argmax", 0.5});
+  EXPECT_EQ(*load_policy_file(path("argmax.pt")).decoding, (PolicyDecoding{"argmax", 0.5}));
+  save_policy_file(path("old.pt"), back.weights, back.probe, std::nullopt);
+  EXPECT_FALSE(load_policy_file(path("old.pt")).decoding.has_value());
+  EXPECT_THROW(
+      save_policy_file(path("bad.pt"), back.weights, back.probe, PolicyDecoding{"greedy", 1.0}),
+      std::invalid_argument);
+}
+
+TEST_F(PolicyFileTest, ARecordedDecodingThatMakesNoSenseIsRefused) {
+  const std::string file = save(GraphProxConfig{}, "p.pt");
+  const std::string bytes = test::slurp(file);
+  c10::impl::GenericDict root =
+      torch::pickle_load(std::vector<char>(bytes.begin(), bytes.end())).toGenericDict();
+  c10::impl::GenericDict d(c10::StringType::get(), c10::AnyType::get());
+  d.insert("mode", std::string("argmax"));
+  d.insert("temperature", torch::tensor(0.0, torch::kFloat64));
+  root.insert_or_assign("decoding", d);
+  const std::vector<char> out = torch::pickle_save(root);
+  std::ofstream(path("t0.pt"), std::ios::binary).write(out.data(), out.size());
+  const InputError e = test::expect_input_error([&] { load_policy_file(path("t0.pt")); });
+  EXPECT_NE(e.reason().find("decoding.temperature"), std::string::npos) << e.what();
+}
+
 TEST_F(PolicyFileTest, WritingLeavesNoTemporaryFile) {
   save(GraphProxConfig{}, "p.pt");
   int files = 0;

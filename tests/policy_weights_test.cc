@@ -217,6 +217,47 @@ TEST_F(BadWeights, AnActorChecksTheNetworkBeforeBuildingIt) {
   EXPECT_TRUE(bit_equal(*source_, *loaded.net));
 }
 
+TEST(PolicyWeights, StateSizeIsTheBuiltNetworksWithoutBuildingIt) {
+  std::vector<ModelSpec> specs = {ModelSpec{}, graphprox_spec(), mappo_spec()};
+  ModelSpec gru = graphprox_spec();
+  gru.graphprox.update = MessageUpdate::kGru;
+  gru.graphprox.critic = CriticKind::kTeam;
+  gru.graphprox.actor_radius = 0;
+  ModelSpec mappo = mappo_spec();
+  mappo.mappo_cnn.conv_layers = 3;
+  mappo.mappo_cnn.critic_conv_layers = 1;
+  ModelSpec none;
+  none.graphprox.layers = 0;
+  specs.insert(specs.end(), {gru, mappo, none, [] {
+                               ModelSpec m;
+                               m.kind = ModelKind::kMappoCnn;
+                               return m;
+                             }()});
+  for (const ModelSpec& spec : specs) {
+    const ActorCritic net = make_model(spec);
+    int64_t values = 0;
+    for (const auto& p : net->named_parameters()) values += p.value().numel();
+    for (const auto& b : net->named_buffers()) values += b.value().numel();
+    EXPECT_EQ(state_size(spec), values) << to_string(spec.kind);
+  }
+}
+
+// Building whatever a file names let a few damaged bytes ask for gigabytes;
+// the tensors it holds must add up to the network it names first.
+TEST_F(BadWeights, AFileNamingAHugeNetworkIsRefusedBeforeItIsBuilt) {
+  auto huge = good_;
+  huge.mutable_model()->set_layers(64);
+  huge.mutable_model()->set_width(4096);
+  try {
+    model_from_weights(huge);
+    FAIL() << "built";
+  } catch (const WeightsError& e) {
+    EXPECT_NE(std::string(e.what()).find("values, the graphprox network it names has"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(BadWeights, OutOfRangeOrMissingSettings) {
   auto zero = good_;
   zero.mutable_model()->set_width(0);

@@ -153,9 +153,41 @@ void load_weights(const PolicyWeights& w, const ModelSpec& spec, ActorCriticImpl
   }
 }
 
+int64_t state_size(const ModelSpec& spec) {
+  // Linear in -> out with bias; MLP in -> h -> h -> out (model/layers.h).
+  const auto linear = [](int64_t in, int64_t out) { return in * out + out; };
+  const auto mlp = [&](int64_t in, int64_t h, int64_t out) {
+    return linear(in, h) + linear(h, h) + linear(h, out);
+  };
+  const auto conv3x3 = [](int64_t in, int64_t out) { return out * in * 9 + out; };
+  if (spec.kind == ModelKind::kMappoCnn) {
+    const MappoCnnConfig& m = spec.mappo_cnn;
+    const int64_t k = m.channels, side = 2 * m.window_radius + 1 - 2 * m.conv_layers;
+    return conv3x3(m.node_channels + 1, k) + (m.conv_layers - 1) * conv3x3(k, k) +
+           mlp(k * side * side + kNumRobotFeatures, m.hidden, kNumActions) +
+           conv3x3(m.node_channels, k) + (m.critic_conv_layers - 1) * conv3x3(k, k) +
+           mlp(2 * k + kNumRobotFeatures, m.hidden, 1);
+  }
+  const GraphProxConfig& g = spec.graphprox;
+  const int64_t f = g.width, side = 2 * g.actor_radius + 1;
+  const int64_t layer = g.update == MessageUpdate::kLinear ? linear(f, f) + f * f
+                                                           : 2 * (3 * f * f + 3 * f);  // GRUCell
+  const int64_t critic_in = g.critic == CriticKind::kPerRobot ? 3 * f + kNumRobotFeatures : 2 * f;
+  return linear(g.node_channels, f) + g.layers * layer +
+         mlp(side * side * f + kNumRobotFeatures, g.hidden, kNumActions) +
+         mlp(critic_in, g.hidden, 1);
+}
+
 LoadedModel model_from_weights(const PolicyWeights& w) {
   LoadedModel out;
   out.spec = weights_spec(w);
+  uint64_t held = 0;
+  for (const NamedTensor& t : w.tensors()) held += t.data().size() / sizeof(float);
+  const int64_t need = state_size(out.spec);
+  if (held != static_cast<uint64_t>(need)) {
+    throw WeightsError("the message's tensors hold " + std::to_string(held) + " values, the " +
+                       to_string(out.spec.kind) + " network it names has " + std::to_string(need));
+  }
   out.net = make_model(out.spec);
   load_weights(w, out.spec, *out.net);
   return out;

@@ -42,6 +42,11 @@ void load_network_weights(const graphprox::proto::PolicyWeights& weights, const 
 void load_weights(const graphprox::proto::PolicyWeights& weights, const ModelSpec& spec,
                   ActorCriticImpl& net);
 
+// Scalars in the parameters and buffers of the network `spec` names, worked
+// out from the settings without building it (policy_weights_test checks it
+// against built networks).
+int64_t state_size(const ModelSpec& spec);
+
 struct LoadedModel {
   ModelSpec spec;
   ActorCritic net;
@@ -49,8 +54,9 @@ struct LoadedModel {
 
 // A new network of the kind and settings the message names, holding its
 // weights. Draws the discarded initial parameters from LibTorch's global
-// generator. Builds whatever the message names (up to the settings' limits,
-// gigabytes): for files the user chose, not for messages off the wire.
+// generator. Builds only a network whose size (state_size) the message's
+// tensors hold, so a small damaged file cannot make it allocate gigabytes;
+// for files the user chose, not for messages off the wire.
 LoadedModel model_from_weights(const graphprox::proto::PolicyWeights& weights);
 
 // What an actor runs on received weights: as above, but the message must

@@ -7,12 +7,16 @@
 
 #include "config/run_config.h"
 #include "model/actor_critic.h"
+#include "model/policy_file.h"
 #include "modelspec/model_spec.h"
 
 namespace gp {
 
-// Throws std::runtime_error naming `path` when it cannot be written.
+// The file records `decoding` (by default sample at temperature 1, the
+// decoding PPO trains with). Throws std::runtime_error naming `path` when it
+// cannot be written.
 void export_policy(const RunSetup& setup, const ModelSpec& spec, ActorCriticImpl& net,
-                   uint64_t version, const std::string& path, int probe_envs = 2);
+                   uint64_t version, const std::string& path, int probe_envs = 2,
+                   const PolicyDecoding& decoding = PolicyDecoding{});
 
 }  // namespace gp

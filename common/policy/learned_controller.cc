@@ -2,38 +2,37 @@
 
 #include <torch/torch.h>
 
-#include "model/policy_file.h"
-#include "model/policy_weights.h"
+#include "model/policy_source.h"
 #include "util/input_error.h"
 
 namespace gp {
 
 LoadedPolicy load_policy(const std::string& path) {
-  const PolicyFile file = load_policy_file(path);
+  PolicySource source = load_policy_source(path);
   LoadedPolicy out;
-  out.version = file.weights.version();
-  try {
-    LoadedModel model = model_from_weights(file.weights);
-    out.kind = model.spec.kind == ModelKind::kMappoCnn ? "mappo" : "graphprox";
-    out.features = model.spec.features;
-    out.model = model.net;
-  } catch (const WeightsError& e) {
-    throw InputError(path, 0, e.what());
-  }
-  out.model->eval();
+  out.version = source.weights.version();
+  out.kind = source.model.spec.kind == ModelKind::kMappoCnn ? "mappo" : "graphprox";
+  out.features = source.model.spec.features;
+  out.model = source.model.net;
+  out.decoding = source.decoding;
+  out.path = path;
   return out;
 }
 
 LearnedController::LearnedController(const std::string& method, const std::string& policy_path,
                                      PolicySampling sampling)
-    : name_(method), sampling_(sampling), policy_(load_policy(policy_path)) {
+    : LearnedController(method, load_policy(policy_path), sampling) {}
+
+LearnedController::LearnedController(const std::string& method, LoadedPolicy policy,
+                                     PolicySampling sampling)
+    : name_(method), sampling_(sampling), policy_(std::move(policy)) {
   if (!(sampling_.temperature > 0.0)) {
     throw InputError("--policy-temperature", 0,
                      "must be above 0, got " + std::to_string(sampling_.temperature));
   }
   // "graphprox+shield" runs a graphprox policy.
   if (policy_.kind != method.substr(0, method.find('+'))) {
-    throw InputError(policy_path, 0,
+    throw InputError(policy_.path, 0,
                      "holds a " + policy_.kind + " policy, not one for --method " + method);
   }
 }

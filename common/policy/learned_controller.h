@@ -5,12 +5,14 @@
 // so they are never chosen.
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "eval/conflict_shield.h"
 #include "eval/controller.h"
 #include "features/featuriser.h"
 #include "model/actor_critic.h"
+#include "model/policy_file.h"
 #include "util/rng.h"
 
 namespace gp {
@@ -20,10 +22,13 @@ struct LoadedPolicy {
   uint64_t version = 0;
   FeatureSpec features;
   ActorCritic model;
+  std::optional<PolicyDecoding> decoding;  // recorded in the file; none in old files, checkpoints
+  std::string path;
 };
 
-// Reads a policy file; InputError naming the path when it is not one or its
-// weights do not fit the network they name.
+// Reads a policy file or a learner checkpoint (model/policy_source.h);
+// InputError naming the path when it is neither, is damaged, or its weights
+// do not fit the network they name.
 LoadedPolicy load_policy(const std::string& path);
 
 class LearnedController final : public Controller {
@@ -32,6 +37,8 @@ class LearnedController final : public Controller {
   // InputError names `policy_path` when the file holds the other kind.
   LearnedController(const std::string& method, const std::string& policy_path,
                     PolicySampling sampling);
+  // The same with a policy already loaded.
+  LearnedController(const std::string& method, LoadedPolicy policy, PolicySampling sampling);
 
   std::string name() const override { return name_; }
   void begin_episode(const WarehouseSim& sim, uint64_t seed) override;

@@ -2,6 +2,7 @@
 """Load a GraphProx policy file in stock PyTorch and check it.
 
     /usr/bin/python3 deploy/python/load_policy.py POLICY [--check] [--tolerance 1e-5]
+                                                         [--torchscript OUT]
 
 A policy file is what `graphprox export` writes (format: common/model/policy_file.h):
 a dict with the model settings, the state dict and a probe (one sample input
@@ -11,20 +12,32 @@ MAPPO CNN baseline, common/model/mappo_cnn.h; a setting missing from the file
 takes the default proto/graphprox.proto documents), loads the state dict
 strictly, and with --check runs the probe and prints the largest absolute
 difference from the C++ outputs; it exits 1 when that exceeds the tolerance
-and 2 when the file is not a policy file. Import it to use a trained policy
-from Python:
+and 2 when the file is not a policy file. The file loads with
+torch.load(weights_only=True) (files exported before GraphProx wrote them
+without type tags need weights_only=False, which this script then uses).
+POLICY may also be the metadata file `graphprox export` writes beside it
+(policy.json, with the plain policy.state_dict.pt); that pair has no probe.
+With --torchscript the network is also written as TorchScript
+(torch.jit.load(OUT) then runs it on the tensors node, free_mask, robot,
+robot_cell, action_mask, in that order).
+Import it to use a trained policy from Python:
 
-    from load_policy import load_policy
-    net, info = load_policy("policy.pt")
-    logits, values = net(inputs)   # inputs: the dict of tensors the probe shows
+    from load_policy import Policy
+    policy = Policy.load("policy.pt")               # or "policy.json"
+    actions = policy.act(map_rows, positions, goals) # (x, y) cells; one action per robot
+    # 0 wait, 1 north (y - 1), 2 east, 3 south, 4 west; mode="argmax" for the
+    # most likely action, else the decoding the file records (sample, T = 1)
 
-Inputs follow common/features/feature_batch.h (node [B, C, H, W], robot
-[B, N, 11], robot_cell [B, N], action_mask [B, N, 5], ...). Needs only
-Debian's python3-torch.
+or the network alone: net, info = load_policy(path); logits, values =
+net(inputs), inputs being the dict of tensors the probe shows
+(common/features/feature_batch.h; observation.py builds them from a scene).
+Needs only Debian's python3-torch.
 """
 
 import argparse
+import json
 import math
+import os
 import sys
 
 import torch
@@ -229,30 +242,137 @@ def build_network(kind, settings, node_channels):
     raise PolicyFileError("this script does not know the model %r" % kind)
 
 
-def load_policy(path):
-    """(network in eval mode, the file's dict). Raises PolicyFileError."""
+def torch_load(path, weights_only):
+    """torch.load on any PyTorch from 1.13 on (weights_only became the
+    default in 2.6)."""
     try:
-        info = torch.load(path, map_location="cpu")
-    except Exception as e:  # torch.load raises many kinds for a bad file
-        raise PolicyFileError("%s: not a policy file (%s)" % (path, e)) from e
-    if not isinstance(info, dict) or info.get("format") != "graphprox-policy":
-        raise PolicyFileError("%s: not a GraphProx policy file" % path)
+        return torch.load(path, map_location="cpu", weights_only=weights_only)
+    except TypeError:  # a PyTorch before weights_only existed
+        return torch.load(path, map_location="cpu")
+
+
+def load_metadata(path):
+    """The file's dict from the metadata JSON and the plain state dict beside it."""
+    try:
+        with open(path) as f:
+            info = json.load(f)
+    except (OSError, ValueError) as e:
+        raise PolicyFileError("%s: not a policy metadata file (%s)" % (path, e)) from e
+    if not isinstance(info, dict) or info.get("format") != "graphprox-policy-metadata":
+        raise PolicyFileError("%s: not a GraphProx policy metadata file" % path)
     if info.get("format_version") != 1:
         raise PolicyFileError("%s: unsupported format version %r" %
                               (path, info.get("format_version")))
+    weights = os.path.join(os.path.dirname(path), str(info.get("state_dict", "")))
+    try:
+        info["state_dict"] = torch_load(weights, weights_only=True)
+    except Exception as e:  # torch.load raises many kinds for a bad file
+        raise PolicyFileError("%s: cannot load the state dict %s (%s)" % (path, weights, e)) from e
+    return info
+
+
+def load_policy(path):
+    """(network in eval mode, the file's dict). Raises PolicyFileError."""
+    if path.endswith(".json"):
+        info = load_metadata(path)
+    else:
+        try:
+            info = torch_load(path, weights_only=True)
+        except Exception:  # noqa: BLE001 - files exported before the untagged archives
+            try:
+                info = torch_load(path, weights_only=False)
+            except Exception as e:  # torch.load raises many kinds for a bad file
+                raise PolicyFileError("%s: not a policy file (%s)" % (path, e)) from e
+        if not isinstance(info, dict) or info.get("format") != "graphprox-policy":
+            raise PolicyFileError("%s: not a GraphProx policy file" % path)
+        if info.get("format_version") != 1:
+            raise PolicyFileError("%s: unsupported format version %r" %
+                                  (path, info.get("format_version")))
     kind, settings, node_channels = model_settings(info)
     net = build_network(kind, settings, node_channels)
     try:
         net.load_state_dict(info["state_dict"], strict=True)
-    except (KeyError, RuntimeError) as e:
+    except (KeyError, RuntimeError, TypeError, AttributeError) as e:
         raise PolicyFileError("%s: state dict does not fit the %s model: %s" % (path, kind, e))
     net.eval()
     info["kind"] = kind
     return net, info
 
 
+class Positional(nn.Module):
+    """The network on positional tensors, the form TorchScript is traced in."""
+
+    def __init__(self, net):
+        super().__init__()
+        self.net = net
+
+    def forward(self, node, free_mask, robot, robot_cell, action_mask):
+        return self.net({"node": node, "free_mask": free_mask, "robot": robot,
+                         "robot_cell": robot_cell, "action_mask": action_mask})
+
+
+def torchscript(net, inputs):
+    """TorchScript of the network, traced on `inputs` (the dense path; sizes
+    are traced, so other maps and fleet sizes run too: tests check it)."""
+    args = tuple(inputs[k] for k in ("node", "free_mask", "robot", "robot_cell", "action_mask"))
+    with torch.no_grad():
+        return torch.jit.trace(Positional(net).eval(), args, check_trace=False)
+
+
+class Policy:
+    """A loaded policy that picks actions for a scene:
+    Policy.load(path).act(map, positions, goals)."""
+
+    def __init__(self, net, info):
+        from observation import Featuriser, GridMap  # beside this file
+        self.net, self.info = net, info
+        self._grid_type, self._featuriser_type = GridMap, Featuriser
+        self._featurisers = {}
+        decoding = info.get("decoding") or {}
+        self.mode = decoding.get("mode", "sample")
+        self.temperature = float(decoding.get("temperature", 1.0))  # a 0-dim tensor in the file
+
+    @classmethod
+    def load(cls, path):
+        return cls(*load_policy(path))
+
+    def featuriser(self, grid):
+        """The featuriser for a map (a GridMap or its rows), built once per map."""
+        if not isinstance(grid, self._grid_type):
+            grid = self._grid_type(list(grid))
+        key = tuple(grid.rows)
+        if key not in self._featurisers:
+            self._featurisers[key] = self._featuriser_type.for_policy(grid, self.info)
+        return self._featurisers[key]
+
+    def logits(self, grid, positions, goals, done=None):
+        inputs = self.featuriser(grid).inputs(positions, goals, done)
+        with torch.no_grad():
+            logits, _ = self.net(inputs)
+        return logits[0], inputs
+
+    def act(self, grid, positions, goals, done=None, mode=None, temperature=None,
+            generator=None):
+        """One action per robot (0 wait, 1 north, 2 east, 3 south, 4 west).
+        mode "argmax" takes the most likely legal action (ties: the lowest);
+        "sample" draws from softmax(logits / temperature). By default the
+        decoding the policy file records, else sample at temperature 1."""
+        logits, _ = self.logits(grid, positions, goals, done)
+        mode = mode or self.mode
+        if mode == "argmax":
+            return logits.argmax(-1).tolist()
+        if mode != "sample":
+            raise ValueError("mode must be 'sample' or 'argmax', got %r" % mode)
+        t = float(temperature or self.temperature)
+        probs = torch.softmax(logits / t, -1)
+        return torch.multinomial(probs, 1, generator=generator).squeeze(-1).tolist()
+
+
 def check(net, info, tolerance):
-    probe = info["probe"]
+    probe = info.get("probe")
+    if probe is None:
+        print("no probe to check (the metadata and state dict carry none)")
+        return True
     with torch.no_grad():
         logits, values = net(probe["inputs"])
     d_logits = (logits - probe["logits"]).abs().max().item()
@@ -269,6 +389,8 @@ def main():
     parser.add_argument("--check", action="store_true",
                         help="run the probe and compare with the C++ outputs")
     parser.add_argument("--tolerance", type=float, default=1e-5)
+    parser.add_argument("--torchscript", metavar="OUT",
+                        help="also write the network as TorchScript (torch.jit.load)")
     args = parser.parse_args()
     torch.set_num_threads(1)
     try:
@@ -282,6 +404,14 @@ def main():
     if args.check and not check(net, info, args.tolerance):
         print("error: the PyTorch network differs from the C++ outputs", file=sys.stderr)
         return 1
+    if args.torchscript:
+        probe = info.get("probe")
+        if probe is None:
+            print("error: --torchscript traces the network on the probe: give the policy file",
+                  file=sys.stderr)
+            return 2
+        torchscript(net, probe["inputs"]).save(args.torchscript)
+        print("wrote %s (TorchScript: torch.jit.load)" % args.torchscript)
     return 0
 
 
