@@ -187,8 +187,8 @@ TEST_F(ExportTest, WritesAStateDictAndMetadataBesideThePolicy) {
 TEST_F(ExportTest, EvalTakesTheDecodingThePolicyRecords) {
   // Packaged with argmax recorded: eval then decodes by argmax unless told.
   const std::string run = path("run");
-  ASSERT_EQ(graphprox({"export", "--config", kConfig, "--out", run + "/policy.pt"}).status, 0);
   write("run/config.textproto", slurp(kConfig));
+  ASSERT_EQ(graphprox({"export", "--config", kConfig, "--out", run + "/policy.pt"}).status, 0);
   write("run/summary.json", "{}\n");
   write("run/metrics.jsonl", "{\"updates\": 1, \"env_steps\": 10}\n");
   test::RunResult r =
