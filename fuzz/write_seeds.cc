@@ -152,9 +152,12 @@ int write_seeds(const fs::path& dir) {
     write(dir / "weights" / (std::string(gp::to_string(spec.kind)) + ".pb"), bytes);
   }
   // Policy files of the same tiny networks, with a probe of one scene of two
-  // robots on the chunk map (one of them recording no decoding, as old files).
+  // robots on a 6x4 floor, small enough for run.sh's -max_len (one of them
+  // records no decoding, as old files).
   {
-    gp::Featuriser featuriser(map);
+    std::vector<gp::Cell> cells(24, gp::Cell::kFree);
+    cells[8] = cells[9] = gp::Cell::kObstacle;
+    gp::Featuriser featuriser(std::make_shared<const gp::GridMap>(6, 4, cells, "seed"));
     const std::vector<int32_t> pos = {0, 9}, goal = {20, 3};
     const std::vector<uint8_t> done = {0, 0};
     const gp::SceneView scene{pos.data(), goal.data(), done.data(), 2};
