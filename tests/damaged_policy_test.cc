@@ -238,5 +238,13 @@ TEST_F(DamagedPolicyTest, NonFiniteWeightsAreRefused) {
   expect_refused(file, "non-finite");
 }
 
+// Found by fuzz/fuzz_policy_file: LibTorch's unpickler threw
+// std::out_of_range on this damaged pickle ("internal error", exit 1).
+TEST_F(DamagedPolicyTest, ADamagedPickleIsRefused) {
+  expect_refused(
+      std::string(GRAPHPROX_SOURCE_DIR) + "/fuzz/corpus/policy_file/unpickler-out-of-range.pt",
+      "not a GraphProx policy file");
+}
+
 }  // namespace
 }  // namespace gp

@@ -349,6 +349,12 @@ PolicyFile parse_policy_file(const std::string& text, const std::string& path) {
     records = std::move(archive.record_bytes);
   } catch (const c10::Error& e) {
     throw InputError(path, 0, "not a GraphProx policy file (" + e.msg() + ")");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // LibTorch's unpickler also throws std::out_of_range and the like on a
+    // damaged pickle (found by fuzz/fuzz_policy_file).
+    throw InputError(path, 0, std::string("not a GraphProx policy file (") + e.what() + ")");
   }
   const auto get = [&](const char* key) {
     if (!root.contains(key))
