@@ -67,6 +67,7 @@ target_compile_definitions(transport_test PRIVATE TRANSPORT_PEER="$<TARGET_FILE:
 add_dependencies(transport_test transport_peer)
 
 if(GRAPHPROX_WITH_TORCH)
+  graphprox_test(pickle_scan_test DEPS graphprox_model)
   graphprox_test(graphprox_net_test DEPS graphprox_model)
   graphprox_test(policy_weights_test DEPS graphprox_model)
   graphprox_test(policy_file_test DEPS graphprox_model)

@@ -1,5 +1,7 @@
 #include "model/torch_archive.h"
 
+#include "model/pickle_scan.h"
+
 #include <caffe2/serialize/inline_container.h>
 #include <torch/csrc/jit/serialization/export.h>
 #include <torch/csrc/jit/serialization/pickler.h>
@@ -46,6 +48,7 @@ LoadedArchive pickle_load_sized(const std::string& bytes) {
   size_t pickle_size = 0;
   std::tie(pickle, pickle_size) = reader.getRecord("data.pkl");
   const char* data = static_cast<const char*>(pickle.get());
+  check_pickle(data, pickle_size);  // before LibTorch allocates what it declares
   size_t read = 0;
   LoadedArchive out;
   torch::jit::Unpickler unpickler(
