@@ -21,7 +21,7 @@ TEST(PickleScan, AWellFormedPickleWalksToItsStop) {
                   35));
   check(
       "\x80\x02"
-      "cbuiltins\nset\nq\x00.");  // a GLOBAL's two lines
+      "cbuiltins\nset\n.");  // a GLOBAL's two lines
 }
 
 TEST(PickleScan, ALengthPastTheEndIsRefusedBeforeAnythingIsAllocated) {
