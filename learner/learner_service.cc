@@ -523,6 +523,7 @@ int Learner::run() {
 
   Clock::time_point last_status = Clock::now(), last_checkpoint = Clock::now();
   Clock::time_point last_wait_note = Clock::now();
+  uint64_t checkpointed_version = version_;  // a resumed run's newest checkpoint holds it
   std::string why;
   int exit_status = 0;
   try {
@@ -540,8 +541,12 @@ int Learner::run() {
         publish_status(updates_ ? "training" : "waiting");
         last_status = Clock::now();
       }
-      if (seconds_since(last_checkpoint) >= options_.checkpoint_period_s && updates_ > 0) {
+      // A checkpoint names its version: one is written only when the version
+      // moved on since the last (an equal one would overwrite it unchanged).
+      if (seconds_since(last_checkpoint) >= options_.checkpoint_period_s && updates_ > 0 &&
+          version_ != checkpointed_version) {
         store_.save(checkpoint());
+        checkpointed_version = version_;
         last_checkpoint = Clock::now();
       }
       if (ingest_.received() == 0 && seconds_since(last_wait_note) >= kWaitNoteS) {
