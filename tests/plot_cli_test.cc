@@ -176,6 +176,9 @@ TEST_F(PlotCliTest, AnEarlierPictureSurvivesAFailedRun) {
 // `graphprox package` keeps `episodes` in curve.jsonl, and plot reads the
 // package (package checks the policy, so a freshly exported one).
 TEST_F(PlotCliTest, APackagedCurveKeepsEpisodes) {
+#ifndef GRAPHPROX_WITH_TORCH
+  GTEST_SKIP() << "export and package read and write policy files, which needs LibTorch";
+#endif
   const std::string run = path("run");
   write("run/metrics.jsonl", slurp(kResumed + "/metrics.jsonl"));
   const gp::test::RunResult e =
