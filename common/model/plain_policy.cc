@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "features/feature_batch.h"
+#include "model/policy_file.h"
 #include "model/torch_archive.h"
 #include "util/atomic_file.h"
 #include "util/json_writer.h"
@@ -13,13 +14,7 @@
 namespace gp {
 
 void save_state_dict_file(const std::string& path, const graphprox::proto::PolicyWeights& weights) {
-  c10::Dict<std::string, torch::Tensor> state;
-  for (const auto& t : weights.tensors()) {
-    const std::vector<int64_t> shape(t.shape().begin(), t.shape().end());
-    state.insert(
-        t.name(),
-        torch::from_blob(const_cast<char*>(t.data().data()), shape, torch::kFloat32).clone());
-  }
+  const c10::Dict<std::string, torch::Tensor> state = state_dict_of(weights);
   const std::vector<char> data = pickle_save_untagged(state);
   write_file_atomically(path, std::string_view(data.data(), data.size()));
 }

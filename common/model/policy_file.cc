@@ -19,6 +19,18 @@
 #include "util/input_error.h"
 
 namespace gp {
+
+c10::Dict<std::string, torch::Tensor> state_dict_of(
+    const graphprox::proto::PolicyWeights& weights) {
+  c10::Dict<std::string, torch::Tensor> state;
+  for (const auto& t : weights.tensors()) {
+    const std::vector<int64_t> shape(t.shape().begin(), t.shape().end());
+    state.insert(
+        t.name(),
+        torch::from_blob(const_cast<char*>(t.data().data()), shape, torch::kFloat32).clone());
+  }
+  return state;
+}
 namespace {
 
 namespace pb = google::protobuf;
@@ -286,13 +298,7 @@ void save_policy_file(const std::string& path, const graphprox::proto::PolicyWei
   root.insert("version", static_cast<int64_t>(weights.version()));
   root.insert("model", message_to_dict(weights, "version"));
 
-  c10::Dict<std::string, torch::Tensor> state;
-  for (const auto& t : weights.tensors()) {
-    const std::vector<int64_t> shape(t.shape().begin(), t.shape().end());
-    state.insert(
-        t.name(),
-        torch::from_blob(const_cast<char*>(t.data().data()), shape, torch::kFloat32).clone());
-  }
+  const c10::Dict<std::string, torch::Tensor> state = state_dict_of(weights);
   root.insert("state_dict", state);
 
   Dict probe_dict = make_dict();

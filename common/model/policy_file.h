@@ -66,6 +66,9 @@ void validate(const PolicyDecoding& decoding);
 // thread counts differ in the last bits.
 inline constexpr double kProbeTolerance = 1e-4;
 
+// The weights' tensors as a state dict {name: float32 tensor} (copies).
+c10::Dict<std::string, torch::Tensor> state_dict_of(const graphprox::proto::PolicyWeights& weights);
+
 // Writes atomically (util/atomic_file.h). Throws std::runtime_error naming
 // the path when it cannot be written. Without `decoding` the file records
 // none (as files written before the field existed).
