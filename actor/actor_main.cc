@@ -2,11 +2,10 @@
 // (actor/actor_service.h).
 
 #include <CLI/CLI.hpp>
-#include <iostream>
 
 #include "actor/actor_service.h"
 #include "model/torch_runtime.h"
-#include "util/input_error.h"
+#include "util/command_main.h"
 #include "util/logging.h"
 #include "util/version.h"
 
@@ -20,21 +19,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-wall", o.max_wall_s, "Stop after this many seconds")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : gp::kExitBadInput;
-  }
-  try {
+  return gp::run_command_line(app, argc, argv, [&] {
     gp::setup_logging("actor-" + std::to_string(o.actor_id), log_level);
     gp::configure_torch_runtime();
     return gp::run_actor(o);
-  } catch (const gp::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return gp::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -27,11 +27,12 @@
 #include <mutex>
 #include <vector>
 
+#include "config.pb.h"
 #include "config/run_config.h"
 #include "features/featuriser.h"
-#include "graphprox.pb.h"
 #include "model/actor_critic.h"
 #include "sim/vec_sim.h"
+#include "wire.pb.h"
 
 namespace gp {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "graphprox.pb.h"
+#include "wire.pb.h"
 
 namespace gp::cli {
 

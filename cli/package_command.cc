@@ -1,5 +1,5 @@
 // graphprox package --run-dir D --out DIR: a finished run made small enough
-// to commit (configs/policies/): policy.pt (checked, and recording the
+// to commit (policies/): policy.pt (checked, and recording the
 // decoding eval should use: --policy-mode, default sample), the config it was
 // trained with, summary.json, and curve.jsonl, the learning curve thinned to
 // at most --curve-points status rows of the fields a results page plots.

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The README's pictures, made by the commands they illustrate from committed
-# inputs (policies in configs/policies/, configs, the MovingAI files in
+# inputs (policies in policies/, configs, the MovingAI files in
 # data/mapf-benchmark/), into docs/images/. Run from anywhere after deploy/setup.sh:
 #   bash deploy/make_pictures.sh
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bin=${GRAPHPROX_BIN:-build/bin/graphprox}
 out=docs/images
-pol=configs/policies
+pol=policies
 mkdir -p "$out"
 set -x
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates RESULTS.md from the committed policies (configs/policies/):
+# Regenerates RESULTS.md from the committed policies (policies/):
 # every evaluation into results/<section>.json, then the page.
 #
 #   bash deploy/make_results.sh                 # every section (hours: CBS at 100 robots)
@@ -15,7 +15,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bin=build/bin/graphprox
 [[ -x $bin ]] || { echo "build first: $bin not found" >&2; exit 1; }
-pol=configs/policies
+pol=policies
 # The second-stage policies (routing around parked robots); the first stage
 # they started from is in the same folder, and its results in RESULTS.md's
 # notes.

@@ -11,12 +11,12 @@
 
 #include "features/featuriser.h"
 #include "fuzz_setting.h"
-#include "graphprox.pb.h"
 #include "learner/chunk_ingest.h"
 #include "learner/gae.h"
 #include "learner/ingest_queue.h"
 #include "learner/rollout_batch.h"
 #include "learner/value_norm.h"
+#include "wire.pb.h"
 
 namespace {
 

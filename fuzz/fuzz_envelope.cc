@@ -11,9 +11,9 @@
 #include <string>
 
 #include "fuzz_setting.h"
-#include "graphprox.pb.h"
 #include "transport/envelope_decoder.h"
 #include "transport/transport_settings.h"
+#include "wire.pb.h"
 
 namespace {
 

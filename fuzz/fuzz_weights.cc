@@ -6,8 +6,8 @@
 #include <cstdint>
 
 #include "fuzz_setting.h"
-#include "graphprox.pb.h"
 #include "model/policy_weights.h"
+#include "wire.pb.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gp::fuzz::silence_protobuf_logs();

@@ -20,10 +20,10 @@
 
 #include "features/featuriser.h"
 #include "fuzz_setting.h"
-#include "graphprox.pb.h"
 #include "model/make_model.h"
 #include "model/policy_file.h"
 #include "model/policy_weights.h"
+#include "wire.pb.h"
 
 namespace {
 

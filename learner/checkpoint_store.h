@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "graphprox.pb.h"
+#include "checkpoint.pb.h"
 
 namespace gp {
 

@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "graphprox.pb.h"
 #include "warehouse/grid_map.h"
+#include "wire.pb.h"
 
 namespace gp {
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <deque>
 
-#include "graphprox.pb.h"
+#include "wire.pb.h"
 
 namespace gp {
 

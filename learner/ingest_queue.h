@@ -16,7 +16,7 @@
 #include <mutex>
 #include <vector>
 
-#include "graphprox.pb.h"
+#include "wire.pb.h"
 
 namespace gp {
 

@@ -2,11 +2,10 @@
 // (learner/learner_service.h).
 
 #include <CLI/CLI.hpp>
-#include <iostream>
 
 #include "learner/learner_service.h"
 #include "model/torch_runtime.h"
-#include "util/input_error.h"
+#include "util/command_main.h"
 #include "util/logging.h"
 #include "util/version.h"
 
@@ -36,21 +35,9 @@ int main(int argc, char** argv) {
                  "Seconds without a heartbeat before an actor counts as lost (default 5)")
       ->check(CLI::PositiveNumber);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : gp::kExitBadInput;
-  }
-  try {
+  return gp::run_command_line(app, argc, argv, [&] {
     gp::setup_logging("learner", log_level);
     gp::configure_torch_runtime();
     return gp::run_learner(o);
-  } catch (const gp::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return gp::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -10,8 +10,8 @@
 #include <optional>
 #include <string>
 
-#include "graphprox.pb.h"
 #include "transport/dds_node.h"
+#include "wire.pb.h"
 
 namespace gp {
 

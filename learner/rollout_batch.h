@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "features/featuriser.h"
-#include "graphprox.pb.h"
+#include "wire.pb.h"
 
 namespace gp {
 

@@ -5,7 +5,7 @@
 // default CPU generator), so a resumed run continues exactly as the
 // interrupted one would have from that checkpoint.
 
-#include "graphprox.pb.h"
+#include "checkpoint.pb.h"
 #include "learner/ppo_trainer.h"
 
 namespace gp {

@@ -1,5 +1,5 @@
 # Generated code is built here, never committed.
-protobuf_generate_cpp(GRAPHPROX_PROTO_SRCS GRAPHPROX_PROTO_HDRS graphprox.proto)
+protobuf_generate_cpp(GRAPHPROX_PROTO_SRCS GRAPHPROX_PROTO_HDRS config.proto wire.proto checkpoint.proto)
 add_library(graphprox_proto STATIC ${GRAPHPROX_PROTO_SRCS} ${GRAPHPROX_PROTO_HDRS})
 target_include_directories(graphprox_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(graphprox_proto PUBLIC protobuf::libprotobuf)

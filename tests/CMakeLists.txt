@@ -133,14 +133,14 @@ add_test(NAME deploy_dry_run_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_dry_run_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy_dry_run_test PROPERTIES TIMEOUT 60 LABELS "multihost")
 
-# The README's configuration reference is current with proto/graphprox.proto
+# The README's configuration reference is current with proto/config.proto
 # and every field a config can reach has a comment there (no build needed;
-# fix with /usr/bin/python3 deploy/config_reference.py), and the script's own
+# fix with /usr/bin/python3 tools/config_reference.py), and the script's own
 # proto parser on an inline proto.
 add_test(NAME config_reference_test
-  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/deploy/config_reference.py --check)
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/config_reference.py --check)
 add_test(NAME config_reference_self_test
-  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/deploy/config_reference.py --self-test)
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/config_reference.py --self-test)
 set_tests_properties(config_reference_test config_reference_self_test PROPERTIES
   TIMEOUT 30 LABELS "docs")
 

@@ -1,4 +1,4 @@
-// Every policy committed under configs/policies/ (a `graphprox package`
+// Every policy committed under policies/ (a `graphprox package`
 // folder) loads and evaluates a few episodes of its own config through the
 // command line, as RESULTS.md's command does.
 
@@ -22,7 +22,7 @@ using gp::test::slurp;
 
 namespace fs = std::filesystem;
 
-const fs::path kPolicies = fs::path(GRAPHPROX_SOURCE_DIR) / "configs" / "policies";
+const fs::path kPolicies = fs::path(GRAPHPROX_SOURCE_DIR) / "policies";
 
 std::vector<fs::path> committed() {
   std::vector<fs::path> out;

@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "graphprox.pb.h"
 #include "run_command.h"
 #include "test_support.h"
+#include "wire.pb.h"
 
 namespace gp {
 namespace {
@@ -22,7 +22,7 @@ using gp::test::slurp;
 
 const std::string kBinary = std::string(GRAPHPROX_BIN_DIR) + "/graphprox";
 const std::string kPolicyDir =
-    std::string(GRAPHPROX_SOURCE_DIR) + "/configs/policies/warehouse40-30-graphprox";
+    std::string(GRAPHPROX_SOURCE_DIR) + "/policies/warehouse40-30-graphprox";
 const std::string kPolicy = kPolicyDir + "/policy.pt";
 const std::string kConfig = kPolicyDir + "/config.textproto";
 

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "test_ids.h"
 #include "test_support.h"
 #include "util/child_process.h"
 
@@ -32,22 +33,27 @@ class DdsRunTest : public TempDirTest {
  protected:
   void SetUp() override {
     TempDirTest::SetUp();
-    domain_ = 20 + static_cast<int>(getpid() % 200);
-    run_id_ = "e2e-" + std::to_string(getpid());
+    domain_ = test_domain();
+    run_id_ = test_run_id("e2e");
     env_ = {"GRAPHPROX_DDS_DOMAIN=" + std::to_string(domain_)};
   }
 
-  // A 16x12 warehouse with 4 robots, 2 envs per actor, 16-step chunks and
-  // `budget` environment steps.
-  std::string config_text(uint64_t budget) const {
+  // A 16x12 warehouse with 4 robots, 2 envs per actor and 16-step chunks;
+  // `ppo` goes into the ppo section, `more` after it.
+  std::string small_config_text(const std::string& ppo, const std::string& more = "") const {
     return "run_id: \"" + run_id_ +
            "\"\n"
            "map { warehouse { width: 16 height: 12 } }\n"
            "robots: 4\n"
            "sim { max_steps: 48 }\n"
            "actor { envs: 2 chunk_steps: 16 }\n"
-           "ppo { batch_chunks: 4 epochs: 2 minibatches: 2 env_step_budget: " +
-           std::to_string(budget) + " }\n";
+           "ppo { " +
+           ppo + " }\n" + more;
+  }
+  // The same with PPO updates of 4 chunks and `budget` environment steps.
+  std::string config_text(uint64_t budget) const {
+    return small_config_text("batch_chunks: 4 epochs: 2 minibatches: 2 env_step_budget: " +
+                             std::to_string(budget));
   }
   std::string config(uint64_t budget) {
     return write("run" + std::to_string(budget) + ".textproto", config_text(budget));
@@ -71,7 +77,7 @@ class DdsRunTest : public TempDirTest {
     return {end, slurp(log)};
   }
 
-  int domain_ = 0;
+  uint32_t domain_ = 0;
   std::string run_id_;
   std::vector<std::string> env_;
   int runs_ = 0;

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "graphprox.pb.h"
+#include "checkpoint.pb.h"
 #include "run_command.h"
 #include "test_support.h"
 

@@ -19,6 +19,8 @@
 #include <sstream>
 #include <thread>
 
+#include "checkpoint.pb.h"
+#include "dds_run_fixture.h"
 #include "run_watcher.h"
 #include "test_support.h"
 #include "util/atomic_file.h"
@@ -35,23 +37,15 @@ using graphprox::proto::Heartbeat;
 using graphprox::proto::Status;
 using std::chrono::milliseconds;
 
-const std::string kBin = GRAPHPROX_BIN_DIR;
+using test::kBin;
 constexpr double kWait = 90.0;  // seconds: only bounds a hung run
 
-class FaultTest : public test::TempDirTest {
+class FaultTest : public test::DdsRunTest {
  protected:
   void SetUp() override {
-    test::TempDirTest::SetUp();
-    domain_ = 20 + static_cast<uint32_t>(getpid() % 200);
-    run_id_ = "fault-" + std::to_string(getpid());
-    env_ = {"GRAPHPROX_DDS_DOMAIN=" + std::to_string(domain_)};
-    config_ = write("run.textproto", "run_id: \"" + run_id_ +
-                                         "\"\n"
-                                         "map { warehouse { width: 16 height: 12 } }\n"
-                                         "robots: 4\n"
-                                         "sim { max_steps: 48 }\n"
-                                         "actor { envs: 2 chunk_steps: 16 }\n"
-                                         "ppo { batch_chunks: 4 epochs: 1 minibatches: 2 }\n");
+    test::DdsRunTest::SetUp();
+    run_id_ = test::test_run_id("fault");
+    config_ = write("run.textproto", small_config_text("batch_chunks: 4 epochs: 1 minibatches: 2"));
     run_dir_ = path("run");
     watcher_ = std::make_unique<test::RunWatcher>(run_id_, domain_);
   }
@@ -97,9 +91,7 @@ class FaultTest : public test::TempDirTest {
     return c;
   }
 
-  uint32_t domain_ = 0;
-  std::string run_id_, config_, run_dir_;
-  std::vector<std::string> env_;
+  std::string config_, run_dir_;
   std::unique_ptr<test::RunWatcher> watcher_;
 };
 

@@ -122,7 +122,7 @@ TEST_F(PlotCliTest, NamesMetricsWallClockAndTitle) {
 
 TEST_F(PlotCliTest, TheCommittedPoliciesCurves) {
   const std::string out = path("policies.svg");
-  const std::string dir = (kSourceDir / "configs/policies").string();
+  const std::string dir = (kSourceDir / "policies").string();
   const gp::test::RunResult r =
       plot({dir + "/warehouse40-30-graphprox", dir + "/warehouse40-30-mappo", "--out", out});
   ASSERT_EQ(r.status, 0) << r.output;

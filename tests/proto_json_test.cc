@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "graphprox.pb.h"
 #include "json_reader.h"
+#include "wire.pb.h"
 
 namespace gp {
 namespace {

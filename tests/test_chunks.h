@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
-#include "graphprox.pb.h"
 #include "test_maps.h"
+#include "wire.pb.h"
 
 namespace gp::test {
 

@@ -140,7 +140,7 @@ TEST_F(TrainingTest, TrainRunsToItsBudgetAndExportsAPolicy) {
 // with parked-robot routing (the network is the same; the features differ).
 TEST_F(TrainingTest, InitPolicyStartsANewRunFromAPolicysWeights) {
   const std::string policy =
-      std::string(GRAPHPROX_SOURCE_DIR) + "/configs/policies/warehouse40-30-graphprox/policy.pt";
+      std::string(GRAPHPROX_SOURCE_DIR) + "/policies/warehouse40-30-graphprox/policy.pt";
   const std::string model =
       "model { graphprox {} features { direction_channels: true route_around_parked: true } }\n";
   const std::string cfg = write("init.textproto", slurp(config(256)) + model);
@@ -152,7 +152,7 @@ TEST_F(TrainingTest, InitPolicyStartsANewRunFromAPolicysWeights) {
   const test::Json summary = test::parse_json(slurp(run_dir + "/summary.json"));
   const test::Json base =
       test::parse_json(slurp(std::string(GRAPHPROX_SOURCE_DIR) +
-                             "/configs/policies/warehouse40-30-graphprox/summary.json"));
+                             "/policies/warehouse40-30-graphprox/summary.json"));
   EXPECT_EQ(summary["init_policy"]["path"].string, policy);
   EXPECT_EQ(summary["init_policy"]["version"].number, base["policy_version"].number);
   EXPECT_EQ(summary["init_policy"]["env_steps"].number, base["env_steps"].number);

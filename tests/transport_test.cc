@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "test_ids.h"
 #include "transport/dds_domain.h"
 #include "transport/dds_error.h"
 #include "transport/dds_node.h"
@@ -43,7 +44,7 @@ class TransportTest : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_FALSE(user_config_given()) << "unset CYCLONEDDS_URI: tests run on the loopback config";
-    settings.domain_id = 20 + static_cast<uint32_t>(getpid()) % 200;
+    settings.domain_id = test::test_domain();
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     run_id = "t" + std::to_string(getpid()) + "-" + info->name();
   }
@@ -313,7 +314,7 @@ TEST(TransportConfig, MultiHostTemplateIsAConfigCycloneAccepts) {
   xml = std::regex_replace(xml, std::regex("@INTERFACE@"), "lo");
   xml = std::regex_replace(xml, std::regex("@MULTICAST@"), "false");
   xml = std::regex_replace(xml, std::regex("@PEERS@"), "<Peer address=\"127.0.0.1\"/>");
-  const dds_domainid_t domain = 20 + static_cast<uint32_t>(getpid()) % 200;
+  const dds_domainid_t domain = test::test_domain();
   const dds_entity_t d = dds_create_domain(domain, compact_xml(xml).c_str());
   ASSERT_GT(d, 0) << dds_strretcode(d);
   const dds_entity_t p = dds_create_participant(domain, nullptr, nullptr);

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "dds_run_fixture.h"
 #include "run_watcher.h"
 #include "test_support.h"
 #include "util/child_process.h"
@@ -26,7 +27,7 @@ using graphprox::proto::Heartbeat;
 using graphprox::proto::Status;
 using std::chrono::milliseconds;
 
-const std::string kBin = GRAPHPROX_BIN_DIR;
+using test::kBin;
 const std::string kAttacker = WIRE_ATTACKER;
 constexpr double kWait = 90.0;  // seconds: only bounds a hung run
 
@@ -35,21 +36,14 @@ uint64_t count(const google::protobuf::Map<std::string, uint64_t>& m, const std:
   return it == m.end() ? 0 : it->second;
 }
 
-class WireInputTest : public test::TempDirTest {
+class WireInputTest : public test::DdsRunTest {
  protected:
   void SetUp() override {
-    test::TempDirTest::SetUp();
-    domain_ = 20 + static_cast<uint32_t>(getpid() % 200);
-    run_id_ = "wire-" + std::to_string(getpid());
-    env_ = {"GRAPHPROX_DDS_DOMAIN=" + std::to_string(domain_)};
-    config_ = write("run.textproto", "run_id: \"" + run_id_ +
-                                         "\"\n"
-                                         "map { warehouse { width: 16 height: 12 } }\n"
-                                         "robots: 4\n"
-                                         "sim { max_steps: 48 }\n"
-                                         "actor { envs: 2 chunk_steps: 16 }\n"
-                                         "ppo { batch_chunks: 4 epochs: 1 minibatches: 2 }\n"
-                                         "transport { max_weights_bytes: 8388608 }\n");
+    test::DdsRunTest::SetUp();
+    run_id_ = test::test_run_id("wire");
+    config_ =
+        write("run.textproto", small_config_text("batch_chunks: 4 epochs: 1 minibatches: 2",
+                                                 "transport { max_weights_bytes: 8388608 }\n"));
     watcher_ = std::make_unique<test::RunWatcher>(run_id_, domain_);
   }
   ChildProcess attacker(const std::string& mode) {
@@ -58,9 +52,7 @@ class WireInputTest : public test::TempDirTest {
   }
   std::string logs() const { return slurp(path("learner.log")) + slurp(path("actor.log")); }
 
-  uint32_t domain_ = 0;
-  std::string run_id_, config_;
-  std::vector<std::string> env_;
+  std::string config_;
   std::unique_ptr<test::RunWatcher> watcher_;
 };
 

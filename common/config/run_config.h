@@ -13,8 +13,8 @@
 #include <optional>
 #include <string>
 
+#include "config.pb.h"
 #include "config/training_config.h"
-#include "graphprox.pb.h"
 #include "modelspec/model_spec.h"
 #include "planners/planner.h"
 #include "sim/sim_config.h"

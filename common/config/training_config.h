@@ -1,6 +1,6 @@
 #pragma once
 // Training settings as plain data; the defaults here are the documented
-// defaults of the config fields in proto/graphprox.proto (ppo.*, actor.*).
+// defaults of the config fields in proto/config.proto (ppo.*, actor.*).
 // The learner's PPO (learner/ppo_trainer.h) and the actor's rollout worker
 // (actor/rollout_worker.h) read them; no LibTorch here.
 

@@ -1,13 +1,14 @@
 #pragma once
 // Reading a learner checkpoint (<run dir>/checkpoints/checkpoint-<version>.pb,
-// a serialised Checkpoint message, proto/graphprox.proto) outside the
+// a serialised Checkpoint message, proto/checkpoint.proto) outside the
 // learner: eval and export take the network weights inside it. Here in
 // common/, so the command line need not depend on learner/ (which writes
 // them, learner/checkpoint_store.h).
 
 #include <string>
 
-#include "graphprox.pb.h"
+#include "checkpoint.pb.h"
+#include "wire.pb.h"
 
 namespace gp {
 

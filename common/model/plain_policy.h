@@ -14,8 +14,8 @@
 
 #include <string>
 
-#include "graphprox.pb.h"
 #include "model/policy_file.h"
+#include "wire.pb.h"
 
 namespace gp {
 

@@ -33,9 +33,9 @@
 #include <optional>
 #include <string>
 
-#include "graphprox.pb.h"
 #include "model/actor_critic.h"
 #include "model/policy_weights.h"
+#include "wire.pb.h"
 
 namespace gp {
 

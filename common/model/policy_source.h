@@ -6,9 +6,9 @@
 #include <optional>
 #include <string>
 
-#include "graphprox.pb.h"
 #include "model/policy_file.h"
 #include "model/policy_weights.h"
+#include "wire.pb.h"
 
 namespace gp {
 

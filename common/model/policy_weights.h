@@ -10,9 +10,9 @@
 #include <cstdint>
 #include <stdexcept>
 
-#include "graphprox.pb.h"
 #include "model/actor_critic.h"
 #include "modelspec/model_spec.h"
+#include "wire.pb.h"
 
 namespace gp {
 

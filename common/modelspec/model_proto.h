@@ -7,8 +7,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "graphprox.pb.h"
+#include "config.pb.h"
 #include "modelspec/model_spec.h"
+#include "wire.pb.h"
 
 namespace gp {
 

@@ -1,6 +1,6 @@
 #pragma once
 // Simulator settings; the defaults here are the documented defaults of the
-// config fields in proto/graphprox.proto (sim.*).
+// config fields in proto/config.proto (sim.*).
 
 namespace gp {
 

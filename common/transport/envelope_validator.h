@@ -8,8 +8,8 @@
 #include <string_view>
 #include <unordered_map>
 
-#include "graphprox.pb.h"
 #include "transport/receive_counters.h"
+#include "wire.pb.h"
 
 namespace gp::transport {
 

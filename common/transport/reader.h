@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "graphprox.pb.h"
 #include "transport/envelope_validator.h"
 #include "transport/node_core.h"
 #include "transport/receive_counters.h"
 #include "transport/topics.h"
+#include "wire.pb.h"
 
 namespace google::protobuf {
 class MessageLite;
@@ -73,7 +73,7 @@ template <class Msg>
 class Reader : public EnvelopeReader {
  public:
   explicit Reader(std::shared_ptr<NodeCore> core)
-      : EnvelopeReader(std::move(core), TopicOf<Msg>::value) {}
+      : EnvelopeReader(std::move(core), topic_of<Msg>()) {}
 
   std::optional<Received<Msg>> take(double timeout_s) {
     Received<Msg> r;

@@ -6,9 +6,10 @@
 #include <dds/dds.h>
 
 #include <memory>
+#include <type_traits>
 
-#include "graphprox.pb.h"
 #include "transport/transport_settings.h"
+#include "wire.pb.h"
 
 namespace gp::transport {
 
@@ -24,27 +25,20 @@ const TopicSpec& topic_spec(Topic topic);
 
 // Which topic a wire message travels on.
 template <class Msg>
-struct TopicOf;
-template <>
-struct TopicOf<proto::TrajectoryChunk> {
-  static constexpr Topic value = Topic::kTrajectory;
-};
-template <>
-struct TopicOf<proto::PolicyWeights> {
-  static constexpr Topic value = Topic::kWeights;
-};
-template <>
-struct TopicOf<proto::Status> {
-  static constexpr Topic value = Topic::kStatus;
-};
-template <>
-struct TopicOf<proto::Heartbeat> {
-  static constexpr Topic value = Topic::kHeartbeat;
-};
-template <>
-struct TopicOf<proto::Control> {
-  static constexpr Topic value = Topic::kControl;
-};
+constexpr Topic topic_of() {
+  if constexpr (std::is_same_v<Msg, proto::TrajectoryChunk>) {
+    return Topic::kTrajectory;
+  } else if constexpr (std::is_same_v<Msg, proto::PolicyWeights>) {
+    return Topic::kWeights;
+  } else if constexpr (std::is_same_v<Msg, proto::Status>) {
+    return Topic::kStatus;
+  } else if constexpr (std::is_same_v<Msg, proto::Heartbeat>) {
+    return Topic::kHeartbeat;
+  } else {
+    static_assert(std::is_same_v<Msg, proto::Control>, "not a wire message");
+    return Topic::kControl;
+  }
+}
 
 struct QosDeleter {
   void operator()(dds_qos_t* q) const { dds_delete_qos(q); }

@@ -6,8 +6,9 @@
 #include <cstdint>
 #include <string>
 
-#include "graphprox.pb.h"
+#include "config.pb.h"
 #include "transport/security_settings.h"
+#include "wire.pb.h"
 
 namespace gp::transport {
 

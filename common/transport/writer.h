@@ -14,9 +14,9 @@
 #include <string>
 #include <string_view>
 
-#include "graphprox.pb.h"
 #include "transport/node_core.h"
 #include "transport/topics.h"
+#include "wire.pb.h"
 
 namespace gp::transport {
 
@@ -69,7 +69,7 @@ template <class Msg>
 class Writer : public EnvelopeWriter {
  public:
   explicit Writer(std::shared_ptr<NodeCore> core)
-      : EnvelopeWriter(std::move(core), TopicOf<Msg>::value) {}
+      : EnvelopeWriter(std::move(core), topic_of<Msg>()) {}
 
   void write(const Msg& message) {
     std::string bytes;

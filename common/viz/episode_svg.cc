@@ -6,18 +6,29 @@
 #include <stdexcept>
 #include <vector>
 
+#include "viz/legend.h"
+#include "viz/map_svg.h"
+#include "viz/smil.h"
 #include "viz/svg.h"
 
 namespace gp {
 namespace {
 
+using svg::cells_path;
+using svg::code_points;
+using svg::draw_legend;
+using svg::has_cells;
+using svg::kLegendRowPx;
+using svg::LegendEntry;
+using svg::linear_animation;
 using svg::num;
+using svg::opacity_animation;
+using svg::Point;
+using svg::Timeline;
 
 constexpr double kHeaderPx = 52.0;
-constexpr double kLegendRowPx = 22.0;  // one row of legend entries
 constexpr double kMinWidthPx = 480.0;
-constexpr double kLegendCharPx = 7.0;  // of the 12 px legend font, generously
-constexpr double kTitleCharPx = 9.0;   // of the 15 px bold header font, generously
+constexpr double kTitleCharPx = 9.0;  // of the 15 px bold header font, generously
 const char* const kBlockedColour = "#e0201b";
 
 int pick_cell_px(const GridMap& map) {
@@ -29,92 +40,6 @@ int pick_cell_px(const GridMap& map) {
   if (w * c >= kMinWidthPx) return c - c % 2;
   const int small = std::min(64, static_cast<int>(std::ceil(kMinWidthPx / w)));
   return small + small % 2;
-}
-
-bool has_cells(const GridMap& map, Cell kind) {
-  for (int y = 0; y < map.height(); ++y)
-    for (int x = 0; x < map.width(); ++x)
-      if (map.cell(x, y) == kind) return true;
-  return false;
-}
-
-// One path outlining every cell of `kind`, merged into horizontal runs.
-std::string cells_path(const GridMap& map, Cell kind, int c) {
-  std::string d;
-  for (int y = 0; y < map.height(); ++y) {
-    for (int x = 0; x < map.width();) {
-      if (map.cell(x, y) != kind) {
-        ++x;
-        continue;
-      }
-      int end = x;
-      while (end < map.width() && map.cell(end, y) == kind) ++end;
-      const std::string w = std::to_string((end - x) * c);
-      d += "M" + std::to_string(x * c) + " " + std::to_string(y * c) + "h" + w + "v" +
-           std::to_string(c) + "h-" + w + "z";
-      x = end;
-    }
-  }
-  return d;
-}
-
-// Frame t plays at t * step; the last frame holds until the loop restarts.
-struct Timeline {
-  int frames;
-  double step, dur;
-  std::string key(int t) const { return num(t * step / dur, 6); }
-  std::string timing() const { return " dur=\"" + num(dur, 3) + "s\" repeatCount=\"indefinite\""; }
-};
-
-using Point = std::array<double, 2>;
-
-// Frames where a piecewise-linear motion changes velocity: linear
-// interpolation between them reproduces every frame exactly.
-template <class ValueAt>
-std::vector<int> breakpoints(int frames, ValueAt value) {
-  std::vector<int> keep{0};
-  for (int t = 1; t + 1 < frames; ++t) {
-    const Point a = value(t - 1), b = value(t), d = value(t + 1);
-    if (b[0] - a[0] != d[0] - b[0] || b[1] - a[1] != d[1] - b[1]) keep.push_back(t);
-  }
-  if (frames > 1) keep.push_back(frames - 1);
-  return keep;
-}
-
-// values/keyTimes of a linear animation through `value` at the breakpoints,
-// holding the last value to the end.
-template <class ValueAt, class Format>
-std::string linear_animation(const Timeline& tl, ValueAt value, Format format) {
-  std::string values, keys;
-  for (int t : breakpoints(tl.frames, value)) {
-    values += format(value(t)) + ";";
-    keys += tl.key(t) + ";";
-  }
-  values += format(value(tl.frames - 1));
-  keys += "1";
-  return " values=\"" + values + "\" keyTimes=\"" + keys + "\"" + tl.timing();
-}
-
-// A discrete 0/1 opacity animation: `on(t)` for the interval starting at frame t.
-template <class On>
-std::string opacity_animation(const Timeline& tl, On on) {
-  std::string values, keys;
-  int last = -1;
-  for (int t = 0; t < tl.frames; ++t) {
-    const int v = on(t) ? 1 : 0;
-    if (v == last) continue;
-    values += std::string(values.empty() ? "" : ";") + std::to_string(v);
-    keys += std::string(keys.empty() ? "" : ";") + tl.key(t);
-    last = v;
-  }
-  return "<animate attributeName=\"opacity\" calcMode=\"discrete\" values=\"" + values +
-         "\" keyTimes=\"" + keys + "\"" + tl.timing() + "/>";
-}
-
-size_t code_points(const std::string& s) {
-  size_t n = 0;
-  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
-  return n;
 }
 
 std::string status_line(const EpisodeTrace& trace, int t) {
@@ -150,7 +75,7 @@ class EpisodeDrawing {
     for (const LegendEntry& e : entries) widest = std::max(widest, e.width());
     width_ =
         std::max({floor_w_, kMinWidthPx, 16 + widest, 16 + kTitleCharPx * code_points(o.title)});
-    legend_rows_ = legend(entries, legend_);
+    legend_rows_ = draw_legend(entries, 8, width_ - 8, kHeaderPx + floor_h_ + 19, legend_);
     const int frames = trace.frames();
     tl_ = {frames, o.step_seconds,
            std::max((frames - 1) * o.step_seconds + o.hold_seconds, o.step_seconds)};
@@ -400,11 +325,6 @@ class EpisodeDrawing {
     return false;
   }
 
-  struct LegendEntry {
-    std::string shape, text;
-    double width() const { return 24 + kLegendCharPx * static_cast<double>(code_points(text)); }
-  };
-
   // What the picture shows, and only that.
   std::vector<LegendEntry> legend_entries() const {
     std::vector<LegendEntry> e;
@@ -437,28 +357,6 @@ class EpisodeDrawing {
                        "\" stroke-width=\"2\"/>",
                    "move blocked by a conflict"});
     return e;
-  }
-
-  // Draws the legend below the floor in rows that wrap at the picture's
-  // width; returns the number of rows.
-  int legend(const std::vector<LegendEntry>& entries, std::string& out) const {
-    out += "<g class=\"legend-entries\">\n";
-    const double right = width_ - 8;
-    double x = 8, y = kHeaderPx + floor_h_ + 19;
-    int rows = 1;
-    for (const LegendEntry& e : entries) {
-      if (x > 8 && x + e.width() - 12 > right) {
-        x = 8;
-        y += kLegendRowPx;
-        ++rows;
-      }
-      out += "<g transform=\"translate(" + num(x) + " " + num(y - 4) + ")\">" + e.shape +
-             "</g><text class=\"legend\" x=\"" + num(x + 12) + "\" y=\"" + num(y) + "\">" +
-             svg::escape(e.text) + "</text>\n";
-      x += e.width();
-    }
-    out += "</g>\n";
-    return rows;
   }
 
   double label_px() const { return c_ * 0.5; }

@@ -15,10 +15,14 @@ void draw_into(std::vector<int32_t>& pool, int i, Rng& rng) {
 
 }  // namespace
 
-RandomTaskSource::RandomTaskSource(std::shared_ptr<const GridMap> map, int robots, uint64_t seed)
+SeededTaskSource::SeededTaskSource(std::shared_ptr<const GridMap> map, int robots, uint64_t seed)
     : map_(std::move(map)), robots_(robots), seed_(seed) {
   if (robots_ < 1)
     throw std::invalid_argument("need at least 1 robot, got " + std::to_string(robots_));
+}
+
+RandomTaskSource::RandomTaskSource(std::shared_ptr<const GridMap> map, int robots, uint64_t seed)
+    : SeededTaskSource(std::move(map), robots, seed) {
   const int free = map_->largest_component() < 0
                        ? 0
                        : static_cast<int>(map_->component_nodes(map_->largest_component()).size());
@@ -72,11 +76,9 @@ std::unique_ptr<TaskSource> RandomTaskSource::clone() const {
 
 ScenarioTaskSource::ScenarioTaskSource(std::shared_ptr<const GridMap> map, Scenario scen,
                                        int robots, uint64_t seed)
-    : map_(std::move(map)), scen_(std::move(scen)), robots_(robots), seed_(seed) {
+    : SeededTaskSource(std::move(map), robots, seed), scen_(std::move(scen)) {
   validate_scenario(scen_, *map_);
   const int rows = static_cast<int>(scen_.entries.size());
-  if (robots_ < 1)
-    throw std::invalid_argument("need at least 1 robot, got " + std::to_string(robots_));
   if (robots_ > rows) {
     throw std::invalid_argument(std::to_string(robots_) + " robots but " + scen_.path +
                                 " has only " + std::to_string(rows) + " rows");

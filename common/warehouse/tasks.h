@@ -30,42 +30,48 @@ class TaskSource {
   virtual std::unique_ptr<TaskSource> clone() const = 0;
 };
 
+// What the built-in sources share: the map, the robot count (at least 1,
+// else std::invalid_argument) and the seed that episode seeds derive from.
+class SeededTaskSource : public TaskSource {
+ public:
+  int num_robots() const override { return robots_; }
+
+ protected:
+  SeededTaskSource(std::shared_ptr<const GridMap> map, int robots, uint64_t seed);
+
+  std::shared_ptr<const GridMap> map_;
+  int robots_;
+  uint64_t seed_;
+};
+
 // Distinct starts and distinct goals drawn uniformly from the map's largest
 // connected component; no robot's goal is its own start.
-class RandomTaskSource final : public TaskSource {
+class RandomTaskSource final : public SeededTaskSource {
  public:
   // Throws std::invalid_argument if the component has fewer than
   // max(2, robots) nodes.
   RandomTaskSource(std::shared_ptr<const GridMap> map, int robots, uint64_t seed);
-  int num_robots() const override { return robots_; }
   void make(uint64_t episode, Task& out) override;
   std::string describe() const override;
   std::unique_ptr<TaskSource> clone() const override;
 
  private:
-  std::shared_ptr<const GridMap> map_;
-  int robots_;
-  uint64_t seed_;
   std::vector<int32_t> pool_;  // scratch copy of the component, shuffled in place
 };
 
 // Rows of a validated MovingAI scenario: episode 0 takes the first `robots`
 // rows, later episodes a seeded draw of `robots` distinct rows.
-class ScenarioTaskSource final : public TaskSource {
+class ScenarioTaskSource final : public SeededTaskSource {
  public:
   // Validates the scenario against the map (InputError on a bad row) and
   // throws std::invalid_argument if it has fewer than `robots` rows.
   ScenarioTaskSource(std::shared_ptr<const GridMap> map, Scenario scen, int robots, uint64_t seed);
-  int num_robots() const override { return robots_; }
   void make(uint64_t episode, Task& out) override;
   std::string describe() const override;
   std::unique_ptr<TaskSource> clone() const override;
 
  private:
-  std::shared_ptr<const GridMap> map_;
   Scenario scen_;
-  int robots_;
-  uint64_t seed_;
   std::vector<int32_t> starts_, goals_;  // node ids of every row
   std::vector<int32_t> rows_;            // scratch permutation
 };

@@ -9,7 +9,7 @@ a dict with the model settings, the state dict and a probe (one sample input
 and the C++ outputs for it). This script rebuilds the network in PyTorch from
 the settings alone (the GraphProx GNN, common/model/graphprox_net.h, or the
 MAPPO CNN baseline, common/model/mappo_cnn.h; a setting missing from the file
-takes the default proto/graphprox.proto documents), loads the state dict
+takes the default proto/config.proto documents), loads the state dict
 strictly, and with --check runs the probe and prints the largest absolute
 difference from the C++ outputs; it exits 1 when that exceeds the tolerance
 and 2 when the file is not a policy file. The file loads with
