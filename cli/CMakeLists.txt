@@ -1,5 +1,5 @@
 # The `graphprox` command line: subcommands in a library, main on top.
-add_library(graphprox_cli STATIC check_command.cc eval_command.cc plan_command.cc render_command.cc bench_command.cc learned_methods.cc
+add_library(graphprox_cli STATIC check_command.cc eval_command.cc plan_command.cc render_command.cc bench_command.cc methods.cc
                                bench_planners.cc bench_transport.cc monitor_command.cc monitor_view.cc output_file.cc progress.cc setup_flags.cc
                                train_command.cc package_command.cc report_command.cc
                                plot_command.cc training_log.cc)

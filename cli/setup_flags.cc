@@ -2,7 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "cli/learned_methods.h"
+#include "cli/methods.h"
 #include "sim/warehouse_sim.h"
 #include "util/closest_name.h"
 #include "util/input_error.h"
@@ -70,7 +70,7 @@ MethodOptions method_options(const RunSetup& setup, const SetupFlags& /*flags*/,
   return o;
 }
 
-std::string method_names() { return known_methods() + ", " + learned_method_names(); }
+std::string method_names() { return cli_methods().names(); }
 
 namespace {
 // The one error for a method name nobody knows: every method, classical and learned.
@@ -90,19 +90,24 @@ namespace {
 
 std::unique_ptr<Controller> make_method(const std::string& method, const RunSetup& setup,
                                         const SetupFlags& flags, const CLI::App& cmd) {
-  if (!is_learned_method(method) && !is_classical_method(method)) unknown_method(method);
-  if (!is_learned_method(method)) return make_controller(method, method_options(setup, flags, cmd));
+  const MethodInfo* info = cli_methods().find(method);
+  if (!info) unknown_method(method);
+  MethodRequest request;
+  request.method = method;
+  request.options = method_options(setup, flags, cmd);
+  if (info->policy_kind.empty()) return info->make(request);
   // METHOD=FILE entries name their method; graphprox=FILE also serves
   // graphprox+shield unless that has its own entry; a bare FILE serves the
   // methods of the kind its policy was trained as.
-  const std::string kind = learned_kind(method);
+  const std::string& kind = info->policy_kind;
   std::vector<std::string> exact, candidates;
   for (const std::string& p : flags.policies) {
     const size_t eq = p.find('=');
-    if (eq != std::string::npos && is_learned_method(p.substr(0, eq))) {
-      const std::string named = p.substr(0, eq);
-      if (named == method) exact.push_back(p.substr(eq + 1));
-      if (named == kind) candidates.push_back(p.substr(eq + 1));
+    const MethodInfo* named =
+        eq == std::string::npos ? nullptr : cli_methods().find(p.substr(0, eq));
+    if (named && !named->policy_kind.empty()) {
+      if (named->name == method) exact.push_back(p.substr(eq + 1));
+      if (named->name == kind) candidates.push_back(p.substr(eq + 1));
     } else if (policy_kind(p) == kind) {
       candidates.push_back(p);
     }
@@ -115,12 +120,12 @@ std::unique_ptr<Controller> make_method(const std::string& method, const RunSetu
     throw InputError("--policy", 0,
                      "several policies for method " + method + "; give one, or name it with " +
                          method + "=FILE");
-  DecodingFlags decoding;
+  request.policy_path = candidates.front();
   if (cmd.count("--policy-mode"))
-    decoding.mode = flags.policy_mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample;
-  if (cmd.count("--policy-temperature")) decoding.temperature = flags.policy_temperature;
-  decoding.shield = method != learned_kind(method);
-  return make_learned_controller(method, candidates.front(), decoding);
+    request.decoding.mode =
+        flags.policy_mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample;
+  if (cmd.count("--policy-temperature")) request.decoding.temperature = flags.policy_temperature;
+  return info->make(request);
 }
 
 uint64_t seed_flag(long long seed, const RunSetup& setup, const CLI::App& cmd) {

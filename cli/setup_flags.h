@@ -33,8 +33,8 @@ RunSetup make_setup(const SetupFlags& flags, const CLI::App& cmd);
 // Method settings from the config's `planners` section and --time-limit.
 MethodOptions method_options(const RunSetup& setup, const SetupFlags& flags, const CLI::App& cmd);
 
-// The controller for `method`: a classical one from eval/controller.h, or a
-// learned one ("graphprox", "mappo") run from its --policy file. InputError
+// The controller for a method of cli/methods.h; one with a policy kind
+// ("graphprox", "mappo") runs its --policy file. InputError
 // naming the flag or file otherwise.
 std::unique_ptr<Controller> make_method(const std::string& method, const RunSetup& setup,
                                         const SetupFlags& flags, const CLI::App& cmd);

@@ -55,6 +55,8 @@ graphprox_test(cbs_test DEPS graphprox_planners graphprox_sim)
 graphprox_test(plan_test DEPS graphprox_planners)
 graphprox_test(plan_validator_test DEPS graphprox_planners)
 graphprox_test(pibt_test DEPS graphprox_eval)
+# Every method of cli/methods.h through the same checks.
+graphprox_test(controller_conformance_test DEPS graphprox_cli)
 graphprox_test(greedy_test DEPS graphprox_eval)
 graphprox_test(conflict_shield_test DEPS graphprox_eval)
 graphprox_test(featuriser_test DEPS graphprox_features)

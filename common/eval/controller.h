@@ -55,13 +55,9 @@ struct MethodOptions {
   double greedy_epsilon = 0.1;  // greedy: chance of a random legal move
 };
 
-// The controllers the command line knows, by method name ("random", ...).
-// Throws InputError("--method") for an unknown name.
+// A method without a policy (eval/classical_methods.h) by name ("random",
+// ...). Throws InputError("--method") for an unknown name.
 std::unique_ptr<Controller> make_controller(const std::string& method,
                                             const MethodOptions& options = {});
-
-// Method names make_controller accepts, comma separated, for --help.
-std::string known_methods();
-bool is_classical_method(const std::string& method);  // one of known_methods()
 
 }  // namespace gp

@@ -1,0 +1,27 @@
+#include "eval/classical_methods.h"
+
+#include "eval/greedy_controller.h"
+#include "eval/pibt_controller.h"
+#include "eval/planner_controller.h"
+#include "eval/random_controller.h"
+#include "planners/cbs.h"
+
+namespace gp {
+
+void register_classical_methods(MethodRegistry& r) {
+  r.add({"random", "each robot a uniformly random legal action", false, false, "",
+         [](const MethodRequest&) { return std::make_unique<RandomController>(); }});
+  r.add({"greedy", "each robot a free neighbour closer to its goal (the sanity floor)", false,
+         false, "", [](const MethodRequest& q) {
+           return std::make_unique<GreedyController>(q.options.greedy_epsilon);
+         }});
+  r.add({"pibt", "Priority Inheritance with Backtracking, one step at a time", true, false, "",
+         [](const MethodRequest&) { return std::make_unique<PibtController>(); }});
+  r.add({"cbs", "Conflict-Based Search, the whole instance planned ahead", true, true, "",
+         [](const MethodRequest& q) {
+           return std::make_unique<PlannerController>(std::make_unique<CbsPlanner>(),
+                                                      q.options.limits);
+         }});
+}
+
+}  // namespace gp
