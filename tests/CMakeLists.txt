@@ -74,6 +74,8 @@ add_dependencies(transport_test transport_peer)
 if(GRAPHPROX_WITH_TORCH)
   graphprox_test(pickle_scan_test DEPS graphprox_model)
   graphprox_test(graphprox_net_test DEPS graphprox_model)
+  # Every model of model/model_registry.h through the same checks.
+  graphprox_test(actor_critic_conformance_test DEPS graphprox_model)
   graphprox_test(policy_weights_test DEPS graphprox_model)
   graphprox_test(policy_file_test DEPS graphprox_model)
   graphprox_test(learned_controller_test DEPS graphprox_policy)

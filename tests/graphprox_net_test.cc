@@ -1,8 +1,9 @@
-// GraphProxNet: shapes, exact-zero probability of illegal actions (never
-// sampled), determinism under a seed, gradient flow to every parameter,
-// robot-permutation equivariance, dense == sparse message passing (outputs
-// and gradients), and save/load round trips. DISABLED_Bench prints the
-// inference and training figures (run with --gtest_also_run_disabled_tests).
+// GraphProxNet beyond the checks every model passes
+// (actor_critic_conformance_test): config validation, shapes and gradients on
+// both message-passing paths, dense == sparse (outputs and gradients), the
+// automatic choice of path, and the documented network with its parameter
+// names. DISABLED_Bench prints the inference and training figures (run with
+// --gtest_also_run_disabled_tests).
 
 #include "model/graphprox_net.h"
 
@@ -19,7 +20,6 @@
 #include <vector>
 
 #include "model_test_inputs.h"
-#include "test_support.h"
 
 namespace gp {
 namespace {
@@ -65,65 +65,21 @@ TEST_F(GraphProxNetTest, ConfigIsValidated) {
   EXPECT_THROW(parse_critic_kind("nope"), std::invalid_argument);
 }
 
-TEST_F(GraphProxNetTest, OutputShapes) {
+// actor_critic_conformance_test runs the automatic path; these are both
+// explicit ones.
+TEST_F(GraphProxNetTest, BothPathsGiveShapedOutputsAndReachEveryParameter) {
   Inputs in(warehouse(20, 20), 3, 7, 1);
   for (const auto& config : all_configs()) {
     GraphProxNet net = make_net(config, 1);
     for (MessagePassing mode : {MessagePassing::kDense, MessagePassing::kSparse}) {
       net->set_message_passing(mode);
+      net->zero_grad();
       const ModelOutput out = net->forward(in.tensors);
       EXPECT_EQ(out.logits.sizes(), torch::IntArrayRef({3, 7, kNumActions}));
       EXPECT_EQ(out.values.sizes(), torch::IntArrayRef({3, 7}));
       EXPECT_TRUE(torch::isfinite(out.logits).all().item<bool>());
       EXPECT_TRUE(torch::isfinite(out.values).all().item<bool>());
-    }
-  }
-}
-
-TEST_F(GraphProxNetTest, WrongInputShapesThrow) {
-  Inputs in(warehouse(20, 20), 1, 4, 2);
-  GraphProxConfig c;
-  c.node_channels = kNumBaseNodeChannels + kNumDirectionChannels;
-  GraphProxNet net = make_net(c, 1);
-  EXPECT_THROW(net->forward(in.tensors), c10::Error);
-}
-
-TEST_F(GraphProxNetTest, IllegalActionsHaveProbabilityZeroAndAreNeverSampled) {
-  Inputs in(warehouse(20, 20), 4, 20, 3);
-  GraphProxNet net = make_net({}, 3);
-  torch::NoGradGuard no_grad;
-  const ModelOutput out = net->forward(in.tensors);
-  const torch::Tensor probs = torch::softmax(out.logits, -1).reshape({-1, kNumActions});
-  const torch::Tensor illegal = (in.tensors.action_mask == 0).reshape({-1, kNumActions});
-  ASSERT_GT(illegal.sum().item<int64_t>(), 0) << "the scenes should have illegal moves";
-  EXPECT_EQ(probs.masked_select(illegal).abs().max().item<float>(), 0.0f);
-  EXPECT_TRUE(torch::allclose(probs.sum(-1), torch::ones({probs.size(0)})));
-
-  torch::manual_seed(5);
-  const torch::Tensor samples = torch::multinomial(probs, 10000, /*replacement=*/true);
-  const torch::Tensor legal_of_sample = (~illegal).gather(1, samples);
-  EXPECT_TRUE(legal_of_sample.all().item<bool>());
-}
-
-TEST_F(GraphProxNetTest, DeterministicUnderSeed) {
-  Inputs in(warehouse(20, 20), 2, 10, 4);
-  for (const auto& config : all_configs()) {
-    GraphProxNet a = make_net(config, 11), b = make_net(config, 11), c = make_net(config, 12);
-    const ModelOutput oa = a->forward(in.tensors), ob = b->forward(in.tensors),
-                      oc = c->forward(in.tensors);
-    EXPECT_TRUE(torch::equal(oa.logits, ob.logits));
-    EXPECT_TRUE(torch::equal(oa.values, ob.values));
-    EXPECT_FALSE(torch::equal(oa.values, oc.values));
-  }
-}
-
-TEST_F(GraphProxNetTest, GradientReachesEveryParameter) {
-  Inputs in(warehouse(20, 20), 2, 10, 5);
-  for (const auto& config : all_configs()) {
-    for (MessagePassing mode : {MessagePassing::kDense, MessagePassing::kSparse}) {
-      GraphProxNet net = make_net(config, 5);
-      net->set_message_passing(mode);
-      some_loss(net->forward(in.tensors), in.tensors.action_mask).backward();
+      some_loss(out, in.tensors.action_mask).backward();
       for (const auto& p : net->named_parameters()) {
         ASSERT_TRUE(p.value().grad().defined()) << p.key();
         EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0)
@@ -132,23 +88,6 @@ TEST_F(GraphProxNetTest, GradientReachesEveryParameter) {
       }
     }
   }
-}
-
-TEST_F(GraphProxNetTest, RenumberingRobotsPermutesTheirOutputs) {
-  const auto map = warehouse(20, 20);
-  Inputs in(map, 2, 12, 6);
-  GraphProxNet net = make_net({}, 6);
-  torch::NoGradGuard no_grad;
-  const ModelOutput before = net->forward(in.tensors);
-  const torch::Tensor node_before = in.tensors.node.clone();
-
-  const std::vector<int64_t> perm = test::random_permutation(12, 6);
-  Inputs permuted(in, perm);
-  const ModelOutput after = net->forward(permuted.tensors);
-  const torch::Tensor index = torch::tensor(perm);
-  EXPECT_TRUE(torch::equal(permuted.tensors.node, node_before));
-  EXPECT_TRUE(torch::allclose(after.logits, before.logits.index_select(1, index), 0, 1e-6));
-  EXPECT_TRUE(torch::allclose(after.values, before.values.index_select(1, index), 0, 1e-6));
 }
 
 void expect_close(const torch::Tensor& a, const torch::Tensor& b, const std::string& what) {
@@ -323,27 +262,6 @@ TEST_F(GraphProxNetTest, BothPathsComputeTheDocumentedNetworkWithItsParameterNam
       expect_close(out.logits, ref.logits, "logits");
       expect_close(out.values, ref.values, "values");
     }
-  }
-}
-
-class GraphProxNetSaveTest : public test::TempDirTest {
- protected:
-  void SetUp() override {
-    test::TempDirTest::SetUp();
-    torch::set_num_threads(1);
-  }
-};
-
-TEST_F(GraphProxNetSaveTest, SaveLoadRoundTripGivesIdenticalOutputs) {
-  Inputs in(warehouse(20, 20), 2, 8, 8);
-  for (const auto& config : all_configs()) {
-    GraphProxNet saved = make_net(config, 8), loaded = make_net(config, 9);
-    const std::string file = path("net.pt");
-    torch::save(saved, file);
-    torch::load(loaded, file);
-    const ModelOutput a = saved->forward(in.tensors), b = loaded->forward(in.tensors);
-    EXPECT_TRUE(torch::equal(a.logits, b.logits));
-    EXPECT_TRUE(torch::equal(a.values, b.values));
   }
 }
 

@@ -1,9 +1,8 @@
-// MappoCnn (the vanilla MAPPO CNN baseline): config validation, shapes, the
-// actor's windows (the grid around each robot and its own goal), locality of
-// the actor, exact-zero probability of illegal actions (never sampled),
-// determinism under a seed, gradient flow to every parameter,
-// robot-permutation equivariance, and make_model. DISABLED_Bench prints the
-// inference and training figures (run with --gtest_also_run_disabled_tests).
+// MappoCnn (the vanilla MAPPO CNN baseline) beyond the checks every model
+// passes (actor_critic_conformance_test): config validation, the actor's
+// windows (their shape; the grid around each robot and its own goal),
+// locality of the actor, and make_model. DISABLED_Bench prints the inference
+// and training figures (run with --gtest_also_run_disabled_tests).
 
 #include "model/mappo_cnn.h"
 
@@ -34,25 +33,6 @@ MappoCnn make_net(const MappoCnnConfig& config, uint64_t seed) {
   return MappoCnn(config);
 }
 
-// The default, a small one, and one reading the direction channels.
-std::vector<MappoCnnConfig> some_configs() {
-  MappoCnnConfig small;
-  small.window_radius = 2;
-  small.conv_layers = 1;
-  small.critic_conv_layers = 1;
-  small.channels = 8;
-  small.hidden = 16;
-  MappoCnnConfig directions;
-  directions.node_channels = kNumBaseNodeChannels + kNumDirectionChannels;
-  return {MappoCnnConfig{}, small, directions};
-}
-
-FeatureSpec features_for(const MappoCnnConfig& config) {
-  FeatureSpec spec;
-  spec.direction_channels = config.node_channels != kNumBaseNodeChannels;
-  return spec;
-}
-
 class MappoCnnTest : public ::testing::Test {
  protected:
   void SetUp() override { torch::set_num_threads(1); }
@@ -72,27 +52,15 @@ TEST_F(MappoCnnTest, ConfigIsValidated) {
   EXPECT_THROW(MappoCnn{c}, std::invalid_argument);
 }
 
-TEST_F(MappoCnnTest, OutputShapes) {
-  for (const auto& config : some_configs()) {
-    Inputs in(warehouse(20, 20), 3, 7, 1, features_for(config));
+TEST_F(MappoCnnTest, ActorWindowShape) {
+  for (const ModelSpec& spec : model_info(ModelKind::kMappoCnn).variants()) {
+    const MappoCnnConfig& config = spec.mappo_cnn;
+    Inputs in(warehouse(20, 20), 3, 7, 1, spec.features);
     MappoCnn net = make_net(config, 1);
-    const ModelOutput out = net->forward(in.tensors);
-    EXPECT_EQ(out.logits.sizes(), torch::IntArrayRef({3, 7, kNumActions}));
-    EXPECT_EQ(out.values.sizes(), torch::IntArrayRef({3, 7}));
-    EXPECT_TRUE(torch::isfinite(out.logits).all().item<bool>());
-    EXPECT_TRUE(torch::isfinite(out.values).all().item<bool>());
     const int64_t side = 2 * config.window_radius + 1;
     EXPECT_EQ(net->actor_windows(in.tensors).sizes(),
               torch::IntArrayRef({3, 7, config.node_channels + 1, side, side}));
   }
-}
-
-TEST_F(MappoCnnTest, WrongInputShapesThrow) {
-  Inputs in(warehouse(20, 20), 1, 4, 2);
-  MappoCnnConfig c;
-  c.node_channels = kNumBaseNodeChannels + kNumDirectionChannels;
-  MappoCnn net = make_net(c, 1);
-  EXPECT_THROW(net->forward(in.tensors), c10::Error);
 }
 
 // Checked cell by cell against the featuriser's grid, with positions and
@@ -177,69 +145,6 @@ TEST_F(MappoCnnTest, ActorSeesOnlyItsWindow) {
   EXPECT_GT(sees, 0);
   EXPECT_GT(blind, 0);
   EXPECT_TRUE((after.values != before.values).all().item<bool>());
-}
-
-TEST_F(MappoCnnTest, IllegalActionsHaveProbabilityZeroAndAreNeverSampled) {
-  Inputs in(warehouse(20, 20), 4, 20, 3);
-  MappoCnn net = make_net({}, 3);
-  torch::NoGradGuard no_grad;
-  const ModelOutput out = net->forward(in.tensors);
-  const torch::Tensor probs = torch::softmax(out.logits, -1).reshape({-1, kNumActions});
-  const torch::Tensor illegal = (in.tensors.action_mask == 0).reshape({-1, kNumActions});
-  ASSERT_GT(illegal.sum().item<int64_t>(), 0) << "the scenes should have illegal moves";
-  EXPECT_EQ(probs.masked_select(illegal).abs().max().item<float>(), 0.0f);
-  EXPECT_TRUE(torch::allclose(probs.sum(-1), torch::ones({probs.size(0)})));
-  EXPECT_TRUE((out.logits.reshape({-1, kNumActions}).masked_select(illegal) == kMaskedLogit)
-                  .all()
-                  .item<bool>());
-
-  torch::manual_seed(5);
-  const torch::Tensor samples = torch::multinomial(probs, 10000, /*replacement=*/true);
-  const torch::Tensor legal_of_sample = (~illegal).gather(1, samples);
-  EXPECT_TRUE(legal_of_sample.all().item<bool>());
-}
-
-TEST_F(MappoCnnTest, DeterministicUnderSeed) {
-  for (const auto& config : some_configs()) {
-    Inputs in(warehouse(20, 20), 2, 10, 4, features_for(config));
-    MappoCnn a = make_net(config, 11), b = make_net(config, 11), c = make_net(config, 12);
-    const ModelOutput oa = a->forward(in.tensors), ob = b->forward(in.tensors),
-                      oc = c->forward(in.tensors);
-    EXPECT_TRUE(torch::equal(oa.logits, ob.logits));
-    EXPECT_TRUE(torch::equal(oa.values, ob.values));
-    EXPECT_FALSE(torch::equal(oa.values, oc.values));
-    EXPECT_FALSE(torch::equal(oa.logits, oc.logits));
-  }
-}
-
-TEST_F(MappoCnnTest, GradientReachesEveryParameter) {
-  for (const auto& config : some_configs()) {
-    Inputs in(warehouse(20, 20), 2, 10, 5, features_for(config));
-    MappoCnn net = make_net(config, 5);
-    some_loss(net->forward(in.tensors), in.tensors.action_mask).backward();
-    ASSERT_GT(net->named_parameters().size(), 0u);
-    for (const auto& p : net->named_parameters()) {
-      ASSERT_TRUE(p.value().grad().defined()) << p.key();
-      EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0) << p.key();
-    }
-  }
-}
-
-TEST_F(MappoCnnTest, RenumberingRobotsPermutesTheirOutputs) {
-  Inputs in(warehouse(20, 20), 2, 12, 6);
-  MappoCnn net = make_net({}, 6);
-  torch::NoGradGuard no_grad;
-  const ModelOutput before = net->forward(in.tensors);
-  const torch::Tensor node_before = in.tensors.node.clone();
-
-  const std::vector<int64_t> perm = test::random_permutation(12, 6);
-  Inputs permuted(in, perm);
-  const ModelOutput after = net->forward(permuted.tensors);
-  const torch::Tensor index = torch::tensor(perm);
-  EXPECT_TRUE(torch::equal(permuted.tensors.node, node_before));
-  EXPECT_FALSE(torch::equal(permuted.tensors.robot, in.tensors.robot));
-  EXPECT_TRUE(torch::allclose(after.logits, before.logits.index_select(1, index), 0, 1e-6));
-  EXPECT_TRUE(torch::allclose(after.values, before.values.index_select(1, index), 0, 1e-6));
 }
 
 TEST_F(MappoCnnTest, MakeModelBuildsTheKindTheSpecNames) {

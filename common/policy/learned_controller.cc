@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include "model/model_registry.h"
 #include "model/policy_source.h"
 #include "util/input_error.h"
 
@@ -11,7 +12,7 @@ LoadedPolicy load_policy(const std::string& path) {
   PolicySource source = load_policy_source(path);
   LoadedPolicy out;
   out.version = source.weights.version();
-  out.kind = source.model.spec.kind == ModelKind::kMappoCnn ? "mappo" : "graphprox";
+  out.kind = model_info(source.model.spec.kind).method;
   out.features = source.model.spec.features;
   out.model = source.model.net;
   out.decoding = source.decoding;
