@@ -8,6 +8,8 @@
 
 namespace gp {
 
+// Each line: name, description, collision_free, plans_ahead, policy_kind, factory
+// (eval/method_registry.h).
 void register_classical_methods(MethodRegistry& r) {
   r.add({"random", "each robot a uniformly random legal action", false, false, "",
          [](const MethodRequest&) { return std::make_unique<RandomController>(); }});

@@ -34,6 +34,8 @@ std::unique_ptr<Controller> shielded(const MethodRequest& q) { return make_learn
 
 }  // namespace
 
+// Each line: name, description, collision_free, plans_ahead, policy_kind, factory
+// (eval/method_registry.h).
 void register_learned_methods(MethodRegistry& r) {
   r.add({"graphprox", "an exported GraphProx GNN policy", false, false, "graphprox", plain});
   r.add({"mappo", "an exported MAPPO CNN baseline policy", false, false, "mappo", plain});
