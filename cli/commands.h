@@ -11,8 +11,12 @@ namespace gp::cli {
 
 using Action = std::function<int()>;
 
+// `graphprox bench`'s line in the help; bench/ registers the benchmarks.
+inline const char* const kBenchSummary = "Print throughput figures";
+
 Action add_eval_command(CLI::App& app);
-Action add_bench_command(CLI::App& app);
+// Runs graphprox-bench from beside this executable with argv (bench/).
+Action add_bench_command(CLI::App& app, int argc, char** argv);
 Action add_plan_command(CLI::App& app);
 Action add_render_command(CLI::App& app);
 Action add_monitor_command(CLI::App& app);

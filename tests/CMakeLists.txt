@@ -133,6 +133,14 @@ add_test(NAME deploy_dry_run_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_dry_run_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy_dry_run_test PROPERTIES TIMEOUT 60 LABELS "multihost")
 
+# The layout rules (which folder includes which, which target reaches which
+# through its links; tables at the top of the script), on this build's link
+# graph from `cmake --graphviz`.
+add_test(NAME layout_rules_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layout_rules_test.py
+    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND})
+set_tests_properties(layout_rules_test PROPERTIES TIMEOUT 120 LABELS "layout")
+
 # The README's configuration reference is current with proto/graphprox.proto
 # and every field a config can reach has a comment there (no build needed;
 # fix with /usr/bin/python3 deploy/config_reference.py), and the script's own

@@ -5,7 +5,7 @@
 
 #include <string>
 
-namespace gp::cli {
+namespace gp::bench {
 
 struct BenchModelArgs {
   std::string config;       // run config (map, robots); empty = configs/warehouse40-30
@@ -18,4 +18,4 @@ struct BenchModelArgs {
 
 int run_bench_model(const BenchModelArgs& args);
 
-}  // namespace gp::cli
+}  // namespace gp::bench

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace gp::cli {
+namespace gp::bench {
 
 struct BenchPlannersArgs {
   std::vector<int> cbs_robots = {10, 20, 30, 50, 100};
@@ -17,4 +17,4 @@ struct BenchPlannersArgs {
 
 int run_bench_planners(const BenchPlannersArgs& args);
 
-}  // namespace gp::cli
+}  // namespace gp::bench

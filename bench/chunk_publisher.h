@@ -11,7 +11,7 @@
 
 #include "graphprox.pb.h"
 
-namespace gp::cli {
+namespace gp::bench {
 
 struct PublisherArgs {
   std::string config;  // the run config (transport settings)
@@ -35,4 +35,4 @@ std::vector<graphprox::proto::TrajectoryChunk> read_chunks(const std::string& pa
 // acknowledgements did not come.
 int publish_chunks(const PublisherArgs& a);
 
-}  // namespace gp::cli
+}  // namespace gp::bench

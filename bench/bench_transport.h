@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-namespace gp::cli {
+namespace gp::bench {
 
 struct BenchTransportArgs {
   double seconds = 3.0;  // writing time per case
@@ -23,4 +23,4 @@ struct BenchTransportArgs {
 
 int run_bench_transport(const BenchTransportArgs& args);
 
-}  // namespace gp::cli
+}  // namespace gp::bench

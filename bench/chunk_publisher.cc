@@ -1,4 +1,4 @@
-#include "cli/chunk_publisher.h"
+#include "bench/chunk_publisher.h"
 
 #include <signal.h>
 #include <sys/prctl.h>
@@ -15,7 +15,7 @@
 #include "util/clock.h"
 #include "util/input_error.h"
 
-namespace gp::cli {
+namespace gp::bench {
 namespace {
 
 namespace tp = gp::transport;
@@ -82,4 +82,4 @@ int publish_chunks(const PublisherArgs& a) {
   return 0;
 }
 
-}  // namespace gp::cli
+}  // namespace gp::bench

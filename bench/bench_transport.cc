@@ -3,7 +3,7 @@
 // the reader takes and parses: samples written over the time until every one
 // was acknowledged is the delivered rate. Prints, asserts nothing.
 
-#include "cli/bench_transport.h"
+#include "bench/bench_transport.h"
 
 #include <signal.h>
 #include <sys/prctl.h>
@@ -21,7 +21,7 @@
 #include "util/input_error.h"
 #include "util/json_writer.h"
 
-namespace gp::cli {
+namespace gp::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -202,4 +202,4 @@ int run_bench_transport(const BenchTransportArgs& args) {
   return args.receive ? receive(args) : write_side(args);
 }
 
-}  // namespace gp::cli
+}  // namespace gp::bench

@@ -1,11 +1,11 @@
-#include "cli/status_log.h"
+#include "bench/status_log.h"
 
 #include <google/protobuf/util/json_util.h>
 
 #include <fstream>
 #include <stdexcept>
 
-namespace gp::cli {
+namespace gp::bench {
 
 std::vector<graphprox::proto::Status> read_status_log(const std::string& path) {
   std::ifstream in(path);
@@ -21,4 +21,4 @@ std::vector<graphprox::proto::Status> read_status_log(const std::string& path) {
   return out;
 }
 
-}  // namespace gp::cli
+}  // namespace gp::bench

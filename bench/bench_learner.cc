@@ -1,10 +1,10 @@
 // graphprox bench learner (see bench_learner.h). The ingest phases run the
-// publishers (cli/chunk_publisher.h) as copies of this executable, with real
+// publishers (bench/synthetic_actors.h) as copies of this executable, with real
 // chunks from the train phase's rollout. Reliable keep-all QoS
 // makes writers block when the reader falls behind, so the rate at which the
 // reading side takes chunks is the rate it can sustain.
 
-#include "cli/bench_learner.h"
+#include "bench/bench_learner.h"
 
 #include <unistd.h>
 
@@ -18,9 +18,9 @@
 #include <thread>
 
 #include "actor/rollout_worker.h"
-#include "cli/bench_config.h"
-#include "cli/chunk_publisher.h"
-#include "cli/status_log.h"
+#include "bench/bench_config.h"
+#include "bench/status_log.h"
+#include "bench/synthetic_actors.h"
 #include "config/run_config.h"
 #include "learner/chunk_ingest.h"
 #include "learner/ppo_trainer.h"
@@ -35,7 +35,7 @@
 #include "util/json_writer.h"
 #include "util/stats.h"
 
-namespace gp::cli {
+namespace gp::bench {
 namespace {
 
 namespace fs = std::filesystem;
@@ -124,21 +124,16 @@ IngestFigures ingest_phase(const BenchLearnerArgs& a, const RunSetup& setup,
     }
   } consumer{queue};
 
-  std::vector<ChildProcess> publishers;
+  SyntheticActors publishers;
   for (int i = 0; i < a.publishers; ++i) {
-    publishers.emplace_back(
-        std::vector<std::string>{"/proc/self/exe", "bench", "learner", "--publish", "--config",
-                                 a.config, "--chunks", chunks_file, "--run-id", run_id, "--domain",
-                                 std::to_string(domain), "--actor-id", std::to_string(i + 1),
-                                 "--ingest-seconds", std::to_string(a.ingest_seconds)},
-        ChildOptions{{}, "", /*capture_stdout=*/true});
+    publishers.start(
+        "learner", "--ingest-seconds",
+        {a.config, chunks_file, run_id, domain, static_cast<uint32_t>(i + 1), a.ingest_seconds});
   }
   IngestFigures f;
-  std::vector<bool> reported(publishers.size(), false);
-  size_t reports = 0;
   Clock::time_point first{}, last{};
   const auto start = Clock::now();
-  while (reports < publishers.size() || f.taken < f.sent) {
+  while (!publishers.all_reported() || f.taken < f.sent) {
     if (seconds_since(start) > a.ingest_seconds + 2 * kTimeout) {
       throw std::runtime_error("ingest phase timed out: " + std::to_string(f.taken) + " of " +
                                std::to_string(f.sent) + " chunks taken");
@@ -154,21 +149,10 @@ IngestFigures ingest_phase(const BenchLearnerArgs& a, const RunSetup& setup,
       last = Clock::now();
       f.taken += n;
     }
-    for (size_t i = 0; i < publishers.size(); ++i) {
-      if (reported[i]) continue;
-      // A publisher that has exited may still have its last line in the pipe.
-      const bool ended = !publishers[i].running();
-      auto line = publishers[i].read_line(std::chrono::milliseconds(ended ? 1000 : 0));
-      if (line && line->rfind("sent ", 0) == 0) {
-        f.sent += std::stoull(line->substr(5));
-        reported[i] = true;
-        ++reports;
-      } else if (!line && ended) {
-        throw std::runtime_error("publisher " + std::to_string(i + 1) + " ended without a count");
-      }
-    }
+    publishers.poll();
+    f.sent = publishers.sent();
   }
-  for (ChildProcess& p : publishers) p.wait_for(std::chrono::milliseconds(10000));
+  publishers.wait(std::chrono::milliseconds(10000));
   f.seconds = std::chrono::duration<double>(last - first).count();
   if (full) {
     f.dropped = ingest.dropped();
@@ -202,8 +186,9 @@ EndToEnd bench_end_to_end(const BenchLearnerArgs& a, const RunSetup& setup, int 
       ("graphprox-bench-learner-" + std::to_string(getpid()) + "-" + std::to_string(actors));
   fs::remove_all(dir);
   ChildProcess train(
-      {"/proc/self/exe", "train", "--config", a.config, "--actors", std::to_string(actors),
-       "--run-dir", dir.string(), "--max-wall", std::to_string(a.e2e_seconds)},
+      {own_executable_dir() + "/graphprox", "train", "--config", a.config, "--actors",
+       std::to_string(actors), "--run-dir", dir.string(), "--max-wall",
+       std::to_string(a.e2e_seconds)},
       ChildOptions{
           {"GRAPHPROX_DDS_DOMAIN=" + std::to_string(domain)}, (dir.string() + ".log"), false});
   const auto exit = train.wait_for(
@@ -344,14 +329,10 @@ int bench(BenchLearnerArgs a) {
 
 int run_bench_learner(const BenchLearnerArgs& args) {
   if (!args.publish) return bench(args);
-  PublisherArgs p;
+  PublisherArgs p = args.publisher;
   p.config = args.config;
-  p.chunks_file = args.chunks_file;
-  p.run_id = args.run_id;
-  p.domain_id = args.domain_id;
-  p.actor_id = args.actor_id;
   p.seconds = args.ingest_seconds;
   return publish_chunks(p);
 }
 
-}  // namespace gp::cli
+}  // namespace gp::bench

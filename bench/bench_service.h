@@ -15,9 +15,9 @@
 #include <cstdint>
 #include <string>
 
-#include "cli/chunk_publisher.h"
+#include "bench/chunk_publisher.h"
 
-namespace gp::cli {
+namespace gp::bench {
 
 struct BenchFloodArgs {
   std::string config;  // empty = configs/warehouse40-30.textproto
@@ -39,4 +39,4 @@ struct BenchSoakArgs {
 int run_bench_flood(const BenchFloodArgs& args);
 int run_bench_soak(const BenchSoakArgs& args);
 
-}  // namespace gp::cli
+}  // namespace gp::bench

@@ -8,11 +8,11 @@
 
 #include "graphprox.pb.h"
 
-namespace gp::cli {
+namespace gp::bench {
 
 // Every line that parses as a Status (unknown fields ignored), in file order;
 // other lines are skipped. Throws std::runtime_error naming the file when
 // none does.
 std::vector<graphprox::proto::Status> read_status_log(const std::string& path);
 
-}  // namespace gp::cli
+}  // namespace gp::bench

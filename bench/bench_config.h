@@ -9,7 +9,7 @@
 #define GRAPHPROX_SOURCE_DIR "."
 #endif
 
-namespace gp::cli {
+namespace gp::bench {
 
 inline std::string default_bench_config() {
   const std::string local = "configs/warehouse40-30.textproto";
@@ -17,4 +17,4 @@ inline std::string default_bench_config() {
   return std::string(GRAPHPROX_SOURCE_DIR) + "/" + local;
 }
 
-}  // namespace gp::cli
+}  // namespace gp::bench

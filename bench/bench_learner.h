@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
-namespace gp::cli {
+#include "bench/chunk_publisher.h"
+
+namespace gp::bench {
 
 struct BenchLearnerArgs {
   std::string config;                // empty = configs/warehouse40-30.textproto
@@ -28,11 +30,9 @@ struct BenchLearnerArgs {
 
   // The publisher child process (started by the command itself).
   bool publish = false;
-  std::string chunks_file, run_id;
-  uint32_t domain_id = 0;
-  uint32_t actor_id = 0;
+  PublisherArgs publisher;
 };
 
 int run_bench_learner(const BenchLearnerArgs& args);
 
-}  // namespace gp::cli
+}  // namespace gp::bench

@@ -1,6 +1,6 @@
 // graphprox bench flood / soak (see bench_service.h).
 
-#include "cli/bench_service.h"
+#include "bench/bench_service.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -16,8 +16,9 @@
 #include <thread>
 
 #include "actor/rollout_worker.h"
-#include "cli/bench_config.h"
-#include "cli/status_log.h"
+#include "bench/bench_config.h"
+#include "bench/status_log.h"
+#include "bench/synthetic_actors.h"
 #include "config/run_config.h"
 #include "model/make_model.h"
 #include "model/torch_runtime.h"
@@ -28,7 +29,7 @@
 #include "util/json_writer.h"
 #include "util/process_memory.h"
 
-namespace gp::cli {
+namespace gp::bench {
 namespace {
 
 namespace fs = std::filesystem;
@@ -121,14 +122,12 @@ int flood(BenchFloodArgs a) {
   FloodFigures f;
   f.last = first_status(status, learner, dir);
 
-  std::vector<ChildProcess> publishers;
+  SyntheticActors publishers;
   for (int i = 0; i < a.publishers; ++i) {
-    publishers.emplace_back(
-        std::vector<std::string>{"/proc/self/exe", "bench", "flood", "--publish", "--config",
-                                 a.config, "--chunks", chunks_file, "--run-id", setup.run_id,
-                                 "--domain", std::to_string(settings.domain_id), "--actor-id",
-                                 std::to_string(1000 + i), "--seconds", std::to_string(a.seconds)},
-        ChildOptions{{}, (dir / ("publisher-" + std::to_string(i) + ".log")).string(), true});
+    publishers.start("flood", "--seconds",
+                     {a.config, chunks_file, setup.run_id, settings.domain_id,
+                      static_cast<uint32_t>(1000 + i), a.seconds},
+                     (dir / ("publisher-" + std::to_string(i) + ".log")).string());
   }
   const auto start = Clock::now();
   Clock::time_point last_sample = start - std::chrono::hours(1);
@@ -139,28 +138,16 @@ int flood(BenchFloodArgs a) {
     f.rss.emplace_back(seconds_since(start), m.rss_bytes);
     f.peak_rss = std::max(f.peak_rss, m.peak_bytes);
   };
-  std::vector<bool> reported(publishers.size(), false);
-  size_t reports = 0;
-  while (reports < publishers.size()) {
+  while (!publishers.all_reported()) {
     if (seconds_since(start) > a.seconds + 2 * kTimeout)
       throw std::runtime_error("publishers timed out");
     if (!learner.running())
       throw std::runtime_error("the learner ended; see " + (dir / "learner.log").string());
     for (auto s = status.take(0.05); s; s = status.take(0.0)) f.last = s->message;
     sample();
-    for (size_t i = 0; i < publishers.size(); ++i) {
-      if (reported[i]) continue;
-      const bool ended = !publishers[i].running();
-      auto line = publishers[i].read_line(milliseconds(ended ? 1000 : 0));
-      if (line && line->rfind("sent ", 0) == 0) {
-        f.sent += std::stoull(line->substr(5));
-        reported[i] = true;
-        ++reports;
-      } else if (!line && ended) {
-        throw std::runtime_error("publisher " + std::to_string(i) + " ended without a count");
-      }
-    }
+    publishers.poll();
   }
+  f.sent = publishers.sent();
   f.publish_s = seconds_since(start);
   // Every sample was acknowledged; wait until the learner has taken them all.
   const auto settle = Clock::now();
@@ -355,4 +342,4 @@ int run_bench_flood(const BenchFloodArgs& args) {
 
 int run_bench_soak(const BenchSoakArgs& args) { return soak(args); }
 
-}  // namespace gp::cli
+}  // namespace gp::bench

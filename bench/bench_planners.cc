@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "cli/bench_planners.h"
+#include "bench/bench_planners.h"
 #include "config/run_config.h"
 #include "eval/evaluation.h"
 #include "eval/pibt_controller.h"
@@ -18,7 +18,7 @@
 #include "util/stats.h"
 #include "warehouse/warehouse_generator.h"
 
-namespace gp::cli {
+namespace gp::bench {
 namespace {
 
 struct CbsRow {
@@ -126,4 +126,4 @@ int run_bench_planners(const BenchPlannersArgs& a) {
   return 0;
 }
 
-}  // namespace gp::cli
+}  // namespace gp::bench

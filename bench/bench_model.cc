@@ -8,7 +8,7 @@
 // processes on a shared machine), after a warm-up. The default model is
 // GraphProxConfig{} with the config's node channels.
 
-#include "cli/bench_model.h"
+#include "bench/bench_model.h"
 
 #include <torch/torch.h>
 
@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/bench_config.h"
+#include "bench/bench_config.h"
 #include "config/run_config.h"
 #include "features/featuriser.h"
 #include "model/graphprox_net.h"
@@ -31,7 +31,7 @@
 #include "util/json_writer.h"
 #include "util/stats.h"
 
-namespace gp::cli {
+namespace gp::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -117,6 +117,26 @@ Scenes make_scenes(const RunSetup& setup, int count) {
   return s;
 }
 
+// Times `step` on each message-passing path, in the order of the rows'
+// by_path (dense, sparse, auto); leaves the net on auto.
+void time_each_path(GraphProxNet& net, const std::function<void()>& step, double seconds,
+                    Timing (&by_path)[3]) {
+  const MessagePassing modes[] = {MessagePassing::kDense, MessagePassing::kSparse,
+                                  MessagePassing::kAuto};
+  for (int m = 0; m < 3; ++m) {
+    net->set_message_passing(modes[m]);
+    by_path[m] = measure(step, seconds);
+  }
+  net->set_message_passing(MessagePassing::kAuto);
+}
+
+// FLOPs of one forward step of `robots` robots on the featuriser's map.
+double forward_flops(GraphProxNet& net, const Featuriser& featuriser, int robots) {
+  const MapTensors& mt = featuriser.map_tensors();
+  return flops_per_step(net->config(), mt.num_nodes, static_cast<double>(mt.num_edges), robots)
+      .total();
+}
+
 // One inference case: B = 1 scene of `robots` robots per step.
 struct InferRow {
   int robots = 0;
@@ -133,28 +153,21 @@ InferRow bench_infer(GraphProxNet& net, const RunSetup& setup, double seconds) {
   FeatureBatch batch;
   for (const SceneView& v : scenes.views) featuriser.featurise(&v, 1, batch);  // BFS tables
   const MapTensors& mt = featuriser.map_tensors();
-  row.flops =
-      flops_per_step(net->config(), mt.num_nodes, static_cast<double>(mt.num_edges), row.robots)
-          .total();
+  row.flops = forward_flops(net, featuriser, row.robots);
   {
     featuriser.featurise(scenes.views.data(), 1, batch);
     row.chosen = net->choose_message_passing(wrap_inputs(batch, mt));
   }
   size_t k = 0;
-  const MessagePassing modes[] = {MessagePassing::kDense, MessagePassing::kSparse,
-                                  MessagePassing::kAuto};
-  for (int m = 0; m < 3; ++m) {
-    net->set_message_passing(modes[m]);
-    row.by_path[m] = measure(
-        [&] {
-          featuriser.featurise(&scenes.views[k++ % scenes.views.size()], 1, batch);
-          torch::NoGradGuard no_grad;
-          const ModelOutput out = net->forward(wrap_inputs(batch, mt));
-          (void)out;
-        },
-        seconds);
-  }
-  net->set_message_passing(MessagePassing::kAuto);
+  time_each_path(
+      net,
+      [&] {
+        featuriser.featurise(&scenes.views[k++ % scenes.views.size()], 1, batch);
+        torch::NoGradGuard no_grad;
+        const ModelOutput out = net->forward(wrap_inputs(batch, mt));
+        (void)out;
+      },
+      seconds, row.by_path);
   return row;
 }
 
@@ -176,11 +189,7 @@ TrainRow bench_train(GraphProxNet& net, const RunSetup& setup, int envs, double 
   FeatureBatch batch;
   featuriser.featurise(scenes.views.data(), envs, batch);
   const ModelInputs in = wrap_inputs(batch, featuriser.map_tensors());
-  const MapTensors& mt = featuriser.map_tensors();
-  row.flops =
-      3.0 * envs *
-      flops_per_step(net->config(), mt.num_nodes, static_cast<double>(mt.num_edges), row.robots)
-          .total();
+  row.flops = 3.0 * envs * forward_flops(net, featuriser, row.robots);
   row.chosen = net->choose_message_passing(in);
 
   torch::manual_seed(3);
@@ -194,25 +203,20 @@ TrainRow bench_train(GraphProxNet& net, const RunSetup& setup, int envs, double 
   }
   const torch::Tensor adv = torch::randn({envs, row.robots});
   const torch::Tensor returns = torch::randn({envs, row.robots});
-  const MessagePassing modes[] = {MessagePassing::kDense, MessagePassing::kSparse,
-                                  MessagePassing::kAuto};
-  for (int m = 0; m < 3; ++m) {
-    net->set_message_passing(modes[m]);
-    row.by_path[m] = measure(
-        [&] {
-          net->zero_grad();
-          const ModelOutput out = net->forward(in);
-          const torch::Tensor logp_all = torch::log_softmax(out.logits, -1);
-          const torch::Tensor logp = logp_all.gather(-1, actions).squeeze(-1);
-          const torch::Tensor ratio = torch::exp(logp - old_logp);
-          const torch::Tensor policy = -torch::min(ratio * adv, ratio.clamp(0.8, 1.2) * adv).mean();
-          const torch::Tensor value = (out.values - returns).pow(2).mean();
-          const torch::Tensor entropy = -(logp_all.exp() * logp_all).sum(-1).mean();
-          (policy + 0.5 * value - 0.01 * entropy).backward();
-        },
-        seconds);
-  }
-  net->set_message_passing(MessagePassing::kAuto);
+  time_each_path(
+      net,
+      [&] {
+        net->zero_grad();
+        const ModelOutput out = net->forward(in);
+        const torch::Tensor logp_all = torch::log_softmax(out.logits, -1);
+        const torch::Tensor logp = logp_all.gather(-1, actions).squeeze(-1);
+        const torch::Tensor ratio = torch::exp(logp - old_logp);
+        const torch::Tensor policy = -torch::min(ratio * adv, ratio.clamp(0.8, 1.2) * adv).mean();
+        const torch::Tensor value = (out.values - returns).pow(2).mean();
+        const torch::Tensor entropy = -(logp_all.exp() * logp_all).sum(-1).mean();
+        (policy + 0.5 * value - 0.01 * entropy).backward();
+      },
+      seconds, row.by_path);
   return row;
 }
 
@@ -358,4 +362,4 @@ int run_bench_model(const BenchModelArgs& a) {
   return 0;
 }
 
-}  // namespace gp::cli
+}  // namespace gp::bench
