@@ -17,6 +17,11 @@ namespace gp::bench {
 #ifdef GRAPHPROX_WITH_TORCH
 namespace {
 
+// --config of the service benchmarks.
+void add_config_option(CLI::App* cmd, std::string& config) {
+  cmd->add_option("--config", config, "Run config; default configs/warehouse40-30.textproto");
+}
+
 // The synthetic actor child's options (bench learner and flood start it).
 void add_publisher_options(CLI::App* cmd, bool& publish, PublisherArgs& p) {
   cmd->add_flag("--publish", publish)->group("");
@@ -89,8 +94,7 @@ cli::Action add_bench_command(CLI::App& app) {
   CLI::App* learner = cmd->add_subcommand(
       "learner",
       "PPO update and rollout rates, chunk ingest vs raw DDS, end-to-end training with N actors");
-  learner->add_option("--config", learner_args->config,
-                      "Run config; default configs/warehouse40-30.textproto");
+  add_config_option(learner, learner_args->config);
   learner->add_option("--updates", learner_args->updates, "Timed PPO updates")
       ->check(CLI::Range(1, 1000));
   learner
@@ -113,8 +117,7 @@ cli::Action add_bench_command(CLI::App& app) {
   auto flood_args = std::make_shared<BenchFloodArgs>();
   CLI::App* flood = cmd->add_subcommand(
       "flood", "A learner flooded by synthetic actors: peak memory and drop accounting");
-  flood->add_option("--config", flood_args->config,
-                    "Run config; default configs/warehouse40-30.textproto");
+  add_config_option(flood, flood_args->config);
   flood->add_option("--publishers", flood_args->publishers, "Synthetic actor processes")
       ->check(CLI::Range(1, 60));
   flood->add_option("--seconds", flood_args->seconds, "How long they publish")
@@ -125,8 +128,7 @@ cli::Action add_bench_command(CLI::App& app) {
   auto soak_args = std::make_shared<BenchSoakArgs>();
   CLI::App* soak = cmd->add_subcommand(
       "soak", "A learner and N actors training: every process's resident memory over time");
-  soak->add_option("--config", soak_args->config,
-                   "Run config; default configs/warehouse40-30.textproto");
+  add_config_option(soak, soak_args->config);
   soak->add_option("--actors", soak_args->actors, "Actor processes")->check(CLI::Range(1, 60));
   soak->add_option("--seconds", soak_args->seconds, "Training time (default 600)")
       ->check(CLI::Range(1.0, 86400.0));

@@ -43,8 +43,6 @@ namespace tp = gp::transport;
 using Clock = std::chrono::steady_clock;
 using graphprox::proto::TrajectoryChunk;
 
-constexpr double kTimeout = 60.0;
-
 // ---------------------------------------------------------------- train
 
 struct TrainFigures {
@@ -263,12 +261,10 @@ void write_json(const BenchLearnerArgs& a, const TrainFigures& t, const IngestFi
 }
 
 int bench(BenchLearnerArgs a) {
-  if (a.config.empty()) a.config = default_bench_config();
   configure_torch_runtime(1);
-  const RunSetup setup = load_run_config(a.config);
-  tp::TransportSettings settings = setup.transport;
-  tp::apply_environment_overrides(settings);
-  const uint32_t domain = settings.domain_id;
+  const BenchSetup bench_setup = load_bench_setup(a.config);
+  const RunSetup& setup = bench_setup.run;
+  const uint32_t domain = bench_setup.transport.domain_id;
 
   std::vector<TrajectoryChunk> chunks;
   const TrainFigures t = bench_train(setup, a.updates, chunks);

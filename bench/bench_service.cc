@@ -39,7 +39,6 @@ using graphprox::proto::Status;
 using graphprox::proto::TrajectoryChunk;
 using std::chrono::milliseconds;
 
-constexpr double kTimeout = 60.0;
 constexpr double kMiB = 1024.0 * 1024.0;
 
 // A fresh folder under the temp dir for one benchmark's run dir and logs.
@@ -101,11 +100,10 @@ struct FloodFigures {
 };
 
 int flood(BenchFloodArgs a) {
-  if (a.config.empty()) a.config = default_bench_config();
   configure_torch_runtime(1);
-  const RunSetup setup = load_run_config(a.config);
-  tp::TransportSettings settings = setup.transport;
-  tp::apply_environment_overrides(settings);
+  const BenchSetup bench_setup = load_bench_setup(a.config);
+  const RunSetup& setup = bench_setup.run;
+  const tp::TransportSettings& settings = bench_setup.transport;
   const fs::path dir = scratch_dir("flood");
 
   torch::manual_seed(setup.seed);
@@ -243,10 +241,9 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 }
 
 int soak(BenchSoakArgs a) {
-  if (a.config.empty()) a.config = default_bench_config();
-  const RunSetup setup = load_run_config(a.config);
-  tp::TransportSettings settings = setup.transport;
-  tp::apply_environment_overrides(settings);
+  const BenchSetup bench_setup = load_bench_setup(a.config);
+  const RunSetup& setup = bench_setup.run;
+  const tp::TransportSettings& settings = bench_setup.transport;
   const fs::path dir = scratch_dir("soak");
   ChildProcess learner =
       start_learner(a.config, dir, settings.domain_id, {"--max-wall", std::to_string(a.seconds)});

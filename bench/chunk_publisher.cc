@@ -9,7 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "config/run_config.h"
+#include "bench/bench_config.h"
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
 #include "util/clock.h"
@@ -21,8 +21,6 @@ namespace {
 namespace tp = gp::transport;
 using graphprox::proto::TrajectoryChunk;
 using Clock = std::chrono::steady_clock;
-
-constexpr double kTimeout = 60.0;
 
 }  // namespace
 
