@@ -12,13 +12,13 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <thread>
 
 #include "actor/rollout_worker.h"
 #include "bench/bench_config.h"
+#include "bench/json_output.h"
 #include "bench/status_log.h"
 #include "bench/synthetic_actors.h"
 #include "config/run_config.h"
@@ -31,7 +31,6 @@
 #include "transport/dds_node.h"
 #include "util/child_process.h"
 #include "util/clock.h"
-#include "util/input_error.h"
 #include "util/json_writer.h"
 #include "util/stats.h"
 
@@ -256,8 +255,7 @@ void write_json(const BenchLearnerArgs& a, const TrainFigures& t, const IngestFi
     w.end_object();
   }
   w.end_array().end_object();
-  std::ofstream out(a.json_path);
-  if (!(out << w.str() << "\n")) throw InputError(a.json_path, 0, "cannot write --json output");
+  write_json_output(a.json_path, w.str());
 }
 
 int bench(BenchLearnerArgs a) {

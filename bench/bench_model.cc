@@ -23,11 +23,11 @@
 #include <vector>
 
 #include "bench/bench_config.h"
+#include "bench/json_output.h"
 #include "config/run_config.h"
 #include "features/featuriser.h"
 #include "model/graphprox_net.h"
 #include "model/torch_runtime.h"
-#include "util/input_error.h"
 #include "util/json_writer.h"
 #include "util/stats.h"
 
@@ -355,9 +355,7 @@ int run_bench_model(const BenchModelArgs& a) {
     w.key("conv_ceiling_gflops").value(ceiling.conv_gflops);
     w.key("gemm_gflops").value(ceiling.gemm_gflops);
     w.end_object();
-    std::FILE* file = std::fopen(a.json_path.c_str(), "w");
-    if (!file || std::fputs((w.str() + "\n").c_str(), file) < 0 || std::fclose(file) != 0)
-      throw InputError(a.json_path, 0, "cannot write --json output");
+    write_json_output(a.json_path, w.str());
   }
   return 0;
 }

@@ -8,12 +8,12 @@
 #include <iostream>
 
 #include "bench/bench_planners.h"
+#include "bench/json_output.h"
 #include "config/run_config.h"
 #include "eval/evaluation.h"
 #include "eval/pibt_controller.h"
 #include "planners/cbs.h"
 #include "planners/plan_validator.h"
-#include "util/input_error.h"
 #include "util/json_writer.h"
 #include "util/stats.h"
 #include "warehouse/warehouse_generator.h"
@@ -118,10 +118,7 @@ int run_bench_planners(const BenchPlannersArgs& a) {
       w.end_object();
     }
     w.end_array().end_object();
-    std::FILE* f = std::fopen(a.json_path.c_str(), "w");
-    if (!f || std::fputs((w.str() + "\n").c_str(), f) < 0 || std::fclose(f) != 0) {
-      throw InputError(a.json_path, 0, "cannot write --json output");
-    }
+    write_json_output(a.json_path, w.str());
   }
   return 0;
 }

@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <stdexcept>
@@ -17,6 +16,7 @@
 
 #include "actor/rollout_worker.h"
 #include "bench/bench_config.h"
+#include "bench/json_output.h"
 #include "bench/status_log.h"
 #include "bench/synthetic_actors.h"
 #include "config/run_config.h"
@@ -25,7 +25,6 @@
 #include "transport/dds_node.h"
 #include "util/child_process.h"
 #include "util/clock.h"
-#include "util/input_error.h"
 #include "util/json_writer.h"
 #include "util/process_memory.h"
 
@@ -214,8 +213,7 @@ int flood(BenchFloodArgs a) {
     for (const auto& [t, b] : f.rss)
       w.begin_array().value(t).value(static_cast<unsigned long long>(b)).end_array();
     w.end_array().end_object();
-    std::ofstream out(a.json_path);
-    if (!(out << w.str() << "\n")) throw InputError(a.json_path, 0, "cannot write --json output");
+    write_json_output(a.json_path, w.str());
   }
   fs::remove_all(dir);
   return 0;
@@ -319,8 +317,7 @@ int soak(BenchSoakArgs a) {
   std::printf("\nlearner: %s; %llu env steps\n", learner_exit.describe().c_str(),
               static_cast<unsigned long long>(last.env_steps()));
   if (!a.json_path.empty()) {
-    std::ofstream out(a.json_path);
-    if (!(out << w.str() << "\n")) throw InputError(a.json_path, 0, "cannot write --json output");
+    write_json_output(a.json_path, w.str());
   }
   fs::remove_all(dir);
   return learner_exit.exited && learner_exit.status == 0 ? 0 : 1;
