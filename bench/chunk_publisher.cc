@@ -1,4 +1,4 @@
-#include "cli/chunk_publisher.h"
+#include "bench/chunk_publisher.h"
 
 #include <signal.h>
 #include <sys/prctl.h>
@@ -9,20 +9,18 @@
 #include <optional>
 #include <stdexcept>
 
-#include "config/run_config.h"
+#include "bench/bench_config.h"
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
 #include "util/clock.h"
 #include "util/input_error.h"
 
-namespace gp::cli {
+namespace gp::bench {
 namespace {
 
 namespace tp = gp::transport;
 using graphprox::proto::TrajectoryChunk;
 using Clock = std::chrono::steady_clock;
-
-constexpr double kTimeout = 60.0;
 
 }  // namespace
 
@@ -82,4 +80,4 @@ int publish_chunks(const PublisherArgs& a) {
   return 0;
 }
 
-}  // namespace gp::cli
+}  // namespace gp::bench

@@ -1,6 +1,6 @@
 // graphprox bench flood / soak (see bench_service.h).
 
-#include "cli/bench_service.h"
+#include "bench/bench_service.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -9,26 +9,26 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <stdexcept>
 #include <thread>
 
 #include "actor/rollout_worker.h"
-#include "cli/bench_config.h"
-#include "cli/status_log.h"
+#include "bench/bench_config.h"
+#include "bench/json_output.h"
+#include "bench/status_log.h"
+#include "bench/synthetic_actors.h"
 #include "config/run_config.h"
 #include "model/make_model.h"
 #include "model/torch_runtime.h"
 #include "transport/dds_node.h"
 #include "util/child_process.h"
 #include "util/clock.h"
-#include "util/input_error.h"
 #include "util/json_writer.h"
 #include "util/process_memory.h"
 
-namespace gp::cli {
+namespace gp::bench {
 namespace {
 
 namespace fs = std::filesystem;
@@ -38,7 +38,6 @@ using graphprox::proto::Status;
 using graphprox::proto::TrajectoryChunk;
 using std::chrono::milliseconds;
 
-constexpr double kTimeout = 60.0;
 constexpr double kMiB = 1024.0 * 1024.0;
 
 // A fresh folder under the temp dir for one benchmark's run dir and logs.
@@ -100,11 +99,10 @@ struct FloodFigures {
 };
 
 int flood(BenchFloodArgs a) {
-  if (a.config.empty()) a.config = default_bench_config();
   configure_torch_runtime(1);
-  const RunSetup setup = load_run_config(a.config);
-  tp::TransportSettings settings = setup.transport;
-  tp::apply_environment_overrides(settings);
+  const BenchSetup bench_setup = load_bench_setup(a.config);
+  const RunSetup& setup = bench_setup.run;
+  const tp::TransportSettings& settings = bench_setup.transport;
   const fs::path dir = scratch_dir("flood");
 
   torch::manual_seed(setup.seed);
@@ -121,14 +119,12 @@ int flood(BenchFloodArgs a) {
   FloodFigures f;
   f.last = first_status(status, learner, dir);
 
-  std::vector<ChildProcess> publishers;
+  SyntheticActors publishers;
   for (int i = 0; i < a.publishers; ++i) {
-    publishers.emplace_back(
-        std::vector<std::string>{"/proc/self/exe", "bench", "flood", "--publish", "--config",
-                                 a.config, "--chunks", chunks_file, "--run-id", setup.run_id,
-                                 "--domain", std::to_string(settings.domain_id), "--actor-id",
-                                 std::to_string(1000 + i), "--seconds", std::to_string(a.seconds)},
-        ChildOptions{{}, (dir / ("publisher-" + std::to_string(i) + ".log")).string(), true});
+    publishers.start("flood", "--seconds",
+                     {a.config, chunks_file, setup.run_id, settings.domain_id,
+                      static_cast<uint32_t>(1000 + i), a.seconds},
+                     (dir / ("publisher-" + std::to_string(i) + ".log")).string());
   }
   const auto start = Clock::now();
   Clock::time_point last_sample = start - std::chrono::hours(1);
@@ -139,28 +135,16 @@ int flood(BenchFloodArgs a) {
     f.rss.emplace_back(seconds_since(start), m.rss_bytes);
     f.peak_rss = std::max(f.peak_rss, m.peak_bytes);
   };
-  std::vector<bool> reported(publishers.size(), false);
-  size_t reports = 0;
-  while (reports < publishers.size()) {
+  while (!publishers.all_reported()) {
     if (seconds_since(start) > a.seconds + 2 * kTimeout)
       throw std::runtime_error("publishers timed out");
     if (!learner.running())
       throw std::runtime_error("the learner ended; see " + (dir / "learner.log").string());
     for (auto s = status.take(0.05); s; s = status.take(0.0)) f.last = s->message;
     sample();
-    for (size_t i = 0; i < publishers.size(); ++i) {
-      if (reported[i]) continue;
-      const bool ended = !publishers[i].running();
-      auto line = publishers[i].read_line(milliseconds(ended ? 1000 : 0));
-      if (line && line->rfind("sent ", 0) == 0) {
-        f.sent += std::stoull(line->substr(5));
-        reported[i] = true;
-        ++reports;
-      } else if (!line && ended) {
-        throw std::runtime_error("publisher " + std::to_string(i) + " ended without a count");
-      }
-    }
+    publishers.poll();
   }
+  f.sent = publishers.sent();
   f.publish_s = seconds_since(start);
   // Every sample was acknowledged; wait until the learner has taken them all.
   const auto settle = Clock::now();
@@ -229,8 +213,7 @@ int flood(BenchFloodArgs a) {
     for (const auto& [t, b] : f.rss)
       w.begin_array().value(t).value(static_cast<unsigned long long>(b)).end_array();
     w.end_array().end_object();
-    std::ofstream out(a.json_path);
-    if (!(out << w.str() << "\n")) throw InputError(a.json_path, 0, "cannot write --json output");
+    write_json_output(a.json_path, w.str());
   }
   fs::remove_all(dir);
   return 0;
@@ -256,10 +239,9 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 }
 
 int soak(BenchSoakArgs a) {
-  if (a.config.empty()) a.config = default_bench_config();
-  const RunSetup setup = load_run_config(a.config);
-  tp::TransportSettings settings = setup.transport;
-  tp::apply_environment_overrides(settings);
+  const BenchSetup bench_setup = load_bench_setup(a.config);
+  const RunSetup& setup = bench_setup.run;
+  const tp::TransportSettings& settings = bench_setup.transport;
   const fs::path dir = scratch_dir("soak");
   ChildProcess learner =
       start_learner(a.config, dir, settings.domain_id, {"--max-wall", std::to_string(a.seconds)});
@@ -335,8 +317,7 @@ int soak(BenchSoakArgs a) {
   std::printf("\nlearner: %s; %llu env steps\n", learner_exit.describe().c_str(),
               static_cast<unsigned long long>(last.env_steps()));
   if (!a.json_path.empty()) {
-    std::ofstream out(a.json_path);
-    if (!(out << w.str() << "\n")) throw InputError(a.json_path, 0, "cannot write --json output");
+    write_json_output(a.json_path, w.str());
   }
   fs::remove_all(dir);
   return learner_exit.exited && learner_exit.status == 0 ? 0 : 1;
@@ -355,4 +336,4 @@ int run_bench_flood(const BenchFloodArgs& args) {
 
 int run_bench_soak(const BenchSoakArgs& args) { return soak(args); }
 
-}  // namespace gp::cli
+}  // namespace gp::bench
