@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "transport/dds_node.h"
-#include "transport/security_settings.h"
+#include "transport_settings/security_settings.h"
 #include "util/child_process.h"
 #include "util/input_error.h"
 #include "util/json_writer.h"

@@ -2,7 +2,8 @@
 # dependencies point one way: util <- warehouse <- {sim, planners} <- config <- eval,
 # {sim, planners} <- features (the model inputs) <- modelspec (which model, its
 # settings) <- config, and modelspec <- model (LibTorch, top-level CMakeLists);
-# util <- transport (DDS, used by config for its settings); sim <- viz (SVG pictures).
+# util <- transport_settings (plain data, no DDS) <- {config, transport (Cyclone DDS)};
+# sim <- viz (SVG pictures). Only transport links Cyclone DDS.
 function(graphprox_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
@@ -12,6 +13,7 @@ function(graphprox_library name)
 endfunction()
 
 add_subdirectory(util)
+add_subdirectory(transport_settings)
 add_subdirectory(transport)
 add_subdirectory(warehouse)
 add_subdirectory(sim)
@@ -26,4 +28,5 @@ add_subdirectory(viz)
 add_library(graphprox_common INTERFACE)
 target_link_libraries(graphprox_common INTERFACE graphprox_eval graphprox_config graphprox_modelspec
                                                  graphprox_features graphprox_planners graphprox_sim
-                                                 graphprox_warehouse graphprox_transport graphprox_viz graphprox_util)
+                                                 graphprox_warehouse graphprox_transport
+                                                 graphprox_transport_settings graphprox_viz graphprox_util)

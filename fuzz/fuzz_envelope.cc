@@ -13,7 +13,7 @@
 #include "fuzz_setting.h"
 #include "graphprox.pb.h"
 #include "transport/envelope_decoder.h"
-#include "transport/transport_settings.h"
+#include "transport_settings/transport_settings.h"
 
 namespace {
 

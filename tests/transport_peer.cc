@@ -24,8 +24,8 @@
 #include <thread>
 
 #include "transport/dds_node.h"
-#include "transport/security_settings.h"
 #include "transport/stop_signals.h"
+#include "transport_settings/security_settings.h"
 
 namespace gp::transport {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <map>
 
-#include "transport/transport_settings.h"
+#include "transport_settings/transport_settings.h"
 
 namespace gp {
 namespace {

@@ -18,7 +18,7 @@
 #include "modelspec/model_spec.h"
 #include "planners/planner.h"
 #include "sim/sim_config.h"
-#include "transport/transport_settings.h"
+#include "transport_settings/transport_settings.h"
 #include "warehouse/grid_map.h"
 #include "warehouse/movingai.h"
 #include "warehouse/tasks.h"

@@ -29,8 +29,8 @@
 #include <string>
 
 #include "transport/reader.h"
-#include "transport/transport_settings.h"
 #include "transport/writer.h"
+#include "transport_settings/transport_settings.h"
 
 namespace gp::transport {
 

@@ -15,7 +15,7 @@
 #include "transport/dds_domain.h"
 #include "transport/receive_counters.h"
 #include "transport/topics.h"
-#include "transport/transport_settings.h"
+#include "transport_settings/transport_settings.h"
 
 namespace gp::transport {
 

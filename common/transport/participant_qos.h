@@ -6,8 +6,8 @@
 // and with a CYCLONEDDS_URI config (which must then not carry a <Security>
 // element of its own).
 
-#include "transport/security_settings.h"
 #include "transport/topics.h"
+#include "transport_settings/security_settings.h"
 
 namespace gp::transport {
 

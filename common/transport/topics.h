@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "graphprox.pb.h"
-#include "transport/transport_settings.h"
+#include "transport_settings/transport_settings.h"
 
 namespace gp::transport {
 

@@ -1,7 +1,7 @@
 #pragma once
 // The DDS Security files of one process (proto SecurityConfig, resolved by
-// common/config/run_config.cc or a --security flag). No DDS types here;
-// participant_qos.h turns them into Cyclone's dds.sec.* properties.
+// common/config/security_section.cc or a --security flag). No DDS types here;
+// transport/participant_qos.h turns them into Cyclone's dds.sec.* properties.
 
 #include <string>
 

@@ -1,13 +1,14 @@
 #pragma once
 // Settings of the DDS transport with their defaults (proto TransportConfig,
-// validated by common/config/run_config.cc). No DDS types here, so the
-// config loader can fill it without the transport being initialised.
+// validated by common/config/transport_section.cc). No DDS types here and no
+// link to Cyclone, so the config loader (and all that uses it: eval, plan,
+// render) fills it without the transport.
 
 #include <cstdint>
 #include <string>
 
 #include "graphprox.pb.h"
-#include "transport/security_settings.h"
+#include "transport_settings/security_settings.h"
 
 namespace gp::transport {
 

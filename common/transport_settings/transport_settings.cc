@@ -1,4 +1,4 @@
-#include "transport/transport_settings.h"
+#include "transport_settings/transport_settings.h"
 
 #include <cstdlib>
 

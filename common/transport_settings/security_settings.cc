@@ -1,4 +1,4 @@
-#include "transport/security_settings.h"
+#include "transport_settings/security_settings.h"
 
 #include <unistd.h>
 
