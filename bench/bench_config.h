@@ -8,7 +8,7 @@
 #include <string>
 
 #include "config/run_config.h"
-#include "transport/transport_settings.h"
+#include "transport_settings/transport_settings.h"
 
 #ifndef GRAPHPROX_SOURCE_DIR
 #define GRAPHPROX_SOURCE_DIR "."

@@ -12,7 +12,7 @@
 
 #include "fuzz_setting.h"
 #include "transport/envelope_decoder.h"
-#include "transport/transport_settings.h"
+#include "transport_settings/transport_settings.h"
 #include "wire.pb.h"
 
 namespace {

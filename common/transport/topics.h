@@ -8,7 +8,7 @@
 #include <memory>
 #include <type_traits>
 
-#include "transport/transport_settings.h"
+#include "transport_settings/transport_settings.h"
 #include "wire.pb.h"
 
 namespace gp::transport {
