@@ -2,10 +2,12 @@
 # normalisation (torch-free) and the PPO trainer (LibTorch, only with
 # GRAPHPROX_WITH_TORCH). Depends on common, never on actor.
 set(GRAPHPROX_LEARNER_SOURCES chunk_validator.cc chunk_ingest.cc checkpoint_store.cc rival_learners.cc
-                              rollout_batch.cc gae.cc value_norm.cc)
+                              rollout_batch.cc gae.cc value_norm.cc actor_roster.cc receive_thread.cc
+                              run_dir.cc run_end.cc)
 set(GRAPHPROX_LEARNER_DEPS graphprox_common)
 if(GRAPHPROX_WITH_TORCH)
-  list(APPEND GRAPHPROX_LEARNER_SOURCES ppo_trainer.cc trainer_state.cc learner_service.cc)
+  list(APPEND GRAPHPROX_LEARNER_SOURCES ppo_trainer.cc trainer_state.cc training_loop.cc
+       learner_checkpoint.cc learner_service.cc)
   list(APPEND GRAPHPROX_LEARNER_DEPS graphprox_model graphprox_policy)
 endif()
 add_library(graphprox_learner STATIC ${GRAPHPROX_LEARNER_SOURCES})

@@ -48,6 +48,19 @@ std::map<std::string, uint64_t> ChunkIngest::dropped() const {
   return dropped_;
 }
 
+void ChunkIngest::report(graphprox::proto::Status& status) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  status.set_chunks_received(received_);
+  for (const auto& [reason, n] : dropped_) (*status.mutable_dropped())[reason] = n;
+}
+
+std::string ChunkIngest::describe_received_by_actor() const {
+  std::string out;
+  for (const auto& [actor, n] : received_by_actor())
+    out += (out.empty() ? "" : ", ") + std::to_string(actor) + ": " + std::to_string(n);
+  return out.empty() ? "none" : out;
+}
+
 void ChunkIngest::restore(uint64_t received, const std::map<std::string, uint64_t>& dropped) {
   std::lock_guard<std::mutex> lock(mutex_);
   received_ = received;

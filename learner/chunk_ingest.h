@@ -39,6 +39,10 @@ class ChunkIngest {
   // resume): shows which actors reached the learner, e.g. across hosts.
   std::map<uint32_t, uint64_t> received_by_actor() const;
   std::map<std::string, uint64_t> dropped() const;
+  // Status.chunks_received and the reasons of Status.dropped counted here.
+  void report(graphprox::proto::Status& status) const;
+  // "1: 40, 2: 38" (actor id: chunks), or "none".
+  std::string describe_received_by_actor() const;
   // Continues the counts of a resumed run.
   void restore(uint64_t received, const std::map<std::string, uint64_t>& dropped);
 

@@ -1,0 +1,76 @@
+#pragma once
+// What a learner trains: the network, its PPO trainer and the counters of
+// the run (policy version, updates, chunks trained, episodes, wall time).
+// The learner service feeds it batches of chunks from its queue and
+// publishes what it reports; nothing here touches DDS or the run folder, so
+// another learner rank can drive the same loop.
+//
+//   next_batch  ppo.batch_chunks chunks, or fewer when none arrived for 0.5 s
+//               (every actor then waits for this update)
+//   train_on    drops chunks older than ppo.max_policy_lag ("stale"), adds
+//               the episodes the rest finished, one PPO update, version + 1
+//   report      the training half of a Status
+// Not thread-safe: one thread drives it.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "config/run_config.h"
+#include "graphprox.pb.h"
+#include "learner/episode_window.h"
+#include "learner/ingest_queue.h"
+#include "learner/ppo_trainer.h"
+#include "model/actor_critic.h"
+
+namespace gp {
+
+class TrainingLoop {
+ public:
+  // Seeds LibTorch with setup.seed and builds a fresh network.
+  explicit TrainingLoop(const RunSetup& setup);
+
+  // A new run from an exported policy's network weights; throws WeightsError
+  // when they do not fit the config's network.
+  void start_from(const graphprox::proto::PolicyWeights& weights);
+  // A resumed run; throws WeightsError (model) or std::runtime_error
+  // (trainer) when the checkpoint does not fit.
+  void restore(const graphprox::proto::Checkpoint& checkpoint);
+  // The loop's part of a checkpoint: weights, trainer, counters, episodes.
+  void save(graphprox::proto::Checkpoint& checkpoint);
+
+  std::vector<graphprox::proto::TrajectoryChunk> next_batch(IngestQueue& queue) const;
+  // Returns how many chunks were dropped as stale.
+  uint64_t train_on(std::vector<graphprox::proto::TrajectoryChunk> chunks);
+
+  // Samples per second over the `seconds` since the last call.
+  void end_status_period(double seconds);
+  void report(graphprox::proto::Status& status) const;
+
+  graphprox::proto::PolicyWeights weights() const;
+  ActorCriticImpl& network() { return *model_; }
+  uint64_t version() const { return version_; }
+  uint64_t updates() const { return updates_; }
+  uint64_t env_steps() const { return trainer_->env_steps(); }
+  const EpisodeWindow& episodes() const { return episodes_; }
+  // This process's training time plus that of the legs it resumed.
+  double wall_s() const;
+  double seconds_since_start() const;
+
+ private:
+  const RunSetup& setup_;
+  ActorCritic model_;
+  std::unique_ptr<PpoTrainer> trainer_;
+  EpisodeWindow episodes_;
+  PpoStats last_;
+  uint64_t version_ = 0, updates_ = 0, chunks_trained_ = 0;
+  double wall_before_ = 0.0;  // training time of earlier legs (resume)
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  // Samples-per-second over the last status period, and lag over the last update.
+  uint64_t samples_since_status_ = 0;
+  double lag_min_ = 0, lag_mean_ = 0, lag_max_ = 0;
+  double samples_per_s_ = 0;
+};
+
+}  // namespace gp
