@@ -14,6 +14,7 @@
 #include "model/policy_weights.h"
 #include "transport/dds_error.h"
 #include "transport/dds_node.h"
+#include "transport/drop_reason.h"
 #include "transport/stop_signals.h"
 #include "util/clock.h"
 #include "util/machine.h"
@@ -27,12 +28,12 @@ using Clock = std::chrono::steady_clock;
 constexpr double kWaitNoteS = 5.0;  // how often a waiting actor says what it waits for
 
 // What a waiting actor waits for, in words a user can act on.
-std::string waiting_note(const std::string& state, const RunSetup& setup,
+std::string waiting_note(graphprox::proto::ActorRunState state, const RunSetup& setup,
                          const transport::DdsNode& node) {
   const std::string where = "run '" + setup.run_id + "', DDS domain " +
                             std::to_string(setup.transport.domain_id) + ", partition " +
                             node.partition();
-  if (state == "waiting_for_weights")
+  if (state == graphprox::proto::waiting_for_weights)
     return "waiting for the learner's first weights (" + where +
            "): is graphprox-learner running with this run id, domain and partition?";
   return "holding weights but no learner reads trajectories (" + where +
@@ -58,12 +59,12 @@ int run_actor(const ActorOptions& o) {
   const Clock::time_point start = Clock::now();
   Clock::time_point last_beat = start - std::chrono::hours(1);
   uint64_t sent = 0, send_failures = 0;
-  std::map<std::string, uint64_t> rejected;  // weights refused after parsing, by reason
+  DropCounts rejected;  // weights refused after parsing, by reason
   double first_weights_s = 0.0;
   uint64_t steps_at_beat = 0;
   uint64_t collect_version = 0;
   int collects_at_version = 0;
-  std::string state = "waiting_for_weights";
+  graphprox::proto::ActorRunState state = graphprox::proto::waiting_for_weights;
   std::string stop_reason;
   Clock::time_point waiting_since = start, last_wait_note = start;
 
@@ -97,7 +98,7 @@ int run_actor(const ActorOptions& o) {
       }
       try {
         if (weights_spec(w->message) != setup.model) {
-          ++rejected["weights_model"];
+          rejected.add(DropReason::kWeightsModel);
           spdlog::error("actor {}: rejected weights version {}: the learner trains another model",
                         o.actor_id, version);
           continue;
@@ -105,7 +106,7 @@ int run_actor(const ActorOptions& o) {
         newest = model_from_weights(w->message, setup.model);
         newest_version = version;
       } catch (const std::exception& e) {  // WeightsError, or anything LibTorch refused
-        ++rejected["weights_invalid"];
+        rejected.add(DropReason::kWeightsInvalid);
         spdlog::error("actor {}: rejected weights version {}: {}", o.actor_id, version, e.what());
       }
     }
@@ -123,10 +124,11 @@ int run_actor(const ActorOptions& o) {
       collect_version = worker.policy_version();
       collects_at_version = 0;
     }
-    state = !worker.has_policy()                                      ? "waiting_for_weights"
-            : !learner_present                                        ? "waiting_for_learner"
-            : collects_at_version >= setup.actor.collects_per_version ? "waiting_for_update"
-                                                                      : "running";
+    state = !worker.has_policy() ? graphprox::proto::waiting_for_weights
+            : !learner_present   ? graphprox::proto::waiting_for_learner
+            : collects_at_version >= setup.actor.collects_per_version
+                ? graphprox::proto::waiting_for_update
+                : graphprox::proto::running;
 
     if (seconds_since(last_beat) >= setup.transport.heartbeat_period_s) {
       const double dt = seconds_since(last_beat);
@@ -143,14 +145,14 @@ int run_actor(const ActorOptions& o) {
       h.set_uptime_s(seconds_since(start));
       h.set_state(state);
       h.set_first_weights_s(first_weights_s);
-      for (const auto& [k, v] : rejected) (*h.mutable_dropped())[k] = v;
-      for (const auto& [k, v] : node.counters())
-        if (k != "accepted" && v) (*h.mutable_dropped())["transport_" + k] = v;
+      rejected.add_to(*h.mutable_dropped());
+      add_transport_drops(node.counters(), *h.mutable_dropped());
       heartbeat.write(h);
       last_beat = Clock::now();
       steps_at_beat = worker.env_steps();
     }
-    if (state == "waiting_for_weights" || state == "waiting_for_learner") {
+    if (state == graphprox::proto::waiting_for_weights ||
+        state == graphprox::proto::waiting_for_learner) {
       if (seconds_since(last_wait_note) >= kWaitNoteS) {
         spdlog::info("actor {}: {:.0f} s {}", o.actor_id, seconds_since(waiting_since),
                      waiting_note(state, setup, node));
@@ -159,7 +161,7 @@ int run_actor(const ActorOptions& o) {
     } else {
       waiting_since = last_wait_note = Clock::now();
     }
-    if (state != "running") {
+    if (state != graphprox::proto::running) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       continue;
     }
@@ -176,8 +178,8 @@ int run_actor(const ActorOptions& o) {
     }
   }
   if (stop_reason.empty()) stop_reason = "signal " + std::to_string(transport::stop_signal());
-  uint64_t rejected_weights = 0;
-  for (const auto& [k, v] : rejected) rejected_weights += v;
+  const uint64_t rejected_weights =
+      rejected.get(DropReason::kWeightsModel) + rejected.get(DropReason::kWeightsInvalid);
   spdlog::info("actor {} stops ({}): {} chunks sent, {} lost, {} weights rejected", o.actor_id,
                stop_reason, sent, send_failures, rejected_weights);
   chunks.wait_for_acks(2.0);

@@ -29,6 +29,7 @@
 #include "model/torch_runtime.h"
 #include "modelspec/model_proto.h"
 #include "transport/dds_node.h"
+#include "transport/drop_reason.h"
 #include "util/child_process.h"
 #include "util/clock.h"
 #include "util/input_error.h"
@@ -174,7 +175,7 @@ IngestFigures ingest_phase(const BenchLearnerArgs& a, const RunSetup& setup,
     f.dropped = ingest.dropped();
     uint64_t refused = 0;
     for (const auto& [reason, n] : f.dropped)
-      if (reason != "queue_full") refused += n;
+      if (reason != drop_reason_name(DropReason::kQueueFull)) refused += n;
     f.accepted = ingest.received() - refused;
   } else {
     f.accepted = f.taken;

@@ -22,6 +22,7 @@
 #include "model/make_model.h"
 #include "model/torch_runtime.h"
 #include "transport/dds_node.h"
+#include "transport/drop_reason.h"
 #include "util/child_process.h"
 #include "util/clock.h"
 #include "util/input_error.h"
@@ -60,14 +61,15 @@ Status final_status(const fs::path& run_dir) {
 uint64_t transport_refusals(const Status& s) {
   uint64_t n = 0;
   for (const auto& [reason, count] : s.dropped())
-    if (reason.rfind("transport_", 0) == 0 && reason != "transport_gap") n += count;
+    if (is_transport_drop(reason) && reason != transport_drop_name(tp::ReceiveEvent::kGap))
+      n += count;
   return n;
 }
 
 uint64_t ingest_drops(const Status& s) {
   uint64_t n = 0;
   for (const auto& [reason, count] : s.dropped())
-    if (reason.rfind("transport_", 0) != 0) n += count;
+    if (!is_transport_drop(reason)) n += count;
   return n;
 }
 

@@ -87,7 +87,8 @@ std::string MonitorView::dashboard(int width, bool colour) const {
   const Style st{colour};
   const auto& s = last_;
   std::vector<std::string> out;
-  out.push_back(st.bold("GraphProx run " + s.run_id()) + " · " + s.phase() + " · v" +
+  out.push_back(st.bold("GraphProx run " + s.run_id()) + " · " +
+                graphprox::proto::LearnerPhase_Name(s.phase()) + " · v" +
                 std::to_string(s.policy_version()) + " · " + std::to_string(s.updates()) +
                 " updates · " + format_duration(s.wall_s()) + " of learner time");
 
@@ -142,7 +143,8 @@ std::string MonitorView::dashboard(int width, bool colour) const {
   for (const auto& a : s.actors()) {
     std::string refused = refused_by(a.actor_id());
     if (!refused.empty()) refused = " · refused " + refused;
-    const std::string state = a.alive() ? st.green(a.state()) : st.red(a.state());
+    const std::string& name = graphprox::proto::ActorRunState_Name(a.state());
+    const std::string state = a.alive() ? st.green(name) : st.red(name);
     out.push_back(printf_string("  %3u  pid %-7u %-14s ", a.actor_id(), a.pid(), a.host().c_str()) +
                   state +
                   printf_string("  v%llu  %.0f env steps/s  %llu chunks  %u restarts",
@@ -163,11 +165,11 @@ std::string MonitorView::lines() const {
       "[%7.0fs] %-8s v%llu updates %llu env steps %llu | success %.1f%% all %.1f%% makespan "
       "%.1f collisions %.2f path %.1f return %.3f (%llu episodes) | %.0f samples/s lag "
       "%.1f/%.1f/%.1f | pi %.4f v %.4f H %.3f kl %.4f clip %.3f ev %.3f | actors %u (%u lost)",
-      s.wall_s(), s.phase().c_str(), ull(s.policy_version()), ull(s.updates()), ull(s.env_steps()),
-      s.success_rate(), s.all_success_rate(), s.makespan(), s.collisions(), s.avg_path_length(),
-      s.episode_return(), ull(s.episodes()), s.samples_per_s(), s.lag_min(), s.lag_mean(),
-      s.lag_max(), s.policy_loss(), s.value_loss(), s.entropy(), s.approx_kl(), s.clip_fraction(),
-      s.explained_variance(), s.actors_alive(), s.actors_lost());
+      s.wall_s(), graphprox::proto::LearnerPhase_Name(s.phase()).c_str(), ull(s.policy_version()),
+      ull(s.updates()), ull(s.env_steps()), s.success_rate(), s.all_success_rate(), s.makespan(),
+      s.collisions(), s.avg_path_length(), s.episode_return(), ull(s.episodes()), s.samples_per_s(),
+      s.lag_min(), s.lag_mean(), s.lag_max(), s.policy_loss(), s.value_loss(), s.entropy(),
+      s.approx_kl(), s.clip_fraction(), s.explained_variance(), s.actors_alive(), s.actors_lost());
   const double eta = eta_s();
   if (s.env_step_budget() > 0 && eta > 0) text += " | ETA " + format_duration(eta);
   text += "\n";
@@ -179,7 +181,8 @@ std::string MonitorView::lines() const {
     text += printf_string(
                 "           actor %u pid %u on %s: %s, v%llu, %.0f env steps/s, %llu chunks, %u "
                 "restarts",
-                a.actor_id(), a.pid(), a.host().c_str(), a.state().c_str(), ull(a.policy_version()),
+                a.actor_id(), a.pid(), a.host().c_str(),
+                graphprox::proto::ActorRunState_Name(a.state()).c_str(), ull(a.policy_version()),
                 a.env_steps_per_s(), ull(a.chunks_sent()), a.restarts()) +
             refused + "\n";
   }

@@ -69,7 +69,8 @@ std::string progress_line(const graphprox::proto::Status& s) {
                 s.wall_s(), static_cast<unsigned long long>(s.policy_version()),
                 static_cast<unsigned long long>(s.env_steps()), progress.c_str(), s.success_rate(),
                 s.episode_return(), static_cast<unsigned long long>(s.episodes()),
-                s.samples_per_s(), s.actors_alive(), lost.c_str(), s.phase().c_str());
+                s.samples_per_s(), s.actors_alive(), lost.c_str(),
+                graphprox::proto::LearnerPhase_Name(s.phase()).c_str());
   return line;
 }
 

@@ -39,7 +39,7 @@ void ActorRoster::report(graphprox::proto::Status& s, Clock::time_point now) {
     out->set_alive(silent < timeout_s_);
     out->set_silent_s(silent);
     out->set_policy_version(a.last.policy_version());
-    out->set_state(out->alive() ? a.last.state() : "lost");
+    out->set_state(out->alive() ? a.last.state() : graphprox::proto::lost);
     out->set_restarts(a.restarts);
     out->set_env_steps_per_s(a.last.env_steps_per_s());
     out->set_chunks_sent(a.last.chunks_sent());

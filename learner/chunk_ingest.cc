@@ -17,20 +17,15 @@ void ChunkIngest::offer(graphprox::proto::TrajectoryChunk chunk) {
     ++received_by_actor_[chunk.actor_id()];
   }
   if (const auto rejection = validator_.check(chunk)) {
-    drop(rejection->reason);
+    drops_.add(rejection->reason);
     spdlog::debug("dropped a chunk of actor {}: {}", chunk.actor_id(), rejection->detail);
     return;
   }
   if (chunk.policy_version() > newest_version_.load()) {
-    drop("future");
+    drops_.add(DropReason::kFuture);
     return;
   }
-  if (queue_.push(std::move(chunk))) drop("queue_full");
-}
-
-void ChunkIngest::drop(const std::string& reason, uint64_t n) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  dropped_[reason] += n;
+  queue_.push(std::move(chunk));  // a chunk pushed out is the queue's to count
 }
 
 uint64_t ChunkIngest::received() const {
@@ -44,14 +39,19 @@ std::map<uint32_t, uint64_t> ChunkIngest::received_by_actor() const {
 }
 
 std::map<std::string, uint64_t> ChunkIngest::dropped() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return dropped_;
+  std::map<std::string, uint64_t> out;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    out = earlier_dropped_;
+  }
+  drops_.add_to(out);
+  queue_.drops().add_to(out);
+  return out;
 }
 
 void ChunkIngest::report(graphprox::proto::Status& status) const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  status.set_chunks_received(received_);
-  for (const auto& [reason, n] : dropped_) (*status.mutable_dropped())[reason] = n;
+  status.set_chunks_received(received());
+  for (const auto& [reason, n] : dropped()) (*status.mutable_dropped())[reason] += n;
 }
 
 std::string ChunkIngest::describe_received_by_actor() const {
@@ -64,7 +64,7 @@ std::string ChunkIngest::describe_received_by_actor() const {
 void ChunkIngest::restore(uint64_t received, const std::map<std::string, uint64_t>& dropped) {
   std::lock_guard<std::mutex> lock(mutex_);
   received_ = received;
-  dropped_ = dropped;
+  earlier_dropped_ = dropped;
 }
 
 }  // namespace gp

@@ -2,9 +2,10 @@
 // The learner's receive path, shared by graphprox-learner and `graphprox
 // bench learner`: every chunk taken from DDS is counted, validated
 // (ChunkValidator), refused when it claims a policy version the learner never
-// published, and queued (IngestQueue drops the oldest when full). Each refusal
-// is counted by reason. Thread-safe: one thread ingests while another reads
-// the counters and adds the training loop's own reasons ("stale").
+// published (future), and queued (IngestQueue drops the oldest when full).
+// The validator's and the future refusals are counted here, the queue's by
+// the queue; dropped() reports both. Thread-safe: one thread ingests while
+// another reads the counters.
 
 #include <atomic>
 #include <cstdint>
@@ -30,20 +31,21 @@ class ChunkIngest {
   // One chunk: validated, version-checked, queued or counted as dropped.
   void offer(graphprox::proto::TrajectoryChunk chunk);
 
-  // The newest version the learner has published; newer chunks are "future".
+  // The newest version the learner has published; newer chunks are future.
   void set_newest_version(uint64_t v) { newest_version_.store(v); }
 
-  void drop(const std::string& reason, uint64_t n = 1);
   uint64_t received() const;
   // Chunks received per actor id since this process started (not restored on
   // resume): shows which actors reached the learner, e.g. across hosts.
   std::map<uint32_t, uint64_t> received_by_actor() const;
+  // Refusals by reason: this ingest's, its queue's and those of the earlier
+  // legs of a resumed run (whoever counted them).
   std::map<std::string, uint64_t> dropped() const;
-  // Status.chunks_received and the reasons of Status.dropped counted here.
+  // Status.chunks_received, and dropped() added into Status.dropped.
   void report(graphprox::proto::Status& status) const;
   // "1: 40, 2: 38" (actor id: chunks), or "none".
   std::string describe_received_by_actor() const;
-  // Continues the counts of a resumed run.
+  // Continues the counts of a resumed run: chunks received, drops by reason.
   void restore(uint64_t received, const std::map<std::string, uint64_t>& dropped);
 
  private:
@@ -53,7 +55,8 @@ class ChunkIngest {
   mutable std::mutex mutex_;
   uint64_t received_ = 0;
   std::map<uint32_t, uint64_t> received_by_actor_;
-  std::map<std::string, uint64_t> dropped_;
+  DropCounts drops_;
+  std::map<std::string, uint64_t> earlier_dropped_;  // of the legs before a resume
 };
 
 }  // namespace gp

@@ -8,23 +8,23 @@ namespace {
 
 using graphprox::proto::TrajectoryChunk;
 
-ChunkRejection reject(std::string reason, std::string detail) {
-  return ChunkRejection{std::move(reason), std::move(detail)};
+ChunkRejection reject(DropReason reason, std::string detail) {
+  return ChunkRejection{reason, std::move(detail)};
 }
 
 std::optional<ChunkRejection> check_size(const char* field, size_t got, size_t want) {
   if (got == want) return std::nullopt;
-  return reject("size", std::string(field) + " has " + std::to_string(got) + " entries, expected " +
-                            std::to_string(want));
+  return reject(DropReason::kSize, std::string(field) + " has " + std::to_string(got) +
+                                       " entries, expected " + std::to_string(want));
 }
 
 template <typename Ids>
 std::optional<ChunkRejection> check_nodes(const char* field, const Ids& ids, int num_nodes) {
   for (int k = 0; k < ids.size(); ++k) {
     if (ids[k] < 0 || ids[k] >= num_nodes) {
-      return reject("node", std::string(field) + "[" + std::to_string(k) +
-                                "] = " + std::to_string(ids[k]) + " is not a node of the map (0.." +
-                                std::to_string(num_nodes - 1) + ")");
+      return reject(DropReason::kNode,
+                    std::string(field) + "[" + std::to_string(k) + "] = " + std::to_string(ids[k]) +
+                        " is not a node of the map (0.." + std::to_string(num_nodes - 1) + ")");
     }
   }
   return std::nullopt;
@@ -33,8 +33,9 @@ std::optional<ChunkRejection> check_nodes(const char* field, const Ids& ids, int
 std::optional<ChunkRejection> check_flags(const char* field, const std::string& flags) {
   for (size_t k = 0; k < flags.size(); ++k) {
     if (static_cast<uint8_t>(flags[k]) > 1) {
-      return reject("flag", std::string(field) + "[" + std::to_string(k) + "] = " +
-                                std::to_string(static_cast<uint8_t>(flags[k])) + " is not 0 or 1");
+      return reject(DropReason::kFlag, std::string(field) + "[" + std::to_string(k) +
+                                           "] = " + std::to_string(static_cast<uint8_t>(flags[k])) +
+                                           " is not 0 or 1");
     }
   }
   return std::nullopt;
@@ -44,7 +45,7 @@ template <typename Floats>
 std::optional<ChunkRejection> check_finite(const char* field, const Floats& values) {
   for (int k = 0; k < values.size(); ++k) {
     if (!std::isfinite(values[k])) {
-      return reject("non_finite",
+      return reject(DropReason::kNonFinite,
                     std::string(field) + "[" + std::to_string(k) + "] is not a finite number");
     }
   }
@@ -63,19 +64,20 @@ ChunkValidator::ChunkValidator(const GridMap& map, uint64_t model_hash, int num_
 
 std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) const {
   if (c.map_hash() != map_hash_) {
-    return reject("map_hash", "map fingerprint " + std::to_string(c.map_hash()) +
-                                  ", the learner's map has " + std::to_string(map_hash_));
+    return reject(DropReason::kMapHash, "map fingerprint " + std::to_string(c.map_hash()) +
+                                            ", the learner's map has " + std::to_string(map_hash_));
   }
   if (c.model_hash() != model_hash_) {
-    return reject("model_hash", "model fingerprint " + std::to_string(c.model_hash()) +
-                                    ", the learner's model has " + std::to_string(model_hash_));
+    return reject(DropReason::kModelHash, "model fingerprint " + std::to_string(c.model_hash()) +
+                                              ", the learner's model has " +
+                                              std::to_string(model_hash_));
   }
   if (c.num_robots() != static_cast<uint32_t>(num_robots_)) {
-    return reject("robots", std::to_string(c.num_robots()) + " robots, the run has " +
-                                std::to_string(num_robots_));
+    return reject(DropReason::kRobots, std::to_string(c.num_robots()) + " robots, the run has " +
+                                           std::to_string(num_robots_));
   }
   if (c.steps() < 1 || c.steps() > static_cast<uint32_t>(max_steps_)) {
-    return reject("oversize",
+    return reject(DropReason::kOversize,
                   std::to_string(c.steps()) + " steps, expected 1.." + std::to_string(max_steps_));
   }
   const size_t n = c.num_robots(), t = c.steps();
@@ -96,14 +98,14 @@ std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) co
   for (size_t k = 0; k < steps; ++k) {
     const auto a = static_cast<uint8_t>(c.actions()[k]);
     if (a >= kNumActions) {
-      return reject("action", "actions[" + std::to_string(k) + "] = " + std::to_string(a) +
-                                  " is not in 0..4");
+      return reject(DropReason::kAction, "actions[" + std::to_string(k) +
+                                             "] = " + std::to_string(a) + " is not in 0..4");
     }
   }
   for (int k = 0; k < c.log_probs_size(); ++k) {
     if (c.log_probs(k) > 0.0f) {
-      return reject("non_finite", "log_probs[" + std::to_string(k) +
-                                      "] = " + std::to_string(c.log_probs(k)) + " is above 0");
+      return reject(DropReason::kNonFinite, "log_probs[" + std::to_string(k) + "] = " +
+                                                std::to_string(c.log_probs(k)) + " is above 0");
     }
   }
   int64_t previous = -1;
@@ -111,22 +113,23 @@ std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) co
     const auto& end = c.episode_ends(e);
     const std::string where = "episode_ends[" + std::to_string(e) + "]";
     if (end.step() >= t || static_cast<int64_t>(end.step()) <= previous) {
-      return reject("episode_end", where + ".step = " + std::to_string(end.step()) +
-                                       " is out of order or not below steps " + std::to_string(t));
+      return reject(DropReason::kEpisodeEnd, where + ".step = " + std::to_string(end.step()) +
+                                                 " is out of order or not below steps " +
+                                                 std::to_string(t));
     }
     previous = end.step();
     if (end.final_positions_size() != static_cast<int>(n) || end.final_done().size() != n ||
         (end.final_goals_size() != 0 && end.final_goals_size() != static_cast<int>(n))) {
-      return reject("episode_end", where + ": final state needs " + std::to_string(n) +
-                                       " positions, done flags and (if any) goals");
+      return reject(DropReason::kEpisodeEnd, where + ": final state needs " + std::to_string(n) +
+                                                 " positions, done flags and (if any) goals");
     }
     for (auto bad : {check_nodes("final_positions", end.final_positions(), num_nodes_),
                      check_nodes("final_goals", end.final_goals(), num_nodes_),
                      check_flags("final_done", end.final_done())}) {
-      if (bad) return reject("episode_end", where + ": " + bad->detail);
+      if (bad) return reject(DropReason::kEpisodeEnd, where + ": " + bad->detail);
     }
     if (!std::isfinite(end.metrics().mean_return())) {
-      return reject("non_finite", where + ".metrics.mean_return is not a finite number");
+      return reject(DropReason::kNonFinite, where + ".metrics.mean_return is not a finite number");
     }
   }
   return std::nullopt;

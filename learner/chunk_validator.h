@@ -8,15 +8,15 @@
 #include <string>
 
 #include "graphprox.pb.h"
+#include "transport/drop_reason.h"
 #include "warehouse/grid_map.h"
 
 namespace gp {
 
-// `reason` is a short key the caller counts (Status.dropped): "map_hash",
-// "model_hash", "robots", "oversize", "size", "node", "action", "flag", "non_finite",
-// "episode_end". `detail` says what exactly was wrong, for the log.
+// `reason` is what the caller counts (Status.dropped): one of kMapHash ..
+// kEpisodeEnd. `detail` says what exactly was wrong, for the log.
 struct ChunkRejection {
-  std::string reason;
+  DropReason reason;
   std::string detail;
 };
 

@@ -2,12 +2,13 @@
 // The learner's bounded inbox of validated trajectory chunks, between the
 // receive thread (DDS) and the training loop.
 //
-// Policy when full: drop the OLDEST chunk (counted as "queue_full"). The
+// Policy when full: drop the OLDEST chunk (counted as queue_full). The
 // oldest chunk is the most off-policy one, and it would most likely be
 // dropped as stale anyway; refusing new chunks instead would starve the
 // learner of fresh data while old data ages. Back-pressure proper happens one
 // step earlier: the receive thread keeps taking from DDS while training runs,
-// so actors' reliable writes never block on a busy learner.
+// so actors' reliable writes never block on a busy learner. Chunks still
+// queued when the queue closes are dropped too, counted as at_shutdown.
 
 #include <chrono>
 #include <condition_variable>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "graphprox.pb.h"
+#include "transport/drop_reason.h"
 
 namespace gp {
 
@@ -31,7 +33,7 @@ class IngestQueue {
     if (queue_.size() >= capacity_) {
       queue_.pop_front();
       ++dropped;
-      ++dropped_total_;
+      drops_.add(DropReason::kQueueFull);
     }
     queue_.push_back(std::move(chunk));
     last_push_ = std::chrono::steady_clock::now();
@@ -55,8 +57,12 @@ class IngestQueue {
     return out;
   }
 
+  // Ends the queue: pop() returns nothing from now on, and the chunks still
+  // queued are dropped (at_shutdown).
   void close() {
     std::lock_guard<std::mutex> lock(mutex_);
+    drops_.add(DropReason::kAtShutdown, queue_.size());
+    queue_.clear();
     closed_ = true;
     ready_.notify_all();
   }
@@ -70,17 +76,16 @@ class IngestQueue {
     std::lock_guard<std::mutex> lock(mutex_);
     return last_push_;
   }
-  uint64_t dropped() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return dropped_total_;
-  }
+  // Chunks dropped because the queue was full.
+  uint64_t dropped() const { return drops_.get(DropReason::kQueueFull); }
+  const DropCounts& drops() const { return drops_; }
 
  private:
   const size_t capacity_;
   mutable std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<graphprox::proto::TrajectoryChunk> queue_;
-  uint64_t dropped_total_ = 0;
+  DropCounts drops_;
   std::chrono::steady_clock::time_point last_push_{};
   bool closed_ = false;
 };

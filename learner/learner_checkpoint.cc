@@ -15,7 +15,7 @@ graphprox::proto::Checkpoint assemble_checkpoint(const std::string& run_id, Trai
   c.set_run_id(run_id);
   loop.save(c);
   c.set_chunks_received(ingest.received());
-  for (const auto& [k, v] : ingest.dropped()) (*c.mutable_dropped())[k] = v;
+  for (const auto& [k, v] : ingest.dropped()) (*c.mutable_dropped())[k] += v;
   return c;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // A learner's checkpoint, assembled from its parts: the run id, the training
-// loop's state (TrainingLoop::save) and the ingest's counts (chunks received,
-// dropped by reason), so that a resumed run continues every counter of the
+// loop's state (TrainingLoop::save, with its drops) and the ingest's counts
+// (chunks received, dropped by reason), so that a resumed run continues every counter of the
 // status. resume_newest() reads one back into the same parts;
 // start_from_policy() is the other start, a new run from a policy's weights.
 

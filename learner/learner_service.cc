@@ -19,6 +19,7 @@
 #include "modelspec/model_proto.h"
 #include "policy/export_policy.h"
 #include "transport/dds_node.h"
+#include "transport/drop_reason.h"
 #include "transport/stop_signals.h"
 #include "util/clock.h"
 
@@ -57,8 +58,8 @@ class Learner {
 
  private:
   void publish_weights();
-  Status status(const std::string& phase);
-  void publish_status(const std::string& phase);
+  Status status(graphprox::proto::LearnerPhase phase);
+  void publish_status(graphprox::proto::LearnerPhase phase);
   std::optional<std::string> end_reason_now() const;
   void note_waiting();
 
@@ -83,20 +84,19 @@ void Learner::publish_weights() {
   ingest_.set_newest_version(loop_.version());
 }
 
-Status Learner::status(const std::string& phase) {
+Status Learner::status(graphprox::proto::LearnerPhase phase) {
   Status s;
   loop_.report(s);
   ingest_.report(s);
   roster_.report(s);
-  for (const auto& [k, v] : node_->counters())
-    if (k != "accepted" && v) (*s.mutable_dropped())["transport_" + k] = v;
-  s.set_finished(phase == "finished");
+  add_transport_drops(node_->counters(), *s.mutable_dropped());
+  s.set_finished(phase == graphprox::proto::finished);
   s.set_phase(phase);
   *s.mutable_learner() = identity_;
   return s;
 }
 
-void Learner::publish_status(const std::string& phase) {
+void Learner::publish_status(graphprox::proto::LearnerPhase phase) {
   const Status s = status(phase);
   status_->write(s);
   run_dir_.append_metrics(s);
@@ -142,7 +142,7 @@ int Learner::run() {
       std::make_unique<transport::WeightsWriter>(node_->writer<graphprox::proto::PolicyWeights>());
   status_ = std::make_unique<transport::StatusWriter>(node_->writer<Status>());
   transport::ControlWriter control = node_->writer<graphprox::proto::Control>();
-  publish_status("starting");
+  publish_status(graphprox::proto::starting);
   publish_weights();
   spdlog::info("learner of run '{}' on DDS domain {}, partition {}: policy version {} published",
                setup_.run_id, setup_.transport.domain_id, node_->partition(), loop_.version());
@@ -162,13 +162,13 @@ int Learner::run() {
       std::vector<graphprox::proto::TrajectoryChunk> chunks = loop_.next_batch(queue_);
       if (!chunks.empty()) {
         const uint64_t before = loop_.version();
-        if (const uint64_t stale = loop_.train_on(std::move(chunks))) ingest_.drop("stale", stale);
+        loop_.train_on(std::move(chunks));
         if (loop_.version() != before) publish_weights();
       }
       const double since_status = seconds_since(last_status);
       if (since_status >= options_.status_period_s) {
         loop_.end_status_period(since_status);
-        publish_status(loop_.updates() ? "training" : "waiting");
+        publish_status(loop_.updates() ? graphprox::proto::training : graphprox::proto::waiting);
         last_status = Clock::now();
       }
       // A checkpoint names its version: one is written only when the version
@@ -190,10 +190,8 @@ int Learner::run() {
     exit_status = 1;
   }
   receiver_->stop();
-  // Chunks still queued are never trained on: counted, so that received =
-  // trained + dropped holds in the final status.
-  const size_t left = queue_.size();
-  if (left) ingest_.drop("at_shutdown", left);
+  // Chunks still queued are never trained on: the queue counts them
+  // (at_shutdown), so that received = trained + dropped holds in the final status.
   queue_.close();
   if (receiver_->displaced()) {
     // The run is the older learner's: no checkpoint, no export, and no STOP
@@ -214,13 +212,14 @@ int Learner::run() {
     const std::string saved = store_.save(assemble_checkpoint(setup_.run_id, loop_, ingest_));
     const std::string policy = run_dir_.file("policy.pt");
     export_policy(setup_, setup_.model, loop_.network(), loop_.version(), policy);
-    run_dir_.write_summary(status("finished"), {options_.config_path, to_string(setup_.model.kind),
-                                                exit_status == 0 ? why : "failed", setup_.robots,
-                                                ingest_.received_by_actor()});
+    run_dir_.write_summary(
+        status(graphprox::proto::finished),
+        {options_.config_path, to_string(setup_.model.kind), exit_status == 0 ? why : "failed",
+         setup_.robots, ingest_.received_by_actor()});
     spdlog::info("final checkpoint {}, policy {}", saved, policy);
   }
   spdlog::info("chunks received by actor: {}", ingest_.describe_received_by_actor());
-  stop_actors(control, *status_, why, [this] { publish_status("finished"); });
+  stop_actors(control, *status_, why, [this] { publish_status(graphprox::proto::finished); });
   node_->shutdown();
   return exit_status;
 }

@@ -13,11 +13,11 @@
 //                   success, or SIGINT/SIGTERM) a final checkpoint, the
 //                   exported policy <run dir>/policy.pt, STOP to the actors.
 //
-// Every dropped chunk is counted by reason in Status.dropped: the transport's
-// receive checks, the validator's reasons, "stale" (older than the lag
-// allows), "future" (a version this learner never published) and
-// "queue_full", and "at_shutdown" (still queued when the run ended), so the
-// final status has chunks_received = chunks_trained + the non-transport drops.
+// Every dropped chunk is counted by reason in Status.dropped, once, by the
+// part that drops it (transport/drop_reason.h): the transport's receive
+// checks, the validator's reasons and future (ChunkIngest), queue_full and
+// at_shutdown (IngestQueue), stale (TrainingLoop), so the final status has
+// chunks_received = chunks_trained + the non-transport drops.
 
 #include <cstdint>
 #include <string>

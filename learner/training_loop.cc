@@ -58,6 +58,7 @@ void TrainingLoop::save(graphprox::proto::Checkpoint& c) {
   c.set_wall_s(wall_s());
   c.set_episodes(episodes_.total());
   for (const auto& e : episodes_.recent()) *c.add_recent_episodes() = e;
+  drops_.add_to(*c.mutable_dropped());
 }
 
 std::vector<TrajectoryChunk> TrainingLoop::next_batch(IngestQueue& queue) const {
@@ -70,16 +71,16 @@ std::vector<TrajectoryChunk> TrainingLoop::next_batch(IngestQueue& queue) const 
   return chunks;
 }
 
-uint64_t TrainingLoop::train_on(std::vector<TrajectoryChunk> chunks) {
+void TrainingLoop::train_on(std::vector<TrajectoryChunk> chunks) {
   RolloutBatch batch(setup_.robots);
   double lag_sum = 0;
   lag_min_ = 1e18;
   lag_max_ = 0;
-  uint64_t kept = 0, stale = 0;
+  uint64_t kept = 0;
   for (const TrajectoryChunk& c : chunks) {
     const uint64_t lag = version_ - std::min(version_, c.policy_version());
     if (lag > static_cast<uint64_t>(setup_.ppo.max_policy_lag)) {
-      ++stale;
+      drops_.add(DropReason::kStale);
       continue;
     }
     lag_sum += static_cast<double>(lag);
@@ -91,7 +92,7 @@ uint64_t TrainingLoop::train_on(std::vector<TrajectoryChunk> chunks) {
   }
   if (kept == 0) {
     lag_min_ = lag_max_ = 0;
-    return stale;
+    return;
   }
   lag_mean_ = lag_sum / static_cast<double>(kept);
   last_ = trainer_->update(batch);
@@ -99,7 +100,6 @@ uint64_t TrainingLoop::train_on(std::vector<TrajectoryChunk> chunks) {
   samples_since_status_ += static_cast<uint64_t>(last_.samples);
   ++updates_;
   ++version_;
-  return stale;
 }
 
 void TrainingLoop::end_status_period(double seconds) {
@@ -141,6 +141,7 @@ void TrainingLoop::report(Status& s) const {
   s.set_episodes(episodes_.total());
   s.set_wall_s(wall_s());
   s.set_env_step_budget(setup_.ppo.env_step_budget);
+  drops_.add_to(*s.mutable_dropped());
 }
 
 graphprox::proto::PolicyWeights TrainingLoop::weights() const {

@@ -7,9 +7,10 @@
 //
 //   next_batch  ppo.batch_chunks chunks, or fewer when none arrived for 0.5 s
 //               (every actor then waits for this update)
-//   train_on    drops chunks older than ppo.max_policy_lag ("stale"), adds
-//               the episodes the rest finished, one PPO update, version + 1
-//   report      the training half of a Status
+//   train_on    drops chunks older than ppo.max_policy_lag (stale, counted
+//               here), adds the episodes the rest finished, one PPO update,
+//               version + 1
+//   report      the training half of a Status, stale drops included
 // Not thread-safe: one thread drives it.
 
 #include <chrono>
@@ -23,6 +24,7 @@
 #include "learner/ingest_queue.h"
 #include "learner/ppo_trainer.h"
 #include "model/actor_critic.h"
+#include "transport/drop_reason.h"
 
 namespace gp {
 
@@ -37,12 +39,12 @@ class TrainingLoop {
   // A resumed run; throws WeightsError (model) or std::runtime_error
   // (trainer) when the checkpoint does not fit.
   void restore(const graphprox::proto::Checkpoint& checkpoint);
-  // The loop's part of a checkpoint: weights, trainer, counters, episodes.
+  // The loop's part of a checkpoint: weights, trainer, counters, episodes,
+  // its drops (added into Checkpoint.dropped).
   void save(graphprox::proto::Checkpoint& checkpoint);
 
   std::vector<graphprox::proto::TrajectoryChunk> next_batch(IngestQueue& queue) const;
-  // Returns how many chunks were dropped as stale.
-  uint64_t train_on(std::vector<graphprox::proto::TrajectoryChunk> chunks);
+  void train_on(std::vector<graphprox::proto::TrajectoryChunk> chunks);
 
   // Samples per second over the `seconds` since the last call.
   void end_status_period(double seconds);
@@ -64,6 +66,7 @@ class TrainingLoop {
   std::unique_ptr<PpoTrainer> trainer_;
   EpisodeWindow episodes_;
   PpoStats last_;
+  DropCounts drops_;  // stale
   uint64_t version_ = 0, updates_ = 0, chunks_trained_ = 0;
   double wall_before_ = 0.0;  // training time of earlier legs (resume)
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

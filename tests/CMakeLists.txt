@@ -61,6 +61,7 @@ graphprox_test(featuriser_test DEPS graphprox_features)
 
 # Transport: the validator alone, then real DDS with a peer process.
 graphprox_test(envelope_validator_test DEPS graphprox_transport)
+graphprox_test(drop_reason_test DEPS graphprox_transport)
 add_executable(transport_peer transport_peer.cc)
 target_link_libraries(transport_peer PRIVATE graphprox_transport CLI11::CLI11)
 set_target_properties(transport_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

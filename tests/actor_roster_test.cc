@@ -11,7 +11,8 @@ namespace {
 using Clock = ActorRoster::Clock;
 using std::chrono::milliseconds;
 
-graphprox::proto::Heartbeat heartbeat(uint32_t actor, uint32_t pid, const std::string& state) {
+graphprox::proto::Heartbeat heartbeat(uint32_t actor, uint32_t pid,
+                                      graphprox::proto::ActorRunState state) {
   graphprox::proto::Heartbeat h;
   h.set_actor_id(actor);
   h.set_pid(pid);
@@ -30,13 +31,13 @@ graphprox::proto::Status report(ActorRoster& roster, Clock::time_point now) {
 TEST(ActorRoster, ReportsEachActorWithItsHeartbeatState) {
   ActorRoster roster(5.0);
   const Clock::time_point t0 = Clock::now();
-  roster.heard(heartbeat(2, 20, "running"), t0);
-  roster.heard(heartbeat(1, 10, "waiting_for_weights"), t0);
+  roster.heard(heartbeat(2, 20, graphprox::proto::running), t0);
+  roster.heard(heartbeat(1, 10, graphprox::proto::waiting_for_weights), t0);
   const auto s = report(roster, t0 + milliseconds(500));
   ASSERT_EQ(s.actors_size(), 2);
   EXPECT_EQ(s.actors(0).actor_id(), 1u);  // by id
-  EXPECT_EQ(s.actors(0).state(), "waiting_for_weights");
-  EXPECT_EQ(s.actors(1).state(), "running");
+  EXPECT_EQ(s.actors(0).state(), graphprox::proto::waiting_for_weights);
+  EXPECT_EQ(s.actors(1).state(), graphprox::proto::running);
   EXPECT_TRUE(s.actors(1).alive());
   EXPECT_DOUBLE_EQ(s.actors(1).silent_s(), 0.5);
   EXPECT_EQ(s.actors(1).chunks_sent(), 7u);
@@ -47,9 +48,9 @@ TEST(ActorRoster, ReportsEachActorWithItsHeartbeatState) {
 TEST(ActorRoster, CountsANewPidUnderTheSameIdAsARestart) {
   ActorRoster roster(5.0);
   const Clock::time_point t0 = Clock::now();
-  roster.heard(heartbeat(1, 10, "running"), t0);
-  roster.heard(heartbeat(1, 10, "running"), t0);
-  roster.heard(heartbeat(1, 11, "running"), t0);
+  roster.heard(heartbeat(1, 10, graphprox::proto::running), t0);
+  roster.heard(heartbeat(1, 10, graphprox::proto::running), t0);
+  roster.heard(heartbeat(1, 11, graphprox::proto::running), t0);
   const auto s = report(roster, t0);
   ASSERT_EQ(s.actors_size(), 1);
   EXPECT_EQ(s.actors(0).restarts(), 1u);
@@ -60,17 +61,17 @@ TEST(ActorRoster, CountsANewPidUnderTheSameIdAsARestart) {
 TEST(ActorRoster, SilentActorIsLostUntilItsNextHeartbeat) {
   ActorRoster roster(5.0);
   const Clock::time_point t0 = Clock::now();
-  roster.heard(heartbeat(1, 10, "running"), t0);
+  roster.heard(heartbeat(1, 10, graphprox::proto::running), t0);
   auto s = report(roster, t0 + milliseconds(6000));
   ASSERT_EQ(s.actors_size(), 1);
   EXPECT_FALSE(s.actors(0).alive());
-  EXPECT_EQ(s.actors(0).state(), "lost");
+  EXPECT_EQ(s.actors(0).state(), graphprox::proto::lost);
   EXPECT_EQ(s.actors_lost(), 1u);
   EXPECT_EQ(s.actors_alive(), 0u);
-  roster.heard(heartbeat(1, 10, "running"), t0 + milliseconds(7000));
+  roster.heard(heartbeat(1, 10, graphprox::proto::running), t0 + milliseconds(7000));
   s = report(roster, t0 + milliseconds(7000));
   EXPECT_TRUE(s.actors(0).alive());
-  EXPECT_EQ(s.actors(0).state(), "running");
+  EXPECT_EQ(s.actors(0).state(), graphprox::proto::running);
   EXPECT_EQ(s.actors_lost(), 0u);
 }
 

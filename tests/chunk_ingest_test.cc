@@ -38,14 +38,14 @@ TEST_F(ChunkIngestTest, CountsEachRefusalByReason) {
   other_map.set_map_hash(good.map_hash() + 1);
   ingest.offer(other_map);
   for (int i = 0; i < 3; ++i) ingest.offer(good);  // the queue holds 2
-  ingest.drop("stale", 2);                         // the training loop's own reason
   const auto dropped = ingest.dropped();
   EXPECT_EQ(ingest.received(), 5u);
   EXPECT_EQ(dropped.at("future"), 1u);
-  EXPECT_EQ(dropped.at("queue_full"), 1u);
-  EXPECT_EQ(dropped.at("stale"), 2u);
-  EXPECT_EQ(dropped.size(), 4u);  // and the map's reason
+  EXPECT_EQ(dropped.at("queue_full"), 1u);  // counted by the queue, reported here
+  EXPECT_EQ(dropped.size(), 3u);            // and the map's reason
   EXPECT_EQ(queue.size(), 2u);
+  queue.close();  // the run ends with 2 queued
+  EXPECT_EQ(ingest.dropped().at("at_shutdown"), 2u);
 }
 
 TEST_F(ChunkIngestTest, CountsChunksByActorRefusedOrNot) {
@@ -63,12 +63,12 @@ TEST_F(ChunkIngestTest, CountsChunksByActorRefusedOrNot) {
 }
 
 TEST_F(ChunkIngestTest, RestoreContinuesTheCountsOfAResumedRun) {
-  ingest.restore(40, {{"stale", 7}});
-  ingest.set_newest_version(3);
-  ingest.offer(good);
-  ingest.drop("stale");
+  ingest.restore(40, {{"stale", 7}, {"future", 1}});
+  ingest.set_newest_version(2);
+  ingest.offer(good);  // future
   EXPECT_EQ(ingest.received(), 41u);
-  EXPECT_EQ(ingest.dropped().at("stale"), 8u);
+  EXPECT_EQ(ingest.dropped().at("stale"), 7u);
+  EXPECT_EQ(ingest.dropped().at("future"), 2u);
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ class ChunkValidatorTest : public ::testing::Test {
     damage(c);
     const auto r = validator.check(c);
     ASSERT_TRUE(r.has_value()) << "expected rejection '" << reason << "'";
-    EXPECT_EQ(r->reason, reason) << r->detail;
+    EXPECT_EQ(drop_reason_name(r->reason), reason) << r->detail;
     EXPECT_FALSE(r->detail.empty());
   }
 };

@@ -118,7 +118,7 @@ TEST_F(FaultTest, KilledActorIsReportedLostAndARestartedOneRejoinsWithTheNewestW
   const auto lost = watcher_->actor(1);
   ASSERT_TRUE(lost);
   EXPECT_FALSE(lost->alive());
-  EXPECT_EQ(lost->state(), "lost");
+  EXPECT_EQ(lost->state(), graphprox::proto::lost);
   EXPECT_TRUE(watcher_->actor(0)->alive());
   // The learner trains on with the other actor.
   const uint64_t updates_at_loss = watcher_->status->updates();

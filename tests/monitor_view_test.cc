@@ -19,7 +19,7 @@ using graphprox::proto::Status;
 Status status(double wall_s, uint64_t env_steps, uint64_t episodes, double success) {
   Status s;
   s.set_run_id("run-a");
-  s.set_phase("training");
+  s.set_phase(graphprox::proto::training);
   s.set_wall_s(wall_s);
   s.set_env_steps(env_steps);
   s.set_env_step_budget(10000);
@@ -76,7 +76,7 @@ TEST(MonitorViewTest, DashboardShowsProgressSuccessActorsAndDrops) {
   a->set_pid(4242);
   a->set_host("node-b");
   a->set_alive(false);
-  a->set_state("lost");
+  a->set_state(graphprox::proto::lost);
   a->set_policy_version(9);
   (*s.mutable_dropped())["stale"] = 2;
   s.set_actors_lost(1);

@@ -111,7 +111,7 @@ int send_latest(DdsNode& node, const PeerArgs& a) {
   proto::Status s;
   s.set_run_id(node.run_id());
   s.set_policy_version(3);
-  s.set_phase("training");
+  s.set_phase(graphprox::proto::training);
   status.write(s);
   proto::Control c;
   c.set_command(proto::Control::COMMAND_STOP);
@@ -176,7 +176,7 @@ int heartbeat(DdsNode& node, const PeerArgs& a) {
     proto::Heartbeat h;
     h.set_actor_id(7);
     h.set_pid(static_cast<uint32_t>(getpid()));
-    h.set_state("running");
+    h.set_state(graphprox::proto::running);
     h.set_env_steps(++beats);
     w.write(h);
     std::this_thread::sleep_for(std::chrono::duration<double>(a.period_s));

@@ -195,7 +195,7 @@ TEST_F(TransportTest, HeartbeatsArrive) {
   auto h = reader.take(kTimeout);
   ASSERT_TRUE(h);
   EXPECT_EQ(h->message.pid(), static_cast<uint32_t>(child.pid()));
-  EXPECT_EQ(h->message.state(), "running");
+  EXPECT_EQ(h->message.state(), graphprox::proto::running);
   EXPECT_EQ(h->info.sender_id, "peer-" + std::to_string(child.pid()));
   auto next = reader.take(kTimeout);  // best-effort, but periodic: another one comes
   ASSERT_TRUE(next);

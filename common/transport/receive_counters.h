@@ -27,19 +27,26 @@ inline constexpr int kReceiveEvents = 9;
 // "duplicate", "reordered", "gap".
 const char* receive_event_name(ReceiveEvent event);
 
-class ReceiveCounters {
+// Counts per value of an enum whose values are 0..N-1 (ReceiveEvent here,
+// DropReason in drop_reason.h). Thread-safe: one thread counts, any reads.
+template <class Event, int N>
+class EventCounts {
  public:
-  void add(ReceiveEvent event, uint64_t n = 1) {
+  void add(Event event, uint64_t n = 1) {
     counts_[static_cast<int>(event)].fetch_add(n, std::memory_order_relaxed);
   }
-  uint64_t get(ReceiveEvent event) const {
+  uint64_t get(Event event) const {
     return counts_[static_cast<int>(event)].load(std::memory_order_relaxed);
   }
-  // Every event by name, zeros included.
-  std::map<std::string, uint64_t> snapshot() const;
 
  private:
-  std::array<std::atomic<uint64_t>, kReceiveEvents> counts_{};
+  std::array<std::atomic<uint64_t>, N> counts_{};
+};
+
+class ReceiveCounters : public EventCounts<ReceiveEvent, kReceiveEvents> {
+ public:
+  // Every event by name, zeros included.
+  std::map<std::string, uint64_t> snapshot() const;
 };
 
 // Adds b's counts into a.
