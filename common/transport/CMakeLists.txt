@@ -2,7 +2,7 @@
 # and readers of the wire messages, receive-side checks. Its settings are
 # common/transport_settings (no DDS there). No LibTorch.
 graphprox_library(graphprox_transport
-  SOURCES dds_domain.cc dds_error.cc dds_node.cc envelope_decoder.cc envelope_validator.cc
+  SOURCES dds_domain.cc dds_error.cc dds_node.cc drop_reason.cc envelope_decoder.cc envelope_validator.cc
           node_core.cc participant_qos.cc reader.cc receive_counters.cc stop_signals.cc topics.cc
           writer.cc
   DEPS graphprox_transport_settings graphprox_envelope graphprox_proto graphprox_util
