@@ -1,9 +1,6 @@
 #include "cli/command_line.h"
 
-#include <spdlog/spdlog.h>
-
-#include <iostream>
-
+#include "util/command_main.h"
 #include "util/input_error.h"
 #include "util/logging.h"
 #include "util/version.h"
@@ -43,28 +40,15 @@ void CommandLine::add(const std::string& name, Action action) {
 
 int CommandLine::run(int argc, char** argv) {
   add_common_flags(app_, log_level_, version_);
-  try {
-    app_.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help and --version exit 0; any usage error is bad input (status 2).
-    const int code = app_.exit(e);
-    return code == 0 ? 0 : gp::kExitBadInput;
-  }
-  try {
-    gp::setup_logging("graphprox", log_level_);
+  return run_command_line(app_, argc, argv, [this] {
+    setup_logging("graphprox", log_level_);
 #ifdef GRAPHPROX_WITH_TORCH
-    gp::configure_torch_runtime();
+    configure_torch_runtime();
 #endif
     for (const auto& [name, action] : actions_)
       if (app_.got_subcommand(name)) return action();
-  } catch (const gp::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return gp::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << "\n";
-    return 1;
-  }
-  return gp::kExitBadInput;
+    return kExitBadInput;  // require_subcommand(1) makes this unreachable
+  });
 }
 
 }  // namespace gp::cli

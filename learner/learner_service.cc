@@ -80,8 +80,10 @@ class Learner {
 };
 
 void Learner::publish_weights() {
-  weights_->write(loop_.weights());
+  // Before the write: an actor's first chunk of the new version can arrive
+  // before write() returns, and must not count as from the future.
   ingest_.set_newest_version(loop_.version());
+  weights_->write(loop_.weights());
 }
 
 Status Learner::status(graphprox::proto::LearnerPhase phase) {

@@ -37,8 +37,13 @@ class CheckCommandTest : public gp::test::TempDirTest {
 
 TEST_F(CheckCommandTest, EveryShippedConfigPassesWithASummary) {
   int checked = 0;
-  for (const auto& entry : fs::recursive_directory_iterator(kSourceDir / "configs")) {
-    if (entry.path().extension() != ".textproto") continue;
+  // The configs and the config each committed policy was trained with.
+  std::vector<fs::path> configs;
+  for (const char* folder : {"configs", "policies"})
+    for (const auto& entry : fs::recursive_directory_iterator(kSourceDir / folder))
+      if (entry.path().extension() == ".textproto") configs.push_back(entry.path());
+  for (const fs::path& path : configs) {
+    const fs::directory_entry entry(path);
     const std::string config = entry.path().string();
     SCOPED_TRACE(config);
     const RunResult r = check(config);
@@ -59,7 +64,7 @@ TEST_F(CheckCommandTest, EveryShippedConfigPassesWithASummary) {
     EXPECT_TRUE(contains(r.output, "budget:  ")) << r.output;
     ++checked;
   }
-  EXPECT_GE(checked, 10) << "configs/ should hold the shipped configs";
+  EXPECT_GE(checked, 10) << "configs/ and policies/ should hold the shipped configs";
 }
 
 TEST_F(CheckCommandTest, SummaryOfTheQuickstart) {

@@ -66,8 +66,7 @@ class ControllerConformance : public ::testing::TestWithParam<std::string> {
     request.options.limits.time_limit_s = 20.0;
     if (info_->policy_kind.empty()) return info_->make(request);
     std::vector<fs::path> policies;
-    for (const auto& e :
-         fs::directory_iterator(fs::path(GRAPHPROX_SOURCE_DIR) / "policies"))
+    for (const auto& e : fs::directory_iterator(fs::path(GRAPHPROX_SOURCE_DIR) / "policies"))
       if (fs::exists(e.path() / "policy.pt")) policies.push_back(e.path() / "policy.pt");
     std::sort(policies.begin(), policies.end());
     for (const fs::path& p : policies) {

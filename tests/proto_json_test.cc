@@ -31,7 +31,7 @@ TEST(ProtoJson, StatusBecomesOneLineWithNumbersAndMaps) {
   EXPECT_TRUE(j["finished"].boolean);
   // Scalars at their default are written too.
   EXPECT_DOUBLE_EQ(j["updates"].number, 0);
-  EXPECT_EQ(j["phase"].string, "");
+  EXPECT_EQ(j["phase"].string, "starting");  // an enum at its default: its first name
 }
 
 TEST(ProtoJson, RepeatedEnumsBytesAndUnsetMessages) {

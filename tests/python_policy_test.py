@@ -38,7 +38,7 @@ def check(ok, what):
 
 
 def scenes_of(name):
-    folder = os.path.join(source, "configs", "policies", name)
+    folder = os.path.join(source, "policies", name)
     out = subprocess.run([dump_scenes, "--config", os.path.join(folder, "config.textproto"),
                           "--policy", os.path.join(folder, "policy.pt"), "--steps", STEPS],
                          check=True, capture_output=True, text=True).stdout
@@ -85,7 +85,7 @@ def compare_scenes(name):
 
 
 def check_exports(dump):
-    folder = os.path.join(source, "configs", "policies", "warehouse40-30-graphprox-parked")
+    folder = os.path.join(source, "policies", "warehouse40-30-graphprox-parked")
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "p.pt")
         subprocess.run([graphprox, "export", "--config", os.path.join(folder, "config.textproto"),

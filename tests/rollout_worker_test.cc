@@ -117,7 +117,7 @@ TEST_F(RolloutWorkerTest, ChunksReplayTheSimulatorAndTheModel) {
       EXPECT_EQ(c.actor_id(), 5u);
       EXPECT_EQ(c.policy_version(), 4u);
       const auto bad = validator.check(c);
-      EXPECT_FALSE(bad.has_value()) << bad->reason << ": " << bad->detail;
+      EXPECT_FALSE(bad.has_value()) << drop_reason_name(bad->reason) << ": " << bad->detail;
       expect_chunk_from(model, *map, c);
       per_env[k].push_back(c);
     }

@@ -150,9 +150,8 @@ TEST_F(TrainingTest, InitPolicyStartsANewRunFromAPolicysWeights) {
   ASSERT_TRUE(end.exited && end.status == 0) << end.describe() << "\n" << out;
   EXPECT_NE(slurp(run_dir + "/logs/learner.log").find("initial weights from"), std::string::npos);
   const test::Json summary = test::parse_json(slurp(run_dir + "/summary.json"));
-  const test::Json base =
-      test::parse_json(slurp(std::string(GRAPHPROX_SOURCE_DIR) +
-                             "/policies/warehouse40-30-graphprox/summary.json"));
+  const test::Json base = test::parse_json(
+      slurp(std::string(GRAPHPROX_SOURCE_DIR) + "/policies/warehouse40-30-graphprox/summary.json"));
   EXPECT_EQ(summary["init_policy"]["path"].string, policy);
   EXPECT_EQ(summary["init_policy"]["version"].number, base["policy_version"].number);
   EXPECT_EQ(summary["init_policy"]["env_steps"].number, base["env_steps"].number);

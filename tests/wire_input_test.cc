@@ -112,7 +112,7 @@ TEST_F(WireInputTest, EveryKindOfBadInputIsRefusedAndCountedAndTrainingGoesOn) {
   const uint64_t updates = after.updates();
   ASSERT_TRUE(
       watcher_->wait_status([&](const Status& s) { return s.updates() >= updates + 3; }, kWait))
-      << logs();
+      << watcher_->status->DebugString() << watcher_->last_heartbeat[0].DebugString() << logs();
   const Status& s = *watcher_->status;
   EXPECT_TRUE(std::isfinite(s.policy_loss()) && std::isfinite(s.value_loss()) &&
               std::isfinite(s.entropy()) && std::isfinite(s.grad_norm()));
