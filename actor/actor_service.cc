@@ -145,6 +145,7 @@ int run_actor(const ActorOptions& o) {
       h.set_uptime_s(seconds_since(start));
       h.set_state(state);
       h.set_first_weights_s(first_weights_s);
+      h.set_density_bound(worker.density_bound());
       rejected.add_to(*h.mutable_dropped());
       add_transport_drops(node.counters(), *h.mutable_dropped());
       heartbeat.write(h);

@@ -3,10 +3,13 @@
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <algorithm>
+#include <map>
 #include <stdexcept>
 #include <string>
 
+#include "floors/floor_message.h"
 #include "modelspec/model_proto.h"
+#include "planners/plan.h"
 #include "util/rng.h"
 
 namespace gp {
@@ -26,6 +29,8 @@ RolloutOptions options_for(const RunSetup& setup, uint32_t actor_id, FeatureSpec
   o.seed = derive_seed(setup.seed, actor_id);
   o.features = features;
   o.model_hash = model_fingerprint(setup.model);
+  o.imitation = setup.imitation;
+  o.floors = setup.floors;
   return o;
 }
 
@@ -48,35 +53,77 @@ void fill_summary(const EpisodeMetrics& m, double return_sum, pb::EpisodeSummary
 
 }  // namespace
 
+struct RolloutWorker::Env {
+  std::shared_ptr<const GridMap> map;
+  std::shared_ptr<Featuriser> featuriser;
+  std::unique_ptr<WarehouseSim> sim;
+  std::unique_ptr<TaskSource> tasks;  // training floors: this floor's random tasks
+  std::unique_ptr<PibtStepper> expert;
+  Task task;
+  int n = 0;
+  bool expert_drives = false;
+  double ret = 0.0;  // this episode's return, summed over robots
+  int chunk = -1;    // the open chunk in chunks_, or -1
+  int t0 = 0;        // the collect step the open chunk started at
+  std::vector<uint8_t> actions, expert_actions;
+  std::vector<int32_t> expert_next;
+  std::vector<float> log_probs, values, ties;
+};
+
+// Environments on one floor with one robot count: one batched inference.
+struct RolloutWorker::Group {
+  Featuriser* featuriser = nullptr;
+  int n = 0;
+  std::vector<int> envs;
+  std::vector<SceneView> views;
+  FeatureBatch batch;
+  torch::Tensor sampled;  // int64 [envs * N, 1], reused by multinomial_out
+};
+
 RolloutWorker::RolloutWorker(std::shared_ptr<const GridMap> map, SimConfig sim,
                              std::unique_ptr<TaskSource> tasks, RolloutOptions options)
-    : options_(options),
-      map_(map),
-      sims_(map, sim, std::move(tasks), std::max(options.num_envs, 1), derive_seed(options.seed, 1),
-            /*auto_reset=*/false),
-      featuriser_(map, options.features),
-      generator_(at::detail::createCPUGenerator(derive_seed(options.seed, 2))),
-      k_(sims_.num_envs()),
-      n_(sims_.num_robots()) {
-  if (options.num_envs < 1 || options.chunk_steps < 1) {
+    : options_(std::move(options)),
+      sim_config_(sim),
+      run_map_(std::move(map)),
+      generator_(at::detail::createCPUGenerator(derive_seed(options_.seed, 2))) {
+  if (options_.num_envs < 1 || options_.chunk_steps < 1) {
     throw std::invalid_argument("RolloutWorker: num_envs and chunk_steps must be at least 1, got " +
-                                std::to_string(options.num_envs) + " and " +
-                                std::to_string(options.chunk_steps));
+                                std::to_string(options_.num_envs) + " and " +
+                                std::to_string(options_.chunk_steps));
   }
-  const size_t kn = static_cast<size_t>(k_) * n_;
-  actions_.assign(kn, 0);
-  log_probs_.assign(kn, 0.0f);
-  values_.assign(kn, 0.0f);
-  episode_return_.assign(static_cast<size_t>(k_), 0.0);
-  sampled_ = torch::zeros({static_cast<int64_t>(kn), 1}, torch::kInt64);
-  chunks_.resize(static_cast<size_t>(k_));
-  for (int k = 0; k < k_; ++k) reset_env(k);
+  const uint64_t sim_seed = derive_seed(options_.seed, 1);
+  if (options_.floors) {
+    floors_.emplace(*options_.floors, derive_seed(sim_seed, 1u << 20));
+  } else {
+    run_tasks_ = std::move(tasks);
+    run_featuriser_ = std::make_shared<Featuriser>(run_map_, options_.features);
+  }
+  for (int k = 0; k < options_.num_envs; ++k) {
+    auto env = std::make_unique<Env>();
+    if (!floors_) {
+      env->map = run_map_;
+      env->featuriser = run_featuriser_;
+      env->n = run_tasks_->num_robots();
+      // As VecSim seeds its environments, so a shard replays the same way.
+      env->sim = std::make_unique<WarehouseSim>(run_map_, sim_config_, env->n,
+                                                derive_seed(sim_seed, static_cast<uint64_t>(k)));
+    }
+    envs_.push_back(std::move(env));
+  }
+  for (int k = 0; k < num_envs(); ++k) reset_env(k);
 }
 
 RolloutWorker::RolloutWorker(const RunSetup& setup, uint32_t actor_id, FeatureSpec features)
     : RolloutWorker(setup.map, setup.sim,
-                    setup.make_tasks(derive_seed(derive_seed(setup.seed, actor_id), 0)),
+                    setup.floors ? nullptr
+                                 : setup.make_tasks(derive_seed(derive_seed(setup.seed, actor_id), 0)),
                     options_for(setup, actor_id, features)) {}
+
+RolloutWorker::~RolloutWorker() = default;
+
+const WarehouseSim& RolloutWorker::env(int k) const { return *envs_.at(k)->sim; }
+
+double RolloutWorker::density_bound() const { return floors_ ? floors_->density_bound() : 0.0; }
 
 void RolloutWorker::set_policy(ActorCritic model, uint64_t version) {
   std::lock_guard<std::mutex> lock(pending_mutex_);
@@ -103,89 +150,204 @@ void RolloutWorker::take_pending_policy() {
 }
 
 void RolloutWorker::reset_env(int k) {
+  Env& e = *envs_[static_cast<size_t>(k)];
   for (int attempt = 0; attempt < kMaxTrivialResets; ++attempt) {
-    sims_.reset_env(k);
-    if (!sims_.env(k).over()) {
-      episode_return_[static_cast<size_t>(k)] = 0.0;
-      return;
+    const uint64_t episode = next_episode_++;
+    if (floors_) {
+      const EpisodeFloor floor = floors_->draw();
+      e.map = floor.map;
+      e.featuriser = std::make_shared<Featuriser>(floor.map, options_.features);
+      e.n = floor.robots;
+      e.sim = std::make_unique<WarehouseSim>(floor.map, sim_config_, e.n, derive_seed(floor.seed, 2));
+      e.tasks = std::make_unique<RandomTaskSource>(floor.map, e.n, derive_seed(floor.seed, 3));
+      e.tasks->make(0, e.task);
+      e.expert.reset();
+      regroup_ = true;
+    } else {
+      run_tasks_->make(episode, e.task);
     }
+    e.sim->reset(e.task, episode);
+    if (e.sim->over()) continue;
+    e.ret = 0.0;
+    const size_t n = static_cast<size_t>(e.n);
+    e.actions.assign(n, 0);
+    e.log_probs.assign(n, 0.0f);
+    e.values.assign(n, 0.0f);
+    if (options_.imitation.enabled()) {
+      if (!e.expert) e.expert = std::make_unique<PibtStepper>(e.map, e.n);
+      // The simulator's tie-breakers, so the priorities the policy reads are the expert's.
+      e.ties.resize(n);
+      for (int i = 0; i < e.n; ++i) e.ties[static_cast<size_t>(i)] = e.sim->tie(i);
+      e.expert->reset(e.sim->goals(), derive_seed(options_.seed, (1ull << 40) + episode),
+                      e.ties.data());
+      e.expert_actions.assign(n, 0);
+      e.expert_next.assign(n, 0);
+      Rng coin(derive_seed(options_.seed, (1ull << 41) + episode));
+      e.expert_drives = coin.uniform() < options_.imitation.expert_episodes;
+    }
+    return;
   }
   throw std::runtime_error("RolloutWorker: every task is over at its start (robots on goals)");
 }
 
-void RolloutWorker::start_chunks() {
-  const int t_steps = options_.chunk_steps;
-  const int states = (t_steps + 1) * n_, steps = t_steps * n_;
-  for (int k = 0; k < k_; ++k) {
-    pb::TrajectoryChunk& c = chunks_[static_cast<size_t>(k)];
-    c.Clear();
-    c.set_actor_id(options_.actor_id);
-    c.set_env_id(static_cast<uint32_t>(k));
-    c.set_policy_version(version_);
-    c.set_map_hash(map_->fingerprint());
-    c.set_model_hash(options_.model_hash);
-    c.set_num_robots(static_cast<uint32_t>(n_));
-    c.set_steps(static_cast<uint32_t>(t_steps));
-    c.set_first_episode_step(static_cast<uint32_t>(sims_.env(k).t()));
-    c.mutable_positions()->Resize(states, 0);
-    c.mutable_goals()->Resize(states, 0);
-    c.mutable_done()->assign(static_cast<size_t>(states), '\0');
-    c.mutable_actions()->assign(static_cast<size_t>(steps), '\0');
-    c.mutable_log_probs()->Resize(steps, 0.0f);
-    c.mutable_values()->Resize(steps, 0.0f);
-    c.mutable_rewards()->Resize(steps, 0.0f);
+void RolloutWorker::open_chunk(int k, int t) {
+  Env& e = *envs_[static_cast<size_t>(k)];
+  const int t_steps = options_.chunk_steps - t;
+  const int states = (t_steps + 1) * e.n, steps = t_steps * e.n;
+  e.chunk = static_cast<int>(chunks_.size());
+  e.t0 = t;
+  pb::TrajectoryChunk& c = chunks_.emplace_back();
+  c.set_actor_id(options_.actor_id);
+  c.set_env_id(static_cast<uint32_t>(k));
+  c.set_policy_version(version_);
+  c.set_map_hash(e.map->fingerprint());
+  c.set_model_hash(options_.model_hash);
+  c.set_num_robots(static_cast<uint32_t>(e.n));
+  c.set_steps(static_cast<uint32_t>(t_steps));
+  c.set_first_episode_step(static_cast<uint32_t>(e.sim->t()));
+  if (floors_) write_floor(*e.map, c.mutable_floor());
+  c.mutable_positions()->Resize(states, 0);
+  c.mutable_goals()->Resize(states, 0);
+  c.mutable_done()->assign(static_cast<size_t>(states), '\0');
+  c.mutable_actions()->assign(static_cast<size_t>(steps), '\0');
+  c.mutable_log_probs()->Resize(steps, 0.0f);
+  c.mutable_values()->Resize(steps, 0.0f);
+  c.mutable_rewards()->Resize(steps, 0.0f);
+  if (options_.imitation.enabled()) c.mutable_expert_actions()->assign(static_cast<size_t>(steps), '\0');
+  if (options_.features.priority) c.mutable_priority()->Resize(states, 0.0f);
+}
+
+void RolloutWorker::record_state(int k, int t) {
+  const Env& e = *envs_[static_cast<size_t>(k)];
+  pb::TrajectoryChunk& c = chunks_[static_cast<size_t>(e.chunk)];
+  const int row = (t - e.t0) * e.n;
+  copy_into(c.mutable_positions(), row, e.sim->positions(), e.n);
+  copy_into(c.mutable_goals(), row, e.sim->goals(), e.n);
+  std::copy(e.sim->done(), e.sim->done() + e.n, c.mutable_done()->begin() + row);
+  if (options_.features.priority) copy_into(c.mutable_priority(), row, e.sim->priority(), e.n);
+}
+
+// Truncates the open chunk of environment k to `steps` steps; its state
+// `steps` was recorded by the caller.
+void RolloutWorker::close_chunk(int k, int steps) {
+  Env& e = *envs_[static_cast<size_t>(k)];
+  pb::TrajectoryChunk& c = chunks_[static_cast<size_t>(e.chunk)];
+  const int states = (steps + 1) * e.n, acts = steps * e.n;
+  c.set_steps(static_cast<uint32_t>(steps));
+  c.mutable_positions()->Truncate(states);
+  c.mutable_goals()->Truncate(states);
+  c.mutable_done()->resize(static_cast<size_t>(states));
+  c.mutable_actions()->resize(static_cast<size_t>(acts));
+  c.mutable_log_probs()->Truncate(acts);
+  c.mutable_values()->Truncate(acts);
+  c.mutable_rewards()->Truncate(acts);
+  if (options_.imitation.enabled()) c.mutable_expert_actions()->resize(static_cast<size_t>(acts));
+  if (options_.features.priority) c.mutable_priority()->Truncate(states);
+  e.chunk = -1;
+}
+
+void RolloutWorker::label_expert(int k) {
+  Env& e = *envs_[static_cast<size_t>(k)];
+  const WarehouseSim& sim = *e.sim;
+  e.expert->step(sim.positions(), sim.goals(), sim.done(), e.expert_next.data());
+  for (int i = 0; i < e.n; ++i) {
+    e.expert_actions[static_cast<size_t>(i)] =
+        sim.done()[i] ? static_cast<uint8_t>(kWait)
+                      : static_cast<uint8_t>(action_between(*e.map, sim.positions()[i], e.expert_next[i]));
   }
 }
 
-void RolloutWorker::record_states(int t) {
-  for (int k = 0; k < k_; ++k) {
-    const WarehouseSim& env = sims_.env(k);
-    pb::TrajectoryChunk& c = chunks_[static_cast<size_t>(k)];
-    copy_into(c.mutable_positions(), t * n_, env.positions(), n_);
-    copy_into(c.mutable_goals(), t * n_, env.goals(), n_);
-    std::copy(env.done(), env.done() + n_, c.mutable_done()->begin() + t * n_);
+void RolloutWorker::regroup() {
+  std::map<Featuriser*, size_t> index;
+  groups_.clear();
+  for (int k = 0; k < num_envs(); ++k) {
+    Env& e = *envs_[static_cast<size_t>(k)];
+    auto [it, fresh] = index.emplace(e.featuriser.get(), groups_.size());
+    if (fresh) {
+      groups_.emplace_back();
+      groups_.back().featuriser = e.featuriser.get();
+      groups_.back().n = e.n;
+    }
+    groups_[it->second].envs.push_back(k);
   }
+  for (Group& g : groups_) {
+    g.views.resize(g.envs.size());
+    g.sampled = torch::zeros({static_cast<int64_t>(g.envs.size()) * g.n, 1}, torch::kInt64);
+  }
+  regroup_ = false;
 }
 
 void RolloutWorker::infer() {
-  featuriser_.featurise(sims_, features_);
-  const ModelOutput out = model_->forward(wrap_inputs(features_, featuriser_.map_tensors()));
-  const torch::Tensor log_p = torch::log_softmax(out.logits.reshape({k_ * n_, kNumActions}), 1);
-  torch::multinomial_out(sampled_, log_p.exp(), 1, /*replacement=*/false, generator_);
-  const torch::Tensor chosen = log_p.gather(1, sampled_).contiguous();
-  const torch::Tensor values = out.values.contiguous();
-  const int64_t* a = sampled_.data_ptr<int64_t>();
-  const float* lp = chosen.data_ptr<float>();
-  const float* v = values.data_ptr<float>();
-  for (size_t k = 0; k < actions_.size(); ++k) {
-    actions_[k] = static_cast<uint8_t>(a[k]);
-    log_probs_[k] = lp[k];
-    values_[k] = v[k];
+  if (regroup_) regroup();
+  for (Group& g : groups_) {
+    const int count = static_cast<int>(g.envs.size());
+    for (int b = 0; b < count; ++b) {
+      const WarehouseSim& sim = *envs_[static_cast<size_t>(g.envs[b])]->sim;
+      g.views[b] = SceneView{sim.positions(), sim.goals(), sim.done(), g.n};
+      g.views[b].priority = sim.priority();
+    }
+    g.featuriser->featurise(g.views.data(), count, g.batch);
+    const ModelOutput out = model_->forward(wrap_inputs(g.batch, g.featuriser->map_tensors()));
+    const torch::Tensor log_p = torch::log_softmax(out.logits.reshape({count * g.n, kNumActions}), 1);
+    torch::multinomial_out(g.sampled, log_p.exp(), 1, /*replacement=*/false, generator_);
+    int64_t* a = g.sampled.data_ptr<int64_t>();
+    for (int b = 0; b < count; ++b) {
+      const Env& e = *envs_[static_cast<size_t>(g.envs[b])];
+      if (!e.expert_drives) continue;
+      for (int i = 0; i < g.n; ++i) a[b * g.n + i] = e.expert_actions[static_cast<size_t>(i)];
+    }
+    const torch::Tensor chosen = log_p.gather(1, g.sampled).contiguous();
+    const torch::Tensor values = out.values.contiguous();
+    const float* lp = chosen.data_ptr<float>();
+    const float* v = values.data_ptr<float>();
+    for (int b = 0; b < count; ++b) {
+      Env& e = *envs_[static_cast<size_t>(g.envs[b])];
+      for (int i = 0; i < g.n; ++i) {
+        const size_t at = static_cast<size_t>(b) * g.n + i;
+        e.actions[static_cast<size_t>(i)] = static_cast<uint8_t>(a[at]);
+        e.log_probs[static_cast<size_t>(i)] = lp[at];
+        e.values[static_cast<size_t>(i)] = v[at];
+      }
+    }
   }
 }
 
-void RolloutWorker::record_step(int t) {
-  for (int k = 0; k < k_; ++k) {
-    const WarehouseSim& env = sims_.env(k);
-    pb::TrajectoryChunk& c = chunks_[static_cast<size_t>(k)];
-    const size_t from = static_cast<size_t>(k) * n_;
-    std::copy(actions_.begin() + from, actions_.begin() + from + n_,
-              c.mutable_actions()->begin() + t * n_);
-    copy_into(c.mutable_log_probs(), t * n_, log_probs_.data() + from, n_);
-    copy_into(c.mutable_values(), t * n_, values_.data() + from, n_);
-    copy_into(c.mutable_rewards(), t * n_, env.rewards(), n_);
-    double& ret = episode_return_[static_cast<size_t>(k)];
-    for (int i = 0; i < n_; ++i) ret += env.rewards()[i];
-    if (!sims_.ended()[k]) continue;
-    pb::EpisodeEnd* end = c.add_episode_ends();
-    end->set_step(static_cast<uint32_t>(t));
-    end->set_truncated(std::any_of(env.done(), env.done() + n_, [](uint8_t d) { return !d; }));
-    end->mutable_final_positions()->Add(env.positions(), env.positions() + n_);
-    end->mutable_final_goals()->Add(env.goals(), env.goals() + n_);
-    end->mutable_final_done()->assign(reinterpret_cast<const char*>(env.done()),
-                                      static_cast<size_t>(n_));
-    fill_summary(env.metrics(), ret, end->mutable_metrics());
-    ++episodes_;
+void RolloutWorker::record_step(int k, int t) {
+  Env& e = *envs_[static_cast<size_t>(k)];
+  const WarehouseSim& sim = *e.sim;
+  pb::TrajectoryChunk& c = chunks_[static_cast<size_t>(e.chunk)];
+  const int local = t - e.t0, row = local * e.n;
+  std::copy(e.actions.begin(), e.actions.end(), c.mutable_actions()->begin() + row);
+  if (options_.imitation.enabled()) {
+    std::copy(e.expert_actions.begin(), e.expert_actions.end(),
+              c.mutable_expert_actions()->begin() + row);
+  }
+  copy_into(c.mutable_log_probs(), row, e.log_probs.data(), e.n);
+  copy_into(c.mutable_values(), row, e.values.data(), e.n);
+  copy_into(c.mutable_rewards(), row, sim.rewards(), e.n);
+  for (int i = 0; i < e.n; ++i) e.ret += sim.rewards()[i];
+  if (!sim.over()) return;
+  pb::EpisodeEnd* end = c.add_episode_ends();
+  end->set_step(static_cast<uint32_t>(local));
+  end->set_truncated(std::any_of(sim.done(), sim.done() + e.n, [](uint8_t d) { return !d; }));
+  end->mutable_final_positions()->Add(sim.positions(), sim.positions() + e.n);
+  end->mutable_final_goals()->Add(sim.goals(), sim.goals() + e.n);
+  end->mutable_final_done()->assign(reinterpret_cast<const char*>(sim.done()),
+                                    static_cast<size_t>(e.n));
+  if (options_.features.priority) {
+    end->mutable_final_priority()->Add(sim.priority(), sim.priority() + e.n);
+  }
+  const EpisodeMetrics& m = sim.metrics();
+  fill_summary(m, e.ret, end->mutable_metrics());
+  ++episodes_;
+  if (floors_) {
+    // The chunk ends with its floor's episode: its last state is the final one.
+    floors_->record(m.robots ? 100.0 * m.arrived / m.robots : 0.0);
+    record_state(k, t + 1);
+    close_chunk(k, local + 1);
+    reset_env(k);
+    if (t + 1 < options_.chunk_steps) open_chunk(k, t + 1);
+  } else {
     reset_env(k);
   }
 }
@@ -194,15 +356,27 @@ const std::vector<pb::TrajectoryChunk>& RolloutWorker::collect() {
   take_pending_policy();
   if (!model_) throw std::logic_error("RolloutWorker::collect: no policy yet (set_policy)");
   torch::NoGradGuard no_grad;
-  start_chunks();
+  chunks_.clear();
+  for (int k = 0; k < num_envs(); ++k) open_chunk(k, 0);
   for (int t = 0; t < options_.chunk_steps; ++t) {
-    record_states(t);
+    for (int k = 0; k < num_envs(); ++k) {
+      record_state(k, t);
+      if (options_.imitation.enabled()) label_expert(k);
+    }
     infer();
-    sims_.step(actions_.data());
-    record_step(t);
-    env_steps_ += static_cast<uint64_t>(k_);
+    for (int k = 0; k < num_envs(); ++k) {
+      Env& e = *envs_[static_cast<size_t>(k)];
+      e.sim->step(e.actions.data());
+      record_step(k, t);
+    }
+    env_steps_ += static_cast<uint64_t>(num_envs());
   }
-  record_states(options_.chunk_steps);
+  for (int k = 0; k < num_envs(); ++k) {
+    const Env& e = *envs_[static_cast<size_t>(k)];
+    if (e.chunk < 0) continue;
+    record_state(k, options_.chunk_steps);
+    close_chunk(k, options_.chunk_steps - e.t0);
+  }
   return chunks_;
 }
 

@@ -21,6 +21,7 @@ add_subdirectory(planners)
 add_subdirectory(features)
 add_subdirectory(modelspec)
 add_subdirectory(config)
+add_subdirectory(floors)
 add_subdirectory(eval)
 add_subdirectory(viz)
 
@@ -28,5 +29,5 @@ add_subdirectory(viz)
 add_library(graphprox_common INTERFACE)
 target_link_libraries(graphprox_common INTERFACE graphprox_eval graphprox_config graphprox_modelspec
                                                  graphprox_features graphprox_planners graphprox_sim
-                                                 graphprox_warehouse graphprox_transport
+                                                 graphprox_warehouse graphprox_floors graphprox_transport
                                                  graphprox_transport_settings graphprox_viz graphprox_util)

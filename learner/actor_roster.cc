@@ -25,6 +25,7 @@ void ActorRoster::report(graphprox::proto::Status& s, Clock::time_point now) {
   std::lock_guard<std::mutex> lock(mutex_);
   uint32_t alive = 0, lost = 0;
   uint64_t restarts = 0;
+  double density_sum = 0;
   for (auto& [id, a] : actors_) {
     const double silent = std::chrono::duration<double>(now - a.seen).count();
     if (silent >= timeout_s_ && !a.lost) {
@@ -44,9 +45,11 @@ void ActorRoster::report(graphprox::proto::Status& s, Clock::time_point now) {
     out->set_env_steps_per_s(a.last.env_steps_per_s());
     out->set_chunks_sent(a.last.chunks_sent());
     ++(out->alive() ? alive : lost);
+    if (out->alive()) density_sum += a.last.density_bound();
     restarts += a.restarts;
   }
   s.set_actors_alive(alive);
+  s.set_density_bound(alive ? density_sum / alive : 0.0);
   s.set_actors_lost(lost);
   s.set_actor_restarts(restarts);
 }

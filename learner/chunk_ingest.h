@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <utility>
 
 #include "learner/chunk_validator.h"
 #include "learner/ingest_queue.h"
@@ -24,6 +25,8 @@ class ChunkIngest {
   ChunkIngest(const GridMap& map, uint64_t model_hash, int robots, int chunk_steps,
               IngestQueue& queue)
       : validator_(map, model_hash, robots, chunk_steps), queue_(queue) {}
+  ChunkIngest(ChunkValidator validator, IngestQueue& queue)
+      : validator_(std::move(validator)), queue_(queue) {}
 
   // Takes up to `max` chunks (waiting up to timeout_s for the first) and
   // offers each; returns how many were taken.

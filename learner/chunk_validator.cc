@@ -1,6 +1,11 @@
 #include "learner/chunk_validator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include "config/run_config.h"
+#include "modelspec/model_proto.h"
 #include <string>
 
 namespace gp {
@@ -62,8 +67,42 @@ ChunkValidator::ChunkValidator(const GridMap& map, uint64_t model_hash, int num_
       num_robots_(num_robots),
       max_steps_(max_steps) {}
 
+ChunkValidator run_chunk_validator(const RunSetup& setup, FloorCache* floors) {
+  ChunkValidator v(*setup.map, model_fingerprint(setup.model), setup.robots,
+                   setup.actor.chunk_steps);
+  if (setup.floors) v.expect_floors(floors, setup.floors->max_robots);
+  if (setup.imitation.enabled()) v.expect_expert_actions();
+  if (setup.model.features.priority) v.expect_priorities();
+  return v;
+}
+
+void ChunkValidator::expect_floors(FloorCache* cache, int max_robots) {
+  floors_ = cache;
+  max_floor_robots_ = max_robots;
+}
+
+std::optional<ChunkRejection> ChunkValidator::check_floor(const TrajectoryChunk& c,
+                                                          int& num_nodes) const {
+  if (!c.has_floor()) {
+    return reject(DropReason::kMapHash, "no floor: this run trains on floors the chunks carry");
+  }
+  std::string error;
+  const auto map = floors_->resolve(c.floor(), c.map_hash(), error);
+  if (!map) return reject(DropReason::kMapHash, error);
+  num_nodes = map->num_nodes();
+  const int most = std::min(max_floor_robots_, num_nodes);
+  if (c.num_robots() < 1 || c.num_robots() > static_cast<uint32_t>(most)) {
+    return reject(DropReason::kRobots, std::to_string(c.num_robots()) + " robots, expected 1.." +
+                                           std::to_string(most) + " on this floor");
+  }
+  return std::nullopt;
+}
+
 std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) const {
-  if (c.map_hash() != map_hash_) {
+  int num_nodes = num_nodes_;
+  if (floors_) {
+    if (auto bad = check_floor(c, num_nodes)) return bad;
+  } else if (c.map_hash() != map_hash_) {
     return reject(DropReason::kMapHash, "map fingerprint " + std::to_string(c.map_hash()) +
                                             ", the learner's map has " + std::to_string(map_hash_));
   }
@@ -72,7 +111,7 @@ std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) co
                                               ", the learner's model has " +
                                               std::to_string(model_hash_));
   }
-  if (c.num_robots() != static_cast<uint32_t>(num_robots_)) {
+  if (!floors_ && c.num_robots() != static_cast<uint32_t>(num_robots_)) {
     return reject(DropReason::kRobots, std::to_string(c.num_robots()) + " robots, the run has " +
                                            std::to_string(num_robots_));
   }
@@ -89,17 +128,23 @@ std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) co
         check_size("log_probs", c.log_probs_size(), steps),
         check_size("values", c.values_size(), steps),
         check_size("rewards", c.rewards_size(), steps),
-        check_nodes("positions", c.positions(), num_nodes_),
-        check_nodes("goals", c.goals(), num_nodes_), check_flags("done", c.done()),
+        check_size("expert_actions", c.expert_actions().size(), expert_actions_ ? steps : 0),
+        check_size("priority", c.priority_size(), priorities_ ? states : 0),
+        check_finite("priority", c.priority()),
+        check_nodes("positions", c.positions(), num_nodes),
+        check_nodes("goals", c.goals(), num_nodes), check_flags("done", c.done()),
         check_finite("log_probs", c.log_probs()), check_finite("values", c.values()),
         check_finite("rewards", c.rewards())}) {
     if (bad) return bad;
   }
-  for (size_t k = 0; k < steps; ++k) {
-    const auto a = static_cast<uint8_t>(c.actions()[k]);
-    if (a >= kNumActions) {
-      return reject(DropReason::kAction, "actions[" + std::to_string(k) +
-                                             "] = " + std::to_string(a) + " is not in 0..4");
+  for (const auto& [field, acts] : {std::pair<const char*, const std::string*>{"actions", &c.actions()},
+                                     {"expert_actions", &c.expert_actions()}}) {
+    for (size_t k = 0; k < acts->size(); ++k) {
+      const auto a = static_cast<uint8_t>((*acts)[k]);
+      if (a >= kNumActions) {
+        return reject(DropReason::kAction, std::string(field) + "[" + std::to_string(k) +
+                                               "] = " + std::to_string(a) + " is not in 0..4");
+      }
     }
   }
   for (int k = 0; k < c.log_probs_size(); ++k) {
@@ -119,12 +164,18 @@ std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) co
     }
     previous = end.step();
     if (end.final_positions_size() != static_cast<int>(n) || end.final_done().size() != n ||
-        (end.final_goals_size() != 0 && end.final_goals_size() != static_cast<int>(n))) {
-      return reject(DropReason::kEpisodeEnd, where + ": final state needs " + std::to_string(n) +
-                                                 " positions, done flags and (if any) goals");
+        (end.final_goals_size() != 0 && end.final_goals_size() != static_cast<int>(n)) ||
+        end.final_priority_size() != (priorities_ ? static_cast<int>(n) : 0)) {
+      return reject(DropReason::kEpisodeEnd,
+                    where + ": final state needs " + std::to_string(n) +
+                        " positions, done flags, (if any) goals and (if the model reads them) "
+                        "priorities");
     }
-    for (auto bad : {check_nodes("final_positions", end.final_positions(), num_nodes_),
-                     check_nodes("final_goals", end.final_goals(), num_nodes_),
+    if (auto bad = check_finite("final_priority", end.final_priority())) {
+      return reject(DropReason::kEpisodeEnd, where + ": " + bad->detail);
+    }
+    for (auto bad : {check_nodes("final_positions", end.final_positions(), num_nodes),
+                     check_nodes("final_goals", end.final_goals(), num_nodes),
                      check_flags("final_done", end.final_done())}) {
       if (bad) return reject(DropReason::kEpisodeEnd, where + ": " + bad->detail);
     }

@@ -27,9 +27,13 @@ struct GaeInputs {
   const uint8_t* active = nullptr;     // [J * N] 1 = robot not yet done at j
   const uint8_t* terminal = nullptr;   // [J * N]
   const uint8_t* breaks = nullptr;     // [J]
+  // Ragged batches (robot counts differ between chunks): transition j owns
+  // entries [robot_begin[j], robot_begin[j + 1]); `robots` is then unused.
+  // Null: every transition has `robots` robots, entry j * N + i.
+  const int64_t* robot_begin = nullptr;  // [J + 1]
 };
 
-// Writes advantages and returns, [J * N] each.
+// Writes advantages and returns, one per robot entry.
 void compute_gae(const GaeInputs& in, float gamma, float lambda, float* advantages, float* returns);
 
 }  // namespace gp

@@ -46,10 +46,9 @@ class Learner {
         run_dir_(o.run_dir),
         store_(run_dir_.path(), o.keep_checkpoints),
         queue_(std::max<size_t>(4 * static_cast<size_t>(setup_.ppo.batch_chunks), 64)),
-        ingest_(*setup_.map, model_fingerprint(setup_.model), setup_.robots,
-                setup_.actor.chunk_steps, queue_),
+        ingest_(run_chunk_validator(setup_, &floors_), queue_),
         roster_(o.actor_timeout_s),
-        loop_(setup_) {
+        loop_(setup_, &floors_) {
     transport::apply_environment_overrides(setup_.transport);
     init_policy_json_ = start_training(o, store_, setup_.run_id, loop_, ingest_);
   }
@@ -69,6 +68,7 @@ class Learner {
   RunDir run_dir_;
   CheckpointStore store_;
   IngestQueue queue_;
+  FloorCache floors_;  // training floors met in chunks; before ingest_, which uses it
   ChunkIngest ingest_;
   ActorRoster roster_;
   TrainingLoop loop_;

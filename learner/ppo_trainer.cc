@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <map>
+#include <utility>
 #include <numeric>
 #include <stdexcept>
 
@@ -44,6 +47,7 @@ PpoTrainer::PpoTrainer(ActorCritic model, std::shared_ptr<const GridMap> map,
                        const PpoConfig& config, uint64_t seed, FeatureSpec features)
     : model_(std::move(model)),
       config_(config),
+      features_spec_(features),
       featuriser_(std::move(map), features),
       optimizer_(model_->parameters(),
                  torch::optim::AdamOptions(config.learning_rate).eps(config.adam_eps)),
@@ -58,46 +62,76 @@ float PpoTrainer::from_model_units(float v) const {
   return config_.value_norm ? value_norm_.denormalise(v) : v;
 }
 
-ModelOutput PpoTrainer::forward_scenes(const RolloutBatch& b, const int32_t* scenes, int count) {
+Featuriser& PpoTrainer::featuriser_for(const RolloutBatch& b, int floor) {
+  if (floor < 0) return featuriser_;
+  const auto& map = b.floors()[static_cast<size_t>(floor)];
+  auto& slot = floor_featurisers_[map.get()];
+  if (!slot) slot = std::make_unique<Featuriser>(map, features_spec_);
+  return *slot;
+}
+
+// Featurisers (and their distance tables) of floors this batch does not use.
+void PpoTrainer::forget_other_floors(const RolloutBatch& b) {
+  for (auto it = floor_featurisers_.begin(); it != floor_featurisers_.end();) {
+    const bool used = std::any_of(b.floors().begin(), b.floors().end(),
+                                  [&](const auto& m) { return m.get() == it->first; });
+    it = used ? std::next(it) : floor_featurisers_.erase(it);
+  }
+}
+
+ModelOutput PpoTrainer::forward_scenes(const RolloutBatch& b, const int32_t* scenes, int count,
+                                       FeatureBatch& features) {
+  Featuriser& featuriser = featuriser_for(b, b.scene_floor(scenes[0]));
   views_.resize(static_cast<size_t>(count));
   for (int k = 0; k < count; ++k) views_[k] = b.scene(scenes[k]);
-  featuriser_.featurise(views_.data(), count, features_);
-  return model_->forward(wrap_inputs(features_, featuriser_.map_tensors()));
+  featuriser.featurise(views_.data(), count, features);
+  return model_->forward(wrap_inputs(features, featuriser.map_tensors()));
 }
 
 PreparedBatch PpoTrainer::prepare(const RolloutBatch& b) {
-  const int n = b.num_robots();
-  const size_t jn = static_cast<size_t>(b.num_transitions()) * n;
-  // Values of every scene, in reward units.
-  std::vector<float> scene_values(static_cast<size_t>(b.num_scenes()) * n);
+  forget_other_floors(b);
+  const size_t entries = static_cast<size_t>(b.robot_entries());
+  // Values of every scene, in reward units, at scene_at[s].
+  std::vector<size_t> scene_at(static_cast<size_t>(b.num_scenes()) + 1, 0);
+  for (int s = 0; s < b.num_scenes(); ++s) scene_at[s + 1] = scene_at[s] + b.scene_robots(s);
+  std::vector<float> scene_values(scene_at.back());
   {
     torch::NoGradGuard no_grad;
     std::vector<int32_t> ids(static_cast<size_t>(b.num_scenes()));
     std::iota(ids.begin(), ids.end(), 0);
-    for (int s = 0; s < b.num_scenes(); s += kPrepareScenes) {
-      const int count = std::min(kPrepareScenes, b.num_scenes() - s);
-      const torch::Tensor v = forward_scenes(b, ids.data() + s, count).values.contiguous();
-      const float* data = v.data_ptr<float>();
-      for (size_t k = 0; k < static_cast<size_t>(count) * n; ++k) {
-        scene_values[static_cast<size_t>(s) * n + k] = from_model_units(data[k]);
+    // Runs of consecutive scenes on one floor with one robot count.
+    for (int s = 0; s < b.num_scenes();) {
+      int count = 1;
+      while (count < kPrepareScenes && s + count < b.num_scenes() &&
+             b.scene_floor(s + count) == b.scene_floor(s) &&
+             b.scene_robots(s + count) == b.scene_robots(s)) {
+        ++count;
       }
+      const torch::Tensor v = forward_scenes(b, ids.data() + s, count, features_).values.contiguous();
+      const float* data = v.data_ptr<float>();
+      for (size_t k = 0; k < scene_at[s + count] - scene_at[s]; ++k) {
+        scene_values[scene_at[s] + k] = from_model_units(data[k]);
+      }
+      s += count;
     }
   }
   PreparedBatch p;
   p.batch = &b;
-  p.old_values.resize(jn);
-  std::vector<float> next_values(jn);
+  p.old_values.resize(entries);
+  std::vector<float> next_values(entries);
   for (int j = 0; j < b.num_transitions(); ++j) {
-    const float* v = scene_values.data() + static_cast<size_t>(b.state_scene[j]) * n;
-    const float* nv = scene_values.data() + static_cast<size_t>(b.next_scene[j]) * n;
-    std::copy(v, v + n, p.old_values.begin() + static_cast<ptrdiff_t>(j) * n);
-    std::copy(nv, nv + n, next_values.begin() + static_cast<ptrdiff_t>(j) * n);
+    const size_t n = static_cast<size_t>(b.robots_of(j));
+    const auto at = static_cast<ptrdiff_t>(b.robot_begin[j]);
+    const float* v = scene_values.data() + scene_at[b.state_scene[j]];
+    const float* nv = scene_values.data() + scene_at[b.next_scene[j]];
+    std::copy(v, v + n, p.old_values.begin() + at);
+    std::copy(nv, nv + n, next_values.begin() + at);
   }
-  p.advantages.resize(jn);
-  p.returns.resize(jn);
+  p.advantages.resize(entries);
+  p.returns.resize(entries);
   GaeInputs in;
   in.transitions = b.num_transitions();
-  in.robots = n;
+  in.robot_begin = b.robot_begin.data();
   in.rewards = b.rewards.data();
   in.values = p.old_values.data();
   in.next_values = next_values.data();
@@ -107,39 +141,59 @@ PreparedBatch PpoTrainer::prepare(const RolloutBatch& b) {
   compute_gae(in, static_cast<float>(config_.gamma), static_cast<float>(config_.gae_lambda),
               p.advantages.data(), p.returns.data());
   p.explained_variance = explained_variance(p.old_values, p.returns, b.active);
-  if (config_.value_norm) value_norm_.update(p.returns.data(), b.active.data(), jn);
+  if (config_.value_norm) value_norm_.update(p.returns.data(), b.active.data(), entries);
   return p;
 }
 
 PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
                                       const std::vector<int32_t>& transitions) {
   const RolloutBatch& b = *p.batch;
-  const int n = b.num_robots();
-  const int m = static_cast<int>(transitions.size());
-  const size_t mn = static_cast<size_t>(m) * n;
-  std::vector<int32_t> scenes(static_cast<size_t>(m));
-  std::vector<int64_t> actions(mn);
-  std::vector<float> old_logp(mn), adv(mn), target(mn), old_value(mn), mask(mn);
-  for (int r = 0; r < m; ++r) {
-    const int j = transitions[r];
-    scenes[r] = b.state_scene[j];
-    for (int i = 0; i < n; ++i) {
-      const size_t src = static_cast<size_t>(j) * n + i, dst = static_cast<size_t>(r) * n + i;
-      actions[dst] = b.actions[src];
-      old_logp[dst] = b.log_probs[src];
-      adv[dst] = p.advantages[src];
-      target[dst] = to_model_units(p.returns[src]);
-      old_value[dst] = to_model_units(p.old_values[src]);
-      mask[dst] = b.active[src] ? 1.0f : 0.0f;
+  // One forward pass per floor and robot count; entries keep that order.
+  std::map<std::pair<int, int>, std::vector<int32_t>> groups;
+  size_t total = 0;
+  for (const int32_t j : transitions) {
+    groups[{b.scene_floor(b.state_scene[j]), b.robots_of(j)}].push_back(j);
+    total += static_cast<size_t>(b.robots_of(j));
+  }
+  std::vector<int64_t> actions(total), expert(total);
+  std::vector<float> old_logp(total), adv(total), target(total), old_value(total), mask(total),
+      expert_mask(total);
+  std::vector<torch::Tensor> logits_parts, value_parts;
+  if (group_features_.size() < groups.size()) group_features_.resize(groups.size());
+  size_t dst = 0, g = 0;
+  std::vector<int32_t> scenes;
+  for (const auto& [key, js] : groups) {
+    const int n = key.second, m = static_cast<int>(js.size());
+    scenes.clear();
+    for (const int32_t j : js) {
+      scenes.push_back(b.state_scene[j]);
+      for (int i = 0; i < n; ++i, ++dst) {
+        const size_t src = static_cast<size_t>(b.robot_begin[j]) + i;
+        actions[dst] = b.actions[src];
+        old_logp[dst] = b.log_probs[src];
+        adv[dst] = p.advantages[src];
+        target[dst] = to_model_units(p.returns[src]);
+        old_value[dst] = to_model_units(p.old_values[src]);
+        mask[dst] = b.active[src] ? 1.0f : 0.0f;
+        const bool labelled = b.active[src] && b.expert[src] != RolloutBatch::kNoExpert;
+        expert[dst] = labelled ? b.expert[src] : 0;
+        expert_mask[dst] = labelled ? 1.0f : 0.0f;
+      }
     }
+    const ModelOutput out = forward_scenes(b, scenes.data(), m, group_features_[g++]);
+    logits_parts.push_back(out.logits.reshape({static_cast<int64_t>(m) * n, kNumActions}));
+    value_parts.push_back(out.values.reshape({static_cast<int64_t>(m) * n}));
   }
   // Autograd keeps some of these for backward(), after the locals are gone:
   // copy them into tensors that own their memory.
   const auto f32 = torch::TensorOptions().dtype(torch::kFloat32);
-  const std::vector<int64_t> shape = {m, n};
+  const auto i64 = torch::TensorOptions().dtype(torch::kInt64);
+  const auto rows = static_cast<int64_t>(total);
   const auto tensor = [&](std::vector<float>& v) {
-    return torch::from_blob(v.data(), shape, f32).clone();
+    return torch::from_blob(v.data(), {rows}, f32).clone();
   };
+  const torch::Tensor logits = torch::cat(logits_parts, 0);
+  const torch::Tensor values = torch::cat(value_parts, 0);
   const torch::Tensor t_mask = tensor(mask);
   const torch::Tensor count = t_mask.sum().clamp_min(1.0);
   torch::Tensor t_adv = tensor(adv);
@@ -148,12 +202,9 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
     const torch::Tensor var = masked_mean((t_adv - mean).pow(2), t_mask, count);
     t_adv = (t_adv - mean) / (var.sqrt() + 1e-8);
   }
-  const ModelOutput out = forward_scenes(b, scenes.data(), m);
-  const torch::Tensor logp_all = torch::log_softmax(out.logits, -1);
-  const torch::Tensor t_actions =
-      torch::from_blob(actions.data(), {m, n, 1}, torch::TensorOptions().dtype(torch::kInt64))
-          .clone();
-  const torch::Tensor logp = logp_all.gather(2, t_actions).squeeze(2);
+  const torch::Tensor logp_all = torch::log_softmax(logits, -1);
+  const torch::Tensor t_actions = torch::from_blob(actions.data(), {rows, 1}, i64).clone();
+  const torch::Tensor logp = logp_all.gather(1, t_actions).squeeze(1);
   const torch::Tensor log_ratio = logp - tensor(old_logp);
   const torch::Tensor ratio = log_ratio.exp();
   const double c = config_.clip;
@@ -161,16 +212,29 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
   Losses l;
   l.policy = -masked_mean(surrogate, t_mask, count);
   const torch::Tensor t_target = tensor(target);
-  torch::Tensor value_err = (out.values - t_target).pow(2);
+  torch::Tensor value_err = (values - t_target).pow(2);
   if (config_.value_clip > 0.0) {
     const torch::Tensor old = tensor(old_value);
-    const torch::Tensor clipped =
-        old + (out.values - old).clamp(-config_.value_clip, config_.value_clip);
+    const torch::Tensor clipped = old + (values - old).clamp(-config_.value_clip, config_.value_clip);
     value_err = torch::max(value_err, (clipped - t_target).pow(2));
   }
   l.value = 0.5 * masked_mean(value_err, t_mask, count);
   l.entropy = masked_mean(-(logp_all.exp() * logp_all).sum(-1), t_mask, count);
-  l.total = l.policy + config_.value_coef * l.value - config_.entropy_coef * l.entropy;
+  const double ppo_weight = imitation_.enabled() ? imitation_.ppo_coef : 1.0;
+  l.total = ppo_weight * l.policy + config_.value_coef * l.value - config_.entropy_coef * l.entropy;
+  if (imitation_.enabled()) {
+    const torch::Tensor e_mask = tensor(expert_mask);
+    const torch::Tensor e_count = e_mask.sum().clamp_min(1.0);
+    const torch::Tensor t_expert = torch::from_blob(expert.data(), {rows, 1}, i64).clone();
+    l.imitation = -masked_mean(logp_all.gather(1, t_expert).squeeze(1), e_mask, e_count);
+    l.total = l.total + imitation_.loss_coef * l.imitation;
+    torch::NoGradGuard no_grad;
+    const torch::Tensor agree = (logits.argmax(1) == t_expert.squeeze(1)).to(torch::kFloat32);
+    l.agreement = masked_mean(agree, e_mask, e_count);
+  } else {
+    l.imitation = torch::zeros({});
+    l.agreement = torch::zeros({});
+  }
   {
     torch::NoGradGuard no_grad;
     l.approx_kl = masked_mean((ratio - 1.0) - log_ratio, t_mask, count);
@@ -217,6 +281,8 @@ PpoStats PpoTrainer::optimise(const PreparedBatch& p) {
       stats.approx_kl += l.approx_kl.item<double>() / parts;
       stats.clip_fraction += l.clip_fraction.item<double>() / parts;
       stats.grad_norm += norm / parts;
+      stats.imitation_loss += l.imitation.item<double>() / parts;
+      stats.expert_agreement += l.agreement.item<double>() / parts;
     }
   }
   return stats;
@@ -237,6 +303,8 @@ PpoStats PpoTrainer::evaluate(const PreparedBatch& p) {
   stats.entropy = l.entropy.item<double>();
   stats.approx_kl = l.approx_kl.item<double>();
   stats.clip_fraction = l.clip_fraction.item<double>();
+  stats.imitation_loss = l.imitation.item<double>();
+  stats.expert_agreement = l.agreement.item<double>();
   return stats;
 }
 

@@ -19,6 +19,15 @@
 //     normalised units (value_clip = 0: plain squared error). Adam, global
 //     gradient-norm clipping, learning rate from the schedule at the env
 //     steps trained so far.
+//  3. imitation (set_imitation with an expert): the loss gains
+//     loss_coef * cross-entropy of the policy towards the expert's action,
+//     over the acting robots the chunks labelled, and the surrogate is
+//     weighted by imitation.ppo_coef (0: imitation only; the critic still
+//     learns the behaviour's values, ready for PPO to start from).
+//
+// Chunks may come from many floors with different robot counts (training
+// floors): scenes are featurised per floor (a featuriser per floor of the
+// batch) and a minibatch runs one forward pass per floor and robot count.
 //
 // The model's value output is in normalised units when ppo.value_norm is on
 // (actors ship it as is; the learner recomputes what it needs).
@@ -30,6 +39,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "config/training_config.h"
@@ -52,6 +62,10 @@ struct PpoStats {
   double grad_norm = 0.0;
   double learning_rate = 0.0;
   int64_t samples = 0;  // robot transitions that acted
+  // Imitation: cross-entropy towards the expert's actions and the share of
+  // acting robots whose most likely action is the expert's.
+  double imitation_loss = 0.0;
+  double expert_agreement = 0.0;
 };
 
 // A batch with its advantages fixed, [transition * N + robot]; returns and
@@ -69,6 +83,7 @@ class PpoTrainer {
              uint64_t seed, FeatureSpec features = {});
 
   // prepare + optimise, then counts the batch's transitions as env steps.
+  void set_imitation(const ImitationConfig& imitation) { imitation_ = imitation; }
   PpoStats update(const RolloutBatch& batch);
 
   PreparedBatch prepare(const RolloutBatch& batch);
@@ -88,17 +103,26 @@ class PpoTrainer {
 
  private:
   struct Losses {
-    torch::Tensor total, policy, value, entropy, approx_kl, clip_fraction;
+    torch::Tensor total, policy, value, entropy, approx_kl, clip_fraction, imitation, agreement;
   };
   Losses losses(const PreparedBatch& p, const std::vector<int32_t>& transitions);
-  ModelOutput forward_scenes(const RolloutBatch& b, const int32_t* scenes, int count);
+  // Scenes that share one floor and robot count, featurised into `features`
+  // (which must outlive the backward pass of the result).
+  ModelOutput forward_scenes(const RolloutBatch& b, const int32_t* scenes, int count,
+                             FeatureBatch& features);
+  Featuriser& featuriser_for(const RolloutBatch& b, int floor);
+  void forget_other_floors(const RolloutBatch& b);
   float to_model_units(float v) const;
   float from_model_units(float v) const;
 
   ActorCritic model_;
   PpoConfig config_;
-  Featuriser featuriser_;
+  FeatureSpec features_spec_;
+  ImitationConfig imitation_;
+  Featuriser featuriser_;  // the run's map
+  std::unordered_map<const GridMap*, std::unique_ptr<Featuriser>> floor_featurisers_;
   FeatureBatch features_;
+  std::vector<FeatureBatch> group_features_;  // one per forward pass of a minibatch
   std::vector<SceneView> views_;
   torch::optim::Adam optimizer_;
   ValueNorm value_norm_;

@@ -3,6 +3,8 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "learner/rollout_batch.h"
@@ -29,11 +31,25 @@ constexpr double kPartialBatchS = 0.5;
 
 }  // namespace
 
-TrainingLoop::TrainingLoop(const RunSetup& setup)
+TrainingLoop::TrainingLoop(const RunSetup& setup, FloorCache* floors)
     : setup_(setup),
+      floors_(floors),
       model_(seeded_model(setup)),
       trainer_(std::make_unique<PpoTrainer>(model_, setup.map, setup.ppo, setup.seed,
-                                            setup.model.features)) {}
+                                            setup.model.features)) {
+  trainer_->set_imitation(setup.imitation);
+}
+
+// The map a validated chunk was played on: null for the run's map.
+std::shared_ptr<const GridMap> TrainingLoop::floor_of(const TrajectoryChunk& c) const {
+  if (!c.has_floor()) return nullptr;
+  if (!floors_) throw std::logic_error("TrainingLoop: a chunk with a floor, but no floor cache");
+  if (auto map = floors_->find(c.map_hash())) return map;
+  std::string error;  // forgotten since validation: rebuild it
+  auto map = floors_->resolve(c.floor(), c.map_hash(), error);
+  if (!map) throw std::logic_error("TrainingLoop: a validated floor does not rebuild: " + error);
+  return map;
+}
 
 void TrainingLoop::start_from(const graphprox::proto::PolicyWeights& weights) {
   load_network_weights(weights, setup_.model, *model_);
@@ -72,7 +88,7 @@ std::vector<TrajectoryChunk> TrainingLoop::next_batch(IngestQueue& queue) const 
 }
 
 void TrainingLoop::train_on(std::vector<TrajectoryChunk> chunks) {
-  RolloutBatch batch(setup_.robots);
+  RolloutBatch batch(floors_ ? 0 : setup_.robots);
   double lag_sum = 0;
   lag_min_ = 1e18;
   lag_max_ = 0;
@@ -86,7 +102,7 @@ void TrainingLoop::train_on(std::vector<TrajectoryChunk> chunks) {
     lag_sum += static_cast<double>(lag);
     lag_min_ = std::min(lag_min_, static_cast<double>(lag));
     lag_max_ = std::max(lag_max_, static_cast<double>(lag));
-    batch.add(c);
+    batch.add(c, floor_of(c));
     ++kept;
     for (const auto& end : c.episode_ends()) episodes_.add(end.metrics());
   }
@@ -136,6 +152,8 @@ void TrainingLoop::report(Status& s) const {
       {&Status::set_collisions, e.collisions},
       {&Status::set_avg_path_length, e.avg_path_length},
       {&Status::set_episode_return, e.episode_return},
+      {&Status::set_imitation_loss, last_.imitation_loss},
+      {&Status::set_expert_agreement, last_.expert_agreement},
   };
   for (const auto& [set, value] : fields) (s.*set)(value);
   s.set_episodes(episodes_.total());

@@ -20,6 +20,7 @@
 
 #include "checkpoint.pb.h"
 #include "config/run_config.h"
+#include "floors/floor_cache.h"
 #include "learner/episode_window.h"
 #include "learner/ingest_queue.h"
 #include "learner/ppo_trainer.h"
@@ -31,8 +32,10 @@ namespace gp {
 
 class TrainingLoop {
  public:
-  // Seeds LibTorch with setup.seed and builds a fresh network.
-  explicit TrainingLoop(const RunSetup& setup);
+  // Seeds LibTorch with setup.seed and builds a fresh network. With training
+  // floors, `floors` holds the maps the chunks' floors were rebuilt into
+  // (by the validator); it must outlive the loop.
+  explicit TrainingLoop(const RunSetup& setup, FloorCache* floors = nullptr);
 
   // A new run from an exported policy's network weights; throws WeightsError
   // when they do not fit the config's network.
@@ -62,7 +65,10 @@ class TrainingLoop {
   double seconds_since_start() const;
 
  private:
+  std::shared_ptr<const GridMap> floor_of(const graphprox::proto::TrajectoryChunk& c) const;
+
   const RunSetup& setup_;
+  FloorCache* floors_;
   ActorCritic model_;
   std::unique_ptr<PpoTrainer> trainer_;
   EpisodeWindow episodes_;

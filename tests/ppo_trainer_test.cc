@@ -2,7 +2,9 @@
 // clipped surrogate and raises the probability of positive-advantage actions;
 // robots already done contribute nothing to any loss; the learning-rate
 // schedule follows the env steps trained; ValueNorm takes in the returns; a
-// trainer restored from a checkpoint's state continues bit for bit.
+// trainer restored from a checkpoint's state continues bit for bit;
+// imitation on labelled chunks of many floors (a ragged batch) moves the
+// policy towards the expert.
 // DISABLED_Bench prints the update throughput on the 40x40 warehouse.
 
 #include "learner/ppo_trainer.h"
@@ -12,11 +14,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <set>
 #include <vector>
 
 #include "actor/rollout_worker.h"
 #include "learner/trainer_state.h"
 #include "model/graphprox_net.h"
+#include "floors/floor_message.h"
 #include "model/torch_runtime.h"
 #include "test_maps.h"
 
@@ -169,6 +174,71 @@ TEST_F(PpoTrainerTest, UpdateLowersTheSurrogateOnARolloutBatch) {
   EXPECT_GT(trained.grad_norm, 0.0);
   EXPECT_DOUBLE_EQ(trained.learning_rate, 1e-3);
   EXPECT_EQ(trained.samples, batch.active_samples());
+}
+
+// Chunks of many small training floors (ragged: robot counts differ),
+// labelled by PIBT, half of the episodes driven by it.
+RolloutBatch labelled_floor_rollout(const ActorCritic& model, uint64_t seed) {
+  SimConfig sim;
+  sim.max_steps = 48;
+  RolloutOptions o;
+  o.num_envs = 4;
+  o.chunk_steps = 16;
+  o.seed = seed;
+  o.imitation.expert = Expert::kPibt;
+  o.imitation.expert_episodes = 0.5;
+  TrainingFloorsConfig f;
+  f.min_size = 8;
+  f.max_size = 14;
+  f.min_density = 0.03;
+  f.max_density = 0.15;
+  f.max_robots = 8;
+  o.floors = f;
+  RolloutWorker w(small_map(), sim, nullptr, o);
+  w.set_policy(model, 1);
+  RolloutBatch b;
+  std::map<uint64_t, std::shared_ptr<const GridMap>> floors;
+  for (int r = 0; r < 4; ++r) {
+    for (const auto& c : w.collect()) {
+      auto& map = floors[c.map_hash()];
+      if (!map) map = std::make_shared<const GridMap>(read_floor(c.floor()));
+      b.add(c, map);
+    }
+  }
+  return b;
+}
+
+TEST_F(PpoTrainerTest, ImitationOnTrainingFloorsRaisesAgreementWithTheExpert) {
+  const RolloutBatch batch = labelled_floor_rollout(model, 41);
+  ASSERT_TRUE(batch.has_expert());
+  ASSERT_GT(batch.floors().size(), 3u);
+  std::set<int> counts;
+  for (int j = 0; j < batch.num_transitions(); ++j) counts.insert(batch.robots_of(j));
+  ASSERT_GT(counts.size(), 1u) << "the batch should mix robot counts";
+  PpoConfig config;
+  config.learning_rate = 3e-3;
+  config.epochs = 8;
+  config.minibatches = 2;
+  ImitationConfig imitation;
+  imitation.expert = Expert::kPibt;
+  PpoTrainer trainer(model, small_map(), config, 1);
+  trainer.set_imitation(imitation);
+  const PreparedBatch p = trainer.prepare(batch);
+  const PpoStats before = trainer.evaluate(p);
+  EXPECT_GT(before.imitation_loss, 1.0) << "a fresh policy is near uniform: about log 5";
+  for (int u = 0; u < 3; ++u) trainer.optimise(p);
+  const PpoStats after = trainer.evaluate(p);
+  EXPECT_LT(after.imitation_loss, before.imitation_loss - 0.3);
+  EXPECT_GT(after.expert_agreement, before.expert_agreement + 0.15);
+  EXPECT_GT(after.expert_agreement, 0.6);
+}
+
+TEST_F(PpoTrainerTest, WithoutAnExpertTheImitationLossIsZero) {
+  const RolloutBatch batch = rollout(model, 42);
+  PpoTrainer trainer(model, small_map(), PpoConfig{}, 1);
+  const PpoStats s = trainer.evaluate(trainer.prepare(batch));
+  EXPECT_EQ(s.imitation_loss, 0.0);
+  EXPECT_EQ(s.expert_agreement, 0.0);
 }
 
 TEST_F(PpoTrainerTest, UpdateRaisesTheProbabilityOfPositiveAdvantageActions) {

@@ -13,9 +13,12 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <set>
 #include <thread>
 #include <vector>
 
+#include "floors/floor_cache.h"
+#include "floors/floor_message.h"
 #include "learner/chunk_validator.h"
 #include "model/graphprox_net.h"
 #include "model/torch_runtime.h"
@@ -243,6 +246,116 @@ TEST_F(RolloutWorkerTest, SwapFromAnotherThreadTakesEffectBetweenChunks) {
   swapper.join();
   for (size_t r = 1; r < versions.size(); ++r) EXPECT_GE(versions[r], versions[r - 1]);
   EXPECT_GT(versions.back(), versions.front());
+}
+
+RolloutOptions floors_options(uint64_t seed, double expert_episodes) {
+  RolloutOptions o;
+  o.actor_id = 2;
+  o.num_envs = kEnvs;
+  o.chunk_steps = kSteps;
+  o.seed = seed;
+  o.model_hash = kModelHash;
+  o.imitation.expert = Expert::kPibt;
+  o.imitation.expert_episodes = expert_episodes;
+  TrainingFloorsConfig f;
+  f.min_size = 8;
+  f.max_size = 12;
+  f.min_density = 0.05;
+  f.max_density = 0.2;
+  f.max_robots = 6;
+  o.floors = f;
+  return o;
+}
+
+RolloutWorker floors_worker(uint64_t seed, double expert_episodes, int max_steps = 12) {
+  SimConfig sim;
+  sim.max_steps = max_steps;
+  return RolloutWorker(small_map(), sim, nullptr, floors_options(seed, expert_episodes));
+}
+
+TEST_F(RolloutWorkerTest, TrainingFloorChunksCarryTheirFloorAndEndWithTheirEpisode) {
+  RolloutWorker worker = floors_worker(5, 0.0);
+  const ActorCritic model = small_model(3);
+  worker.set_policy(model, 1);
+  FloorCache cache;
+  ChunkValidator validator(*small_map(), kModelHash, kRobots, kSteps);
+  validator.expect_floors(&cache, 6);
+  validator.expect_expert_actions();
+  std::set<uint64_t> floors;
+  int ended = 0;
+  for (int round = 0; round < 4; ++round) {
+    std::vector<int> steps_of_env(kEnvs, 0);
+    for (const TrajectoryChunk& c : worker.collect()) {
+      ASSERT_TRUE(c.has_floor());
+      const GridMap floor = read_floor(c.floor());
+      ASSERT_EQ(floor.fingerprint(), c.map_hash());
+      floors.insert(c.map_hash());
+      const auto rejection = validator.check(c);
+      ASSERT_FALSE(rejection) << rejection->detail;
+      steps_of_env[c.env_id()] += static_cast<int>(c.steps());
+      // A chunk holds at most one episode end, at its last step: the next
+      // episode is on another floor.
+      ASSERT_LE(c.episode_ends_size(), 1);
+      if (c.episode_ends_size() == 1) {
+        EXPECT_EQ(c.episode_ends(0).step() + 1, c.steps());
+        const int n = static_cast<int>(c.num_robots());
+        for (int i = 0; i < n; ++i) {
+          EXPECT_EQ(c.positions(static_cast<int>(c.steps()) * n + i),
+                    c.episode_ends(0).final_positions(i));
+        }
+        ++ended;
+      }
+      expect_chunk_from(model, floor, c);
+    }
+    for (int k = 0; k < kEnvs; ++k) EXPECT_EQ(steps_of_env[k], kSteps) << "env " << k;
+  }
+  EXPECT_GT(ended, 3);
+  EXPECT_GT(floors.size(), 4u) << "a new floor per episode";
+  EXPECT_GT(worker.density_bound(), 0.0);
+}
+
+TEST_F(RolloutWorkerTest, ExpertEpisodesFollowPibtWithoutCollisions) {
+  RolloutWorker worker = floors_worker(6, 1.0, 64);
+  worker.set_policy(small_model(4), 1);
+  int arrived = 0, robots = 0;
+  for (int round = 0; round < 12; ++round) {
+    for (const TrajectoryChunk& c : worker.collect()) {
+      ASSERT_EQ(c.actions(), c.expert_actions()) << "every episode is the expert's";
+      const GridMap floor = read_floor(c.floor());
+      const int n = static_cast<int>(c.num_robots());
+      for (uint32_t t = 0; t < c.steps(); ++t) {
+        for (int i = 0; i < n; ++i) {
+          const int from = c.positions(static_cast<int>(t) * n + i);
+          const int to = c.positions(static_cast<int>(t + 1) * n + i);
+          const int a = static_cast<uint8_t>(c.expert_actions()[t * n + i]);
+          // PIBT's joint move is conflict-free, so the simulator executes it as it is.
+          EXPECT_EQ(floor.next(from, a), to) << "step " << t << " robot " << i;
+        }
+      }
+      for (const auto& e : c.episode_ends()) {
+        EXPECT_EQ(e.metrics().collisions(), 0u);
+        arrived += static_cast<int>(e.metrics().arrived());
+        robots += static_cast<int>(e.metrics().robots());
+      }
+    }
+  }
+  ASSERT_GT(robots, 0);
+  EXPECT_GT(static_cast<double>(arrived) / robots, 0.9) << arrived << " of " << robots;
+}
+
+TEST_F(RolloutWorkerTest, TrainingFloorsReplayFromTheSeed) {
+  const ActorCritic model = small_model(2);
+  RolloutWorker a = floors_worker(8, 0.5), b = floors_worker(8, 0.5);
+  a.set_policy(model, 1);
+  b.set_policy(model, 1);
+  for (int round = 0; round < 3; ++round) {
+    const auto& ca = a.collect();
+    const auto& cb = b.collect();
+    ASSERT_EQ(ca.size(), cb.size());
+    for (size_t k = 0; k < ca.size(); ++k) {
+      EXPECT_EQ(ca[k].SerializeAsString(), cb[k].SerializeAsString());
+    }
+  }
 }
 
 TEST_F(RolloutWorkerTest, DISABLED_Bench) {

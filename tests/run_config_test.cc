@@ -8,7 +8,9 @@
 
 #include <stdlib.h>
 #include "test_support.h"
+#include "warehouse/floor_families.h"
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -580,6 +582,82 @@ TEST_F(RunConfigTest, BadPpoAndActorSettings) {
   expect_bad_config(base + "ppo { batch_chunks: 0 }\n", 5, {"ppo.batch_chunks", "got 0"});
   expect_bad_config(base + "actor {\n  chunk_steps: 0\n}\n", 6, {"actor.chunk_steps", "got 0"});
   expect_bad_config(base + "actor { envs: 0 }\n", 5, {"actor.envs", "got 0"});
+}
+
+TEST_F(RunConfigTest, ImitationAndTrainingFloors) {
+  const RunSetup d = parse_run_config(warehouse_config("robots: 5"), "inline.textproto");
+  EXPECT_FALSE(d.imitation.enabled());
+  EXPECT_FALSE(d.floors.has_value());
+
+  const RunSetup s = parse_run_config(
+      warehouse_config("robots: 5") +
+          "imitation { expert: \"pibt\" expert_episodes: 0.25 loss_coef: 2 }\n"
+          "floors { families { warehouse: 2 maze: 1 } min_size: 20 max_size: 40\n"
+          "         min_density: 0.02 max_density: 0.15 max_robots: 100\n"
+          "         curriculum { start: 0.05 step: 0.02 advance_success: 95 window: 20 } }\n",
+      "inline.textproto");
+  EXPECT_EQ(s.imitation.expert, Expert::kPibt);
+  EXPECT_DOUBLE_EQ(s.imitation.expert_episodes, 0.25);
+  EXPECT_DOUBLE_EQ(s.imitation.loss_coef, 2.0);
+  EXPECT_DOUBLE_EQ(s.imitation.ppo_coef, 0.0);
+  ASSERT_TRUE(s.floors.has_value());
+  const TrainingFloorsConfig& f = *s.floors;
+  EXPECT_EQ(f.family_weights, (std::array<double, 4>{2, 0, 0, 1}));
+  EXPECT_EQ(f.min_size, 20);
+  EXPECT_EQ(f.max_size, 40);
+  EXPECT_DOUBLE_EQ(f.min_density, 0.02);
+  EXPECT_DOUBLE_EQ(f.max_density, 0.15);
+  EXPECT_EQ(f.max_robots, 100);
+  EXPECT_TRUE(f.curriculum);
+  EXPECT_DOUBLE_EQ(f.curriculum_start, 0.05);
+  EXPECT_DOUBLE_EQ(f.curriculum_step, 0.02);
+  EXPECT_DOUBLE_EQ(f.curriculum_success, 95.0);
+  EXPECT_EQ(f.curriculum_window, 20);
+
+  const RunSetup e = parse_run_config(warehouse_config("robots: 5") + "floors {}\n", "x");
+  ASSERT_TRUE(e.floors.has_value());
+  EXPECT_EQ(e.floors->family_weights, (std::array<double, 4>{1, 1, 1, 1}));
+  EXPECT_FALSE(e.floors->curriculum);
+}
+
+TEST_F(RunConfigTest, AFloorOfATrainingFamily) {
+  const RunSetup s = parse_run_config(
+      "map { floor { family: \"rooms\" width: 32 height: 32 seed: 7 } }\nrobots: 60\n", "x");
+  EXPECT_EQ(s.map->fingerprint(), generate_floor(FloorFamily::kRooms, 32, 32, 7).fingerprint());
+  EXPECT_EQ(s.map_source.rfind("rooms 32x32", 0), 0u) << s.map_source;
+  expect_bad_config("map {\n  floor { family: \"caves\" width: 32 height: 32 }\n}\nrobots: 1\n", 2,
+                    {"map.floor.family", "\"rooms\"", "\"caves\""});
+  expect_bad_config("map { floor { family: \"maze\" width: 300 height: 32 } }\nrobots: 1\n", 1,
+                    {"map.floor.width", "got 300"});
+  expect_bad_config("map { floor { family: \"maze\" height: 32 } }\nrobots: 1\n", 1,
+                    {"map.floor.width", "required"});
+}
+
+TEST_F(RunConfigTest, BadImitationAndFloorSettings) {
+  const std::string base = warehouse_config("robots: 3");  // 4 lines
+  expect_bad_config(base + "imitation { expert: \"cbs\" }\n", 5,
+                    {"imitation.expert", "\"pibt\" or \"none\"", "\"cbs\""});
+  expect_bad_config(base + "imitation {\n  expert: \"pibt\"\n  expert_episodes: 1.5\n}\n", 7,
+                    {"imitation.expert_episodes", "got 1.5"});
+  expect_bad_config(base + "imitation { loss_coef: 1 }\n", 5, {"imitation.expert", "pibt"});
+  expect_bad_config(
+      base + "imitation { expert: \"pibt\" expert_episodes: 0.5 ppo_coef: 1 }\n", 5,
+      {"imitation.ppo_coef", "expert_episodes", "got 1"});
+  expect_bad_config(base + "floors { min_size: 4 }\n", 5, {"floors.min_size", "got 4"});
+  expect_bad_config(base + "floors { max_size: 300 }\n", 5, {"floors.max_size", "got 300"});
+  expect_bad_config(base + "floors {\n  min_size: 30\n  max_size: 20\n}\n", 7,
+                    {"floors.max_size", "floors.min_size (30)", "got 20"});
+  expect_bad_config(base + "floors { min_density: 0 }\n", 5, {"floors.min_density", "got 0"});
+  expect_bad_config(base + "floors { min_density: 0.3 max_density: 0.1 }\n", 5,
+                    {"floors.max_density", "0.1", "0.3"});
+  expect_bad_config(base + "floors { families { rooms: 0 } }\n", 5,
+                    {"floors.families", "above 0"});
+  expect_bad_config(base + "floors { families { maze: -1 } }\n", 5,
+                    {"floors.families.maze", "got -1"});
+  expect_bad_config(base + "floors { curriculum { start: 0.5 } }\n", 5,
+                    {"floors.curriculum.start", "got 0.5"});
+  expect_bad_config(base + "floors { curriculum { window: 0 } }\n", 5,
+                    {"floors.curriculum.window", "got 0"});
 }
 
 TEST_F(RunConfigTest, BadRunId) {

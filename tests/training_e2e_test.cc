@@ -136,6 +136,46 @@ TEST_F(TrainingTest, TrainRunsToItsBudgetAndExportsAPolicy) {
   EXPECT_NE(out3.find("--resume"), std::string::npos) << out3;
 }
 
+// Imitation on training floors through real processes over DDS: two actors
+// draw a new floor per episode and label it with PIBT, the learner rebuilds
+// every floor from its chunks (none dropped) and its cross-entropy moves the
+// policy towards the expert within the env-step budget.
+TEST_F(TrainingTest, ImitationOnTrainingFloorsOverDds) {
+  const std::string run_dir = path("floors-run");
+  const std::string cfg = write(
+      "floors.textproto",
+      small_config_text("batch_chunks: 4 epochs: 4 minibatches: 2 learning_rate: 0.003 "
+                        "env_step_budget: 2400",
+                        "imitation { expert: \"pibt\" expert_episodes: 0.5 }\n"
+                        "floors { min_size: 10 max_size: 16 min_density: 0.03 max_density: 0.12\n"
+                        "         max_robots: 12 }\n"));
+  const auto [end, out] = run({kBin + "/graphprox", "train", "--config", cfg, "--actors", "2",
+                               "--run-dir", run_dir});
+  ASSERT_TRUE(end.exited && end.status == 0) << end.describe() << "\n" << out;
+  const std::vector<std::string> lines = lines_of(slurp(run_dir + "/metrics.jsonl"));
+  ASSERT_FALSE(lines.empty());
+  double first_agreement = -1;
+  for (const std::string& line : lines) {
+    const test::Json s = test::parse_json(line);
+    if (s.has("updates") && s["updates"].number >= 1 && first_agreement < 0) {
+      first_agreement = s.has("expert_agreement") ? s["expert_agreement"].number : 0.0;
+    }
+  }
+  const test::Json last = test::parse_json(lines.back());
+  EXPECT_EQ(last["phase"].string, "finished");
+  EXPECT_GE(last["env_steps"].number, 2400);
+  EXPECT_GT(last["episodes"].number, 0);
+  EXPECT_GT(last["imitation_loss"].number, 0.0);
+  ASSERT_GE(first_agreement, 0.0) << "no status after an update";
+  EXPECT_GT(last["expert_agreement"].number, first_agreement + 0.1)
+      << "first " << first_agreement << ", last " << last["expert_agreement"].number;
+  // Every chunk's floor was rebuilt and accepted: nothing dropped but stale ones.
+  for (const auto& [reason, count] : last.has("dropped") ? last["dropped"].object
+                                                         : std::map<std::string, test::Json>{}) {
+    EXPECT_TRUE(reason == "stale" || count.number == 0) << reason << ": " << count.number;
+  }
+}
+
 // A new run from the committed 40x40 GraphProx policy, on another floor and
 // with parked-robot routing (the network is the same; the features differ).
 TEST_F(TrainingTest, InitPolicyStartsANewRunFromAPolicysWeights) {

@@ -5,6 +5,7 @@
 graphprox_library(graphprox_config
   SOURCES run_config.cc field_locator.cc field_checks.cc count_ranges.cc parse_error.cc
           text_scan.cc map_section.cc sim_section.cc planner_section.cc eval_section.cc
-          transport_section.cc security_section.cc training_sections.cc model_section.cc
+          transport_section.cc security_section.cc training_sections.cc floors_section.cc
+          model_section.cc
   DEPS graphprox_modelspec graphprox_sim graphprox_planners graphprox_warehouse
        graphprox_transport_settings graphprox_proto)

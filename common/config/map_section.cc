@@ -7,6 +7,7 @@
 #include <string>
 
 #include "config/field_checks.h"
+#include "warehouse/floor_families.h"
 #include "warehouse/warehouse_generator.h"
 
 namespace gp {
@@ -47,6 +48,27 @@ WarehouseSpec warehouse_spec(const proto::WarehouseGenerator& g, const FieldLoca
   return s;
 }
 
+GridMap family_floor(const proto::FamilyFloor& f, const FieldLocator& loc) {
+  const std::string p = "map.floor.";
+  FloorFamily family = FloorFamily::kWarehouse;
+  bool known = false;
+  std::string names;
+  for (int k = 0; k < kNumFloorFamilies; ++k) {
+    const auto candidate = static_cast<FloorFamily>(k);
+    names += std::string(k ? ", " : "") + "\"" + floor_family_name(candidate) + "\"";
+    if (f.family() == floor_family_name(candidate)) {
+      family = candidate;
+      known = true;
+    }
+  }
+  if (!known) loc.fail(p + "family", "must be one of " + names + ", got \"" + f.family() + "\"");
+  if (f.width() == 0) loc.fail(p + "width", "required (8..256)");
+  if (f.height() == 0) loc.fail(p + "height", "required (8..256)");
+  const int w = checked_uint(loc, p + "width", f.width());
+  const int h = checked_uint(loc, p + "height", f.height());
+  return generate_floor(family, w, h, f.seed());
+}
+
 }  // namespace
 
 void load_map_section(RunSetup& s, const FieldLocator& loc) {
@@ -70,10 +92,15 @@ void load_map_section(RunSetup& s, const FieldLocator& loc) {
       s.map_source = spec.describe();
       break;
     }
+    case proto::MapSource::kFloor:
+      s.map = std::make_shared<const GridMap>(family_floor(m.floor(), loc));
+      s.map_source = s.map->name();
+      break;
     case proto::MapSource::SOURCE_NOT_SET:
       loc.fail("map", s.config.has_map()
-                          ? "give either 'file' or 'warehouse { ... }'"
-                          : "required: map { file: \"x.map\" } or map { warehouse { ... } }");
+                          ? "give 'file', 'warehouse { ... }' or 'floor { ... }'"
+                          : "required: map { file: \"x.map\" }, map { warehouse { ... } } or "
+                            "map { floor { ... } }");
   }
 }
 

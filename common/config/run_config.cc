@@ -80,6 +80,8 @@ RunSetup parse_run_config(const std::string& text, const std::string& path) {
   load_transport_section(s, loc);
   load_ppo_section(s, loc);
   load_actor_section(s, loc);
+  load_imitation_section(s, loc);
+  load_floors_section(s, loc);
   load_model_section(s, loc);
   load_robots(s, loc);
   return s;

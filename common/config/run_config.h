@@ -45,7 +45,11 @@ struct RunSetup {
   // security files), GRAPHPROX_DDS_DOMAIN by the node's owner.
   transport::TransportSettings transport;
   PpoConfig ppo;
+  ImitationConfig imitation;  // imitation.*: expert labels; none by default
   ActorConfig actor;
+  // floors.*: set when actors train on a new floor every episode (map,
+  // robots and tasks then only serve evaluation and the status).
+  std::optional<TrainingFloorsConfig> floors;
   ModelSpec model;  // model.*: the network to train and its features, validated
 
   // Tasks for this setup, seeded. Robots and map are already validated.

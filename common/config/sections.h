@@ -32,9 +32,12 @@ transport::SecuritySettings load_security_section(const proto::SecurityConfig& c
                                                   const std::string& config_path,
                                                   const FieldLocator& loc);
 
-// training_sections.cc: ppo and actor (config/training_config.h).
+// training_sections.cc: ppo, actor and imitation (config/training_config.h).
 void load_ppo_section(RunSetup& s, const FieldLocator& loc);
 void load_actor_section(RunSetup& s, const FieldLocator& loc);
+void load_imitation_section(RunSetup& s, const FieldLocator& loc);
+// floors_section.cc: floors and its curriculum.
+void load_floors_section(RunSetup& s, const FieldLocator& loc);
 
 // model_section.cc: model, its network and features (modelspec/).
 void load_model_section(RunSetup& s, const FieldLocator& loc);

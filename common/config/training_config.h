@@ -4,6 +4,7 @@
 // The learner's PPO (learner/ppo_trainer.h) and the actor's rollout worker
 // (actor/rollout_worker.h) read them; no LibTorch here.
 
+#include <array>
 #include <cstdint>
 
 namespace gp {
@@ -27,6 +28,32 @@ struct PpoConfig {
   double adam_eps = 1e-5;
   int batch_chunks = 16;
   int max_policy_lag = 2;
+};
+
+// imitation.* (learner/ppo_trainer.h, actor/rollout_worker.h).
+enum class Expert { kNone, kPibt };
+struct ImitationConfig {
+  Expert expert = Expert::kNone;
+  double expert_episodes = 0.0;  // DAgger beta: share of episodes the expert drives
+  double loss_coef = 1.0;        // cross-entropy weight
+  double ppo_coef = 0.0;         // weight of PPO's surrogate beside it (with an expert)
+  bool enabled() const { return expert != Expert::kNone; }
+};
+
+// floors.* (floors/episode_floors.h): a new floor, robot count and tasks per
+// episode. Family weights in the order of warehouse/floor_families.h.
+struct TrainingFloorsConfig {
+  std::array<double, 4> family_weights = {1.0, 1.0, 1.0, 1.0};
+  int min_size = 16;
+  int max_size = 64;
+  double min_density = 0.01;
+  double max_density = 0.20;
+  int max_robots = 256;
+  bool curriculum = false;
+  double curriculum_start = 0.01;  // floors.curriculum.start (default min_density)
+  double curriculum_step = 0.01;
+  double curriculum_success = 90.0;  // percent
+  int curriculum_window = 50;
 };
 
 struct ActorConfig {

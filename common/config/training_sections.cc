@@ -72,4 +72,36 @@ void load_actor_section(RunSetup& s, const FieldLocator& loc) {
   }
 }
 
+void load_imitation_section(RunSetup& s, const FieldLocator& loc) {
+  if (!s.config.has_imitation()) return;
+  const proto::ImitationConfig& m = s.config.imitation();
+  ImitationConfig& o = s.imitation;
+  const std::string f = "imitation.";
+  if (m.has_expert()) {
+    if (m.expert() == "pibt") {
+      o.expert = Expert::kPibt;
+    } else if (m.expert() == "none") {
+      o.expert = Expert::kNone;
+    } else {
+      loc.fail(f + "expert", "must be \"pibt\" or \"none\", got \"" + m.expert() + "\"");
+    }
+  }
+  if (m.has_expert_episodes()) {
+    o.expert_episodes =
+        checked_real(loc, f + "expert_episodes", m.expert_episodes(), 0, 1, false, false);
+  }
+  if (m.has_loss_coef())
+    o.loss_coef = checked_real(loc, f + "loss_coef", m.loss_coef(), 0, 1e3, false, false);
+  if (m.has_ppo_coef())
+    o.ppo_coef = checked_real(loc, f + "ppo_coef", m.ppo_coef(), 0, 1e3, false, false);
+  if (!o.enabled() && (m.has_expert_episodes() || m.has_loss_coef() || m.has_ppo_coef())) {
+    loc.fail(f + "expert", "set imitation.expert (\"pibt\") to use the other imitation fields");
+  }
+  // Expert-driven steps are not the policy's own: PPO's ratio would be wrong on them.
+  if (o.ppo_coef > 0 && o.expert_episodes > 0) {
+    loc.fail(f + "ppo_coef", "must be 0 when imitation.expert_episodes is above 0 (PPO needs "
+                             "on-policy steps), got " + config_number(o.ppo_coef));
+  }
+}
+
 }  // namespace gp
