@@ -82,10 +82,9 @@ Flops flops_per_step(const GraphProxConfig& c, double nodes, double edges, doubl
                                                               : nodes * 2 * (6 * f * f) + edges * f;
   out.layers = c.layers * per_layer;
   const double mlp_rest = hd * hd + hd;  // hidden->hidden, hidden->out (out <= 5)
-  out.actor =
-      robots * 2 * ((side * side * f + kNumRobotFeatures) * hd + hd * hd + hd * kNumActions);
+  out.actor = robots * 2 * ((side * side * f + c.robot_features) * hd + hd * hd + hd * kNumActions);
   out.critic = c.critic == CriticKind::kPerRobot
-                   ? robots * 2 * ((3 * f + kNumRobotFeatures) * hd + mlp_rest)
+                   ? robots * 2 * ((3 * f + c.robot_features) * hd + mlp_rest)
                    : 2 * (2 * f * hd + mlp_rest);
   return out;
 }

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <set>
 #include <string>
@@ -266,6 +267,134 @@ TEST(Featuriser, WalledOffByParkedRobotsUsesTheMapDistance) {
   Featuriser f(map, spec);
   const FeatureBatch out = featurise(f, scene_of(*map, {{0, 0, 4, 0, 0}, {2, 0, 2, 0, 1}}));
   expect_robot(out, 0, 0, {0.8f, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0}, {1, 0, 1, 0, 0});
+}
+
+// ---------------------------------------------------------------- scale_free, priority
+
+std::shared_ptr<const GridMap> open_floor(int size) {
+  return test::map_from_rows(std::vector<std::string>(size, std::string(size, '.')));
+}
+
+// A robot 3 cells from its goal in an open area reads the same on a 16x16
+// and on a 64x64 floor: its features and every channel around it.
+TEST(Featuriser, ScaleFreeFeaturesReadTheSameOnAnyFloorSize) {
+  FeatureSpec spec;
+  spec.scale_free = true;
+  spec.direction_channels = true;
+  std::vector<FeatureBatch> out;
+  for (const int size : {16, 64}) {
+    const auto map = open_floor(size);
+    Featuriser f(map, spec);
+    EXPECT_EQ(f.max_distance(), 0);
+    // Robot 0 at (5, 5) heads for (7, 6); robot 1 rests done on (6, 7).
+    out.push_back(featurise(f, scene_of(*map, {{5, 5, 7, 6, 0}, {6, 7, 6, 7, 1}})));
+  }
+  const float third = 1.0f / 3.0f;  // log1p(3) / log(64) = log 4 / log 64 = 1/3 too
+  // dx, dy, distance, deltas {wait, N, E, S, W}, at goal, x, y (0)
+  expect_robot(out[0], 0, 0, {2 * third, third, third, 0, 1, -1, -1, 1, 0, 0, 0}, {1, 1, 1, 1, 1});
+  expect_robot(out[0], 0, 1, {0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0}, {1, 0, 0, 0, 0});
+  EXPECT_EQ(std::vector<float>(out[0].robot.begin(), out[0].robot.end()),
+            std::vector<float>(out[1].robot.begin(), out[1].robot.end()));
+  ASSERT_EQ(out[0].channels, out[1].channels);
+  for (int c = 0; c < out[0].channels; ++c)
+    for (int y = 2; y <= 9; ++y)
+      for (int x = 2; x <= 9; ++x)
+        EXPECT_EQ(node_at(out[0], 0, c, x, y), node_at(out[1], 0, c, x, y))
+            << "channel " << c << " at " << x << "," << y;
+  // Off by default: the same scene reads as before, normalised by the floor.
+  const auto map = open_floor(16);
+  Featuriser plain(map);
+  const FeatureBatch old = featurise(plain, scene_of(*map, {{5, 5, 7, 6, 0}}));
+  expect_features(old, 0, 0,
+                  {2.0f / 16, 1.0f / 16, 3.0f / 30, 0, 1, -1, -1, 1, 0, 5.0f / 16, 5.0f / 16});
+}
+
+TEST(Featuriser, ScaleFreeDistanceIsLogScaledAndZeroWhenUnreachable) {
+  FeatureSpec spec;
+  spec.scale_free = true;
+  const auto line = test::map_from_rows({std::string(70, '.')});
+  Featuriser f(line, spec);
+  const FeatureBatch far = featurise(f, scene_of(*line, {{0, 0, 63, 0, 0}, {69, 0, 69, 0, 0}}));
+  EXPECT_FLOAT_EQ(far.robot[kRobotDistance], 1.0f);  // 63 cells
+  EXPECT_FLOAT_EQ(far.robot[kRobotGoalDx], 1.0f);
+  EXPECT_EQ(far.robot[kNumRobotFeatures + kRobotDistance], 0.0f);  // on its goal
+  const auto walled = test::map_from_rows({"..@.."});
+  Featuriser g(walled, spec);
+  const FeatureBatch out = featurise(g, scene_of(*walled, {{0, 0, 4, 0, 0}}));
+  expect_robot(out, 0, 0, {1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, {1, 0, 1, 0, 0});
+}
+
+// ".....": robots with priorities 2.5, 0.25 (done) and 7.75.
+TEST(Featuriser, PriorityFeatureAndChannelFollowThePriorities) {
+  const auto map = test::map_from_rows({".....", "....."});
+  for (const bool directions : {false, true}) {
+    FeatureSpec spec;
+    spec.priority = true;
+    spec.direction_channels = directions;
+    Featuriser f(map, spec);
+    const int channels = kNumBaseNodeChannels + (directions ? kNumDirectionChannels : 0) + 1;
+    ASSERT_EQ(f.num_node_channels(), channels);
+    ASSERT_EQ(f.num_robot_features(), kNumRobotFeatures + 1);
+    Scene s = scene_of(*map, {{0, 0, 4, 0, 0}, {2, 1, 2, 1, 1}, {4, 1, 0, 1, 0}});
+    const std::vector<float> priority = {2.5f, 0.25f, 7.75f};
+    SceneView v = s.view();
+    v.priority = priority.data();
+    FeatureBatch out;
+    f.featurise(&v, 1, out);
+    ASSERT_EQ(out.robot_features, kNumRobotFeatures + 1);
+    EXPECT_EQ(out.robot_shape(), (std::array<int64_t, 3>{1, 3, kNumRobotFeatures + 1}));
+    ASSERT_EQ(out.robot.size(), 3u * (kNumRobotFeatures + 1));
+    const auto feature = [&](int i) {
+      return out.robot[i * (kNumRobotFeatures + 1) + kRobotPriority];
+    };
+    for (int i = 0; i < 3; ++i)
+      EXPECT_FLOAT_EQ(feature(i), std::log1p(priority[i]) / std::log(64.0f));
+    EXPECT_LT(feature(1), feature(0));
+    EXPECT_LT(feature(0), feature(2));
+    // The other features are where they were.
+    EXPECT_FLOAT_EQ(out.robot[kRobotGoalDx], 0.8f);
+    EXPECT_FLOAT_EQ(out.robot[kRobotAtGoal], 0.0f);
+    EXPECT_FLOAT_EQ(out.robot[(kNumRobotFeatures + 1) + kRobotAtGoal], 1.0f);
+    // The last channel: the value at each robot that is not done.
+    const int c = channels - 1;
+    EXPECT_FLOAT_EQ(node_at(out, 0, c, 0, 0), feature(0));
+    EXPECT_FLOAT_EQ(node_at(out, 0, c, 4, 1), feature(2));
+    EXPECT_EQ(node_at(out, 0, c, 2, 1), 0.0f);
+    float sum = 0;
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 5; ++x) sum += node_at(out, 0, c, x, y);
+    EXPECT_FLOAT_EQ(sum, feature(0) + feature(2));
+    // No priorities given: 0.
+    const SceneView none = s.view();
+    f.featurise(&none, 1, out);
+    EXPECT_EQ(feature(2), 0.0f);
+    EXPECT_EQ(node_at(out, 0, c, 4, 1), 0.0f);
+  }
+}
+
+TEST(Featuriser, ThePriorityOfASimulatorIsRead) {
+  const auto map = test::map_from_rows({".....", ".....", "....."});
+  FeatureSpec spec;
+  spec.priority = true;
+  Featuriser f(map, spec);
+  WarehouseSim sim(map, SimConfig{}, 3, 8);
+  sim.reset(Task{{map->node_at(0, 0), map->node_at(4, 0), map->node_at(0, 2)},
+                 {map->node_at(4, 2), map->node_at(1, 0), map->node_at(4, 0)}});
+  const std::vector<uint8_t> waits(3, kWait);
+  sim.step(waits.data());
+  sim.step(waits.data());
+  FeatureBatch out;
+  f.featurise(sim, out);
+  const int r = kNumRobotFeatures + 1;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_FLOAT_EQ(sim.priority()[i], 2.0f + sim.tie(i));
+    EXPECT_FLOAT_EQ(out.robot[i * r + kRobotPriority], priority_transform(sim.priority()[i]));
+  }
+  // The robot order is the priority order.
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      EXPECT_EQ(out.robot[i * r + kRobotPriority] < out.robot[j * r + kRobotPriority],
+                sim.priority()[i] < sim.priority()[j]);
 }
 
 TEST(ParkedDistances, CachesBySetAndGoalAndStaysWithinItsBudget) {

@@ -27,9 +27,10 @@ inline std::shared_ptr<const GridMap> warehouse(int width, int height) {
 struct Scene {
   std::vector<int32_t> positions, goals;
   std::vector<uint8_t> done;
+  std::vector<float> priority;  // read with FeatureSpec::priority
   SceneView view() const {
     return SceneView{positions.data(), goals.data(), done.data(),
-                     static_cast<int>(positions.size())};
+                     static_cast<int>(positions.size()), priority.data()};
   }
 };
 
@@ -47,6 +48,10 @@ inline Scene random_scene(const GridMap& map, int robots, std::mt19937& rng) {
     s.positions.push_back(pos);
     s.goals.push_back(done ? pos : node(rng));
     s.done.push_back(static_cast<uint8_t>(done));
+    // From the robot's own nodes (no draw: the scenes stay what they were).
+    s.priority.push_back(done ? 0.0f
+                              : static_cast<float>((pos * 37) % 50) +
+                                    static_cast<float>(s.goals.back() % 97) / 97.0f);
   }
   return s;
 }
@@ -70,6 +75,7 @@ struct Inputs {
         scenes[b].positions[i] = other.scenes[b].positions[j];
         scenes[b].goals[i] = other.scenes[b].goals[j];
         scenes[b].done[i] = other.scenes[b].done[j];
+        scenes[b].priority[i] = other.scenes[b].priority[j];
       }
     refeaturise();
   }

@@ -420,3 +420,81 @@ TEST(PibtController, LifelongGoalsRunWithoutCollisions) {
 
 }  // namespace
 }  // namespace gp
+
+namespace gp {
+namespace {
+
+// Given the ties its seeded reset draws (as floats, as a simulator holds
+// them), the stepper makes the same moves.
+TEST(Pibt, GivenTiesEqualToTheSeededOnesMakeTheSameMoves) {
+  const auto map = warehouse(20);
+  const int n = 40;
+  const Task task = random_task(map, n, 3);
+  PibtStepper seeded(map, n), given(map, n);
+  seeded.reset(task.goals.data(), 17);
+  std::vector<float> ties(n);
+  for (int i = 0; i < n; ++i) {
+    ties[i] = static_cast<float>(seeded.tie(i));
+    ASSERT_GE(ties[i], 0.0f);
+    ASSERT_LT(ties[i], 1.0f);
+  }
+  given.reset(task.goals.data(), 17, ties.data());
+  for (int i = 0; i < n; ++i) EXPECT_EQ(given.tie(i), static_cast<double>(ties[i]));
+  std::vector<int32_t> pos_a = task.starts, pos_b = task.starts, next_a(n), next_b(n);
+  std::vector<uint8_t> done(n, 0);
+  for (int step = 0; step < 40; ++step) {
+    seeded.step(pos_a.data(), task.goals.data(), done.data(), next_a.data());
+    given.step(pos_b.data(), task.goals.data(), done.data(), next_b.data());
+    ASSERT_EQ(next_a, next_b) << "step " << step;
+    pos_a = next_a;
+    pos_b = next_b;
+  }
+  std::vector<float> bad(n, 0.5f);
+  bad[3] = 1.0f;
+  EXPECT_THROW(given.reset(task.goals.data(), 17, bad.data()), std::invalid_argument);
+}
+
+// PIBT run beside a simulator with the simulator's ties orders the robots as
+// the simulator's priorities do (PIBT's elapsed counts the step it plans, one
+// more than the simulator's for a robot that has not arrived yet).
+TEST(Pibt, WithTheSimulatorsTiesItsPriorityOrderIsTheSimulators) {
+  const auto map = warehouse(24);
+  const int n = 12;
+  for (const bool lifelong : {false, true}) {
+    SimConfig cfg;
+    cfg.lifelong_goals = lifelong;
+    cfg.max_steps = 60;
+    WarehouseSim sim(map, cfg, n, 5);
+    sim.reset(random_task(map, n, 9));
+    PibtStepper pibt(map, n);
+    std::vector<float> ties(sim.priority(), sim.priority() + n);  // elapsed 0 at reset
+    pibt.reset(sim.goals(), 21, ties.data());
+    std::vector<int32_t> next(n);
+    std::vector<uint8_t> actions(n);
+    int compared = 0;
+    // A robot PIBT held back restarted its elapsed time there: left out.
+    std::vector<uint8_t> held(n, 0);
+    while (!sim.over()) {
+      pibt.step(sim.positions(), sim.goals(), sim.done(), next.data());
+      const float* p = sim.priority();
+      for (int i = 0; i < n; ++i) held[i] |= pibt.yielding(i) ? 1 : 0;
+      for (int i = 0; i < n; ++i) {
+        if (sim.done()[i] || held[i]) continue;
+        EXPECT_EQ(pibt.tie(i), static_cast<double>(sim.tie(i)));
+        for (int j = 0; j < n; ++j) {
+          if (j == i || sim.done()[j] || held[j]) continue;
+          EXPECT_EQ(pibt.priority(i) > pibt.priority(j), p[i] > p[j])
+              << "robots " << i << ", " << j << " at t " << sim.t();
+          ++compared;
+        }
+      }
+      for (int i = 0; i < n; ++i)
+        actions[i] = static_cast<uint8_t>(action_between(*map, sim.positions()[i], next[i]));
+      sim.step(actions.data());
+    }
+    EXPECT_GT(compared, 0);
+  }
+}
+
+}  // namespace
+}  // namespace gp

@@ -6,6 +6,7 @@
 
 #include "sim/warehouse_sim.h"
 #include "test_maps.h"
+#include "util/rng.h"
 
 namespace gp {
 namespace {
@@ -271,6 +272,79 @@ TEST_F(SimRules, LifelongGoalsGiveANewGoalOnArrival) {
   EXPECT_NE(sim_->goals()[0], sim_->goals()[1]);
   step({kWait, kWait});
   EXPECT_TRUE(sim_->over());
+}
+
+// PIBT's priority (planners/pibt.h): steps since the last goal plus a
+// per-episode tie-breaker in [0, 1).
+TEST_F(SimRules, PriorityCountsStepsOffTheGoalPlusATieBreaker) {
+  // Robot 0 arrives after two steps, robot 1 after one, robot 2 never.
+  start({".....", "....."}, {{0, 0, 2, 0}, {4, 0, 3, 0}, {0, 1, 4, 1}});
+  const auto elapsed = [&](int i) { return sim_->priority()[i] - sim_->tie(i); };
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(sim_->tie(i), 0.0f);
+    EXPECT_LT(sim_->tie(i), 1.0f);
+    EXPECT_EQ(sim_->priority()[i], sim_->tie(i)) << "elapsed is 0 at reset";
+  }
+  step({kEast, kWest, kWait});
+  EXPECT_EQ(sim_->elapsed(0), 1);
+  EXPECT_EQ(sim_->elapsed(1), 0);  // arrived: done, stays at 0
+  EXPECT_EQ(sim_->elapsed(2), 1);  // waiting off its goal counts too
+  EXPECT_FLOAT_EQ(elapsed(0), 1.0f);
+  step({kEast, kWait, kEast});
+  EXPECT_EQ(sim_->elapsed(0), 0);
+  EXPECT_EQ(sim_->elapsed(1), 0);
+  EXPECT_EQ(sim_->elapsed(2), 2);
+  step({kWait, kWait, kEast});
+  EXPECT_EQ(sim_->elapsed(0), 0);
+  EXPECT_EQ(sim_->elapsed(2), 3);
+  EXPECT_FLOAT_EQ(sim_->priority()[2], 3.0f + sim_->tie(2));
+  // The ties hold for the episode; the next reset draws new ones and zeroes
+  // elapsed.
+  const float tie2 = sim_->tie(2);
+  step({kWait, kWait, kWait});
+  EXPECT_EQ(sim_->tie(2), tie2);
+  Task task{{map_->node_at(0, 0), map_->node_at(4, 0), map_->node_at(0, 1)},
+            {map_->node_at(2, 0), map_->node_at(3, 0), map_->node_at(4, 1)}};
+  sim_->reset(task);
+  EXPECT_EQ(sim_->elapsed(2), 0);
+  EXPECT_NE(sim_->tie(2), tie2);
+}
+
+TEST_F(SimRules, PriorityTiesAreReproducibleFromTheSeed) {
+  const auto map = test::map_from_rows({"........"});
+  Task task{{0, 1, 2, 3}, {7, 6, 5, 4}};
+  WarehouseSim a(map, SimConfig{}, 4, 42), b(map, SimConfig{}, 4, 42), c(map, SimConfig{}, 4, 43);
+  for (int episode = 0; episode < 3; ++episode) {
+    a.reset(task);
+    b.reset(task);
+    c.reset(task);
+    bool differs = false;
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(a.tie(i), b.tie(i));
+      differs |= a.tie(i) != c.tie(i);
+      // The documented draw: Rng(derive_seed(seed, kTieStream)), (next() >> 40) * 2^-24.
+    }
+    EXPECT_TRUE(differs);
+  }
+  Rng rng(derive_seed(42, WarehouseSim::kTieStream));
+  WarehouseSim d(map, SimConfig{}, 4, 42);
+  d.reset(task);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_EQ(d.tie(i), static_cast<float>(rng.next() >> 40) * 0x1.0p-24f);
+}
+
+TEST_F(SimRules, LifelongPriorityRestartsOnEachNewGoal) {
+  SimConfig cfg;
+  cfg.lifelong_goals = true;
+  cfg.max_steps = 10;
+  start({"....", "...."}, {{0, 0, 1, 0}, {3, 1, 0, 1}}, cfg);
+  step({kEast, kWest});
+  EXPECT_EQ(sim_->elapsed(0), 0);  // reached: a new goal, from 0
+  EXPECT_EQ(sim_->elapsed(1), 1);
+  step({kWait, kWait});
+  EXPECT_EQ(sim_->elapsed(0), 1);
+  EXPECT_EQ(sim_->elapsed(1), 2);
+  EXPECT_FLOAT_EQ(sim_->priority()[1], 2.0f + sim_->tie(1));
 }
 
 TEST_F(SimRules, RejectsBadTasksAndActions) {

@@ -8,13 +8,15 @@
 //
 //   node         float32 [B, C, H, W]  node features on the dense grid; every
 //                                      channel is 0 on obstacle cells
-//   robot        float32 [B, N, R]     per-robot features, R = kNumRobotFeatures
+//   robot        float32 [B, N, R]     per-robot features, R = robot_features
+//                                      (kNumRobotFeatures, + 1 with
+//                                      FeatureSpec::priority)
 //   robot_cell   int64   [B, N]        cell of robot i: y * W + x
 //   robot_node   int64   [B, N]        node id of robot i (GridMap numbering)
 //   action_mask  uint8   [B, N, 5]     1 where the action is legal
 //
-// Node channels (C = kNumBaseNodeChannels, or + kNumDirectionChannels with
-// FeatureSpec::direction_channels):
+// Node channels (C = kNumBaseNodeChannels, + kNumDirectionChannels with
+// FeatureSpec::direction_channels, + 1 with FeatureSpec::priority):
 //   kNodeFree            1 on free cells
 //   kNodeAisle..kNodeIntersection   node type one-hot (kNodeTypeBase + NodeType)
 //   kNodeDegree          free neighbours / 4
@@ -24,8 +26,11 @@
 //   kNodeDirectionBase + (a - 1), a = N, E, S, W (optional): 1 at the cell of
 //                        each robot that is not done, for each move a that is
 //                        legal and shortens its BFS distance to its goal
+//   priority (optional, the last channel): at the cell of each robot that is
+//                        not done, its kRobotPriority feature
 //
-// Robot features (R = kNumRobotFeatures), for robot i at (x, y) with goal
+// Robot features (R = kNumRobotFeatures, + 1 with FeatureSpec::priority), for
+// robot i at (x, y) with goal
 // (gx, gy) and BFS distance d from its cell to its goal (with
 // FeatureSpec::route_around_parked, around the robots parked on their goals:
 // a move onto a parked robot then reads +1):
@@ -37,12 +42,24 @@
 //                                when the goal is unreachable
 //   kRobotAtGoal                 1 if the robot is done or on its goal
 //   kRobotX, kRobotY             x / W, y / H
+//   kRobotPriority (optional)    priority_transform(p), p = the robot's PIBT
+//                                priority (WarehouseSim::priority; 0 without)
+//
+// With FeatureSpec::scale_free nothing depends on the floor's size:
+//   kRobotGoalDx, kRobotGoalDy   (gx - x, gy - y) / max(1, |gx - x| + |gy - y|),
+//                                a unit L1 direction (0, 0 on the goal)
+//   kRobotDistance               distance_transform(d) = log1p(d) / log(64)
+//                                (1 at 63 cells, smoothly above); 0 when the goal
+//                                is unreachable (with kRobotAtGoal 0 that reads
+//                                only then; the deltas are 0 too)
+//   kRobotX, kRobotY             0 (no absolute position; R keeps its size)
 //
 // The action mask follows WarehouseSim::action_mask: wait is always legal, a
 // move is legal when it stays on the map and off obstacles, and a done robot
 // may only wait.
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -81,14 +98,23 @@ inline constexpr int kRobotDistanceDelta = 3;  // + action, kNumActions entries
 inline constexpr int kRobotAtGoal = kRobotDistanceDelta + kNumActions;
 inline constexpr int kRobotX = kRobotAtGoal + 1;
 inline constexpr int kRobotY = kRobotX + 1;
-inline constexpr int kNumRobotFeatures = kRobotY + 1;
+inline constexpr int kNumRobotFeatures = kRobotY + 1;     // without the optional ones
+inline constexpr int kRobotPriority = kNumRobotFeatures;  // FeatureSpec::priority only
+
+// log1p(d) / log(64): the scale-free distance feature.
+inline float distance_transform(float d) { return std::log1p(d) / std::log(64.0f); }
+// log1p(p) / log(64), p = elapsed + tie >= 0: the priority feature. Strictly
+// increasing in p (so robots keep PIBT's order), 0 for a fresh robot with
+// tie 0, about 1 after 63 steps and 1.5 after 500, whatever the floor.
+inline float priority_transform(float p) { return std::log1p(p) / std::log(64.0f); }
 
 struct FeatureBatch {
-  int num_envs = 0;    // B
-  int num_robots = 0;  // N
-  int channels = 0;    // C
-  int height = 0;      // H
-  int width = 0;       // W
+  int num_envs = 0;                        // B
+  int num_robots = 0;                      // N
+  int channels = 0;                        // C
+  int height = 0;                          // H
+  int width = 0;                           // W
+  int robot_features = kNumRobotFeatures;  // R
 
   std::vector<float> node;
   std::vector<float> robot;
@@ -97,14 +123,16 @@ struct FeatureBatch {
   std::vector<uint8_t> action_mask;
 
   std::array<int64_t, 4> node_shape() const { return {num_envs, channels, height, width}; }
-  std::array<int64_t, 3> robot_shape() const { return {num_envs, num_robots, kNumRobotFeatures}; }
+  std::array<int64_t, 3> robot_shape() const { return {num_envs, num_robots, robot_features}; }
   std::array<int64_t, 2> robot_index_shape() const { return {num_envs, num_robots}; }
   std::array<int64_t, 3> mask_shape() const { return {num_envs, num_robots, kNumActions}; }
 
   // Sizes every buffer for the given shape. Buffers only grow, so with the
   // same (or a smaller) shape nothing is allocated and data pointers stay put.
-  void resize(int envs, int robots, int node_channels, int h, int w) {
+  void resize(int envs, int robots, int node_channels, int h, int w,
+              int robot_width = kNumRobotFeatures) {
     num_envs = envs;
+    robot_features = robot_width;
     num_robots = robots;
     channels = node_channels;
     height = h;
@@ -112,7 +140,7 @@ struct FeatureBatch {
     const size_t bn = static_cast<size_t>(envs) * static_cast<size_t>(robots);
     node.resize(static_cast<size_t>(envs) * static_cast<size_t>(node_channels) *
                 static_cast<size_t>(h) * static_cast<size_t>(w));
-    robot.resize(bn * kNumRobotFeatures);
+    robot.resize(bn * static_cast<size_t>(robot_width));
     robot_cell.resize(bn);
     robot_node.resize(bn);
     action_mask.resize(bn * kNumActions);

@@ -1,6 +1,7 @@
 #include "features/featuriser.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -10,7 +11,8 @@ Featuriser::Featuriser(std::shared_ptr<const GridMap> map, FeatureSpec spec)
     : map_(std::move(map)),
       spec_(spec),
       tensors_(*map_),
-      channels_(kNumBaseNodeChannels + (spec.direction_channels ? kNumDirectionChannels : 0)),
+      channels_(gp::num_node_channels(spec)),
+      robot_features_(gp::num_robot_features(spec)),
       max_distance_(spec.max_distance),
       cache_(map_),
       table_of_goal_(static_cast<size_t>(map_->num_nodes()), nullptr),
@@ -19,14 +21,18 @@ Featuriser::Featuriser(std::shared_ptr<const GridMap> map, FeatureSpec spec)
     throw std::invalid_argument("FeatureSpec: max_distance must be >= 0, got " +
                                 std::to_string(spec.max_distance));
   }
-  if (max_distance_ == 0) max_distance_ = std::max(1, map_diameter(*map_));
+  if (spec.scale_free) {
+    max_distance_ = 0;  // not used: skip the diameter
+  } else if (max_distance_ == 0) {
+    max_distance_ = std::max(1, map_diameter(*map_));
+  }
   scene_template_.assign(static_cast<size_t>(channels_) * map_->num_cells(), 0.0f);
   std::copy(tensors_.static_planes.begin(), tensors_.static_planes.end(), scene_template_.begin());
 }
 
 FeatureBatch Featuriser::make_batch(int num_envs, int num_robots) const {
   FeatureBatch batch;
-  batch.resize(num_envs, num_robots, channels_, map_->height(), map_->width());
+  batch.resize(num_envs, num_robots, channels_, map_->height(), map_->width(), robot_features_);
   return batch;
 }
 
@@ -58,7 +64,7 @@ void Featuriser::featurise(const SceneView* scenes, int num_scenes, FeatureBatch
                                   std::to_string(n));
     }
   }
-  out.resize(num_scenes, n, channels_, map_->height(), map_->width());
+  out.resize(num_scenes, n, channels_, map_->height(), map_->width(), robot_features_);
   for (int b = 0; b < num_scenes; ++b) featurise_scene(scenes[b], b, out);
 }
 
@@ -67,14 +73,15 @@ void Featuriser::featurise(const VecSim& sims, FeatureBatch& out) {
   for (int k = 0; k < sims.num_envs(); ++k) {
     const WarehouseSim& env = sims.env(k);
     check_map(env.map());
-    scenes_[k] = SceneView{env.positions(), env.goals(), env.done(), env.num_robots()};
+    scenes_[k] =
+        SceneView{env.positions(), env.goals(), env.done(), env.num_robots(), env.priority()};
   }
   featurise(scenes_.data(), sims.num_envs(), out);
 }
 
 void Featuriser::featurise(const WarehouseSim& sim, FeatureBatch& out) {
   check_map(sim.map());
-  const SceneView scene{sim.positions(), sim.goals(), sim.done(), sim.num_robots()};
+  const SceneView scene{sim.positions(), sim.goals(), sim.done(), sim.num_robots(), sim.priority()};
   featurise(&scene, 1, out);
 }
 
@@ -83,6 +90,7 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
   float* node = out.node.data() + static_cast<size_t>(b) * channels_ * hw;
   std::copy(scene_template_.begin(), scene_template_.end(), node);
   float* direction = spec_.direction_channels ? node + kNodeDirectionBase * hw : nullptr;
+  float* priority_plane = spec_.priority ? node + (channels_ - 1) * hw : nullptr;
   const int num_nodes = map_->num_nodes();
   bool any_parked = false;
   if (spec_.route_around_parked && scene.done) {
@@ -111,9 +119,11 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
     const size_t row = static_cast<size_t>(b) * scene.num_robots + i;
     out.robot_cell[row] = static_cast<int64_t>(cell);
     out.robot_node[row] = pos;
-    write_robot(pos, robot_distances(scene, i, any_parked), goal, done,
-                &out.robot[row * kNumRobotFeatures], &out.action_mask[row * kNumActions],
-                direction ? direction + cell : nullptr);
+    const float priority = priority_plane && scene.priority ? scene.priority[i] : 0.0f;
+    float* feat = &out.robot[row * static_cast<size_t>(robot_features_)];
+    write_robot(pos, robot_distances(scene, i, any_parked), goal, done, priority, feat,
+                &out.action_mask[row * kNumActions], direction ? direction + cell : nullptr);
+    if (priority_plane && !done) priority_plane[cell] = feat[kRobotPriority];
   }
 }
 
@@ -128,21 +138,30 @@ const int32_t* Featuriser::robot_distances(const SceneView& scene, int i, bool a
 // `direction` points at the robot's cell in the first direction channel. A
 // move onto a node `dist` does not reach (a parked robot's) counts as a step
 // away, +1.
-void Featuriser::write_robot(int pos, const int32_t* dist, int goal, bool done, float* feat,
-                             uint8_t* mask, float* direction) {
+void Featuriser::write_robot(int pos, const int32_t* dist, int goal, bool done, float priority,
+                             float* feat, uint8_t* mask, float* direction) {
   const GridMap& m = *map_;
   const float w = static_cast<float>(m.width()), h = static_cast<float>(m.height());
   const int x = m.x_of(pos), y = m.y_of(pos);
-  feat[kRobotGoalDx] = static_cast<float>(m.x_of(goal) - x) / w;
-  feat[kRobotGoalDy] = static_cast<float>(m.y_of(goal) - y) / h;
-  feat[kRobotAtGoal] = done || pos == goal ? 1.0f : 0.0f;
-  feat[kRobotX] = static_cast<float>(x) / w;
-  feat[kRobotY] = static_cast<float>(y) / h;
-
+  const int dx = m.x_of(goal) - x, dy = m.y_of(goal) - y;
   const int32_t d = dist[pos];
   const bool reachable = d != kUnreachable;
-  feat[kRobotDistance] =
-      reachable ? static_cast<float>(d) / static_cast<float>(max_distance_) : 1.0f;
+  feat[kRobotAtGoal] = done || pos == goal ? 1.0f : 0.0f;
+  if (spec_.scale_free) {
+    const float l1 = static_cast<float>(std::max(1, std::abs(dx) + std::abs(dy)));
+    feat[kRobotGoalDx] = static_cast<float>(dx) / l1;
+    feat[kRobotGoalDy] = static_cast<float>(dy) / l1;
+    feat[kRobotX] = feat[kRobotY] = 0.0f;
+    feat[kRobotDistance] = reachable ? distance_transform(static_cast<float>(d)) : 0.0f;
+  } else {
+    feat[kRobotGoalDx] = static_cast<float>(dx) / w;
+    feat[kRobotGoalDy] = static_cast<float>(dy) / h;
+    feat[kRobotX] = static_cast<float>(x) / w;
+    feat[kRobotY] = static_cast<float>(y) / h;
+    feat[kRobotDistance] =
+        reachable ? static_cast<float>(d) / static_cast<float>(max_distance_) : 1.0f;
+  }
+  if (spec_.priority) feat[kRobotPriority] = priority_transform(std::max(0.0f, priority));
   const int32_t* next = m.next_table() + static_cast<size_t>(pos) * kNumActions;
   const size_t hw = static_cast<size_t>(m.num_cells());
   mask[kWait] = 1;

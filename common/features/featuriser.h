@@ -45,15 +45,41 @@ struct FeatureSpec {
   // to the others. Where parked robots wall a robot off from its goal, its
   // plain map distances are used. Off by default.
   bool route_around_parked = false;
+  // Features that read the same on a floor of any size (feature_batch.h): the
+  // goal offset as a unit L1 direction, kRobotDistance as
+  // distance_transform(d) (0 when unreachable), kRobotX and kRobotY written
+  // as 0. max_distance is then not used and the map's diameter not computed.
+  // Off by default.
+  bool scale_free = false;
+  // Each robot's PIBT priority (SceneView::priority) as one more robot
+  // feature (kRobotPriority, R = kNumRobotFeatures + 1) and one more node
+  // channel, the last, at the cell of each robot that is not done. Off by
+  // default.
+  bool priority = false;
 };
 
+// R of the FeatureBatch with `spec`: kNumRobotFeatures, + 1 with priority.
+inline int num_robot_features(const FeatureSpec& spec) {
+  return kNumRobotFeatures + (spec.priority ? 1 : 0);
+}
+// C of the FeatureBatch with `spec`: kNumBaseNodeChannels, + the direction
+// channels, + the priority channel.
+inline int num_node_channels(const FeatureSpec& spec) {
+  return kNumBaseNodeChannels + (spec.direction_channels ? kNumDirectionChannels : 0) +
+         (spec.priority ? 1 : 0);
+}
+
 // One scene, borrowed from the caller for the duration of a call. Node ids
-// follow GridMap; done may be null (no robot is done).
+// follow GridMap; done may be null (no robot is done). priority, read only
+// with FeatureSpec::priority, holds each robot's PIBT priority
+// (WarehouseSim::priority: steps since its last goal + a tie-breaker in
+// [0, 1)); null means 0 for every robot.
 struct SceneView {
   const int32_t* positions = nullptr;
   const int32_t* goals = nullptr;
   const uint8_t* done = nullptr;
   int num_robots = 0;
+  const float* priority = nullptr;
 };
 
 class Featuriser {
@@ -65,6 +91,8 @@ class Featuriser {
   const FeatureSpec& spec() const { return spec_; }
   const MapTensors& map_tensors() const { return tensors_; }
   int num_node_channels() const { return channels_; }
+  int num_robot_features() const { return robot_features_; }
+  // The normaliser of kRobotDistance; 0 with FeatureSpec::scale_free (unused).
   int max_distance() const { return max_distance_; }
 
   // A batch sized for `num_envs` scenes of `num_robots` robots.
@@ -75,7 +103,8 @@ class Featuriser {
   // no scenes or unequal robot counts, std::out_of_range for a position or
   // goal that is not a node of the map; `out` is then unspecified.
   void featurise(const SceneView* scenes, int num_scenes, FeatureBatch& out);
-  // The shard's environments, in order (B = num_envs()). These two also throw
+  // The shard's environments, in order (B = num_envs()), with their
+  // simulators' priorities (WarehouseSim::priority). These two also throw
   // std::invalid_argument when the simulator's map has another size or node
   // count than the featuriser's (maps are compared by shape, not cell by cell).
   void featurise(const VecSim& sims, FeatureBatch& out);
@@ -92,13 +121,14 @@ class Featuriser {
   void featurise_scene(const SceneView& scene, int b, FeatureBatch& out);
   // The distance table robot `i` of `scene` is featurised with.
   const int32_t* robot_distances(const SceneView& scene, int i, bool any_parked);
-  void write_robot(int pos, const int32_t* dist, int goal, bool done, float* feat, uint8_t* mask,
-                   float* direction);
+  void write_robot(int pos, const int32_t* dist, int goal, bool done, float priority, float* feat,
+                   uint8_t* mask, float* direction);
 
   std::shared_ptr<const GridMap> map_;
   FeatureSpec spec_;
   MapTensors tensors_;
   int channels_;
+  int robot_features_;
   int max_distance_;
   std::vector<float> scene_template_;  // [C, H, W]: static channels, the rest 0
   DistanceCache cache_;

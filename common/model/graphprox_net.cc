@@ -66,10 +66,10 @@ GraphProxNetImpl::GraphProxNetImpl(const GraphProxConfig& config) : config_(conf
     }
   }
   const int64_t side = 2 * config_.actor_radius + 1;
-  actor_ = register_module(
-      "actor", make_mlp(side * side * f + kNumRobotFeatures, config_.hidden, kNumActions, 0.01));
+  actor_ = register_module("actor", make_mlp(side * side * f + config_.robot_features,
+                                             config_.hidden, kNumActions, 0.01));
   const int64_t critic_in =
-      config_.critic == CriticKind::kPerRobot ? 3 * f + kNumRobotFeatures : 2 * f;
+      config_.critic == CriticKind::kPerRobot ? 3 * f + config_.robot_features : 2 * f;
   critic_ = register_module("critic", make_mlp(critic_in, config_.hidden, 1, 1.0));
 }
 
@@ -84,7 +84,7 @@ torch::Tensor GraphProxNetImpl::update(int k, const torch::Tensor& hm, const tor
 }
 
 ModelOutput GraphProxNetImpl::forward(const ModelInputs& in) {
-  model_detail::check_inputs(in, config_.node_channels);
+  model_detail::check_inputs(in, config_.node_channels, config_.robot_features);
   return choose_message_passing(in) == MessagePassing::kDense ? forward_dense(in)
                                                               : forward_sparse(in);
 }

@@ -40,13 +40,14 @@ inline torch::nn::Conv2d make_conv3x3(int64_t in, int64_t out, int64_t stride, i
 }
 
 // Throws c10::Error unless node is [B, C, H, W] with C = node_channels, robot
-// [B, N, R], action_mask [B, N, 5] and robot_cell [B, N].
-inline void check_inputs(const ModelInputs& in, int64_t node_channels) {
+// [B, N, R] with R = robot_features, action_mask [B, N, 5] and robot_cell
+// [B, N].
+inline void check_inputs(const ModelInputs& in, int64_t node_channels, int64_t robot_features) {
   TORCH_CHECK(in.node.dim() == 4 && in.node.size(1) == node_channels, "node must be [B, ",
               node_channels, ", H, W], got ", in.node.sizes());
   const int64_t b = in.node.size(0);
-  TORCH_CHECK(in.robot.dim() == 3 && in.robot.size(0) == b && in.robot.size(2) == kNumRobotFeatures,
-              "robot must be [B, N, ", kNumRobotFeatures, "], got ", in.robot.sizes());
+  TORCH_CHECK(in.robot.dim() == 3 && in.robot.size(0) == b && in.robot.size(2) == robot_features,
+              "robot must be [B, N, ", robot_features, "], got ", in.robot.sizes());
   const int64_t n = in.robot.size(1);
   TORCH_CHECK(in.action_mask.sizes() == torch::IntArrayRef({b, n, kNumActions}),
               "action_mask must be [B, N, 5], got ", in.action_mask.sizes());

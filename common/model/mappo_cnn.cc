@@ -30,15 +30,16 @@ MappoCnnImpl::MappoCnnImpl(const MappoCnnConfig& config) : config_(config) {
   const int64_t side = 2 * config_.window_radius + 1 - 2 * config_.conv_layers;
   actor_conv_ = register_module(
       "actor_conv", make_conv_stack(config_.node_channels + 1, k, config_.conv_layers, 1, 0));
-  actor_ = register_module(
-      "actor", make_mlp(k * side * side + kNumRobotFeatures, config_.hidden, kNumActions, 0.01));
+  actor_ = register_module("actor", make_mlp(k * side * side + config_.robot_features,
+                                             config_.hidden, kNumActions, 0.01));
   critic_conv_ = register_module(
       "critic_conv", make_conv_stack(config_.node_channels, k, config_.critic_conv_layers, 2, 1));
-  critic_ = register_module("critic", make_mlp(2 * k + kNumRobotFeatures, config_.hidden, 1, 1.0));
+  critic_ =
+      register_module("critic", make_mlp(2 * k + config_.robot_features, config_.hidden, 1, 1.0));
 }
 
 torch::Tensor MappoCnnImpl::windows_channels_last(const ModelInputs& in) const {
-  model_detail::check_inputs(in, config_.node_channels);
+  model_detail::check_inputs(in, config_.node_channels, config_.robot_features);
   const int64_t b = in.node.size(0), c = in.node.size(1), h = in.node.size(2), w = in.node.size(3);
   const int64_t n = in.robot.size(1), r = config_.window_radius, side = 2 * r + 1;
   const int64_t wp = w + 2 * r;

@@ -9,11 +9,14 @@ namespace gp {
 namespace {
 
 // A spec of `kind` whose node channels follow its features.
-ModelSpec spec_of(ModelKind kind, bool direction_channels = false) {
+ModelSpec spec_of(ModelKind kind, bool direction_channels = false, bool priority = false,
+                  bool scale_free = false) {
   ModelSpec s;
   s.kind = kind;
   s.features.direction_channels = direction_channels;
-  s.graphprox.node_channels = s.mappo_cnn.node_channels = node_channels_for(s.features);
+  s.features.priority = priority;
+  s.features.scale_free = scale_free;
+  s.derive_widths();
   return s;
 }
 
@@ -27,6 +30,8 @@ std::vector<ModelSpec> graphprox_variants() {
       out.push_back(s);
     }
   out.push_back(spec_of(ModelKind::kGraphProx, /*direction_channels=*/true));
+  out.push_back(spec_of(ModelKind::kGraphProx, /*direction_channels=*/true, /*priority=*/true,
+                        /*scale_free=*/true));
   return out;
 }
 
@@ -37,8 +42,10 @@ std::vector<ModelSpec> mappo_cnn_variants() {
   small.mappo_cnn.critic_conv_layers = 1;
   small.mappo_cnn.channels = 8;
   small.mappo_cnn.hidden = 16;
+  // No scale_free variant: mappo_cnn refuses those features (model_spec.h).
   return {spec_of(ModelKind::kMappoCnn), small,
-          spec_of(ModelKind::kMappoCnn, /*direction_channels=*/true)};
+          spec_of(ModelKind::kMappoCnn, /*direction_channels=*/true),
+          spec_of(ModelKind::kMappoCnn, /*direction_channels=*/false, /*priority=*/true)};
 }
 
 }  // namespace

@@ -164,17 +164,17 @@ int64_t state_size(const ModelSpec& spec) {
     const MappoCnnConfig& m = spec.mappo_cnn;
     const int64_t k = m.channels, side = 2 * m.window_radius + 1 - 2 * m.conv_layers;
     return conv3x3(m.node_channels + 1, k) + (m.conv_layers - 1) * conv3x3(k, k) +
-           mlp(k * side * side + kNumRobotFeatures, m.hidden, kNumActions) +
+           mlp(k * side * side + m.robot_features, m.hidden, kNumActions) +
            conv3x3(m.node_channels, k) + (m.critic_conv_layers - 1) * conv3x3(k, k) +
-           mlp(2 * k + kNumRobotFeatures, m.hidden, 1);
+           mlp(2 * k + m.robot_features, m.hidden, 1);
   }
   const GraphProxConfig& g = spec.graphprox;
   const int64_t f = g.width, side = 2 * g.actor_radius + 1;
   const int64_t layer = g.update == MessageUpdate::kLinear ? linear(f, f) + f * f
                                                            : 2 * (3 * f * f + 3 * f);  // GRUCell
-  const int64_t critic_in = g.critic == CriticKind::kPerRobot ? 3 * f + kNumRobotFeatures : 2 * f;
+  const int64_t critic_in = g.critic == CriticKind::kPerRobot ? 3 * f + g.robot_features : 2 * f;
   return linear(g.node_channels, f) + g.layers * layer +
-         mlp(side * side * f + kNumRobotFeatures, g.hidden, kNumActions) +
+         mlp(side * side * f + g.robot_features, g.hidden, kNumActions) +
          mlp(critic_in, g.hidden, 1);
 }
 

@@ -7,6 +7,8 @@ namespace gp {
 void validate(const GraphProxConfig& config) {
   if (config.node_channels < 1)
     throw std::invalid_argument("GraphProxConfig.node_channels must be >= 1");
+  if (config.robot_features < 1)
+    throw std::invalid_argument("GraphProxConfig.robot_features must be >= 1");
   if (config.layers < 0) throw std::invalid_argument("GraphProxConfig.layers must be >= 0");
   if (config.width < 1) throw std::invalid_argument("GraphProxConfig.width must be >= 1");
   if (config.actor_radius < 0)
@@ -18,9 +20,10 @@ void validate(const GraphProxConfig& config) {
 }
 
 bool operator==(const GraphProxConfig& a, const GraphProxConfig& b) {
-  return a.node_channels == b.node_channels && a.layers == b.layers && a.width == b.width &&
-         a.actor_radius == b.actor_radius && a.hidden == b.hidden && a.update == b.update &&
-         a.critic == b.critic && a.aggregation == b.aggregation;
+  return a.node_channels == b.node_channels && a.robot_features == b.robot_features &&
+         a.layers == b.layers && a.width == b.width && a.actor_radius == b.actor_radius &&
+         a.hidden == b.hidden && a.update == b.update && a.critic == b.critic &&
+         a.aggregation == b.aggregation;
 }
 
 const char* to_string(MessageUpdate update) {

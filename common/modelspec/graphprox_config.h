@@ -22,8 +22,11 @@ enum class CriticKind { kPerRobot, kTeam };
 
 struct GraphProxConfig {
   // C of the FeatureBatch: kNumBaseNodeChannels, + kNumDirectionChannels with
-  // FeatureSpec::direction_channels.
+  // FeatureSpec::direction_channels, + 1 with FeatureSpec::priority.
   int node_channels = kNumBaseNodeChannels;
+  // R of the FeatureBatch: kNumRobotFeatures, + 1 with FeatureSpec::priority.
+  // Derived from the features where the spec is built (no proto field).
+  int robot_features = kNumRobotFeatures;
   int layers = 3;        // K message-passing layers (>= 0)
   int width = 32;        // embedding width of every node (>= 1)
   int actor_radius = 2;  // r: the actor reads the (2r+1)^2 window around its cell (>= 0)

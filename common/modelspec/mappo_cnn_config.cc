@@ -13,6 +13,7 @@ void validate(const MappoCnnConfig& c) {
     }
   };
   at_least(c.node_channels, 1, "node_channels");
+  at_least(c.robot_features, 1, "robot_features");
   at_least(c.window_radius, 1, "window_radius");
   at_least(c.channels, 1, "channels");
   at_least(c.conv_layers, 1, "conv_layers");
@@ -27,9 +28,10 @@ void validate(const MappoCnnConfig& c) {
 }
 
 bool operator==(const MappoCnnConfig& a, const MappoCnnConfig& b) {
-  return a.node_channels == b.node_channels && a.window_radius == b.window_radius &&
-         a.channels == b.channels && a.conv_layers == b.conv_layers &&
-         a.critic_conv_layers == b.critic_conv_layers && a.hidden == b.hidden;
+  return a.node_channels == b.node_channels && a.robot_features == b.robot_features &&
+         a.window_radius == b.window_radius && a.channels == b.channels &&
+         a.conv_layers == b.conv_layers && a.critic_conv_layers == b.critic_conv_layers &&
+         a.hidden == b.hidden;
 }
 
 }  // namespace gp

@@ -10,8 +10,11 @@ namespace gp {
 
 struct MappoCnnConfig {
   // C of the FeatureBatch: kNumBaseNodeChannels, + kNumDirectionChannels with
-  // FeatureSpec::direction_channels.
+  // FeatureSpec::direction_channels, + 1 with FeatureSpec::priority.
   int node_channels = kNumBaseNodeChannels;
+  // R of the FeatureBatch: kNumRobotFeatures, + 1 with FeatureSpec::priority.
+  // Derived from the features where the spec is built (no proto field).
+  int robot_features = kNumRobotFeatures;
   // r: each robot's actor sees the (2r+1)^2 window around its cell (>= 1). The
   // default 5 gives an 11x11 view, the receptive field of GraphProx's default
   // actor (radius 2 after 3 message-passing layers).

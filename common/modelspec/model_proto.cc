@@ -68,11 +68,15 @@ FeatureSpec read_features(const pb::FeatureConfig& m, const FieldReader& r) {
   // Added after policies were published: absent means off, even in a weights
   // message.
   if (m.has_route_around_parked()) f.route_around_parked = m.route_around_parked();
+  if (m.has_scale_free()) f.scale_free = m.scale_free();
+  if (m.has_priority()) f.priority = m.priority();
   return f;
 }
 
-GraphProxConfig read_graphprox(const pb::GraphProxModel& m, int channels, const FieldReader& r) {
+GraphProxConfig read_graphprox(const pb::GraphProxModel& m, int channels, int robot,
+                               const FieldReader& r) {
   GraphProxConfig c;
+  c.robot_features = robot;
   r.node_channels(m.has_node_channels(), m.node_channels(), channels, c.node_channels);
   r.number(m.has_layers(), m.layers(), "layers", 0, 64, c.layers);
   r.number(m.has_width(), m.width(), "width", 1, 4096, c.width);
@@ -88,8 +92,10 @@ GraphProxConfig read_graphprox(const pb::GraphProxModel& m, int channels, const 
   return c;
 }
 
-MappoCnnConfig read_mappo_cnn(const pb::MappoCnnModel& m, int channels, const FieldReader& r) {
+MappoCnnConfig read_mappo_cnn(const pb::MappoCnnModel& m, int channels, int robot,
+                              const FieldReader& r) {
   MappoCnnConfig c;
+  c.robot_features = robot;
   r.node_channels(m.has_node_channels(), m.node_channels(), channels, c.node_channels);
   r.number(m.has_window_radius(), m.window_radius(), "window_radius", 1, 32, c.window_radius);
   r.number(m.has_channels(), m.channels(), "channels", 1, 1024, c.channels);
@@ -136,6 +142,10 @@ pb::FeatureConfig to_proto(const FeatureSpec& f) {
   m.set_direction_channels(f.direction_channels);
   m.set_max_distance(static_cast<uint32_t>(f.max_distance));
   m.set_route_around_parked(f.route_around_parked);
+  // Written only when on, so that the specs (and fingerprints) of models
+  // from before these options stay byte for byte what they were.
+  if (f.scale_free) m.set_scale_free(true);
+  if (f.priority) m.set_priority(true);
   return m;
 }
 
@@ -156,19 +166,23 @@ ModelSpec model_spec_from_proto(const pb::ModelConfig& m, MissingFields missing)
   if (top.present(m.has_features(), "features"))
     spec.features = read_features(m.features(), FieldReader("features.", missing));
   const int channels = node_channels_for(spec.features);
+  const int robot = robot_features_for(spec.features);
   switch (m.kind_case()) {
     case pb::ModelConfig::kGraphprox:
       spec.kind = ModelKind::kGraphProx;
-      spec.graphprox = read_graphprox(m.graphprox(), channels, FieldReader("graphprox.", missing));
+      spec.graphprox =
+          read_graphprox(m.graphprox(), channels, robot, FieldReader("graphprox.", missing));
       break;
     case pb::ModelConfig::kMappoCnn:
       spec.kind = ModelKind::kMappoCnn;
-      spec.mappo_cnn = read_mappo_cnn(m.mappo_cnn(), channels, FieldReader("mappo_cnn.", missing));
+      spec.mappo_cnn =
+          read_mappo_cnn(m.mappo_cnn(), channels, robot, FieldReader("mappo_cnn.", missing));
       break;
     case pb::ModelConfig::KIND_NOT_SET:
       if (missing == MissingFields::kReject)
         top.fail("kind", "name the model: graphprox or mappo_cnn");
       spec.graphprox.node_channels = channels;
+      spec.graphprox.robot_features = robot;
       break;
   }
   try {

@@ -5,9 +5,9 @@
 
 namespace gp {
 
-int node_channels_for(const FeatureSpec& features) {
-  return kNumBaseNodeChannels + (features.direction_channels ? kNumDirectionChannels : 0);
-}
+int node_channels_for(const FeatureSpec& features) { return num_node_channels(features); }
+
+int robot_features_for(const FeatureSpec& features) { return num_robot_features(features); }
 
 void validate(const ModelSpec& spec) {
   if (spec.kind == ModelKind::kGraphProx) {
@@ -25,13 +25,25 @@ void validate(const ModelSpec& spec) {
                                 std::to_string(expected) + " (the featuriser's), got " +
                                 std::to_string(spec.node_channels()));
   }
+  const int robot = robot_features_for(spec.features);
+  if (spec.robot_features() != robot) {
+    throw std::invalid_argument(std::string(to_string(spec.kind)) + " robot_features must be " +
+                                std::to_string(robot) + " (the featuriser's), got " +
+                                std::to_string(spec.robot_features()));
+  }
+  if (spec.kind == ModelKind::kMappoCnn && spec.features.scale_free) {
+    throw std::invalid_argument(
+        "mappo_cnn cannot read scale_free features: its own-goal plane needs the goal offset in "
+        "cells");
+  }
 }
 
 bool operator==(const ModelSpec& a, const ModelSpec& b) {
   if (a.kind != b.kind) return false;
   if (a.features.direction_channels != b.features.direction_channels ||
       a.features.max_distance != b.features.max_distance ||
-      a.features.route_around_parked != b.features.route_around_parked)
+      a.features.route_around_parked != b.features.route_around_parked ||
+      a.features.scale_free != b.features.scale_free || a.features.priority != b.features.priority)
     return false;
   return a.kind == ModelKind::kGraphProx ? a.graphprox == b.graphprox : a.mappo_cnn == b.mappo_cnn;
 }

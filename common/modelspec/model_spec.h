@@ -26,13 +26,25 @@ struct ModelSpec {
   int node_channels() const {
     return kind == ModelKind::kGraphProx ? graphprox.node_channels : mappo_cnn.node_channels;
   }
+  int robot_features() const {
+    return kind == ModelKind::kGraphProx ? graphprox.robot_features : mappo_cnn.robot_features;
+  }
+  // Sets both configs' node_channels and robot_features from `features`.
+  void derive_widths() {
+    graphprox.node_channels = mappo_cnn.node_channels = num_node_channels(features);
+    graphprox.robot_features = mappo_cnn.robot_features = num_robot_features(features);
+  }
 };
 
-// The number of node channels the featuriser writes with `features`.
+// The number of node channels the featuriser writes with `features`
+// (num_node_channels), and of robot features (num_robot_features).
 int node_channels_for(const FeatureSpec& features);
+int robot_features_for(const FeatureSpec& features);
 
 // Throws std::invalid_argument for an invalid config of the chosen kind, a
-// negative max_distance, or node channels that disagree with the features.
+// negative max_distance, node channels or robot features that disagree with
+// the features, or mappo_cnn with scale_free features (its own-goal plane
+// reads the goal offset in cells, which scale_free features do not carry).
 void validate(const ModelSpec& spec);
 
 // Same kind, same config of that kind (the other one is ignored) and same

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "util/rng.h"
@@ -64,9 +65,21 @@ void PibtStepper::reset(const int32_t* goals, uint64_t seed) {
     yielding_[i] = 0;
     elapsed_[i] = 0;
     tie_[i] = rng_.uniform();
+    priority_[i] = tie_[i];
     safe_step_[i] = -1;
   }
   std::fill(blocked_.begin(), blocked_.end(), 0);
+}
+
+void PibtStepper::reset(const int32_t* goals, uint64_t seed, const float* ties) {
+  reset(goals, seed);
+  for (int i = 0; i < n_; ++i) {
+    if (!(ties[i] >= 0.0f && ties[i] < 1.0f)) {
+      throw std::invalid_argument("PibtStepper::reset: tie-breaker of robot " + std::to_string(i) +
+                                  " is not in [0, 1)");
+    }
+    tie_[i] = priority_[i] = static_cast<double>(ties[i]);
+  }
 }
 
 // ------------------------------------------------------------ PIBT

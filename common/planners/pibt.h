@@ -68,6 +68,13 @@ class PibtStepper {
   // Starts an episode: elapsed times to zero, tie-breakers drawn from `seed`,
   // distance tables for `goals` (num_robots entries) computed or reused.
   void reset(const int32_t* goals, uint64_t seed);
+  // The same, then robot i's tie-breaker set to ties[i] (in [0, 1)), e.g. a
+  // WarehouseSim's (WarehouseSim::tie), so that a policy reading the
+  // simulator's priorities sees the order this expert uses. `seed` still
+  // drives the tie-breaking among equally good nodes, and the generator is
+  // advanced as in the seeded reset: given the ties the seeded reset would
+  // draw, both make the same choices.
+  void reset(const int32_t* goals, uint64_t seed, const float* ties);
 
   // Writes next[i] for every robot: a node equal or adjacent to
   // positions[i]; robots with done[i] != 0 stay. Positions must be distinct;
@@ -77,6 +84,12 @@ class PibtStepper {
 
   int num_robots() const { return n_; }
   const GridMap& map() const { return *map_; }
+  // Robot i's tie-breaker this episode, and its priority (elapsed + tie) as
+  // of the last step(): elapsed counts the step being planned (1 in the
+  // first step for a robot off its goal; 0 on a new goal, on the goal, or
+  // while held back).
+  double tie(int robot) const { return tie_[robot]; }
+  double priority(int robot) const { return priority_[robot]; }
   // Robot i's distances to its goal around the done robots of the last step
   // (kUnreachable where they wall it off; values on done robots' nodes are
   // meaningless).

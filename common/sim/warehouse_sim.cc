@@ -10,7 +10,11 @@ namespace gp {
 
 WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config, int num_robots,
                            uint64_t seed)
-    : map_(std::move(map)), config_(config), n_(num_robots), rng_(seed) {
+    : map_(std::move(map)),
+      config_(config),
+      n_(num_robots),
+      rng_(seed),
+      tie_rng_(derive_seed(seed, kTieStream)) {
   if (n_ < 1) throw std::invalid_argument("WarehouseSim: need at least 1 robot");
   if (n_ > map_->num_nodes())
     throw std::invalid_argument("WarehouseSim: more robots than free cells");
@@ -20,6 +24,9 @@ WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config,
   stays_.assign(n_, 0);
   blocked_.assign(n_, 0);
   reward_.assign(n_, 0.0f);
+  elapsed_.assign(n_, 0);
+  tie_.assign(n_, 0.0f);
+  priority_.assign(n_, 0.0f);
   worklist_.assign(n_, 0);
   occ_.assign(map_->num_nodes(), -1);
   intended_.assign(map_->num_nodes(), 0);
@@ -82,9 +89,12 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
   std::fill(done_.begin(), done_.end(), 0);
   std::fill(moves_.begin(), moves_.end(), 0);
   std::fill(arrival_step_.begin(), arrival_step_.end(), 0);
+  std::fill(elapsed_.begin(), elapsed_.end(), 0);
+  for (int i = 0; i < n_; ++i) tie_[i] = static_cast<float>(tie_rng_.next() >> 40) * 0x1.0p-24f;
   for (int i = 0; i < n_; ++i) {
     if (pos_[i] == goal_[i]) finish_arrival(i);
   }
+  update_priority();
   for (int i = 0; i < n_; ++i) refresh_distances(i);
   if (remaining_ == 0 && !config_.lifelong_goals) {
     over_ = true;
@@ -107,8 +117,13 @@ int WarehouseSim::draw_free_goal(int robot) {
   return pos_[robot];  // every other node of the component is someone's goal
 }
 
+void WarehouseSim::update_priority() {
+  for (int i = 0; i < n_; ++i) priority_[i] = static_cast<float>(elapsed_[i]) + tie_[i];
+}
+
 void WarehouseSim::finish_arrival(int robot) {
   arrival_step_[robot] = t_;
+  elapsed_[robot] = 0;
   if (config_.lifelong_goals) {
     ++metrics_.goals_reached;
     is_goal_[goal_[robot]] = 0;
@@ -210,8 +225,10 @@ void WarehouseSim::step(const uint8_t* actions) {
       finish_arrival(i);
     } else {
       reward_[i] += config_.reward.step;
+      ++elapsed_[i];
     }
   }
+  update_priority();
   // New parked robots change the others' routes; this step's progress was
   // measured on the old tables, the next one on the new.
   if (around_parked() && remaining_ < remaining_before && remaining_ > 0) {

@@ -21,6 +21,11 @@
 // goal on arrival, collision when its own move was blocked by a conflict, and
 // the optional shortest-path progress term.
 //
+// PIBT's priority per robot (planners/pibt.h): elapsed = steps since the
+// robot last reached its goal (0 at reset; a done robot stays at 0; with
+// lifelong goals it restarts at 0 on each new goal) plus a per-episode
+// tie-breaker in [0, 1) (see priority()).
+//
 // The object allocates only in its constructor and reset(); step() does not.
 
 #include <cstdint>
@@ -67,6 +72,20 @@ class WarehouseSim {
   // Rewards of the last step, one per robot (reset() keeps them, so a
   // batch that resets finished episodes can still read them).
   const float* rewards() const { return reward_.data(); }
+  // PIBT's priority of each robot: elapsed(i) + tie(i), kept up to date
+  // after reset() and every step. The ties are drawn at each reset(), in
+  // robot order, from a generator of their own (the lifelong goal draws are
+  // not disturbed): Rng(derive_seed(seed, kTieStream)) of the constructor's
+  // seed, advanced over the simulator's life, tie = (next() >> 40) * 2^-24
+  // (exact in float, in [0, 1)). PibtStepper::reset(goals, seed, ties) runs
+  // PIBT with them; its elapsed counts the step it plans, so it reads one
+  // more than ours for a robot that has not reached a goal yet, which keeps
+  // the order the same (a robot PIBT holds back from an unsafe goal differs).
+  const float* priority() const { return priority_.data(); }
+  int32_t elapsed(int robot) const { return elapsed_[robot]; }
+  float tie(int robot) const { return tie_[robot]; }
+  static constexpr uint64_t kTieStream = 0x7469650000000001ULL;
+
   // Robot index on `node`, or -1.
   int robot_at(int node) const { return occ_[node]; }
   // Collisions prevented in the last step.
@@ -83,6 +102,7 @@ class WarehouseSim {
   void finish_arrival(int robot);
   int draw_free_goal(int robot);
   void finalise_metrics();
+  void update_priority();
   bool shaping() const { return config_.reward.progress != 0.0f; }
   // Progress shaping: robot i's distance table, refreshed when its goal changes
   // and, with progress_around_parked, after a step in which robots parked.
@@ -94,6 +114,7 @@ class WarehouseSim {
   SimConfig config_;
   int n_;
   Rng rng_;
+  Rng tie_rng_;  // the priority tie-breakers
   int t_ = 0;
   bool over_ = true;
   int remaining_ = 0;  // robots not yet done (classic mode)
@@ -104,6 +125,8 @@ class WarehouseSim {
   std::vector<int32_t> pos_, goal_, target_, arrival_step_, moves_;
   std::vector<uint8_t> done_, stays_, blocked_;
   std::vector<float> reward_;
+  std::vector<int32_t> elapsed_;  // steps since the last goal
+  std::vector<float> tie_, priority_;
   std::vector<int32_t> worklist_;
   std::vector<int32_t> dist_;       // progress shaping: num_robots x num_nodes, else empty
   std::vector<int32_t> bfs_queue_;  // scratch of refresh_distances

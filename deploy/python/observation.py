@@ -152,6 +152,13 @@ class Featuriser:
     def for_policy(cls, grid, info):
         """The featuriser a loaded policy reads (its "features" settings)."""
         features = info["model"].get("features", {})
+        # Not implemented here: refuse rather than feed the network features
+        # it was not trained on.
+        for option in ("scale_free", "priority"):
+            if features.get(option, False):
+                raise ValueError(
+                    f"this policy reads features.{option}, which the Python featuriser does not "
+                    "implement (use the C++ featuriser, common/features/featuriser.h)")
         return cls(grid, bool(features.get("direction_channels", False)),
                    int(features.get("max_distance", 0)),
                    bool(features.get("route_around_parked", False)))
