@@ -40,6 +40,22 @@ ModelSpec mappo_spec() {
   return s;
 }
 
+// Both new feature options: R = 12, C = 10.
+ModelSpec graphprox_priority_spec() {
+  ModelSpec s = graphprox_spec();
+  s.features.priority = true;
+  s.features.scale_free = true;
+  s.derive_widths();
+  return s;
+}
+
+ModelSpec mappo_priority_spec() {
+  ModelSpec s = mappo_spec();
+  s.features.priority = true;
+  s.derive_widths();
+  return s;
+}
+
 ActorCritic make_net(uint64_t seed, const ModelSpec& spec) {
   torch::manual_seed(seed);
   return make_model(spec);
@@ -97,11 +113,45 @@ TEST_P(PolicyWeightsTest, ModelFromWeightsBuildsTheSameNetwork) {
 }
 
 std::string kind_name(const ::testing::TestParamInfo<ModelSpec>& param) {
-  return to_string(param.param.kind);
+  return std::string(to_string(param.param.kind)) +
+         (param.param.features.priority ? "_priority" : "");
 }
 
 INSTANTIATE_TEST_SUITE_P(BothModels, PolicyWeightsTest,
-                         ::testing::Values(graphprox_spec(), mappo_spec()), kind_name);
+                         ::testing::Values(graphprox_spec(), mappo_spec(),
+                                           graphprox_priority_spec(), mappo_priority_spec()),
+                         kind_name);
+
+// The new options are written only when on: the specs of older models, and
+// so their fingerprints, are what they were; messages without the fields
+// read as off.
+TEST(PolicyWeights, FeatureOptionsOffLeaveTheSpecAsItWas) {
+  const ModelSpec old = graphprox_spec();
+  const graphprox::proto::FeatureConfig f = to_proto(old.features);
+  EXPECT_FALSE(f.has_scale_free());
+  EXPECT_FALSE(f.has_priority());
+  const ModelSpec both = graphprox_priority_spec();
+  EXPECT_NE(model_fingerprint(both), model_fingerprint(old));
+  const auto w = to_weights(*make_net(1, both), both, 1);
+  EXPECT_TRUE(w.features().scale_free());
+  EXPECT_TRUE(w.features().priority());
+  const ModelSpec back = weights_spec(w);
+  EXPECT_EQ(back.graphprox.robot_features, kNumRobotFeatures + 1);
+  EXPECT_EQ(back.graphprox.node_channels, kNumBaseNodeChannels + 1);
+  EXPECT_EQ(back, both);
+  // The 12-wide weights named as an 11-wide model do not load.
+  auto stripped = w;
+  stripped.mutable_features()->clear_priority();
+  EXPECT_THROW(model_from_weights(stripped), WeightsError);
+  // A spec whose robot width disagrees with its features is invalid, and
+  // mappo_cnn refuses scale_free features.
+  ModelSpec wrong = both;
+  wrong.graphprox.robot_features = kNumRobotFeatures;
+  EXPECT_THROW(validate(wrong), std::invalid_argument);
+  ModelSpec mappo = mappo_priority_spec();
+  mappo.features.scale_free = true;
+  EXPECT_THROW(validate(mappo), std::invalid_argument);
+}
 
 TEST(PolicyWeights, GraphProxSettingsStayInFieldTwo) {
   ModelSpec spec = graphprox_spec();
@@ -218,7 +268,8 @@ TEST_F(BadWeights, AnActorChecksTheNetworkBeforeBuildingIt) {
 }
 
 TEST(PolicyWeights, StateSizeIsTheBuiltNetworksWithoutBuildingIt) {
-  std::vector<ModelSpec> specs = {ModelSpec{}, graphprox_spec(), mappo_spec()};
+  std::vector<ModelSpec> specs = {ModelSpec{}, graphprox_spec(), mappo_spec(),
+                                  graphprox_priority_spec(), mappo_priority_spec()};
   ModelSpec gru = graphprox_spec();
   gru.graphprox.update = MessageUpdate::kGru;
   gru.graphprox.critic = CriticKind::kTeam;
