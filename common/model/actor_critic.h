@@ -25,7 +25,7 @@ inline constexpr float kMaskedLogit = -1e9f;
 //   free_mask     float32 [H, W]
 //   cell_of_node  int64   [V]
 //   edge_index    int64   [2, E]          row 0 sources, row 1 targets
-//   robot         float32 [B, N, 11]
+//   robot         float32 [B, N, R], R = 11 (12 with FeatureSpec::priority)
 //   robot_cell    int64   [B, N]
 //   robot_node    int64   [B, N]
 //   action_mask   uint8   [B, N, 5]       1 = legal; at least one per robot
