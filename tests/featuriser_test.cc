@@ -332,43 +332,50 @@ TEST(Featuriser, PriorityFeatureAndChannelFollowThePriorities) {
     spec.priority = true;
     spec.direction_channels = directions;
     Featuriser f(map, spec);
-    const int channels = kNumBaseNodeChannels + (directions ? kNumDirectionChannels : 0) + 1;
+    const int channels = kNumBaseNodeChannels + (directions ? kNumDirectionChannels : 0) + 2;
+    const int r = kNumRobotFeatures + 2;
     ASSERT_EQ(f.num_node_channels(), channels);
-    ASSERT_EQ(f.num_robot_features(), kNumRobotFeatures + 1);
+    ASSERT_EQ(f.num_robot_features(), r);
     Scene s = scene_of(*map, {{0, 0, 4, 0, 0}, {2, 1, 2, 1, 1}, {4, 1, 0, 1, 0}});
     const std::vector<float> priority = {2.5f, 0.25f, 7.75f};
     SceneView v = s.view();
     v.priority = priority.data();
     FeatureBatch out;
     f.featurise(&v, 1, out);
-    ASSERT_EQ(out.robot_features, kNumRobotFeatures + 1);
-    EXPECT_EQ(out.robot_shape(), (std::array<int64_t, 3>{1, 3, kNumRobotFeatures + 1}));
-    ASSERT_EQ(out.robot.size(), 3u * (kNumRobotFeatures + 1));
-    const auto feature = [&](int i) {
-      return out.robot[i * (kNumRobotFeatures + 1) + kRobotPriority];
-    };
-    for (int i = 0; i < 3; ++i)
-      EXPECT_FLOAT_EQ(feature(i), std::log1p(priority[i]) / std::log(64.0f));
-    EXPECT_LT(feature(1), feature(0));
-    EXPECT_LT(feature(0), feature(2));
+    ASSERT_EQ(out.robot_features, r);
+    EXPECT_EQ(out.robot_shape(), (std::array<int64_t, 3>{1, 3, r}));
+    ASSERT_EQ(out.robot.size(), 3u * r);
+    const auto elapsed = [&](int i) { return out.robot[i * r + kRobotElapsed]; };
+    const auto tie = [&](int i) { return out.robot[i * r + kRobotTie]; };
+    const float whole[] = {2, 0, 7}, frac[] = {0.5f, 0.25f, 0.75f};
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_FLOAT_EQ(elapsed(i), std::log1p(whole[i]) / std::log(64.0f));
+      EXPECT_FLOAT_EQ(tie(i), frac[i]);
+    }
+    EXPECT_LT(elapsed(1), elapsed(0));
+    EXPECT_LT(elapsed(0), elapsed(2));
     // The other features are where they were.
     EXPECT_FLOAT_EQ(out.robot[kRobotGoalDx], 0.8f);
     EXPECT_FLOAT_EQ(out.robot[kRobotAtGoal], 0.0f);
-    EXPECT_FLOAT_EQ(out.robot[(kNumRobotFeatures + 1) + kRobotAtGoal], 1.0f);
-    // The last channel: the value at each robot that is not done.
-    const int c = channels - 1;
-    EXPECT_FLOAT_EQ(node_at(out, 0, c, 0, 0), feature(0));
-    EXPECT_FLOAT_EQ(node_at(out, 0, c, 4, 1), feature(2));
-    EXPECT_EQ(node_at(out, 0, c, 2, 1), 0.0f);
+    EXPECT_FLOAT_EQ(out.robot[r + kRobotAtGoal], 1.0f);
+    // The last two channels: the values at each robot that is not done.
+    const int ce = channels - 2, ct = channels - 1;
+    EXPECT_FLOAT_EQ(node_at(out, 0, ce, 0, 0), elapsed(0));
+    EXPECT_FLOAT_EQ(node_at(out, 0, ce, 4, 1), elapsed(2));
+    EXPECT_FLOAT_EQ(node_at(out, 0, ct, 0, 0), tie(0));
+    EXPECT_FLOAT_EQ(node_at(out, 0, ct, 4, 1), tie(2));
+    EXPECT_EQ(node_at(out, 0, ce, 2, 1), 0.0f);
+    EXPECT_EQ(node_at(out, 0, ct, 2, 1), 0.0f);
     float sum = 0;
     for (int y = 0; y < 2; ++y)
-      for (int x = 0; x < 5; ++x) sum += node_at(out, 0, c, x, y);
-    EXPECT_FLOAT_EQ(sum, feature(0) + feature(2));
+      for (int x = 0; x < 5; ++x) sum += node_at(out, 0, ct, x, y);
+    EXPECT_FLOAT_EQ(sum, tie(0) + tie(2));
     // No priorities given: 0.
     const SceneView none = s.view();
     f.featurise(&none, 1, out);
-    EXPECT_EQ(feature(2), 0.0f);
-    EXPECT_EQ(node_at(out, 0, c, 4, 1), 0.0f);
+    EXPECT_EQ(elapsed(2), 0.0f);
+    EXPECT_EQ(tie(2), 0.0f);
+    EXPECT_EQ(node_at(out, 0, ct, 4, 1), 0.0f);
   }
 }
 
@@ -385,16 +392,18 @@ TEST(Featuriser, ThePriorityOfASimulatorIsRead) {
   sim.step(waits.data());
   FeatureBatch out;
   f.featurise(sim, out);
-  const int r = kNumRobotFeatures + 1;
+  const int r = kNumRobotFeatures + 2;
   for (int i = 0; i < 3; ++i) {
     EXPECT_FLOAT_EQ(sim.priority()[i], 2.0f + sim.tie(i));
-    EXPECT_FLOAT_EQ(out.robot[i * r + kRobotPriority], priority_transform(sim.priority()[i]));
+    EXPECT_FLOAT_EQ(out.robot[i * r + kRobotElapsed], elapsed_feature(sim.priority()[i]));
+    EXPECT_FLOAT_EQ(out.robot[i * r + kRobotTie], sim.tie(i));
   }
-  // The robot order is the priority order.
+  // The order of (elapsed, tie) is the priority order.
+  const auto key = [&](int i) {
+    return std::pair(out.robot[i * r + kRobotElapsed], out.robot[i * r + kRobotTie]);
+  };
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      EXPECT_EQ(out.robot[i * r + kRobotPriority] < out.robot[j * r + kRobotPriority],
-                sim.priority()[i] < sim.priority()[j]);
+    for (int j = 0; j < 3; ++j) EXPECT_EQ(key(i) < key(j), sim.priority()[i] < sim.priority()[j]);
 }
 
 TEST(ParkedDistances, CachesBySetAndGoalAndStaysWithinItsBudget) {

@@ -136,8 +136,8 @@ TEST(PolicyWeights, FeatureOptionsOffLeaveTheSpecAsItWas) {
   EXPECT_TRUE(w.features().scale_free());
   EXPECT_TRUE(w.features().priority());
   const ModelSpec back = weights_spec(w);
-  EXPECT_EQ(back.graphprox.robot_features, kNumRobotFeatures + 1);
-  EXPECT_EQ(back.graphprox.node_channels, kNumBaseNodeChannels + 1);
+  EXPECT_EQ(back.graphprox.robot_features, kNumRobotFeatures + kNumPriorityFeatures);
+  EXPECT_EQ(back.graphprox.node_channels, kNumBaseNodeChannels + kNumPriorityFeatures);
   EXPECT_EQ(back, both);
   // The 12-wide weights named as an 11-wide model do not load.
   auto stripped = w;

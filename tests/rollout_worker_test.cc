@@ -21,6 +21,7 @@
 #include "floors/floor_message.h"
 #include "learner/chunk_validator.h"
 #include "model/graphprox_net.h"
+#include "model/make_model.h"
 #include "model/torch_runtime.h"
 #include "test_maps.h"
 
@@ -356,6 +357,53 @@ TEST_F(RolloutWorkerTest, TrainingFloorsReplayFromTheSeed) {
       EXPECT_EQ(ca[k].SerializeAsString(), cb[k].SerializeAsString());
     }
   }
+}
+
+TEST_F(RolloutWorkerTest, PrioritiesTravelWithTheChunks) {
+  ModelSpec spec;
+  spec.graphprox.layers = 1;
+  spec.graphprox.width = 8;
+  spec.graphprox.hidden = 16;
+  spec.features.priority = true;
+  spec.features.scale_free = true;
+  spec.derive_widths();
+  RolloutOptions o = floors_options(12, 0.0);
+  o.features = spec.features;
+  RolloutWorker worker(small_map(), short_episodes(), nullptr, o);
+  torch::manual_seed(3);
+  worker.set_policy(make_model(spec), 1);
+  FloorCache cache;
+  ChunkValidator validator(*small_map(), kModelHash, kRobots, kSteps);
+  validator.expect_floors(&cache, 6);
+  validator.expect_expert_actions();
+  validator.expect_priorities();
+  int checked = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (const TrajectoryChunk& c : worker.collect()) {
+      const int n = static_cast<int>(c.num_robots());
+      ASSERT_EQ(c.priority_size(), static_cast<int>(c.steps() + 1) * n);
+      const auto rejection = validator.check(c);
+      ASSERT_FALSE(rejection) << rejection->detail;
+      const auto* done = reinterpret_cast<const uint8_t*>(c.done().data());
+      for (uint32_t t = 0; t < c.steps(); ++t) {
+        for (int i = 0; i < n; ++i) {
+          const float p0 = c.priority(static_cast<int>(t) * n + i);
+          const float p1 = c.priority(static_cast<int>(t + 1) * n + i);
+          ASSERT_GE(p0, 0.0f);
+          if (done[(t + 1) * n + i]) continue;
+          // Same episode, not arrived: one more step since its last goal, the same tie.
+          EXPECT_NEAR(p1, p0 + 1.0f, 1e-5f) << "step " << t << " robot " << i;
+          ++checked;
+        }
+      }
+      for (const auto& e : c.episode_ends()) EXPECT_EQ(e.final_priority_size(), n);
+      TrajectoryChunk stripped = c;
+      stripped.clear_priority();
+      ASSERT_TRUE(validator.check(stripped));
+      EXPECT_EQ(drop_reason_name(validator.check(stripped)->reason), std::string("size"));
+    }
+  }
+  EXPECT_GT(checked, 50);
 }
 
 TEST_F(RolloutWorkerTest, DISABLED_Bench) {

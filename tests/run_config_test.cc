@@ -357,7 +357,8 @@ TEST_F(RunConfigTest, MissingScenarioFile) {
 
 TEST_F(RunConfigTest, MapMissingEntirely) {
   expect_bad_config("run_id: \"x\"\nrobots: 3\n", 0, {"map", "required"});
-  expect_bad_config("run_id: \"x\"\nmap { }\nrobots: 3\n", 2, {"map", "either"});
+  expect_bad_config("run_id: \"x\"\nmap { }\nrobots: 3\n", 2,
+                    {"map", "give 'file'", "'floor { ... }'"});
 }
 
 TEST_F(RunConfigTest, BadModelSettings) {
@@ -640,9 +641,8 @@ TEST_F(RunConfigTest, BadImitationAndFloorSettings) {
   expect_bad_config(base + "imitation {\n  expert: \"pibt\"\n  expert_episodes: 1.5\n}\n", 7,
                     {"imitation.expert_episodes", "got 1.5"});
   expect_bad_config(base + "imitation { loss_coef: 1 }\n", 5, {"imitation.expert", "pibt"});
-  expect_bad_config(
-      base + "imitation { expert: \"pibt\" expert_episodes: 0.5 ppo_coef: 1 }\n", 5,
-      {"imitation.ppo_coef", "expert_episodes", "got 1"});
+  expect_bad_config(base + "imitation { expert: \"pibt\" expert_episodes: 0.5 ppo_coef: 1 }\n", 5,
+                    {"imitation.ppo_coef", "expert_episodes", "got 1"});
   expect_bad_config(base + "floors { min_size: 4 }\n", 5, {"floors.min_size", "got 4"});
   expect_bad_config(base + "floors { max_size: 300 }\n", 5, {"floors.max_size", "got 300"});
   expect_bad_config(base + "floors {\n  min_size: 30\n  max_size: 20\n}\n", 7,
@@ -650,8 +650,7 @@ TEST_F(RunConfigTest, BadImitationAndFloorSettings) {
   expect_bad_config(base + "floors { min_density: 0 }\n", 5, {"floors.min_density", "got 0"});
   expect_bad_config(base + "floors { min_density: 0.3 max_density: 0.1 }\n", 5,
                     {"floors.max_density", "0.1", "0.3"});
-  expect_bad_config(base + "floors { families { rooms: 0 } }\n", 5,
-                    {"floors.families", "above 0"});
+  expect_bad_config(base + "floors { families { rooms: 0 } }\n", 5, {"floors.families", "above 0"});
   expect_bad_config(base + "floors { families { maze: -1 } }\n", 5,
                     {"floors.families.maze", "got -1"});
   expect_bad_config(base + "floors { curriculum { start: 0.5 } }\n", 5,

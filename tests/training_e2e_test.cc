@@ -149,30 +149,33 @@ TEST_F(TrainingTest, ImitationOnTrainingFloorsOverDds) {
                         "imitation { expert: \"pibt\" expert_episodes: 0.5 }\n"
                         "floors { min_size: 10 max_size: 16 min_density: 0.03 max_density: 0.12\n"
                         "         max_robots: 12 }\n"));
-  const auto [end, out] = run({kBin + "/graphprox", "train", "--config", cfg, "--actors", "2",
-                               "--run-dir", run_dir});
+  const auto [end, out] =
+      run({kBin + "/graphprox", "train", "--config", cfg, "--actors", "2", "--run-dir", run_dir});
   ASSERT_TRUE(end.exited && end.status == 0) << end.describe() << "\n" << out;
   const std::vector<std::string> lines = lines_of(slurp(run_dir + "/metrics.jsonl"));
   ASSERT_FALSE(lines.empty());
-  double first_agreement = -1;
+  double first_loss = -1;
   for (const std::string& line : lines) {
     const test::Json s = test::parse_json(line);
-    if (s.has("updates") && s["updates"].number >= 1 && first_agreement < 0) {
-      first_agreement = s.has("expert_agreement") ? s["expert_agreement"].number : 0.0;
+    if (s.has("updates") && s["updates"].number >= 1 && first_loss < 0) {
+      first_loss = s["imitation_loss"].number;
     }
   }
   const test::Json last = test::parse_json(lines.back());
   EXPECT_EQ(last["phase"].string, "finished");
   EXPECT_GE(last["env_steps"].number, 2400);
   EXPECT_GT(last["episodes"].number, 0);
-  EXPECT_GT(last["imitation_loss"].number, 0.0);
-  ASSERT_GE(first_agreement, 0.0) << "no status after an update";
-  EXPECT_GT(last["expert_agreement"].number, first_agreement + 0.1)
-      << "first " << first_agreement << ", last " << last["expert_agreement"].number;
-  // Every chunk's floor was rebuilt and accepted: nothing dropped but stale ones.
-  for (const auto& [reason, count] : last.has("dropped") ? last["dropped"].object
-                                                         : std::map<std::string, test::Json>{}) {
-    EXPECT_TRUE(reason == "stale" || count.number == 0) << reason << ": " << count.number;
+  ASSERT_GT(first_loss, 0.0) << "no status after an update";
+  EXPECT_LT(last["imitation_loss"].number, first_loss);
+  // An untrained policy's near-uniform argmax agrees with PIBT on about a
+  // third of the robots (the legal moves); trained, on most.
+  EXPECT_GT(last["expert_agreement"].number, 0.6);
+  // Every chunk's floor was rebuilt and accepted: no chunk refused, only
+  // stale ones or those queued when the run ended.
+  for (const auto& [reason, count] :
+       last.has("dropped") ? last["dropped"].object : std::map<std::string, test::Json>{}) {
+    EXPECT_TRUE(reason == "stale" || reason == "at_shutdown" || count.number == 0)
+        << reason << ": " << count.number;
   }
 }
 

@@ -9,14 +9,14 @@
 //   node         float32 [B, C, H, W]  node features on the dense grid; every
 //                                      channel is 0 on obstacle cells
 //   robot        float32 [B, N, R]     per-robot features, R = robot_features
-//                                      (kNumRobotFeatures, + 1 with
+//                                      (kNumRobotFeatures, + 2 with
 //                                      FeatureSpec::priority)
 //   robot_cell   int64   [B, N]        cell of robot i: y * W + x
 //   robot_node   int64   [B, N]        node id of robot i (GridMap numbering)
 //   action_mask  uint8   [B, N, 5]     1 where the action is legal
 //
 // Node channels (C = kNumBaseNodeChannels, + kNumDirectionChannels with
-// FeatureSpec::direction_channels, + 1 with FeatureSpec::priority):
+// FeatureSpec::direction_channels, + 2 with FeatureSpec::priority):
 //   kNodeFree            1 on free cells
 //   kNodeAisle..kNodeIntersection   node type one-hot (kNodeTypeBase + NodeType)
 //   kNodeDegree          free neighbours / 4
@@ -26,10 +26,11 @@
 //   kNodeDirectionBase + (a - 1), a = N, E, S, W (optional): 1 at the cell of
 //                        each robot that is not done, for each move a that is
 //                        legal and shortens its BFS distance to its goal
-//   priority (optional, the last channel): at the cell of each robot that is
-//                        not done, its kRobotPriority feature
+//   elapsed, tie (optional, the last two channels): at the cell of each
+//                        robot that is not done, its kRobotElapsed and
+//                        kRobotTie features
 //
-// Robot features (R = kNumRobotFeatures, + 1 with FeatureSpec::priority), for
+// Robot features (R = kNumRobotFeatures, + 2 with FeatureSpec::priority), for
 // robot i at (x, y) with goal
 // (gx, gy) and BFS distance d from its cell to its goal (with
 // FeatureSpec::route_around_parked, around the robots parked on their goals:
@@ -42,8 +43,9 @@
 //                                when the goal is unreachable
 //   kRobotAtGoal                 1 if the robot is done or on its goal
 //   kRobotX, kRobotY             x / W, y / H
-//   kRobotPriority (optional)    priority_transform(p), p = the robot's PIBT
-//                                priority (WarehouseSim::priority; 0 without)
+//   kRobotElapsed, kRobotTie     (optional) elapsed_feature(p), tie_feature(p),
+//                                p = the robot's PIBT priority
+//                                (WarehouseSim::priority; 0 without)
 //
 // With FeatureSpec::scale_free nothing depends on the floor's size:
 //   kRobotGoalDx, kRobotGoalDy   (gx - x, gy - y) / max(1, |gx - x| + |gy - y|),
@@ -98,15 +100,22 @@ inline constexpr int kRobotDistanceDelta = 3;  // + action, kNumActions entries
 inline constexpr int kRobotAtGoal = kRobotDistanceDelta + kNumActions;
 inline constexpr int kRobotX = kRobotAtGoal + 1;
 inline constexpr int kRobotY = kRobotX + 1;
-inline constexpr int kNumRobotFeatures = kRobotY + 1;     // without the optional ones
-inline constexpr int kRobotPriority = kNumRobotFeatures;  // FeatureSpec::priority only
+inline constexpr int kNumRobotFeatures = kRobotY + 1;  // without the optional ones
+// FeatureSpec::priority only: the two priority features.
+inline constexpr int kRobotElapsed = kNumRobotFeatures;
+inline constexpr int kRobotTie = kRobotElapsed + 1;
+inline constexpr int kNumPriorityFeatures = 2;
 
 // log1p(d) / log(64): the scale-free distance feature.
 inline float distance_transform(float d) { return std::log1p(d) / std::log(64.0f); }
-// log1p(p) / log(64), p = elapsed + tie >= 0: the priority feature. Strictly
-// increasing in p (so robots keep PIBT's order), 0 for a fresh robot with
-// tie 0, about 1 after 63 steps and 1.5 after 500, whatever the floor.
-inline float priority_transform(float p) { return std::log1p(p) / std::log(64.0f); }
+// The priority features of PIBT priority p = elapsed + tie (elapsed a whole
+// number of steps, tie in [0, 1)): log1p(elapsed) / log(64) - 0 for a fresh
+// robot, about 1 after 63 steps and 1.5 after 500, whatever the floor - and
+// the tie itself, kept apart so that it does not fade as elapsed grows (in
+// one-shot episodes every robot still out has the same elapsed, and the
+// tie alone orders them). Robots compare by (elapsed, tie), as PIBT does.
+inline float elapsed_feature(float p) { return std::log1p(std::floor(p)) / std::log(64.0f); }
+inline float tie_feature(float p) { return p - std::floor(p); }
 
 struct FeatureBatch {
   int num_envs = 0;                        // B

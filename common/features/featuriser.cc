@@ -90,7 +90,8 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
   float* node = out.node.data() + static_cast<size_t>(b) * channels_ * hw;
   std::copy(scene_template_.begin(), scene_template_.end(), node);
   float* direction = spec_.direction_channels ? node + kNodeDirectionBase * hw : nullptr;
-  float* priority_plane = spec_.priority ? node + (channels_ - 1) * hw : nullptr;
+  // The elapsed and tie planes, the last two channels.
+  float* priority_plane = spec_.priority ? node + (channels_ - kNumPriorityFeatures) * hw : nullptr;
   const int num_nodes = map_->num_nodes();
   bool any_parked = false;
   if (spec_.route_around_parked && scene.done) {
@@ -123,7 +124,10 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
     float* feat = &out.robot[row * static_cast<size_t>(robot_features_)];
     write_robot(pos, robot_distances(scene, i, any_parked), goal, done, priority, feat,
                 &out.action_mask[row * kNumActions], direction ? direction + cell : nullptr);
-    if (priority_plane && !done) priority_plane[cell] = feat[kRobotPriority];
+    if (priority_plane && !done) {
+      priority_plane[cell] = feat[kRobotElapsed];
+      priority_plane[hw + cell] = feat[kRobotTie];
+    }
   }
 }
 
@@ -161,7 +165,10 @@ void Featuriser::write_robot(int pos, const int32_t* dist, int goal, bool done, 
     feat[kRobotDistance] =
         reachable ? static_cast<float>(d) / static_cast<float>(max_distance_) : 1.0f;
   }
-  if (spec_.priority) feat[kRobotPriority] = priority_transform(std::max(0.0f, priority));
+  if (spec_.priority) {
+    feat[kRobotElapsed] = elapsed_feature(std::max(0.0f, priority));
+    feat[kRobotTie] = tie_feature(std::max(0.0f, priority));
+  }
   const int32_t* next = m.next_table() + static_cast<size_t>(pos) * kNumActions;
   const size_t hw = static_cast<size_t>(m.num_cells());
   mask[kWait] = 1;

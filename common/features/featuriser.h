@@ -51,22 +51,22 @@ struct FeatureSpec {
   // as 0. max_distance is then not used and the map's diameter not computed.
   // Off by default.
   bool scale_free = false;
-  // Each robot's PIBT priority (SceneView::priority) as one more robot
-  // feature (kRobotPriority, R = kNumRobotFeatures + 1) and one more node
-  // channel, the last, at the cell of each robot that is not done. Off by
-  // default.
+  // Each robot's PIBT priority (SceneView::priority) as two more robot
+  // features (kRobotElapsed, kRobotTie: R = kNumRobotFeatures + 2) and two
+  // more node channels, the last, at the cell of each robot that is not
+  // done. Off by default.
   bool priority = false;
 };
 
-// R of the FeatureBatch with `spec`: kNumRobotFeatures, + 1 with priority.
+// R of the FeatureBatch with `spec`: kNumRobotFeatures, + 2 with priority.
 inline int num_robot_features(const FeatureSpec& spec) {
-  return kNumRobotFeatures + (spec.priority ? 1 : 0);
+  return kNumRobotFeatures + (spec.priority ? kNumPriorityFeatures : 0);
 }
 // C of the FeatureBatch with `spec`: kNumBaseNodeChannels, + the direction
-// channels, + the priority channel.
+// channels, + the two priority channels.
 inline int num_node_channels(const FeatureSpec& spec) {
   return kNumBaseNodeChannels + (spec.direction_channels ? kNumDirectionChannels : 0) +
-         (spec.priority ? 1 : 0);
+         (spec.priority ? kNumPriorityFeatures : 0);
 }
 
 // One scene, borrowed from the caller for the duration of a call. Node ids

@@ -48,14 +48,20 @@ void save_policy_metadata(const std::string& path, const graphprox::proto::Polic
     for (const char* c : {"direction_north", "direction_east", "direction_south", "direction_west"})
       w.value(c);
   const bool priority = weights.features().priority();
-  if (priority) w.value("priority");
+  if (priority) {
+    w.value("priority_elapsed");
+    w.value("priority_tie");
+  }
   w.end_array();
   w.key("robot_features").begin_array();
   for (const char* f :
        {"goal_dx", "goal_dy", "distance", "distance_delta_wait", "distance_delta_north",
         "distance_delta_east", "distance_delta_south", "distance_delta_west", "at_goal", "x", "y"})
     w.value(f);
-  if (priority) w.value("priority");
+  if (priority) {
+    w.value("priority_elapsed");
+    w.value("priority_tie");
+  }
   w.end_array();
   w.key("actions").begin_array();
   for (const char* a : {"wait", "north", "east", "south", "west"}) w.value(a);
@@ -63,7 +69,7 @@ void save_policy_metadata(const std::string& path, const graphprox::proto::Polic
   w.key("inputs").begin_object();
   w.key("node").value("float32 [B, C, H, W]");
   w.key("free_mask").value("float32 [H, W]");
-  w.key("robot").value(priority ? "float32 [B, N, 12]" : "float32 [B, N, 11]");
+  w.key("robot").value(priority ? "float32 [B, N, 13]" : "float32 [B, N, 11]");
   w.key("robot_cell").value("int64 [B, N], y * W + x");
   w.key("action_mask").value("uint8 [B, N, 5], 1 = legal");
   w.end_object();

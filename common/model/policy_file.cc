@@ -194,7 +194,7 @@ std::optional<PolicyDecoding> read_decoding(const std::string& path, const Dict&
 
 // The probe, every tensor checked and the shapes consistent with each other:
 // node [B, C, H, W], free_mask [H, W], cell_of_node [V], edge_index [2, E],
-// robot [B, N, 11 or 12], robot_cell and robot_node [B, N], action_mask [B, N, 5],
+// robot [B, N, 11 or 13], robot_cell and robot_node [B, N], action_mask [B, N, 5],
 // logits [B, N, 5], values [B, N]. Index ranges are the network's to check.
 PolicyProbe read_probe(const std::string& path, const c10::IValue& value,
                        const RecordBytes& records) {
@@ -236,10 +236,11 @@ PolicyProbe read_probe(const std::string& path, const c10::IValue& value,
     throw InputError(
         path, 0,
         "probe.edge_index has shape " + shape_string(m.edge_index.sizes()) + ", expected [2, E]");
-  // R = 11, or 12 with the priority feature; whether it is the network's
+  // R = 11, or 13 with the priority features; whether it is the network's
   // is check_probe's to find.
-  const int64_t r =
-      m.robot.size(2) == kNumRobotFeatures + 1 ? kNumRobotFeatures + 1 : kNumRobotFeatures;
+  const int64_t r = m.robot.size(2) == kNumRobotFeatures + kNumPriorityFeatures
+                        ? kNumRobotFeatures + kNumPriorityFeatures
+                        : kNumRobotFeatures;
   expect("robot", m.robot, {b, n, r});
   expect("robot_cell", m.robot_cell, {b, n});
   expect("robot_node", m.robot_node, {b, n});
