@@ -115,8 +115,9 @@ RolloutWorker::RolloutWorker(std::shared_ptr<const GridMap> map, SimConfig sim,
 
 RolloutWorker::RolloutWorker(const RunSetup& setup, uint32_t actor_id, FeatureSpec features)
     : RolloutWorker(setup.map, setup.sim,
-                    setup.floors ? nullptr
-                                 : setup.make_tasks(derive_seed(derive_seed(setup.seed, actor_id), 0)),
+                    setup.floors
+                        ? nullptr
+                        : setup.make_tasks(derive_seed(derive_seed(setup.seed, actor_id), 0)),
                     options_for(setup, actor_id, features)) {}
 
 RolloutWorker::~RolloutWorker() = default;
@@ -158,7 +159,8 @@ void RolloutWorker::reset_env(int k) {
       e.map = floor.map;
       e.featuriser = std::make_shared<Featuriser>(floor.map, options_.features);
       e.n = floor.robots;
-      e.sim = std::make_unique<WarehouseSim>(floor.map, sim_config_, e.n, derive_seed(floor.seed, 2));
+      e.sim =
+          std::make_unique<WarehouseSim>(floor.map, sim_config_, e.n, derive_seed(floor.seed, 2));
       e.tasks = std::make_unique<RandomTaskSource>(floor.map, e.n, derive_seed(floor.seed, 3));
       e.tasks->make(0, e.task);
       e.expert.reset();
@@ -213,7 +215,8 @@ void RolloutWorker::open_chunk(int k, int t) {
   c.mutable_log_probs()->Resize(steps, 0.0f);
   c.mutable_values()->Resize(steps, 0.0f);
   c.mutable_rewards()->Resize(steps, 0.0f);
-  if (options_.imitation.enabled()) c.mutable_expert_actions()->assign(static_cast<size_t>(steps), '\0');
+  if (options_.imitation.enabled())
+    c.mutable_expert_actions()->assign(static_cast<size_t>(steps), '\0');
   if (options_.features.priority) c.mutable_priority()->Resize(states, 0.0f);
 }
 
@@ -252,8 +255,9 @@ void RolloutWorker::label_expert(int k) {
   e.expert->step(sim.positions(), sim.goals(), sim.done(), e.expert_next.data());
   for (int i = 0; i < e.n; ++i) {
     e.expert_actions[static_cast<size_t>(i)] =
-        sim.done()[i] ? static_cast<uint8_t>(kWait)
-                      : static_cast<uint8_t>(action_between(*e.map, sim.positions()[i], e.expert_next[i]));
+        sim.done()[i]
+            ? static_cast<uint8_t>(kWait)
+            : static_cast<uint8_t>(action_between(*e.map, sim.positions()[i], e.expert_next[i]));
   }
 }
 
@@ -288,7 +292,8 @@ void RolloutWorker::infer() {
     }
     g.featuriser->featurise(g.views.data(), count, g.batch);
     const ModelOutput out = model_->forward(wrap_inputs(g.batch, g.featuriser->map_tensors()));
-    const torch::Tensor log_p = torch::log_softmax(out.logits.reshape({count * g.n, kNumActions}), 1);
+    const torch::Tensor log_p =
+        torch::log_softmax(out.logits.reshape({count * g.n, kNumActions}), 1);
     torch::multinomial_out(g.sampled, log_p.exp(), 1, /*replacement=*/false, generator_);
     int64_t* a = g.sampled.data_ptr<int64_t>();
     for (int b = 0; b < count; ++b) {

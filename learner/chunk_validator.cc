@@ -4,9 +4,9 @@
 #include <cmath>
 #include <utility>
 
+#include <string>
 #include "config/run_config.h"
 #include "modelspec/model_proto.h"
-#include <string>
 
 namespace gp {
 namespace {
@@ -130,15 +130,15 @@ std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) co
         check_size("rewards", c.rewards_size(), steps),
         check_size("expert_actions", c.expert_actions().size(), expert_actions_ ? steps : 0),
         check_size("priority", c.priority_size(), priorities_ ? states : 0),
-        check_finite("priority", c.priority()),
-        check_nodes("positions", c.positions(), num_nodes),
+        check_finite("priority", c.priority()), check_nodes("positions", c.positions(), num_nodes),
         check_nodes("goals", c.goals(), num_nodes), check_flags("done", c.done()),
         check_finite("log_probs", c.log_probs()), check_finite("values", c.values()),
         check_finite("rewards", c.rewards())}) {
     if (bad) return bad;
   }
-  for (const auto& [field, acts] : {std::pair<const char*, const std::string*>{"actions", &c.actions()},
-                                     {"expert_actions", &c.expert_actions()}}) {
+  for (const auto& [field, acts] :
+       {std::pair<const char*, const std::string*>{"actions", &c.actions()},
+        {"expert_actions", &c.expert_actions()}}) {
     for (size_t k = 0; k < acts->size(); ++k) {
       const auto a = static_cast<uint8_t>((*acts)[k]);
       if (a >= kNumActions) {

@@ -5,9 +5,9 @@
 #include <iterator>
 #include <limits>
 #include <map>
-#include <utility>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 #include "learner/gae.h"
 #include "learner/learning_rate.h"
@@ -107,7 +107,8 @@ PreparedBatch PpoTrainer::prepare(const RolloutBatch& b) {
              b.scene_robots(s + count) == b.scene_robots(s)) {
         ++count;
       }
-      const torch::Tensor v = forward_scenes(b, ids.data() + s, count, features_).values.contiguous();
+      const torch::Tensor v =
+          forward_scenes(b, ids.data() + s, count, features_).values.contiguous();
       const float* data = v.data_ptr<float>();
       for (size_t k = 0; k < scene_at[s + count] - scene_at[s]; ++k) {
         scene_values[scene_at[s] + k] = from_model_units(data[k]);
@@ -215,7 +216,8 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
   torch::Tensor value_err = (values - t_target).pow(2);
   if (config_.value_clip > 0.0) {
     const torch::Tensor old = tensor(old_value);
-    const torch::Tensor clipped = old + (values - old).clamp(-config_.value_clip, config_.value_clip);
+    const torch::Tensor clipped =
+        old + (values - old).clamp(-config_.value_clip, config_.value_clip);
     value_err = torch::max(value_err, (clipped - t_target).pow(2));
   }
   l.value = 0.5 * masked_mean(value_err, t_mask, count);

@@ -58,7 +58,8 @@ class RolloutBatch {
   int scene_floor(int s) const { return scene_floor_[static_cast<size_t>(s)]; }
   const std::vector<std::shared_ptr<const GridMap>>& floors() const { return floors_; }
   int robots_of(int j) const {
-    return static_cast<int>(robot_begin[static_cast<size_t>(j) + 1] - robot_begin[static_cast<size_t>(j)]);
+    return static_cast<int>(robot_begin[static_cast<size_t>(j) + 1] -
+                            robot_begin[static_cast<size_t>(j)]);
   }
   bool has_expert() const { return expert_chunks_ > 0; }
 

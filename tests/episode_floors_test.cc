@@ -118,8 +118,7 @@ TEST(EpisodeFloors, DrawsInRangeAndReplaysFromItsSeed) {
     EXPECT_LE(fa.map->width(), 24);
     EXPECT_GE(fa.map->height(), 12);
     EXPECT_LE(fa.map->height(), 24);
-    const int free =
-        static_cast<int>(fa.map->component_nodes(fa.map->largest_component()).size());
+    const int free = static_cast<int>(fa.map->component_nodes(fa.map->largest_component()).size());
     EXPECT_GE(fa.robots, 1);
     EXPECT_LE(fa.robots, 40);
     EXPECT_LE(fa.robots, free - 1);

@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "actor/rollout_worker.h"
+#include "floors/floor_message.h"
 #include "learner/trainer_state.h"
 #include "model/graphprox_net.h"
-#include "floors/floor_message.h"
 #include "model/torch_runtime.h"
 #include "test_maps.h"
 

@@ -99,8 +99,10 @@ void load_imitation_section(RunSetup& s, const FieldLocator& loc) {
   }
   // Expert-driven steps are not the policy's own: PPO's ratio would be wrong on them.
   if (o.ppo_coef > 0 && o.expert_episodes > 0) {
-    loc.fail(f + "ppo_coef", "must be 0 when imitation.expert_episodes is above 0 (PPO needs "
-                             "on-policy steps), got " + config_number(o.ppo_coef));
+    loc.fail(f + "ppo_coef",
+             "must be 0 when imitation.expert_episodes is above 0 (PPO needs "
+             "on-policy steps), got " +
+                 config_number(o.ppo_coef));
   }
 }
 

@@ -17,9 +17,8 @@ EpisodeFloor EpisodeFloors::draw() {
   EpisodeFloor out;
   out.seed = derive_seed(seed_, draws_++);
   Rng rng(derive_seed(out.seed, 0));
-  out.map = std::make_shared<const GridMap>(
-      sample_floor(config_.family_weights, config_.min_size, config_.max_size,
-                   derive_seed(out.seed, 1)));
+  out.map = std::make_shared<const GridMap>(sample_floor(
+      config_.family_weights, config_.min_size, config_.max_size, derive_seed(out.seed, 1)));
   const int component = out.map->largest_component();
   const int free = component < 0 ? 0 : static_cast<int>(out.map->component_nodes(component).size());
   const double lo = config_.min_density, hi = std::max(lo, bound_);

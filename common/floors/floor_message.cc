@@ -14,8 +14,9 @@ void write_floor(const GridMap& map, graphprox::proto::Floor* out) {
   for (int y = 0; y < map.height(); ++y) {
     for (int x = 0; x < map.width(); ++x) {
       const Cell c = map.cell(x, y);
-      cells[static_cast<size_t>(y) * map.width() + x] =
-          c == Cell::kObstacle ? '@' : c == Cell::kStation ? 'S' : '.';
+      cells[static_cast<size_t>(y) * map.width() + x] = c == Cell::kObstacle  ? '@'
+                                                        : c == Cell::kStation ? 'S'
+                                                                              : '.';
     }
   }
 }
