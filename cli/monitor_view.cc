@@ -129,6 +129,12 @@ std::string MonitorView::dashboard(int width, bool colour) const {
                     "%.4f · clip %.3f · ev %.3f",
                     s.policy_loss(), s.value_loss(), s.entropy(), s.approx_kl(), s.clip_fraction(),
                     s.explained_variance()));
+  if (s.imitation_loss() > 0 || s.density_bound() > 0) {
+    out.push_back(
+        printf_string("imitation cross-entropy %.3f · agrees with the expert %.1f%% · "
+                      "density bound %.3f",
+                      s.imitation_loss(), 100.0 * s.expert_agreement(), s.density_bound()));
+  }
   out.push_back(
       printf_string("          %.0f samples/s · lag %.0f/%.1f/%.0f · chunks %llu "
                     "received, %llu trained",
@@ -170,6 +176,10 @@ std::string MonitorView::lines() const {
       s.collisions(), s.avg_path_length(), s.episode_return(), ull(s.episodes()), s.samples_per_s(),
       s.lag_min(), s.lag_mean(), s.lag_max(), s.policy_loss(), s.value_loss(), s.entropy(),
       s.approx_kl(), s.clip_fraction(), s.explained_variance(), s.actors_alive(), s.actors_lost());
+  if (s.imitation_loss() > 0 || s.density_bound() > 0) {
+    text += printf_string(" | imitation %.4f agree %.3f density %.3f", s.imitation_loss(),
+                          s.expert_agreement(), s.density_bound());
+  }
   const double eta = eta_s();
   if (s.env_step_budget() > 0 && eta > 0) text += " | ETA " + format_duration(eta);
   text += "\n";

@@ -3,7 +3,8 @@
 # {sim, planners} <- features (the model inputs) <- modelspec (which model, its
 # settings) <- config, and modelspec <- model (LibTorch, top-level CMakeLists);
 # util <- transport_settings (plain data, no DDS) <- {config, transport (Cyclone DDS)};
-# sim <- viz (SVG pictures). Only transport links Cyclone DDS.
+# sim <- viz (SVG pictures), warehouse <- floors (training floors, with the
+# wire proto). Only transport links Cyclone DDS.
 function(graphprox_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})

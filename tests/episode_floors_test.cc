@@ -13,6 +13,7 @@
 #include "floors/episode_floors.h"
 #include "floors/floor_cache.h"
 #include "floors/floor_message.h"
+#include "test_floors.h"
 #include "warehouse/floor_families.h"
 
 namespace gp {
@@ -94,15 +95,7 @@ TEST(FloorCache, RebuildsOnceChecksTheFingerprintAndForgetsTheOldest) {
   EXPECT_NE(error.find("cells"), std::string::npos) << error;
 }
 
-TrainingFloorsConfig small_floors() {
-  TrainingFloorsConfig c;
-  c.min_size = 12;
-  c.max_size = 24;
-  c.min_density = 0.02;
-  c.max_density = 0.2;
-  c.max_robots = 40;
-  return c;
-}
+TrainingFloorsConfig small_floors() { return test::small_floors(12, 24, 0.02, 0.2, 40); }
 
 TEST(EpisodeFloors, DrawsInRangeAndReplaysFromItsSeed) {
   EpisodeFloors a(small_floors(), 9), b(small_floors(), 9), other(small_floors(), 10);

@@ -113,6 +113,24 @@ TEST(MonitorViewTest, DashboardShowsProgressSuccessActorsAndDrops) {
   EXPECT_NE(plain.find("ETA 40s"), std::string::npos) << plain;
 }
 
+TEST(MonitorViewTest, ImitationAndCurriculumShowOnlyWhenTheRunHasThem) {
+  MonitorView view;
+  Status s = status(60, 6000, 5, 100);
+  view.add(s);
+  EXPECT_EQ(view.dashboard(120, false).find("imitation"), std::string::npos);
+  EXPECT_EQ(view.lines().find("imitation"), std::string::npos);
+  s.set_imitation_loss(0.4321);
+  s.set_expert_agreement(0.875);
+  s.set_density_bound(0.07);
+  view.add(s);
+  const std::string text = view.dashboard(120, false);
+  EXPECT_NE(text.find("cross-entropy 0.432 · agrees with the expert 87.5% · density bound 0.070"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(view.lines().find("imitation 0.4321 agree 0.875 density 0.070"), std::string::npos)
+      << view.lines();
+}
+
 TEST(MonitorViewTest, Helpers) {
   EXPECT_EQ(sparkline({0, 50, 100, -5, 200}, 0, 100), "▁▅█▁█");
   EXPECT_EQ(progress_bar(0.0, 4), "[    ]");

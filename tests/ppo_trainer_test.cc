@@ -23,6 +23,7 @@
 #include "learner/trainer_state.h"
 #include "model/graphprox_net.h"
 #include "model/torch_runtime.h"
+#include "test_floors.h"
 #include "test_maps.h"
 
 namespace gp {
@@ -187,13 +188,7 @@ RolloutBatch labelled_floor_rollout(const ActorCritic& model, uint64_t seed) {
   o.seed = seed;
   o.imitation.expert = Expert::kPibt;
   o.imitation.expert_episodes = 0.5;
-  TrainingFloorsConfig f;
-  f.min_size = 8;
-  f.max_size = 14;
-  f.min_density = 0.03;
-  f.max_density = 0.15;
-  f.max_robots = 8;
-  o.floors = f;
+  o.floors = test::small_floors(8, 14, 0.03, 0.15, 8);
   RolloutWorker w(small_map(), sim, nullptr, o);
   w.set_policy(model, 1);
   RolloutBatch b;

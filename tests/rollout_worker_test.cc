@@ -23,6 +23,7 @@
 #include "model/graphprox_net.h"
 #include "model/make_model.h"
 #include "model/torch_runtime.h"
+#include "test_floors.h"
 #include "test_maps.h"
 
 namespace gp {
@@ -258,13 +259,7 @@ RolloutOptions floors_options(uint64_t seed, double expert_episodes) {
   o.model_hash = kModelHash;
   o.imitation.expert = Expert::kPibt;
   o.imitation.expert_episodes = expert_episodes;
-  TrainingFloorsConfig f;
-  f.min_size = 8;
-  f.max_size = 12;
-  f.min_density = 0.05;
-  f.max_density = 0.2;
-  f.max_robots = 6;
-  o.floors = f;
+  o.floors = test::small_floors(8, 12, 0.05, 0.2, 6);
   return o;
 }
 

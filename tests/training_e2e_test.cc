@@ -154,21 +154,15 @@ TEST_F(TrainingTest, ImitationOnTrainingFloorsOverDds) {
   ASSERT_TRUE(end.exited && end.status == 0) << end.describe() << "\n" << out;
   const std::vector<std::string> lines = lines_of(slurp(run_dir + "/metrics.jsonl"));
   ASSERT_FALSE(lines.empty());
-  double first_loss = -1;
-  for (const std::string& line : lines) {
-    const test::Json s = test::parse_json(line);
-    if (s.has("updates") && s["updates"].number >= 1 && first_loss < 0) {
-      first_loss = s["imitation_loss"].number;
-    }
-  }
   const test::Json last = test::parse_json(lines.back());
   EXPECT_EQ(last["phase"].string, "finished");
   EXPECT_GE(last["env_steps"].number, 2400);
   EXPECT_GT(last["episodes"].number, 0);
-  ASSERT_GT(first_loss, 0.0) << "no status after an update";
-  EXPECT_LT(last["imitation_loss"].number, first_loss);
-  // An untrained policy's near-uniform argmax agrees with PIBT on about a
-  // third of the robots (the legal moves); trained, on most.
+  // An untrained policy is near uniform over the legal moves: its
+  // cross-entropy is about log 3 = 1.1 or more, and its argmax agrees with
+  // PIBT on about a third of the robots. Trained, far less and on most.
+  EXPECT_GT(last["imitation_loss"].number, 0.0);
+  EXPECT_LT(last["imitation_loss"].number, 0.95);
   EXPECT_GT(last["expert_agreement"].number, 0.6);
   // Every chunk's floor was rebuilt and accepted: no chunk refused, only
   // stale ones or those queued when the run ended.
