@@ -9,7 +9,11 @@
 #   bash deploy/make_results.sh report          # only the page
 # Sections: paper (40x40, 30 robots), scale100 (40x40, 100 robots), cbs100
 # (CBS with the paper's 5-minute limit, 20 episodes), movingai100 and
-# movingai300 (zero-shot on the MovingAI warehouse map against PIBT).
+# movingai300 (zero-shot on the MovingAI warehouse map against PIBT), and the
+# floors of issue 18 that no policy trained on (configs/generalisation/):
+# gen-warehouse40-aisle1-100, gen-rooms32-60, gen-random32-100,
+# gen-warehouse1300-195 and gen-movingai-warehouse-300-random-2..5
+# (`generalisation` runs them all).
 # Needs a build (build/bin/graphprox).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -21,6 +25,12 @@ pol=policies
 # notes.
 gp="graphprox=$pol/warehouse40-30-graphprox-parked/policy.pt"
 mappo="mappo=$pol/warehouse40-30-mappo-parked/policy.pt"
+# The general policy in the making (issue 18): imitation of PIBT on a new
+# floor every episode. Its decoding is the one its file records.
+general="graphprox=$pol/floors-graphprox-imitation/policy.pt"
+gen_sections=(gen-warehouse40-aisle1-100 gen-rooms32-60 gen-random32-100 gen-warehouse1300-195
+  gen-movingai-warehouse-300-random-2 gen-movingai-warehouse-300-random-3
+  gen-movingai-warehouse-300-random-4 gen-movingai-warehouse-300-random-5)
 # The policies sample their actions (the decoding their files record, so
 # eval's default; argmax deadlocked on a validation seed, seed 2, not an
 # evaluation seed; see RESULTS.md).
@@ -38,6 +48,8 @@ planners() {
       --time-limit 300 --json results/cbs100.json ;;
     movingai100|movingai300) $bin eval --method random,pibt --config configs/movingai-warehouse-300.textproto \
       --agents "${1#movingai}" --episodes 10 --seed 1 --json "results/$1-planners.json" ;;
+    gen-*) $bin eval --method pibt,greedy --config "configs/generalisation/${1#gen-}.textproto" \
+      --json "results/$1-planners.json" --quiet ;;
   esac
 }
 learned() {
@@ -50,13 +62,17 @@ learned() {
     movingai100|movingai300) $bin eval --method mappo,graphprox,graphprox+shield \
       --config configs/movingai-warehouse-300.textproto --agents "${1#movingai}" --episodes 10 \
       --seed 1 --policy "$gp" --policy "$mappo" --json "results/$1-learned.json" ;;
+    gen-*) $bin eval --method graphprox,graphprox+shield --config "configs/generalisation/${1#gen-}.textproto" \
+      --policy "$general" --json "results/$1-learned.json" --quiet ;;
   esac
 }
-all_sections=(paper scale100 cbs100 movingai100 movingai300)
+all_sections=(paper scale100 cbs100 movingai100 movingai300 "${gen_sections[@]}")
 run_section() {
   case "$1" in
-    learned) for s in paper scale100 movingai100 movingai300; do echo "== $s (learned)"; learned "$s"; done ;;
-    paper|scale100|cbs100|movingai100|movingai300) planners "$1"; learned "$1" ;;
+    learned) for s in paper scale100 movingai100 movingai300 "${gen_sections[@]}"; do
+        echo "== $s (learned)"; learned "$s"; done ;;
+    generalisation) for s in "${gen_sections[@]}"; do echo "== $s"; planners "$s"; learned "$s"; done ;;
+    paper|scale100|cbs100|movingai100|movingai300|gen-*) planners "$1"; learned "$1" ;;
     *) echo "unknown section '$1'" >&2; exit 2 ;;
   esac
 }
@@ -76,6 +92,11 @@ title() {
     cbs100) echo "40x40 warehouse, 100 robots: CBS with the paper's 5-minute limit" ;;
     movingai100) echo "MovingAI warehouse-10-20-10-2-1, 100 robots (zero-shot)" ;;
     movingai300) echo "MovingAI warehouse-10-20-10-2-1, 300 robots (zero-shot)" ;;
+    gen-warehouse40-aisle1-100) echo "Unseen: 40x40 warehouse, 1-wide aisles, 100 robots" ;;
+    gen-rooms32-60) echo "Unseen: 32x32 rooms with doors, 60 robots" ;;
+    gen-random32-100) echo "Unseen: MovingAI random-32-32-20, 100 robots" ;;
+    gen-warehouse1300-195) echo "Unseen: 1,302-free-cell warehouse, 195 robots (15%), 128 steps" ;;
+    gen-movingai-warehouse-300-random-*) echo "Unseen: MovingAI warehouse, 300 robots, random-${1##*-}.scen, 1000 steps" ;;
   esac
 }
 args=()
