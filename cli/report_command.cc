@@ -219,9 +219,11 @@ void write_policy(std::ostream& out, const std::string& name, const std::string&
   out << "### " << name << " (`" << dir << "`)\n\n";
   out << "- model: " << s["model"].string << "; config `" << dir << "/config.textproto`\n";
   out << "- trained: " << fmt(s["env_steps"].number, 0) << " environment steps ("
-      << fmt(s["robot_transitions"].number, 0) << " robot-transitions), "
-      << fmt(s["updates"].number, 0) << " PPO updates, " << fmt(s["wall_s"].number / 60.0, 1)
-      << " min wall on " << s["machine"].string << "; ended: " << s["end"].string << "\n";
+      << (s.has("robot_transitions") ? fmt(s["robot_transitions"].number, 0) + " robot-transitions"
+                                     : std::string("robots per episode varied"))
+      << "), " << fmt(s["updates"].number, 0) << " PPO updates, "
+      << fmt(s["wall_s"].number / 60.0, 1) << " min wall on " << s["machine"].string
+      << "; ended: " << s["end"].string << "\n";
   if (s.has("init_policy")) {
     const Json& init = s["init_policy"];
     const double steps = init["env_steps"].number, wall = init["wall_s"].number;

@@ -217,7 +217,7 @@ int Learner::run() {
     run_dir_.write_summary(
         status(graphprox::proto::finished),
         {options_.config_path, to_string(setup_.model.kind), exit_status == 0 ? why : "failed",
-         setup_.robots, ingest_.received_by_actor()});
+         setup_.floors ? 0 : setup_.robots, ingest_.received_by_actor()});
     spdlog::info("final checkpoint {}, policy {}", saved, policy);
   }
   spdlog::info("chunks received by actor: {}", ingest_.describe_received_by_actor());

@@ -95,9 +95,12 @@ void RunDir::write_summary(const graphprox::proto::Status& s, const RunSummary& 
   w.key("policy_version").value(static_cast<unsigned long long>(s.policy_version()));
   w.key("updates").value(static_cast<unsigned long long>(s.updates()));
   w.key("env_steps").value(static_cast<unsigned long long>(s.env_steps()));
-  w.key("robot_transitions")
-      .value(
-          static_cast<unsigned long long>(s.env_steps() * static_cast<uint64_t>(summary.robots)));
+  // With training floors the robot count varies per episode: no product.
+  if (summary.robots > 0) {
+    w.key("robot_transitions")
+        .value(
+            static_cast<unsigned long long>(s.env_steps() * static_cast<uint64_t>(summary.robots)));
+  }
   w.key("wall_s").value(s.wall_s());
   w.key("episodes").value(static_cast<unsigned long long>(s.episodes()));
   w.key("rolling_success_rate").value(s.success_rate());

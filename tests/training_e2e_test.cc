@@ -158,6 +158,10 @@ TEST_F(TrainingTest, ImitationOnTrainingFloorsOverDds) {
   EXPECT_EQ(last["phase"].string, "finished");
   EXPECT_GE(last["env_steps"].number, 2400);
   EXPECT_GT(last["episodes"].number, 0);
+  // The robots per episode varied: the summary gives no robot-transition product.
+  const test::Json summary = test::parse_json(slurp(run_dir + "/summary.json"));
+  EXPECT_FALSE(summary.has("robot_transitions"));
+  EXPECT_EQ(summary["env_steps"].number, last["env_steps"].number);
   // An untrained policy is near uniform over the legal moves: its
   // cross-entropy is about log 3 = 1.1 or more, and its argmax agrees with
   // PIBT on about a third of the robots. Trained, far less and on most.
