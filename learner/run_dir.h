@@ -25,7 +25,7 @@ struct RunSummary {
   std::string config_path;
   std::string model;  // the model kind's name
   std::string end;    // why the run ended
-  int robots = 0;  // per episode; 0 when it varies (training floors)
+  int robots = 0;     // per episode; 0 when it varies (training floors)
   std::map<uint32_t, uint64_t> chunks_received_by_actor;  // since this process started
 };
 
