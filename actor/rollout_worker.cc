@@ -196,9 +196,12 @@ void RolloutWorker::open_chunk(int k, int t) {
   Env& e = *envs_[static_cast<size_t>(k)];
   const int t_steps = options_.chunk_steps - t;
   const int states = (t_steps + 1) * e.n, steps = t_steps * e.n;
-  e.chunk = static_cast<int>(chunks_.size());
+  // chunks_ is a pool: a chunk's repeated fields keep their storage across collects.
+  if (used_ == chunks_.size()) chunks_.emplace_back();
+  e.chunk = static_cast<int>(used_++);
   e.t0 = t;
-  pb::TrajectoryChunk& c = chunks_.emplace_back();
+  pb::TrajectoryChunk& c = chunks_[static_cast<size_t>(e.chunk)];
+  c.Clear();
   c.set_actor_id(options_.actor_id);
   c.set_env_id(static_cast<uint32_t>(k));
   c.set_policy_version(version_);
@@ -361,7 +364,7 @@ const std::vector<pb::TrajectoryChunk>& RolloutWorker::collect() {
   take_pending_policy();
   if (!model_) throw std::logic_error("RolloutWorker::collect: no policy yet (set_policy)");
   torch::NoGradGuard no_grad;
-  chunks_.clear();
+  used_ = 0;
   for (int k = 0; k < num_envs(); ++k) open_chunk(k, 0);
   for (int t = 0; t < options_.chunk_steps; ++t) {
     for (int k = 0; k < num_envs(); ++k) {
@@ -382,6 +385,7 @@ const std::vector<pb::TrajectoryChunk>& RolloutWorker::collect() {
     record_state(k, options_.chunk_steps);
     close_chunk(k, options_.chunk_steps - e.t0);
   }
+  chunks_.resize(used_);  // the same size every collect on the run's map: nothing freed
   return chunks_;
 }
 

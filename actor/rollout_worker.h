@@ -126,6 +126,7 @@ class RolloutWorker {
   uint64_t version_ = 0;
 
   std::vector<graphprox::proto::TrajectoryChunk> chunks_;
+  size_t used_ = 0;  // chunks_ filled by this collect
   uint64_t env_steps_ = 0;
   uint64_t episodes_ = 0;
 };
