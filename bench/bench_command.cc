@@ -90,6 +90,8 @@ cli::Action add_bench_command(CLI::App& app) {
                    "Robots of the second inference case")
       ->check(CLI::Range(1, 100000));
   model->add_option("--json", model_args->json_path, "Also write the figures as JSON");
+  model->add_flag("--profile", model_args->profile,
+                  "Also print where the training step's time goes, by LibTorch operator");
   auto learner_args = std::make_shared<BenchLearnerArgs>();
   CLI::App* learner = cmd->add_subcommand(
       "learner",

@@ -24,6 +24,7 @@
 
 #include "bench/bench_config.h"
 #include "bench/json_output.h"
+#include "bench/op_profile.h"
 #include "config/run_config.h"
 #include "features/featuriser.h"
 #include "model/graphprox_net.h"
@@ -95,6 +96,8 @@ const char* path_name(MessagePassing m) {
       return "dense";
     case MessagePassing::kSparse:
       return "sparse";
+    case MessagePassing::kLocal:
+      return "local";
     case MessagePassing::kAuto:
       break;
   }
@@ -117,12 +120,12 @@ Scenes make_scenes(const RunSetup& setup, int count) {
 }
 
 // Times `step` on each message-passing path, in the order of the rows'
-// by_path (dense, sparse, auto); leaves the net on auto.
+// by_path (dense, sparse, local, auto); leaves the net on auto.
 void time_each_path(GraphProxNet& net, const std::function<void()>& step, double seconds,
-                    Timing (&by_path)[3]) {
+                    Timing (&by_path)[4]) {
   const MessagePassing modes[] = {MessagePassing::kDense, MessagePassing::kSparse,
-                                  MessagePassing::kAuto};
-  for (int m = 0; m < 3; ++m) {
+                                  MessagePassing::kLocal, MessagePassing::kAuto};
+  for (int m = 0; m < 4; ++m) {
     net->set_message_passing(modes[m]);
     by_path[m] = measure(step, seconds);
   }
@@ -141,7 +144,7 @@ struct InferRow {
   int robots = 0;
   double flops = 0;
   MessagePassing chosen = MessagePassing::kDense;
-  Timing by_path[3];  // dense, sparse, auto
+  Timing by_path[4];  // dense, sparse, local, auto
 };
 
 InferRow bench_infer(GraphProxNet& net, const RunSetup& setup, double seconds) {
@@ -174,12 +177,14 @@ struct TrainRow {
   int envs = 0, robots = 0;
   double flops = 0;  // forward + backward, ~3x the forward
   MessagePassing chosen = MessagePassing::kDense;
-  Timing by_path[3];
+  Timing by_path[4];
+  OpProfile profile;  // auto path, when asked for
 };
 
 // A PPO step's loss (clipped surrogate, value error, entropy) on fixed
 // actions, advantages and returns; the optimiser step is not timed.
-TrainRow bench_train(GraphProxNet& net, const RunSetup& setup, int envs, double seconds) {
+TrainRow bench_train(GraphProxNet& net, const RunSetup& setup, int envs, double seconds,
+                     bool profile) {
   TrainRow row;
   row.envs = envs;
   row.robots = setup.robots;
@@ -202,20 +207,19 @@ TrainRow bench_train(GraphProxNet& net, const RunSetup& setup, int envs, double 
   }
   const torch::Tensor adv = torch::randn({envs, row.robots});
   const torch::Tensor returns = torch::randn({envs, row.robots});
-  time_each_path(
-      net,
-      [&] {
-        net->zero_grad();
-        const ModelOutput out = net->forward(in);
-        const torch::Tensor logp_all = torch::log_softmax(out.logits, -1);
-        const torch::Tensor logp = logp_all.gather(-1, actions).squeeze(-1);
-        const torch::Tensor ratio = torch::exp(logp - old_logp);
-        const torch::Tensor policy = -torch::min(ratio * adv, ratio.clamp(0.8, 1.2) * adv).mean();
-        const torch::Tensor value = (out.values - returns).pow(2).mean();
-        const torch::Tensor entropy = -(logp_all.exp() * logp_all).sum(-1).mean();
-        (policy + 0.5 * value - 0.01 * entropy).backward();
-      },
-      seconds, row.by_path);
+  const std::function<void()> step = [&] {
+    net->zero_grad();
+    const ModelOutput out = net->forward(in);
+    const torch::Tensor logp_all = torch::log_softmax(out.logits, -1);
+    const torch::Tensor logp = logp_all.gather(-1, actions).squeeze(-1);
+    const torch::Tensor ratio = torch::exp(logp - old_logp);
+    const torch::Tensor policy = -torch::min(ratio * adv, ratio.clamp(0.8, 1.2) * adv).mean();
+    const torch::Tensor value = (out.values - returns).pow(2).mean();
+    const torch::Tensor entropy = -(logp_all.exp() * logp_all).sum(-1).mean();
+    (policy + 0.5 * value - 0.01 * entropy).backward();
+  };
+  time_each_path(net, step, seconds, row.by_path);
+  if (profile) row.profile = profile_ops(step, 10);
   return row;
 }
 
@@ -273,7 +277,7 @@ int run_bench_model(const BenchModelArgs& a) {
   const Ceiling ceiling = bench_ceiling(a.minibatch_envs, mt.num_nodes, config.width, a.seconds);
   const InferRow infer[2] = {bench_infer(net, setup, a.seconds),
                              bench_infer(net, large, a.seconds)};
-  const TrainRow train = bench_train(net, setup, a.minibatch_envs, a.seconds);
+  const TrainRow train = bench_train(net, setup, a.minibatch_envs, a.seconds, a.profile);
   const Flops f30 =
       flops_per_step(config, mt.num_nodes, static_cast<double>(mt.num_edges), setup.robots);
   const double cells = static_cast<double>(mt.height) * mt.width;
@@ -302,29 +306,35 @@ int run_bench_model(const BenchModelArgs& a) {
   std::printf(
       "per call, median of 7 rounds; wall = elapsed, cpu = process CPU time (less affected by "
       "other processes); GFLOP/s and %% of the conv ceiling from wall\n");
-  std::printf("%-34s %-7s %9s %9s %8s %7s | %9s %9s\n", "case", "auto", "wall ms", "cpu ms",
-              "GFLOP/s", "of ceil", "dense ms", "sparse ms");
+  std::printf("%-34s %-7s %9s %9s %8s %7s | %9s %9s %9s\n", "case", "auto", "wall ms", "cpu ms",
+              "GFLOP/s", "of ceil", "dense ms", "sparse ms", "local ms");
   for (const InferRow& r : infer) {
-    const Timing& t = r.by_path[2];
+    const Timing& t = r.by_path[3];
     const std::string name = "infer " + std::to_string(r.robots) + " robots, B=1";
-    std::printf("%-34s %-7s %9.3f %9.3f %8.1f %6.1f%% | %9.3f %9.3f\n", name.c_str(),
+    std::printf("%-34s %-7s %9.3f %9.3f %8.1f %6.1f%% | %9.3f %9.3f %9.3f\n", name.c_str(),
                 path_name(r.chosen), 1e3 * t.wall_s, 1e3 * t.cpu_s, r.flops / t.wall_s / 1e9,
                 100 * r.flops / t.wall_s / 1e9 / ceiling.conv_gflops, 1e3 * r.by_path[0].wall_s,
-                1e3 * r.by_path[1].wall_s);
+                1e3 * r.by_path[1].wall_s, 1e3 * r.by_path[2].wall_s);
   }
-  const Timing& tt = train.by_path[2];
+  const Timing& tt = train.by_path[3];
   const double transitions = static_cast<double>(train.envs) * train.robots;
   const std::string train_name = "train fwd+bwd " + std::to_string(train.envs) + " envs x " +
                                  std::to_string(train.robots) + " robots";
-  std::printf("%-34s %-7s %9.1f %9.1f %8.1f %6.1f%% | %9.1f %9.1f\n", train_name.c_str(),
-              path_name(train.chosen), 1e3 * tt.wall_s, 1e3 * tt.cpu_s,
-              train.flops / tt.wall_s / 1e9,
-              100 * train.flops / tt.wall_s / 1e9 / ceiling.conv_gflops,
-              1e3 * train.by_path[0].wall_s, 1e3 * train.by_path[1].wall_s);
   std::printf(
-      "train: %.0f robot-transitions/s wall (%.0f by CPU time); dense %.0f, sparse %.0f (wall)\n",
+      "%-34s %-7s %9.1f %9.1f %8.1f %6.1f%% | %9.1f %9.1f %9.1f\n", train_name.c_str(),
+      path_name(train.chosen), 1e3 * tt.wall_s, 1e3 * tt.cpu_s, train.flops / tt.wall_s / 1e9,
+      100 * train.flops / tt.wall_s / 1e9 / ceiling.conv_gflops, 1e3 * train.by_path[0].wall_s,
+      1e3 * train.by_path[1].wall_s, 1e3 * train.by_path[2].wall_s);
+  std::printf(
+      "train: %.0f robot-transitions/s wall (%.0f by CPU time); dense %.0f, sparse %.0f, local "
+      "%.0f (wall)\n",
       transitions / tt.wall_s, transitions / tt.cpu_s, transitions / train.by_path[0].wall_s,
-      transitions / train.by_path[1].wall_s);
+      transitions / train.by_path[1].wall_s, transitions / train.by_path[2].wall_s);
+
+  if (a.profile) {
+    std::printf("where a training step's time goes (%s):\n", train_name.c_str());
+    print_op_profile(train.profile, 25);
+  }
 
   if (!a.json_path.empty()) {
     JsonWriter w;
@@ -333,12 +343,13 @@ int run_bench_model(const BenchModelArgs& a) {
     for (const InferRow& r : infer) {
       const std::string n = std::to_string(r.robots);
       w.key("flops_per_step_" + n).value(r.flops);
-      w.key("infer_ms_" + n).value(1e3 * r.by_path[2].wall_s);
-      w.key("infer_cpu_ms_" + n).value(1e3 * r.by_path[2].cpu_s);
+      w.key("infer_ms_" + n).value(1e3 * r.by_path[3].wall_s);
+      w.key("infer_cpu_ms_" + n).value(1e3 * r.by_path[3].cpu_s);
       w.key("infer_ms_" + n + "_dense").value(1e3 * r.by_path[0].wall_s);
       w.key("infer_ms_" + n + "_sparse").value(1e3 * r.by_path[1].wall_s);
+      w.key("infer_ms_" + n + "_local").value(1e3 * r.by_path[2].wall_s);
       w.key("infer_path_" + n).value(path_name(r.chosen));
-      w.key("infer_gflops_" + n).value(r.flops / r.by_path[2].wall_s / 1e9);
+      w.key("infer_gflops_" + n).value(r.flops / r.by_path[3].wall_s / 1e9);
     }
     w.key("train_minibatch_envs")
         .value(train.envs)
@@ -350,6 +361,7 @@ int run_bench_model(const BenchModelArgs& a) {
     w.key("train_transitions_per_s_cpu").value(transitions / tt.cpu_s);
     w.key("train_transitions_per_s_dense").value(transitions / train.by_path[0].wall_s);
     w.key("train_transitions_per_s_sparse").value(transitions / train.by_path[1].wall_s);
+    w.key("train_transitions_per_s_local").value(transitions / train.by_path[2].wall_s);
     w.key("train_gflops").value(train.flops / tt.wall_s / 1e9);
     w.key("conv_ceiling_gflops").value(ceiling.conv_gflops);
     w.key("gemm_gflops").value(ceiling.gemm_gflops);

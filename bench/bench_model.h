@@ -14,6 +14,7 @@ struct BenchModelArgs {
   int minibatch_envs = 64;  // PPO minibatch: this many scenes x the config's robots
   int large_robots = 100;   // the second inference case
   std::string json_path;    // also write the figures as JSON
+  bool profile = false;     // print the training step's time by operator
 };
 
 int run_bench_model(const BenchModelArgs& args);

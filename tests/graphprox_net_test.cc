@@ -65,13 +65,30 @@ TEST_F(GraphProxNetTest, ConfigIsValidated) {
   EXPECT_THROW(parse_critic_kind("nope"), std::invalid_argument);
 }
 
-// actor_critic_conformance_test runs the automatic path; these are both
+const MessagePassing kPaths[] = {MessagePassing::kDense, MessagePassing::kSparse,
+                                 MessagePassing::kLocal};
+
+const char* path_name(MessagePassing mode) {
+  switch (mode) {
+    case MessagePassing::kDense:
+      return "dense";
+    case MessagePassing::kSparse:
+      return "sparse";
+    case MessagePassing::kLocal:
+      return "local";
+    case MessagePassing::kAuto:
+      break;
+  }
+  return "auto";
+}
+
+// actor_critic_conformance_test runs the automatic path; these are the
 // explicit ones.
-TEST_F(GraphProxNetTest, BothPathsGiveShapedOutputsAndReachEveryParameter) {
+TEST_F(GraphProxNetTest, EveryPathGivesShapedOutputsAndReachesEveryParameter) {
   Inputs in(warehouse(20, 20), 3, 7, 1);
   for (const auto& config : all_configs()) {
     GraphProxNet net = make_net(config, 1);
-    for (MessagePassing mode : {MessagePassing::kDense, MessagePassing::kSparse}) {
+    for (MessagePassing mode : kPaths) {
       net->set_message_passing(mode);
       net->zero_grad();
       const ModelOutput out = net->forward(in.tensors);
@@ -95,27 +112,80 @@ void expect_close(const torch::Tensor& a, const torch::Tensor& b, const std::str
   EXPECT_LE(diff, 1e-5) << what;
 }
 
-TEST_F(GraphProxNetTest, DenseAndSparseAgreeOnOutputsAndGradients) {
+// Outputs and parameter gradients of `net` on `in` by each path; the first
+// path is the one the others are compared with.
+void expect_paths_agree(GraphProxNet& net, const ModelInputs& in,
+                        const std::vector<MessagePassing>& paths) {
+  std::vector<ModelOutput> outs;
+  std::vector<std::vector<torch::Tensor>> grads;
+  for (MessagePassing mode : paths) {
+    net->set_message_passing(mode);
+    net->zero_grad();
+    outs.push_back(net->forward(in));
+    some_loss(outs.back(), in.action_mask).backward();
+    grads.emplace_back();
+    for (const auto& p : net->parameters()) grads.back().push_back(p.grad().clone());
+  }
+  net->set_message_passing(MessagePassing::kAuto);
+  const auto names = net->named_parameters().keys();
+  for (size_t m = 1; m < paths.size(); ++m) {
+    const std::string vs = std::string(path_name(paths[m])) + " vs " + path_name(paths[0]);
+    expect_close(outs[m].logits, outs[0].logits, "logits, " + vs);
+    expect_close(outs[m].values, outs[0].values, "values, " + vs);
+    for (size_t k = 0; k < grads[0].size(); ++k)
+      expect_close(grads[m][k], grads[0][k], "gradient of " + names[k] + ", " + vs);
+  }
+}
+
+TEST_F(GraphProxNetTest, EveryPathAgreesOnOutputsAndGradients) {
   Inputs in(warehouse(20, 20), 3, 16, 7);
   for (const auto& config : all_configs()) {
     SCOPED_TRACE(std::string(to_string(config.update)) + ", " + to_string(config.critic));
     GraphProxNet net = make_net(config, 7);
-    std::vector<ModelOutput> outs;
-    std::vector<std::vector<torch::Tensor>> grads;
-    for (MessagePassing mode : {MessagePassing::kDense, MessagePassing::kSparse}) {
-      net->set_message_passing(mode);
-      net->zero_grad();
-      outs.push_back(net->forward(in.tensors));
-      some_loss(outs.back(), in.tensors.action_mask).backward();
-      grads.emplace_back();
-      for (const auto& p : net->parameters()) grads.back().push_back(p.grad().clone());
-    }
-    expect_close(outs[0].logits, outs[1].logits, "logits");
-    expect_close(outs[0].values, outs[1].values, "values");
-    const auto names = net->named_parameters().keys();
-    for (size_t k = 0; k < grads[0].size(); ++k)
-      expect_close(grads[0][k], grads[1][k], "gradient of " + names[k]);
+    expect_paths_agree(net, in.tensors,
+                       {MessagePassing::kDense, MessagePassing::kSparse, MessagePassing::kLocal});
   }
+}
+
+// The local path computes the floor once and only the rows near robots and
+// goals per scene: exact for any depth, for every dynamic channel (direction
+// and priority channels too), for a scene with no robot or goal channel set,
+// and for robots crowded enough that every row is near one.
+TEST_F(GraphProxNetTest, LocalPathIsExactAtEveryDepthAndDensity) {
+  FeatureSpec spec;
+  spec.direction_channels = true;
+  spec.priority = true;
+  for (const int layers : {0, 1, 2, 4}) {
+    for (const int robots : {2, 12, 60}) {
+      SCOPED_TRACE("K = " + std::to_string(layers) + ", " + std::to_string(robots) + " robots");
+      Inputs in(warehouse(20, 20), 5, robots, 31 + static_cast<uint32_t>(layers), spec);
+      // Scene 2 keeps its robots but loses every robot and goal channel.
+      const int64_t c = in.tensors.node.size(1);
+      in.tensors.node.narrow(0, 2, 1)
+          .narrow(1, kNumStaticNodeChannels, c - kNumStaticNodeChannels)
+          .zero_();
+      GraphProxConfig config;
+      config.layers = layers;
+      config.node_channels = in.featuriser.num_node_channels();
+      config.robot_features = in.featuriser.num_robot_features();
+      GraphProxNet net = make_net(config, 5);
+      expect_paths_agree(net, in.tensors, {MessagePassing::kSparse, MessagePassing::kLocal});
+    }
+  }
+}
+
+// Scenes of one forward pass on different floors (their floor channels
+// differ): the local path refuses, and the automatic choice does not take it.
+TEST_F(GraphProxNetTest, LocalPathNeedsOneFloorPerForwardPass) {
+  Inputs in(warehouse(20, 20), 4, 3, 8);
+  GraphProxNet net = make_net({}, 8);
+  EXPECT_EQ(net->choose_message_passing(in.tensors), MessagePassing::kLocal);
+  const int64_t cell = in.tensors.cell_of_node[5].item<int64_t>();
+  const int64_t w = in.tensors.node.size(3);
+  in.tensors.node[3][kNodeDegree][cell / w][cell % w] = 0.125f;
+  EXPECT_EQ(net->choose_message_passing(in.tensors), MessagePassing::kSparse);
+  net->set_message_passing(MessagePassing::kLocal);
+  EXPECT_THROW(net->forward(in.tensors), c10::Error);
 }
 
 // Every map cell free.
@@ -131,8 +201,9 @@ TEST_F(GraphProxNetTest, AutoPathIsTheChosenOneAndAgreesWithTheOther) {
     bool graph;  // false: the inputs carry no edge_index / cell_of_node
     MessagePassing expected;
   };
+  // B = 1: the local path's floor pass is a whole scene's work, so never it.
   const std::vector<Case> cases = {{warehouse(20, 20), 1, true, MessagePassing::kSparse},
-                                   {warehouse(20, 20), 4, true, MessagePassing::kSparse},
+                                   {warehouse(20, 20), 4, true, MessagePassing::kLocal},
                                    {open_map(12, 10), 1, true, MessagePassing::kSparse},
                                    {warehouse(20, 20), 3, false, MessagePassing::kDense}};
   for (const auto& config : all_configs()) {
@@ -145,8 +216,10 @@ TEST_F(GraphProxNetTest, AutoPathIsTheChosenOneAndAgreesWithTheOther) {
       without_graph.edge_index = torch::Tensor();
       without_graph.cell_of_node = torch::Tensor();
       std::vector<ModelOutput> outs;
-      for (MessagePassing mode :
-           {MessagePassing::kAuto, MessagePassing::kDense, MessagePassing::kSparse}) {
+      const std::vector<MessagePassing> modes = {MessagePassing::kAuto, MessagePassing::kDense,
+                                                 MessagePassing::kSparse, MessagePassing::kLocal};
+      for (MessagePassing mode : modes) {
+        if (mode == MessagePassing::kLocal && !c.graph) continue;
         net->set_message_passing(mode);
         const ModelInputs& auto_in = c.graph ? in.tensors : without_graph;
         const ModelInputs& mode_in = mode == MessagePassing::kAuto ? auto_in : in.tensors;
@@ -155,12 +228,15 @@ TEST_F(GraphProxNetTest, AutoPathIsTheChosenOneAndAgreesWithTheOther) {
         outs.push_back(net->forward(mode_in));
       }
       net->set_message_passing(MessagePassing::kAuto);
-      const ModelOutput& chosen = outs[c.expected == MessagePassing::kDense ? 1 : 2];
-      const ModelOutput& other = outs[c.expected == MessagePassing::kDense ? 2 : 1];
-      EXPECT_TRUE(torch::equal(outs[0].logits, chosen.logits));
-      EXPECT_TRUE(torch::equal(outs[0].values, chosen.values));
-      expect_close(outs[0].logits, other.logits, "logits");
-      expect_close(outs[0].values, other.values, "values");
+      for (size_t m = 1; m < outs.size(); ++m) {
+        if (modes[m] == c.expected) {
+          EXPECT_TRUE(torch::equal(outs[0].logits, outs[m].logits));
+          EXPECT_TRUE(torch::equal(outs[0].values, outs[m].values));
+        } else {
+          expect_close(outs[0].logits, outs[m].logits, "logits");
+          expect_close(outs[0].values, outs[m].values, "values");
+        }
+      }
     }
   }
 }
@@ -233,7 +309,7 @@ ModelOutput reference_forward(GraphProxNet& net, const ModelInputs& in) {
   return out;
 }
 
-TEST_F(GraphProxNetTest, BothPathsComputeTheDocumentedNetworkWithItsParameterNames) {
+TEST_F(GraphProxNetTest, EveryPathComputesTheDocumentedNetworkWithItsParameterNames) {
   Inputs in(warehouse(20, 20), 2, 9, 14);
   for (const auto& config : all_configs()) {
     SCOPED_TRACE(std::string(to_string(config.update)) + ", " + to_string(config.critic));
@@ -256,7 +332,7 @@ TEST_F(GraphProxNetTest, BothPathsComputeTheDocumentedNetworkWithItsParameterNam
     EXPECT_EQ(names, expected);
 
     const ModelOutput ref = reference_forward(net, in.tensors);
-    for (MessagePassing mode : {MessagePassing::kDense, MessagePassing::kSparse}) {
+    for (MessagePassing mode : kPaths) {
       net->set_message_passing(mode);
       const ModelOutput out = net->forward(in.tensors);
       expect_close(out.logits, ref.logits, "logits");
@@ -278,9 +354,9 @@ TEST_F(GraphProxNetTest, DISABLED_Bench) {
   std::printf("default model: %lld parameters (graphprox bench model gives the full figures)\n",
               static_cast<long long>(parameter_count(*net)));
   for (const auto& map : {warehouse(40, 40), open_map(40, 40)}) {
-    for (MessagePassing mode : {MessagePassing::kDense, MessagePassing::kSparse}) {
+    for (MessagePassing mode : kPaths) {
       net->set_message_passing(mode);
-      const char* name = mode == MessagePassing::kDense ? "dense" : "sparse";
+      const char* name = path_name(mode);
       for (int robots : {30, 100}) {
         Inputs in(map, 1, robots, 1);
         torch::NoGradGuard no_grad;

@@ -11,7 +11,11 @@
 namespace gp {
 namespace {
 
+using model_detail::assemble_rows;
 using model_detail::gather_windows;
+using model_detail::local_rows;
+using model_detail::local_seeds;
+using model_detail::local_self_and_mean;
 using model_detail::make_linear;
 using model_detail::make_mlp;
 using model_detail::mean_operator;
@@ -20,6 +24,14 @@ using model_detail::neighbour_sum_grid;
 using model_detail::neighbour_sum_plane;
 using model_detail::node_rows;
 using model_detail::self_and_mean;
+
+// The node of each grid cell, -1 for obstacles.
+std::vector<int64_t> row_of_node_cells(const torch::Tensor& cell_of_node, int64_t cells) {
+  std::vector<int64_t> row_of_cell(static_cast<size_t>(cells), -1);
+  const int64_t* cell = cell_of_node.data_ptr<int64_t>();
+  for (int64_t i = 0; i < cell_of_node.size(0); ++i) row_of_cell[static_cast<size_t>(cell[i])] = i;
+  return row_of_cell;
+}
 
 }  // namespace
 
@@ -85,17 +97,59 @@ torch::Tensor GraphProxNetImpl::update(int k, const torch::Tensor& hm, const tor
 
 ModelOutput GraphProxNetImpl::forward(const ModelInputs& in) {
   model_detail::check_inputs(in, config_.node_channels, config_.robot_features);
-  return choose_message_passing(in) == MessagePassing::kDense ? forward_dense(in)
-                                                              : forward_sparse(in);
+  const Plan p = plan(in);
+  switch (p.path) {
+    case MessagePassing::kSparse:
+      return forward_sparse(in, p.op);
+    case MessagePassing::kLocal:
+      return forward_local(in, p);
+    default:
+      return forward_dense(in);
+  }
 }
 
 MessagePassing GraphProxNetImpl::choose_message_passing(const ModelInputs& in) const {
-  if (mode_ != MessagePassing::kAuto) return mode_;
-  // Measured (graphprox bench model, graphprox_net_test's DISABLED_Bench; 40x40,
-  // one thread): sparse was faster for B = 1 and for B = 64, on the warehouse
-  // and on a map without obstacles. Dense serves inputs that carry no graph.
-  return in.edge_index.defined() && in.cell_of_node.defined() ? MessagePassing::kSparse
-                                                              : MessagePassing::kDense;
+  return plan(in).path;
+}
+
+GraphProxNetImpl::Plan GraphProxNetImpl::plan(const ModelInputs& in) const {
+  Plan p;
+  const bool graph = in.edge_index.defined() && in.cell_of_node.defined();
+  if (mode_ == MessagePassing::kDense || (mode_ == MessagePassing::kAuto && !graph)) return p;
+  TORCH_CHECK(graph, "the sparse and local paths need edge_index and cell_of_node");
+  TORCH_CHECK(in.cell_of_node.dim() == 1 && in.cell_of_node.scalar_type() == torch::kInt64,
+              "cell_of_node must be int64 [V]");
+  const int64_t v = in.cell_of_node.size(0), b = in.node.size(0);
+  const int64_t cells = in.node.size(2) * in.node.size(3);
+  const torch::Tensor cell_of_node = in.cell_of_node.contiguous();
+  for (int64_t i = 0; i < v; ++i) {
+    const int64_t cell = cell_of_node.data_ptr<int64_t>()[i];
+    TORCH_CHECK(cell >= 0 && cell < cells, "cell_of_node[", i, "] = ", cell,
+                " is outside the grid");
+  }
+  p.op = mean_operator(in.edge_index, v);
+  p.path = MessagePassing::kSparse;
+  // Measured (graphprox bench model; 40x40, one thread): sparse was faster
+  // than dense for B = 1 and for B = 64, on the warehouse and on a map
+  // without obstacles. Local computes the floor once (one scene's work) and
+  // each scene's rows within reach of its robots and goals: taken when that
+  // is clearly less work than every row of every scene. B = 1 never is.
+  if (mode_ == MessagePassing::kSparse || (mode_ == MessagePassing::kAuto && b < 2)) return p;
+  torch::Tensor seed;
+  const bool floor_shared = local_seeds(in.node, cell_of_node, kNumStaticNodeChannels, seed);
+  if (mode_ == MessagePassing::kLocal) {
+    TORCH_CHECK(floor_shared, "the local path needs every scene's floor channels (the first ",
+                kNumStaticNodeChannels, ") to be scene 0's");
+  } else if (!floor_shared) {
+    return p;
+  }
+  p.rows = local_rows(seed, p.op, config_.layers);
+  int64_t local_work = v * (config_.layers + 1);
+  for (const int64_t end : p.rows.level_end) local_work += end;
+  const int64_t sparse_work = b * v * (config_.layers + 1);
+  if (mode_ == MessagePassing::kLocal || 4 * local_work < 3 * sparse_work)
+    p.path = MessagePassing::kLocal;
+  return p;
 }
 
 ModelOutput GraphProxNetImpl::forward_dense(const ModelInputs& in) {
@@ -129,14 +183,11 @@ ModelOutput GraphProxNetImpl::forward_dense(const ModelInputs& in) {
   return heads(in, x.view({b, h * w, f}), row_of_cell, mean, max);
 }
 
-ModelOutput GraphProxNetImpl::forward_sparse(const ModelInputs& in) {
+ModelOutput GraphProxNetImpl::forward_sparse(const ModelInputs& in, const MeanOperator& op) {
   const int64_t b = in.node.size(0), h = in.node.size(2), w = in.node.size(3);
   const int64_t f = config_.width;
   const int64_t v = in.cell_of_node.size(0);
-  TORCH_CHECK(in.cell_of_node.dim() == 1 && in.cell_of_node.scalar_type() == torch::kInt64,
-              "cell_of_node must be int64 [V]");
   const torch::Tensor cell_of_node = in.cell_of_node.contiguous();
-  const MeanOperator op = mean_operator(in.edge_index, v);
   const bool linear = config_.update == MessageUpdate::kLinear;
 
   torch::Tensor x = encoder_(node_rows(in.node, cell_of_node)).relu_();  // [B * V, F]
@@ -146,12 +197,46 @@ ModelOutput GraphProxNetImpl::forward_sparse(const ModelInputs& in) {
   }
 
   const torch::Tensor x3 = x.view({b, v, f});
-  const torch::Tensor mean = x3.mean(1);
-  const torch::Tensor max = x3.amax(1);
-  std::vector<int64_t> row_of_cell(static_cast<size_t>(h * w), -1);
-  const int64_t* cell = cell_of_node.data_ptr<int64_t>();
-  for (int64_t i = 0; i < v; ++i) row_of_cell[static_cast<size_t>(cell[i])] = i;
-  return heads(in, x3, row_of_cell, mean, max);
+  return heads(in, x3, row_of_node_cells(cell_of_node, h * w), x3.mean(1), x3.amax(1));
+}
+
+ModelOutput GraphProxNetImpl::forward_local(const ModelInputs& in, const Plan& p) {
+  const int64_t c = in.node.size(1), h = in.node.size(2), w = in.node.size(3);
+  const int64_t f = config_.width;
+  const int64_t v = in.cell_of_node.size(0);
+  const torch::Tensor cell_of_node = in.cell_of_node.contiguous();
+  const bool linear = config_.update == MessageUpdate::kLinear;
+  const model_detail::LocalRows& rows = p.rows;
+
+  // Layer 0: the floor's node rows with the robot and goal channels 0, and
+  // every seed's own row.
+  torch::Tensor floor_in = node_rows(in.node.narrow(0, 0, 1), cell_of_node);
+  floor_in.narrow(1, kNumStaticNodeChannels, c - kNumStaticNodeChannels).zero_();
+  const int64_t seeds = rows.level_end[0];
+  torch::Tensor local_in = torch::empty({seeds, c}, floor_in.options());
+  {
+    const torch::Tensor node = in.node.contiguous();
+    const float* xp = node.data_ptr<float>();
+    const int64_t* cell = cell_of_node.data_ptr<int64_t>();
+    const int64_t* scene = rows.scene.data_ptr<int64_t>();
+    const int64_t* row_node = rows.node.data_ptr<int64_t>();
+    float* yp = local_in.data_ptr<float>();
+    for (int64_t r = 0; r < seeds; ++r)
+      for (int64_t k = 0; k < c; ++k)
+        yp[r * c + k] = xp[(scene[r] * c + k) * h * w + cell[row_node[r]]];
+  }
+  torch::Tensor floor = encoder_(floor_in).relu_();  // [V, F]
+  torch::Tensor local = encoder_(local_in).relu_();  // [rows of the level, F]
+  for (int k = 0; k < config_.layers; ++k) {
+    const torch::Tensor hm = local_self_and_mean(local, floor, rows, p.op, k + 1);
+    const torch::Tensor z_local = update(k, hm, hm.narrow(1, 0, f));
+    const torch::Tensor z_floor = update(k, self_and_mean(floor, p.op, v), floor);
+    local = linear ? z_local.relu_() : z_local;
+    floor = linear ? z_floor.relu_() : z_floor;
+  }
+
+  const torch::Tensor x3 = assemble_rows(local, floor, rows);  // [B, V, F]
+  return heads(in, x3, row_of_node_cells(cell_of_node, h * w), x3.mean(1), x3.amax(1));
 }
 
 ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& rows,

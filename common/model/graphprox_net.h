@@ -14,8 +14,12 @@
 //        |  sparse path: [B*V,F] node rows; [h, m] built by one CSR kernel
 //        |               (m_i = sum over edges j->i of h_j / in-degree_i, from
 //        |               edge_index; its backward multiplies by the transpose)
-//        |  both: W_self*h + W_nbr*m + b is one matmul of [h, m] with the two
-//        |        weights concatenated at forward time; relu in place
+//        |  local path:  the sparse one on fewer rows, exactly: the floor's
+//        |               embeddings once (no robot on it), and per scene,
+//        |               layer k only for the nodes within k hops of a robot
+//        |               or goal (model/local_rows.h)
+//        |  all: W_self*h + W_nbr*m + b is one matmul of [h, m] with the two
+//        |       weights concatenated at forward time; relu in place
 //        v
 //   h^K -+- actor, per robot i: the (2r+1)^2 window of h^K around its cell
 //        |  (0 outside the map and on obstacles) (+) robot[i] (R = 11), built
@@ -33,14 +37,16 @@
 // reflects its own situation (distance to its goal, local congestion) and not
 // only the team's average. The team critic is kept for comparison.
 //
-// Dense and sparse paths share every parameter and agree to floating-point
-// tolerance (graphprox_net_test, which also checks both against a plain
+// The paths share every parameter and agree to floating-point tolerance
+// (graphprox_net_test, which also checks them against a plain
 // re-implementation from this comment and the state-dict names). (+) is
 // concatenation. Speed on the 40x40 warehouse (1,600 cells, 1,168 free), one
 // thread (`graphprox bench model`): the sparse path was faster than the dense
 // one for B = 1 inference and for a B = 64 forward + backward, also on a map
-// without obstacles, so MessagePassing::kAuto (the default) takes it whenever
-// the inputs carry edge_index and cell_of_node. The sparse one also serves
+// without obstacles; the local one 1.6x faster than sparse at B = 64 x 30
+// robots. MessagePassing::kAuto (the default) takes local where it is clearly
+// less work (plan()), else sparse whenever the inputs carry edge_index and
+// cell_of_node, else dense. The sparse one also serves
 // graphs given only by an edge index; its actor windows still come from the
 // grid (cell_of_node), so a non-grid graph needs another actor neighbourhood.
 //
@@ -54,12 +60,14 @@
 #include <vector>
 
 #include "model/actor_critic.h"
+#include "model/graph_ops.h"
+#include "model/local_rows.h"
 #include "modelspec/graphprox_config.h"
 
 namespace gp {
 
-// kAuto picks kDense or kSparse per forward call (choose_message_passing).
-enum class MessagePassing { kDense, kSparse, kAuto };
+// kAuto picks one of the others per forward call (choose_message_passing).
+enum class MessagePassing { kDense, kSparse, kLocal, kAuto };
 
 class GraphProxNetImpl : public ActorCriticImpl {
  public:
@@ -87,8 +95,16 @@ class GraphProxNetImpl : public ActorCriticImpl {
   ModelOutput heads(const ModelInputs& in, const torch::Tensor& rows,
                     const std::vector<int64_t>& row_of_cell, const torch::Tensor& mean,
                     const torch::Tensor& max);
+  // The path for these inputs, with what it has computed on the way.
+  struct Plan {
+    MessagePassing path = MessagePassing::kDense;
+    model_detail::MeanOperator op;  // sparse and local
+    model_detail::LocalRows rows;   // local
+  };
+  Plan plan(const ModelInputs& in) const;
   ModelOutput forward_dense(const ModelInputs& in);
-  ModelOutput forward_sparse(const ModelInputs& in);
+  ModelOutput forward_sparse(const ModelInputs& in, const model_detail::MeanOperator& op);
+  ModelOutput forward_local(const ModelInputs& in, const Plan& plan);
 
   GraphProxConfig config_;
   MessagePassing mode_ = MessagePassing::kAuto;
