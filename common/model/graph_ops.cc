@@ -74,12 +74,6 @@ namespace {
 // (F > 0, a multiple of 8) or not (F = 0), so that the accumulator stays in
 // vector registers (GCC's auto-vectoriser spilled it to the stack: 3x slower). Compiled twice (AVX2
 // and baseline x86-64, picked at load time); without FMA both give the same bits.
-// Clang 14 (the fuzz build) cannot multiversion a template: baseline only.
-#if defined(__clang__)
-#define GRAPHPROX_AVX2_CLONES
-#else
-#define GRAPHPROX_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
-#endif
 template <int F>
 GRAPHPROX_AVX2_CLONES void spmm_rows(const int64_t* __restrict ptr, const int64_t* __restrict col,
                                      const float* __restrict w, int64_t begin, int64_t end,
@@ -165,38 +159,44 @@ class SelfAndMean : public torch::autograd::Function<SelfAndMean> {
   }
 };
 
-// The actor's input: out[b, n] = x[b, index[b, n, 0]] (+) ... (+)
-// x[b, index[b, n, S - 1]] (+) extra[b, n], with 0 for index -1; x [B, R, F],
-// index int64 [B, N, S], extra [B, N, X] (no gradient) -> [B, N, S * F + X].
+// The actor's input from the rows of [a; b] (see graph_ops.h).
 class GatherWindows : public torch::autograd::Function<GatherWindows> {
  public:
-  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
-                               const torch::Tensor& index, const torch::Tensor& extra) {
-    const torch::Tensor h = x.contiguous(), e = extra.contiguous();
-    const int64_t b = h.size(0), rows = h.size(1), f = h.size(2);
-    const int64_t n = index.size(1), s = index.size(2), ex = e.size(2), width = s * f + ex;
-    torch::Tensor y = torch::empty({b, n, width}, h.options());
-    const float* hp = h.data_ptr<float>();
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& a,
+                               const torch::Tensor& b, const torch::Tensor& index,
+                               const torch::Tensor& extra) {
+    const torch::Tensor ta = a.contiguous(), tb = b.contiguous(), e = extra.contiguous();
+    const int64_t f = ta.size(1), a_rows = ta.size(0), b_rows = tb.size(0);
+    TORCH_CHECK(tb.size(1) == f, "gather_windows: tables of different widths");
+    const int64_t scenes = index.size(0), n = index.size(1), s = index.size(2);
+    const int64_t ex = e.size(2), width = s * f + ex;
+    torch::Tensor y = torch::empty({scenes, n, width}, ta.options());
+    const float* ap = ta.data_ptr<float>();
+    const float* bp = tb.data_ptr<float>();
     const float* ep = e.data_ptr<float>();
     const int64_t* ip = index.data_ptr<int64_t>();
     float* yp = y.data_ptr<float>();
-    at::parallel_for(0, b * n, 16, [&](int64_t begin, int64_t end) {
+    for (int64_t k = 0; k < scenes * n * s; ++k)
+      TORCH_CHECK(ip[k] >= -1 && ip[k] < a_rows + b_rows, "gather_windows: index ", ip[k],
+                  " outside the ", a_rows + b_rows, " rows");
+    at::parallel_for(0, scenes * n, 16, [&](int64_t begin, int64_t end) {
       for (int64_t r = begin; r < end; ++r) {
         float* out = yp + r * width;
-        const float* hb = hp + (r / n) * rows * f;
         for (int64_t k = 0; k < s; ++k, out += f) {
           const int64_t row = ip[r * s + k];
           if (row < 0) {
             std::fill(out, out + f, 0.0f);
           } else {
-            std::copy(hb + row * f, hb + (row + 1) * f, out);
+            const float* src = row < a_rows ? ap + row * f : bp + (row - a_rows) * f;
+            std::copy(src, src + f, out);
           }
         }
         std::copy(ep + r * ex, ep + (r + 1) * ex, out);
       }
     });
     ctx->saved_data["index"] = index;
-    ctx->saved_data["rows"] = rows;
+    ctx->saved_data["a_rows"] = a_rows;
+    ctx->saved_data["b_rows"] = b_rows;
     ctx->saved_data["f"] = f;
     return y;
   }
@@ -204,28 +204,27 @@ class GatherWindows : public torch::autograd::Function<GatherWindows> {
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
                                                  torch::autograd::variable_list grads) {
     const torch::Tensor index = ctx->saved_data["index"].toTensor();
-    const int64_t rows = ctx->saved_data["rows"].toInt();
+    const int64_t a_rows = ctx->saved_data["a_rows"].toInt();
+    const int64_t f = ctx->saved_data["f"].toInt();
     const torch::Tensor g = grads[0].contiguous();
-    const int64_t b = index.size(0), n = index.size(1), s = index.size(2), width = g.size(2);
-    const int64_t fw = ctx->saved_data["f"].toInt();
-    torch::Tensor dx = torch::zeros({b, rows, fw}, g.options());
+    const int64_t rows = index.size(0) * index.size(1), s = index.size(2), width = g.size(2);
+    torch::Tensor da = torch::zeros({a_rows, f}, g.options());
+    torch::Tensor db = torch::zeros({ctx->saved_data["b_rows"].toInt(), f}, g.options());
     const float* gp = g.data_ptr<float>();
     const int64_t* ip = index.data_ptr<int64_t>();
-    float* dp = dx.data_ptr<float>();
-    at::parallel_for(0, b, 1, [&](int64_t begin, int64_t end) {
-      for (int64_t bb = begin; bb < end; ++bb)
-        for (int64_t i = 0; i < n; ++i) {
-          const int64_t r = bb * n + i;
-          const float* in = gp + r * width;
-          for (int64_t k = 0; k < s; ++k, in += fw) {
-            const int64_t row = ip[r * s + k];
-            if (row < 0) continue;
-            float* out = dp + (bb * rows + row) * fw;
-            for (int64_t c = 0; c < fw; ++c) out[c] += in[c];
-          }
-        }
-    });
-    return {dx, torch::Tensor(), torch::Tensor()};
+    float* dap = da.data_ptr<float>();
+    float* dbp = db.data_ptr<float>();
+    // A scatter (windows overlap): one thread.
+    for (int64_t r = 0; r < rows; ++r) {
+      const float* in = gp + r * width;
+      for (int64_t k = 0; k < s; ++k, in += f) {
+        const int64_t row = ip[r * s + k];
+        if (row < 0) continue;
+        float* out = row < a_rows ? dap + row * f : dbp + (row - a_rows) * f;
+        for (int64_t c = 0; c < f; ++c) out[c] += in[c];
+      }
+    }
+    return {da, db, torch::Tensor(), torch::Tensor()};
   }
 };
 
@@ -235,9 +234,9 @@ torch::Tensor self_and_mean(const torch::Tensor& x, const MeanOperator& op, int6
   return SelfAndMean::apply(x, op, v);
 }
 
-torch::Tensor gather_windows(const torch::Tensor& x, const torch::Tensor& index,
-                             const torch::Tensor& extra) {
-  return GatherWindows::apply(x, index, extra);
+torch::Tensor gather_windows(const torch::Tensor& a, const torch::Tensor& b,
+                             const torch::Tensor& index, const torch::Tensor& extra) {
+  return GatherWindows::apply(a, b, index, extra);
 }
 
 // Rows [B * V, C] of the node features of the graph's nodes, node[b, :, cell_of_node[v]].

@@ -7,6 +7,16 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <vector>
+
+// A kernel compiled twice, AVX2 and baseline x86-64, picked at load time;
+// without FMA both give the same bits. Clang 14 (the fuzz build) cannot
+// multiversion a template: baseline only.
+#if defined(__clang__)
+#define GRAPHPROX_AVX2_CLONES
+#else
+#define GRAPHPROX_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
 
 namespace gp::model_detail {
 
@@ -37,11 +47,32 @@ MeanOperator mean_operator(const torch::Tensor& edge_index, int64_t v);
 // for one matmul with [W_self, W_nbr]. Backward: dh = dy[:, :F] + M^T dy[:, F:].
 torch::Tensor self_and_mean(const torch::Tensor& x, const MeanOperator& op, int64_t v);
 
-// The actor's input: out[b, n] = x[b, index[b, n, 0]] (+) ... (+)
-// x[b, index[b, n, S - 1]] (+) extra[b, n], with 0 for index -1; x [B, R, F],
-// index int64 [B, N, S], extra [B, N, X] (no gradient) -> [B, N, S * F + X].
-torch::Tensor gather_windows(const torch::Tensor& x, const torch::Tensor& index,
-                             const torch::Tensor& extra);
+// Where the final embedding of grid cell `cell` of scene `scene` lives in the
+// tables [a; b] of gather_windows: -1 for an obstacle (node_of_cell -1);
+// without local rows, row scene * scene_stride + node of table a; with them
+// (the local path), local row local_row_of[scene * nodes + node] of a, or
+// floor row node of b where that is -1.
+struct CellRows {
+  std::vector<int64_t> node_of_cell;  // [H * W]
+  int64_t scene_stride = 0;
+  const int64_t* local_row_of = nullptr;
+  int64_t nodes = 0, local_rows = 0;
+  int64_t row(int64_t scene, int64_t cell) const {
+    const int64_t node = node_of_cell[static_cast<size_t>(cell)];
+    if (node < 0) return -1;
+    if (local_row_of == nullptr) return scene * scene_stride + node;
+    const int64_t local = local_row_of[scene * nodes + node];
+    return local >= 0 ? local : local_rows + node;
+  }
+};
+
+// The actor's input: out[s, n] = t[index[s, n, 0]] (+) ... (+)
+// t[index[s, n, S - 1]] (+) extra[s, n], with t = [a; b] the rows of table a
+// [A, F] then those of table b [Bt, F] (which may have none), and 0 for index
+// -1; index int64 [Sc, N, S], extra [Sc, N, X] (no gradient) ->
+// [Sc, N, S * F + X]. Gradients flow to both tables.
+torch::Tensor gather_windows(const torch::Tensor& a, const torch::Tensor& b,
+                             const torch::Tensor& index, const torch::Tensor& extra);
 
 // Rows [B * V, C] of the node features of the graph's nodes, node[b, :, cell_of_node[v]].
 torch::Tensor node_rows(const torch::Tensor& node, const torch::Tensor& cell_of_node);

@@ -11,8 +11,8 @@
 namespace gp {
 namespace {
 
-using model_detail::assemble_rows;
 using model_detail::gather_windows;
+using model_detail::local_readout;
 using model_detail::local_rows;
 using model_detail::local_seeds;
 using model_detail::local_self_and_mean;
@@ -26,7 +26,7 @@ using model_detail::node_rows;
 using model_detail::self_and_mean;
 
 // The node of each grid cell, -1 for obstacles.
-std::vector<int64_t> row_of_node_cells(const torch::Tensor& cell_of_node, int64_t cells) {
+std::vector<int64_t> node_of_cells(const torch::Tensor& cell_of_node, int64_t cells) {
   std::vector<int64_t> row_of_cell(static_cast<size_t>(cells), -1);
   const int64_t* cell = cell_of_node.data_ptr<int64_t>();
   for (int64_t i = 0; i < cell_of_node.size(0); ++i) row_of_cell[static_cast<size_t>(cell[i])] = i;
@@ -177,10 +177,13 @@ ModelOutput GraphProxNetImpl::forward_dense(const ModelInputs& in) {
   const torch::Tensor max =
       x.masked_fill(mask4 == 0, -std::numeric_limits<float>::infinity()).amax({1, 2});
   const torch::Tensor free = in.free_mask.contiguous();
-  std::vector<int64_t> row_of_cell(static_cast<size_t>(h * w), -1);
+  model_detail::CellRows cells;
+  cells.node_of_cell.assign(static_cast<size_t>(h * w), -1);
   for (int64_t cell = 0; cell < h * w; ++cell)
-    if (free.data_ptr<float>()[cell] != 0.0f) row_of_cell[static_cast<size_t>(cell)] = cell;
-  return heads(in, x.view({b, h * w, f}), row_of_cell, mean, max);
+    if (free.data_ptr<float>()[cell] != 0.0f) cells.node_of_cell[static_cast<size_t>(cell)] = cell;
+  cells.scene_stride = h * w;
+  return heads(in, x.reshape({b * h * w, f}), x.new_empty({0, f}), cells,
+               torch::cat({mean, max}, -1));
 }
 
 ModelOutput GraphProxNetImpl::forward_sparse(const ModelInputs& in, const MeanOperator& op) {
@@ -197,7 +200,10 @@ ModelOutput GraphProxNetImpl::forward_sparse(const ModelInputs& in, const MeanOp
   }
 
   const torch::Tensor x3 = x.view({b, v, f});
-  return heads(in, x3, row_of_node_cells(cell_of_node, h * w), x3.mean(1), x3.amax(1));
+  model_detail::CellRows cells;
+  cells.node_of_cell = node_of_cells(cell_of_node, h * w);
+  cells.scene_stride = v;
+  return heads(in, x, x.new_empty({0, f}), cells, torch::cat({x3.mean(1), x3.amax(1)}, -1));
 }
 
 ModelOutput GraphProxNetImpl::forward_local(const ModelInputs& in, const Plan& p) {
@@ -235,14 +241,18 @@ ModelOutput GraphProxNetImpl::forward_local(const ModelInputs& in, const Plan& p
     floor = linear ? z_floor.relu_() : z_floor;
   }
 
-  const torch::Tensor x3 = assemble_rows(local, floor, rows);  // [B, V, F]
-  return heads(in, x3, row_of_node_cells(cell_of_node, h * w), x3.mean(1), x3.amax(1));
+  model_detail::CellRows cells;
+  cells.node_of_cell = node_of_cells(cell_of_node, h * w);
+  cells.local_row_of = rows.row_of.data_ptr<int64_t>();
+  cells.nodes = v;
+  cells.local_rows = rows.rows();
+  return heads(in, local, floor, cells, local_readout(local, floor, rows));
 }
 
-ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& rows,
-                                    const std::vector<int64_t>& row_of_cell,
-                                    const torch::Tensor& mean, const torch::Tensor& max) {
-  const int64_t b = in.robot.size(0), n = in.robot.size(1);
+ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& a,
+                                    const torch::Tensor& b, const model_detail::CellRows& cells,
+                                    const torch::Tensor& readout) {
+  const int64_t scenes = in.robot.size(0), n = in.robot.size(1);
   const int64_t h = in.node.size(2), w = in.node.size(3);
   const int64_t f = config_.width, r = config_.actor_radius, side = 2 * r + 1;
   // Window of robot i: rows y-r..y+r, columns x-r..x+r around its cell,
@@ -250,35 +260,32 @@ ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& 
   TORCH_CHECK(in.robot_cell.scalar_type() == torch::kInt64, "robot_cell must be int64");
   const torch::Tensor robot_cell = in.robot_cell.contiguous();
   const int64_t* cell = robot_cell.data_ptr<int64_t>();
-  torch::Tensor index = torch::empty({b, n, side * side}, robot_cell.options());
+  torch::Tensor index = torch::empty({scenes, n, side * side}, robot_cell.options());
   int64_t* ip = index.data_ptr<int64_t>();
-  for (int64_t i = 0; i < b * n; ++i) {
+  for (int64_t i = 0; i < scenes * n; ++i) {
     TORCH_CHECK(cell[i] >= 0 && cell[i] < h * w, "robot_cell ", cell[i], " is outside the grid");
-    const int64_t y = cell[i] / w, x = cell[i] % w;
+    const int64_t scene = i / n, y = cell[i] / w, x = cell[i] % w;
     for (int64_t dy = -r; dy <= r; ++dy)
       for (int64_t dx = -r; dx <= r; ++dx, ++ip) {
         const int64_t yy = y + dy, xx = x + dx;
-        *ip = yy < 0 || yy >= h || xx < 0 || xx >= w
-                  ? -1
-                  : row_of_cell[static_cast<size_t>(yy * w + xx)];
+        *ip = yy < 0 || yy >= h || xx < 0 || xx >= w ? -1 : cells.row(scene, yy * w + xx);
       }
   }
   // [window, robot] [B, N, S * F + 11]; the robot's own embedding is the
   // window's centre.
-  const torch::Tensor actor_in = gather_windows(rows, index, in.robot);
+  const torch::Tensor actor_in = gather_windows(a, b, index, in.robot);
 
   ModelOutput out;
-  out.logits = actor_->forward(actor_in.view({b * n, -1}))
-                   .view({b, n, kNumActions})
+  out.logits = actor_->forward(actor_in.view({scenes * n, -1}))
+                   .view({scenes, n, kNumActions})
                    .masked_fill(in.action_mask == 0, kMaskedLogit);
-  const torch::Tensor readout = torch::cat({mean, max}, -1);  // [B, 2F]
   if (config_.critic == CriticKind::kPerRobot) {
     const torch::Tensor own = actor_in.narrow(2, (r * side + r) * f, f);
     const torch::Tensor state =
         torch::cat({readout.unsqueeze(1).expand({-1, n, -1}), own, in.robot}, -1);
-    out.values = critic_->forward(state.view({b * n, -1})).view({b, n});
+    out.values = critic_->forward(state.view({scenes * n, -1})).view({scenes, n});
   } else {
-    out.values = critic_->forward(readout).expand({b, n});
+    out.values = critic_->forward(readout).expand({scenes, n});
   }
   return out;
 }

@@ -90,11 +90,10 @@ class GraphProxNetImpl : public ActorCriticImpl {
   // Layer k's update from hm = [h, m] [M, 2F] and h [M, F]: linear
   // W_self h + W_nbr m + b (relu and mask are the caller's), or the GRU cell.
   torch::Tensor update(int k, const torch::Tensor& hm, const torch::Tensor& h);
-  // Actor and critic from the final embeddings `rows` [B, R, F]; row_of_cell
-  // [H * W] maps a grid cell to its row (-1: obstacle). `mean`/`max` [B, F].
-  ModelOutput heads(const ModelInputs& in, const torch::Tensor& rows,
-                    const std::vector<int64_t>& row_of_cell, const torch::Tensor& mean,
-                    const torch::Tensor& max);
+  // Actor and critic from the final embeddings, the rows of [a; b] that
+  // `cells` names, and the readout mean (+) max [B, 2F].
+  ModelOutput heads(const ModelInputs& in, const torch::Tensor& a, const torch::Tensor& b,
+                    const model_detail::CellRows& cells, const torch::Tensor& readout);
   // The path for these inputs, with what it has computed on the way.
   struct Plan {
     MessagePassing path = MessagePassing::kDense;

@@ -3,6 +3,7 @@
 #include <ATen/Parallel.h>
 
 #include <algorithm>
+#include <vector>
 
 namespace gp::model_detail {
 
@@ -114,6 +115,58 @@ struct Sources {
   }
 };
 
+// The graph and tables of one layer's kernels; f the row width.
+struct Kernel {
+  Sources src;
+  const int64_t* ptr;
+  const int64_t* col;
+  const float* w;
+  const float* local;
+  const float* floor;
+  int64_t f;
+};
+
+// out[k] += w * in[k] for k < f, with f fixed at compile time when F > 0.
+template <int F>
+inline void axpy(float* __restrict out, const float* __restrict in, float w, int64_t f) {
+  const int64_t n = F > 0 ? F : f;
+  for (int64_t k = 0; k < n; ++k) out[k] += w * in[k];
+}
+
+// Rows [begin, end) of [h, m] (LocalSelfAndMean's forward) into y [rows, 2f].
+template <int F>
+GRAPHPROX_AVX2_CLONES void forward_rows(const Kernel& k, int64_t begin, int64_t end, float* y) {
+  const int64_t f = F > 0 ? F : k.f;
+  for (int64_t r = begin; r < end; ++r) {
+    const int64_t b = k.src.scene[r], i = k.src.node[r];
+    float* out = y + r * 2 * f;
+    const float* self = r < k.src.local_rows ? k.local + r * f : k.floor + i * f;
+    std::copy(self, self + f, out);
+    float* m = out + f;
+    std::fill(m, m + f, 0.0f);
+    for (int64_t e = k.ptr[i]; e < k.ptr[i + 1]; ++e) {
+      const int64_t l = k.src.local(b, k.col[e]);
+      axpy<F>(m, l >= 0 ? k.local + l * f : k.floor + k.col[e] * f, k.w[e], f);
+    }
+  }
+}
+
+// LocalSelfAndMean's backward: g [rows, 2f] into d_local and d_floor.
+template <int F>
+GRAPHPROX_AVX2_CLONES void backward_rows(const Kernel& k, int64_t rows, const float* g,
+                                         float* d_local, float* d_floor) {
+  const int64_t f = F > 0 ? F : k.f;
+  for (int64_t r = 0; r < rows; ++r) {
+    const int64_t b = k.src.scene[r], i = k.src.node[r];
+    const float* gs = g + r * 2 * f;
+    axpy<F>(r < k.src.local_rows ? d_local + r * f : d_floor + i * f, gs, 1.0f, f);
+    for (int64_t e = k.ptr[i]; e < k.ptr[i + 1]; ++e) {
+      const int64_t l = k.src.local(b, k.col[e]);
+      axpy<F>(l >= 0 ? d_local + l * f : d_floor + k.col[e] * f, gs + f, k.w[e], f);
+    }
+  }
+}
+
 class LocalSelfAndMean : public torch::autograd::Function<LocalSelfAndMean> {
  public:
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& local,
@@ -134,20 +187,12 @@ class LocalSelfAndMean : public torch::autograd::Function<LocalSelfAndMean> {
     const float* lp = lo.data_ptr<float>();
     const float* fp = fl.data_ptr<float>();
     float* yp = y.data_ptr<float>();
+    const Kernel k{src, ptr, col, w, lp, fp, f};
     at::parallel_for(0, out_rows, 256, [&](int64_t begin, int64_t end) {
-      for (int64_t r = begin; r < end; ++r) {
-        const int64_t b = src.scene[r], i = src.node[r];
-        float* out = yp + r * 2 * f;
-        const float* self = r < in_rows ? lp + r * f : fp + i * f;
-        std::copy(self, self + f, out);
-        float* m = out + f;
-        std::fill(m, m + f, 0.0f);
-        for (int64_t e = ptr[i]; e < ptr[i + 1]; ++e) {
-          const int64_t l = src.local(b, col[e]);
-          const float* s = l >= 0 ? lp + l * f : fp + col[e] * f;
-          const float we = w[e];
-          for (int64_t k = 0; k < f; ++k) m[k] += we * s[k];
-        }
+      if (f == 32) {
+        forward_rows<32>(k, begin, end, yp);
+      } else {
+        forward_rows<0>(k, begin, end, yp);
       }
     });
     ctx->saved_data["scene"] = rows.scene;
@@ -182,44 +227,57 @@ class LocalSelfAndMean : public torch::autograd::Function<LocalSelfAndMean> {
     float* df = d_floor.data_ptr<float>();
     const float* gp = g.data_ptr<float>();
     // A scatter: many rows feed one floor row, so this runs on one thread.
-    for (int64_t r = 0; r < out_rows; ++r) {
-      const int64_t b = src.scene[r], i = src.node[r];
-      const float* gs = gp + r * 2 * f;
-      float* self = r < in_rows ? dl + r * f : df + i * f;
-      for (int64_t k = 0; k < f; ++k) self[k] += gs[k];
-      const float* gm = gs + f;
-      for (int64_t e = ptr[i]; e < ptr[i + 1]; ++e) {
-        const int64_t l = src.local(b, col[e]);
-        float* d = l >= 0 ? dl + l * f : df + col[e] * f;
-        const float we = w[e];
-        for (int64_t k = 0; k < f; ++k) d[k] += we * gm[k];
-      }
+    const Kernel k{src, ptr, col, w, nullptr, nullptr, f};
+    if (f == 32) {
+      backward_rows<32>(k, out_rows, gp, dl, df);
+    } else {
+      backward_rows<0>(k, out_rows, gp, dl, df);
     }
     return {d_local, d_floor, torch::Tensor(), torch::Tensor(), torch::Tensor()};
   }
 };
 
-class AssembleRows : public torch::autograd::Function<AssembleRows> {
+class LocalReadout : public torch::autograd::Function<LocalReadout> {
  public:
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& local,
                                const torch::Tensor& floor, const LocalRows& rows) {
     const torch::Tensor lo = local.contiguous(), fl = floor.contiguous();
-    const int64_t b = rows.batch, v = rows.nodes, f = fl.size(1);
-    TORCH_CHECK(lo.size(0) == rows.rows() && fl.size(0) == v, "assemble_rows: shapes disagree");
-    torch::Tensor y = torch::empty({b, v, f}, fl.options());
+    const int64_t b = rows.batch, v = rows.nodes, f = fl.size(1), p = rows.rows();
+    TORCH_CHECK(lo.size(0) == p && fl.size(0) == v, "local_readout: shapes disagree");
+    torch::Tensor y = torch::empty({b, 2 * f}, fl.options());
+    // Source of each maximum: local row r, or p + floor row i.
+    torch::Tensor arg = torch::empty({b, f}, rows.row_of.options());
     const int64_t* row_of = rows.row_of.data_ptr<int64_t>();
     const float* lp = lo.data_ptr<float>();
     const float* fp = fl.data_ptr<float>();
     float* yp = y.data_ptr<float>();
-    at::parallel_for(0, b * v, 1024, [&](int64_t begin, int64_t end) {
-      for (int64_t q = begin; q < end; ++q) {
-        const int64_t row = row_of[q];
-        const float* s = row >= 0 ? lp + row * f : fp + (q % v) * f;
-        std::copy(s, s + f, yp + q * f);
+    int64_t* ap = arg.data_ptr<int64_t>();
+    at::parallel_for(0, b, 1, [&](int64_t begin, int64_t end) {
+      std::vector<double> sum(static_cast<size_t>(f));
+      for (int64_t bb = begin; bb < end; ++bb) {
+        float* mean = yp + bb * 2 * f;
+        float* max = mean + f;
+        int64_t* am = ap + bb * f;
+        std::fill(sum.begin(), sum.end(), 0.0);
+        for (int64_t i = 0; i < v; ++i) {
+          const int64_t row = row_of[bb * v + i];
+          const int64_t source = row >= 0 ? row : p + i;
+          const float* x = row >= 0 ? lp + row * f : fp + i * f;
+          for (int64_t c = 0; c < f; ++c) {
+            sum[static_cast<size_t>(c)] += x[c];
+            if (i == 0 || x[c] > max[c]) {
+              max[c] = x[c];
+              am[c] = source;
+            }
+          }
+        }
+        for (int64_t c = 0; c < f; ++c)
+          mean[c] = static_cast<float>(sum[static_cast<size_t>(c)] / static_cast<double>(v));
       }
     });
     ctx->saved_data["row_of"] = rows.row_of;
-    ctx->saved_data["rows"] = rows.rows();
+    ctx->saved_data["arg"] = arg;
+    ctx->saved_data["rows"] = p;
     return y;
   }
 
@@ -227,23 +285,29 @@ class AssembleRows : public torch::autograd::Function<AssembleRows> {
                                                  torch::autograd::variable_list grads) {
     const torch::Tensor g = grads[0].contiguous();
     const torch::Tensor row_of_t = ctx->saved_data["row_of"].toTensor();
-    const int64_t* row_of = row_of_t.data_ptr<int64_t>();
-    const int64_t b = g.size(0), v = g.size(1), f = g.size(2);
-    torch::Tensor d_local = torch::empty({ctx->saved_data["rows"].toInt(), f}, g.options());
+    const torch::Tensor arg_t = ctx->saved_data["arg"].toTensor();
+    const int64_t p = ctx->saved_data["rows"].toInt();
+    const int64_t b = row_of_t.size(0), v = row_of_t.size(1), f = g.size(1) / 2;
+    torch::Tensor d_local = torch::zeros({p, f}, g.options());
     torch::Tensor d_floor = torch::zeros({v, f}, g.options());
+    const int64_t* row_of = row_of_t.data_ptr<int64_t>();
+    const int64_t* arg = arg_t.data_ptr<int64_t>();
     const float* gp = g.data_ptr<float>();
     float* dl = d_local.data_ptr<float>();
     float* df = d_floor.data_ptr<float>();
-    // Every local row is some (b, i) exactly once; floor row i sums the
-    // scenes where i has none.
-    for (int64_t q = 0; q < b * v; ++q) {
-      const int64_t row = row_of[q];
-      const float* s = gp + q * f;
-      if (row >= 0) {
-        std::copy(s, s + f, dl + row * f);
-      } else {
-        float* d = df + (q % v) * f;
-        for (int64_t k = 0; k < f; ++k) d[k] += s[k];
+    std::vector<float> gm(static_cast<size_t>(f));
+    for (int64_t bb = 0; bb < b; ++bb) {
+      for (int64_t c = 0; c < f; ++c)
+        gm[static_cast<size_t>(c)] = gp[bb * 2 * f + c] / static_cast<float>(v);
+      for (int64_t i = 0; i < v; ++i) {
+        const int64_t row = row_of[bb * v + i];
+        float* d = row >= 0 ? dl + row * f : df + i * f;
+        for (int64_t c = 0; c < f; ++c) d[c] += gm[static_cast<size_t>(c)];
+      }
+      for (int64_t c = 0; c < f; ++c) {
+        const int64_t source = arg[bb * f + c];
+        float* d = source < p ? dl + source * f : df + (source - p) * f;
+        d[c] += gp[bb * 2 * f + f + c];
       }
     }
     return {d_local, d_floor, torch::Tensor()};
@@ -259,9 +323,9 @@ torch::Tensor local_self_and_mean(const torch::Tensor& local, const torch::Tenso
   return LocalSelfAndMean::apply(local, floor, rows, op, static_cast<int64_t>(level));
 }
 
-torch::Tensor assemble_rows(const torch::Tensor& local, const torch::Tensor& floor,
+torch::Tensor local_readout(const torch::Tensor& local, const torch::Tensor& floor,
                             const LocalRows& rows) {
-  return AssembleRows::apply(local, floor, rows);
+  return LocalReadout::apply(local, floor, rows);
 }
 
 }  // namespace gp::model_detail

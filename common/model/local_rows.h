@@ -51,9 +51,10 @@ bool local_seeds(const torch::Tensor& node, const torch::Tensor& cell_of_node, i
 torch::Tensor local_self_and_mean(const torch::Tensor& local, const torch::Tensor& floor,
                                   const LocalRows& rows, const MeanOperator& op, int level);
 
-// The final embeddings of every scene, [B, V, F]: `local` [rows, F] where a
-// row exists, `floor` [V, F] elsewhere.
-torch::Tensor assemble_rows(const torch::Tensor& local, const torch::Tensor& floor,
+// Every scene's readout over all V nodes of the final embeddings, mean (+)
+// max [B, 2F], with `local` [rows, F] where a row exists and `floor` [V, F]
+// elsewhere. Gradients flow to both.
+torch::Tensor local_readout(const torch::Tensor& local, const torch::Tensor& floor,
                             const LocalRows& rows);
 
 }  // namespace gp::model_detail
