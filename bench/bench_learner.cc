@@ -22,6 +22,7 @@
 #include "bench/status_log.h"
 #include "bench/synthetic_actors.h"
 #include "config/run_config.h"
+#include "floors/floor_cache.h"
 #include "learner/chunk_ingest.h"
 #include "learner/ppo_trainer.h"
 #include "learner/rollout_batch.h"
@@ -70,9 +71,20 @@ TrainFigures bench_train(const RunSetup& setup, int updates, std::vector<Traject
       static_cast<double>(worker.env_steps() - steps_before) / seconds_since(start);
   chunks.resize(want);
 
-  RolloutBatch batch(setup.robots);
-  for (const TrajectoryChunk& c : chunks) batch.add(c);
+  // With training floors every chunk brings its floor and robot count.
+  FloorCache floors;
+  RolloutBatch batch(setup.floors ? 0 : setup.robots);
+  for (const TrajectoryChunk& c : chunks) {
+    std::shared_ptr<const GridMap> floor;
+    if (c.has_floor()) {
+      std::string error;
+      floor = floors.resolve(c.floor(), c.map_hash(), error);
+      if (!floor) throw std::runtime_error("bench learner: a chunk's floor: " + error);
+    }
+    batch.add(c, floor);
+  }
   PpoTrainer trainer(model, setup.map, setup.ppo, setup.seed, setup.model.features);
+  trainer.set_imitation(setup.imitation);
   trainer.update(batch);  // warm up: allocations, Adam state
   std::vector<double> times;
   for (int i = 0; i < updates; ++i) {
@@ -238,6 +250,7 @@ void write_json(const BenchLearnerArgs& a, const TrainFigures& t, const IngestFi
   w.key("rollout_env_steps_per_s").value(t.rollout_env_steps_per_s);
   w.end_object();
   for (const auto* f : {&raw, &full}) {
+    if (f->sent == 0 && f->taken == 0) continue;  // not run (training floors)
     w.key(f == &raw ? "raw_dds" : "ingest").begin_object();
     w.key("publishers").value(a.publishers);
     w.key("sent").value(static_cast<unsigned long long>(f->sent));
@@ -269,6 +282,19 @@ int bench(BenchLearnerArgs a) {
   const TrainFigures t = bench_train(setup, a.updates, chunks);
   std::printf("graphprox bench learner: %s (%s, %d robots), one thread per process\n",
               a.config.c_str(), setup.map->name().c_str(), setup.robots);
+  if (setup.floors) {
+    // Chunks end with their episodes, on floors and robot counts of their own.
+    std::printf(
+        "train   %d chunks (one episode each, training floors), %lld robot-transitions, %d "
+        "epochs: %.2f s per update = %.0f robot-transitions/s (%.0f per epoch pass)\n",
+        t.chunks, static_cast<long long>(t.transitions), t.epochs, t.update_s,
+        t.transitions / t.update_s, t.transitions * t.epochs / t.update_s);
+    std::printf("rollout one actor, %d envs: %.0f env-steps/s\n", setup.actor.envs,
+                t.rollout_env_steps_per_s);
+    std::printf("(the ingest and end-to-end phases measure single-floor configs: skipped)\n");
+    if (!a.json_path.empty()) write_json(a, t, {}, {}, {});
+    return 0;
+  }
   std::printf(
       "train   %d chunks x %d steps, %lld robot-transitions, %d epochs: %.2f s per update = "
       "%.0f robot-transitions/s (%.0f per epoch pass)\n",
