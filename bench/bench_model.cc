@@ -158,6 +158,7 @@ InferRow bench_infer(GraphProxNet& net, const RunSetup& setup, double seconds) {
   row.flops = forward_flops(net, featuriser, row.robots);
   {
     featuriser.featurise(scenes.views.data(), 1, batch);
+    torch::NoGradGuard no_grad;  // as timed: the local path may keep the floor
     row.chosen = net->choose_message_passing(wrap_inputs(batch, mt));
   }
   size_t k = 0;

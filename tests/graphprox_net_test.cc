@@ -174,6 +174,35 @@ TEST_F(GraphProxNetTest, LocalPathIsExactAtEveryDepthAndDensity) {
   }
 }
 
+// Without gradients the local path keeps the floor's embeddings from one
+// pass to the next, so one scene with few robots takes it; what it keeps is
+// dropped when the floor or a parameter changes.
+TEST_F(GraphProxNetTest, LocalPathKeepsTheFloorBetweenPassesWithoutGradients) {
+  GraphProxNet net = make_net({}, 21);
+  Inputs a(warehouse(40, 40), 1, 4, 21), b(warehouse(40, 40), 1, 4, 22),
+      other(warehouse(30, 20), 1, 3, 23);
+  torch::NoGradGuard no_grad;
+  const auto expect_as_sparse = [&](const Inputs& in, const std::string& what) {
+    EXPECT_EQ(net->choose_message_passing(in.tensors), MessagePassing::kLocal) << what;
+    const ModelOutput out = net->forward(in.tensors);
+    net->set_message_passing(MessagePassing::kSparse);
+    const ModelOutput sparse = net->forward(in.tensors);
+    net->set_message_passing(MessagePassing::kAuto);
+    expect_close(out.logits, sparse.logits, "logits, " + what);
+    expect_close(out.values, sparse.values, "values, " + what);
+  };
+  expect_as_sparse(a, "first pass");
+  expect_as_sparse(b, "same floor, other robots");
+  expect_as_sparse(other, "another floor");
+  expect_as_sparse(a, "back on the first floor");
+  for (auto& p : net->parameters()) p.mul_(0.9);
+  expect_as_sparse(a, "after the parameters changed");
+  // With gradients one scene takes the sparse path (the floor pass would
+  // be a whole scene's work again).
+  torch::AutoGradMode grad(true);
+  EXPECT_EQ(net->choose_message_passing(a.tensors), MessagePassing::kSparse);
+}
+
 // Scenes of one forward pass on different floors (their floor channels
 // differ): the local path refuses, and the automatic choice does not take it.
 TEST_F(GraphProxNetTest, LocalPathNeedsOneFloorPerForwardPass) {

@@ -1,6 +1,8 @@
 #include "model/graphprox_net.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -134,7 +136,11 @@ GraphProxNetImpl::Plan GraphProxNetImpl::plan(const ModelInputs& in) const {
   // without obstacles. Local computes the floor once (one scene's work) and
   // each scene's rows within reach of its robots and goals: taken when that
   // is clearly less work than every row of every scene. B = 1 never is.
-  if (mode_ == MessagePassing::kSparse || (mode_ == MessagePassing::kAuto && b < 2)) return p;
+  // Without gradients the floor's embeddings are kept from one pass to the
+  // next (floor_levels), so one scene can take the local path too.
+  const bool floor_kept = !torch::GradMode::is_enabled();
+  if (mode_ == MessagePassing::kSparse || (mode_ == MessagePassing::kAuto && b < 2 && !floor_kept))
+    return p;
   torch::Tensor seed;
   const bool floor_shared = local_seeds(in.node, cell_of_node, kNumStaticNodeChannels, seed);
   if (mode_ == MessagePassing::kLocal) {
@@ -144,11 +150,14 @@ GraphProxNetImpl::Plan GraphProxNetImpl::plan(const ModelInputs& in) const {
     return p;
   }
   p.rows = local_rows(seed, p.op, config_.layers);
-  int64_t local_work = v * (config_.layers + 1);
+  int64_t local_work = floor_kept ? 0 : v * (config_.layers + 1);
   for (const int64_t end : p.rows.level_end) local_work += end;
   const int64_t sparse_work = b * v * (config_.layers + 1);
-  if (mode_ == MessagePassing::kLocal || 4 * local_work < 3 * sparse_work)
-    p.path = MessagePassing::kLocal;
+  // Kept floor: only the local rows count, but each pass pays for the key
+  // and the gathers (measured at B = 1, 40x40: faster at 30 robots, slower
+  // at 100, where the rows were 63% of sparse's).
+  const bool less = floor_kept ? 2 * local_work < sparse_work : 4 * local_work < 3 * sparse_work;
+  if (mode_ == MessagePassing::kLocal || less) p.path = MessagePassing::kLocal;
   return p;
 }
 
@@ -231,14 +240,12 @@ ModelOutput GraphProxNetImpl::forward_local(const ModelInputs& in, const Plan& p
       for (int64_t k = 0; k < c; ++k)
         yp[r * c + k] = xp[(scene[r] * c + k) * h * w + cell[row_node[r]]];
   }
-  torch::Tensor floor = encoder_(floor_in).relu_();  // [V, F]
+  const std::vector<torch::Tensor> floor = floor_levels(floor_in, in.edge_index, p.op);
   torch::Tensor local = encoder_(local_in).relu_();  // [rows of the level, F]
   for (int k = 0; k < config_.layers; ++k) {
-    const torch::Tensor hm = local_self_and_mean(local, floor, rows, p.op, k + 1);
+    const torch::Tensor hm = local_self_and_mean(local, floor[k], rows, p.op, k + 1);
     const torch::Tensor z_local = update(k, hm, hm.narrow(1, 0, f));
-    const torch::Tensor z_floor = update(k, self_and_mean(floor, p.op, v), floor);
     local = linear ? z_local.relu_() : z_local;
-    floor = linear ? z_floor.relu_() : z_floor;
   }
 
   model_detail::CellRows cells;
@@ -246,7 +253,64 @@ ModelOutput GraphProxNetImpl::forward_local(const ModelInputs& in, const Plan& p
   cells.local_row_of = rows.row_of.data_ptr<int64_t>();
   cells.nodes = v;
   cells.local_rows = rows.rows();
-  return heads(in, local, floor, cells, local_readout(local, floor, rows));
+  const torch::Tensor& last = floor.back();
+  return heads(in, local, last, cells, local_readout(local, last, rows));
+}
+
+std::vector<torch::Tensor> GraphProxNetImpl::floor_levels(const torch::Tensor& floor_in,
+                                                          const torch::Tensor& edge_index,
+                                                          const MeanOperator& op) {
+  const auto compute = [&] {
+    const int64_t v = floor_in.size(0);
+    const bool linear = config_.update == MessageUpdate::kLinear;
+    std::vector<torch::Tensor> levels{encoder_(floor_in).relu_()};
+    for (int k = 0; k < config_.layers; ++k) {
+      const torch::Tensor z = update(k, self_and_mean(levels.back(), op, v), levels.back());
+      levels.push_back(linear ? z.relu_() : z);
+    }
+    return levels;
+  };
+  // With gradients the levels belong to this pass's graph: nothing to keep.
+  if (torch::GradMode::is_enabled()) return compute();
+  const uint64_t key = floor_key(floor_in, edge_index);
+  std::lock_guard<std::mutex> lock(floor_cache_.mutex);
+  auto& kept = floor_cache_.floors;  // most recently used first
+  auto it = std::find_if(kept.begin(), kept.end(), [&](const auto& e) { return e.first == key; });
+  if (it == kept.end()) {
+    kept.emplace_front(key, compute());
+    if (kept.size() > FloorLevels::kCapacity) kept.pop_back();
+  } else if (it != kept.begin()) {
+    kept.splice(kept.begin(), kept, it);
+  }
+  return kept.front().second;
+}
+
+// FNV-1a (by words) over the floor's rows and edges and every parameter's storage and
+// version counter (an optimiser step or a load bumps it).
+uint64_t GraphProxNetImpl::floor_key(const torch::Tensor& floor_in,
+                                     const torch::Tensor& edge_index) const {
+  uint64_t hash = 1469598103934665603ull;
+  // Eight bytes at a time: a large floor's rows are megabytes.
+  const auto mix = [&](const void* data, size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    size_t i = 0;
+    for (; i + 8 <= bytes; i += 8) {
+      uint64_t word;
+      std::memcpy(&word, p + i, 8);
+      hash = (hash ^ word) * 1099511628211ull;
+    }
+    for (; i < bytes; ++i) hash = (hash ^ p[i]) * 1099511628211ull;
+  };
+  const torch::Tensor rows = floor_in.contiguous(), edges = edge_index.contiguous();
+  mix(rows.data_ptr<float>(), static_cast<size_t>(rows.numel()) * sizeof(float));
+  mix(edges.data_ptr<int64_t>(), static_cast<size_t>(edges.numel()) * sizeof(int64_t));
+  for (const auto& t : parameters()) {
+    const void* data = t.data_ptr();
+    const uint32_t version = t._version();
+    mix(&data, sizeof data);
+    mix(&version, sizeof version);
+  }
+  return hash;
 }
 
 ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& a,

@@ -57,6 +57,9 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <list>
+#include <mutex>
+#include <utility>
 #include <vector>
 
 #include "model/actor_critic.h"
@@ -104,9 +107,23 @@ class GraphProxNetImpl : public ActorCriticImpl {
   ModelOutput forward_dense(const ModelInputs& in);
   ModelOutput forward_sparse(const ModelInputs& in, const model_detail::MeanOperator& op);
   ModelOutput forward_local(const ModelInputs& in, const Plan& plan);
+  // The floor's embeddings h^0..h^K from its node rows [V, C] (robot and goal
+  // channels 0); without gradients kept for the next passes on the same
+  // floor with the same parameters (floor_key).
+  std::vector<torch::Tensor> floor_levels(const torch::Tensor& floor_in,
+                                          const torch::Tensor& edge_index,
+                                          const model_detail::MeanOperator& op);
+  uint64_t floor_key(const torch::Tensor& floor_in, const torch::Tensor& edge_index) const;
 
   GraphProxConfig config_;
   MessagePassing mode_ = MessagePassing::kAuto;
+  // The floors' embeddings kept by floor_levels, by key: as many floors as
+  // an actor's environments usually play at once (one per environment).
+  struct FloorLevels {
+    static constexpr size_t kCapacity = 16;
+    std::mutex mutex;
+    std::list<std::pair<uint64_t, std::vector<torch::Tensor>>> floors;
+  } floor_cache_;
   torch::nn::Linear encoder_{nullptr};
   std::vector<torch::nn::Linear> self_, nbr_;  // linear update, one per layer
   std::vector<torch::nn::GRUCell> gru_;        // gru update, one per layer
