@@ -90,20 +90,6 @@ Flops flops_per_step(const GraphProxConfig& c, double nodes, double edges, doubl
   return out;
 }
 
-const char* path_name(MessagePassing m) {
-  switch (m) {
-    case MessagePassing::kDense:
-      return "dense";
-    case MessagePassing::kSparse:
-      return "sparse";
-    case MessagePassing::kLocal:
-      return "local";
-    case MessagePassing::kAuto:
-      break;
-  }
-  return "auto";
-}
-
 struct Scenes {
   std::vector<Task> tasks;
   std::vector<SceneView> views;
@@ -313,7 +299,7 @@ int run_bench_model(const BenchModelArgs& a) {
     const Timing& t = r.by_path[3];
     const std::string name = "infer " + std::to_string(r.robots) + " robots, B=1";
     std::printf("%-34s %-7s %9.3f %9.3f %8.1f %6.1f%% | %9.3f %9.3f %9.3f\n", name.c_str(),
-                path_name(r.chosen), 1e3 * t.wall_s, 1e3 * t.cpu_s, r.flops / t.wall_s / 1e9,
+                to_string(r.chosen), 1e3 * t.wall_s, 1e3 * t.cpu_s, r.flops / t.wall_s / 1e9,
                 100 * r.flops / t.wall_s / 1e9 / ceiling.conv_gflops, 1e3 * r.by_path[0].wall_s,
                 1e3 * r.by_path[1].wall_s, 1e3 * r.by_path[2].wall_s);
   }
@@ -323,7 +309,7 @@ int run_bench_model(const BenchModelArgs& a) {
                                  std::to_string(train.robots) + " robots";
   std::printf(
       "%-34s %-7s %9.1f %9.1f %8.1f %6.1f%% | %9.1f %9.1f %9.1f\n", train_name.c_str(),
-      path_name(train.chosen), 1e3 * tt.wall_s, 1e3 * tt.cpu_s, train.flops / tt.wall_s / 1e9,
+      to_string(train.chosen), 1e3 * tt.wall_s, 1e3 * tt.cpu_s, train.flops / tt.wall_s / 1e9,
       100 * train.flops / tt.wall_s / 1e9 / ceiling.conv_gflops, 1e3 * train.by_path[0].wall_s,
       1e3 * train.by_path[1].wall_s, 1e3 * train.by_path[2].wall_s);
   std::printf(
@@ -349,14 +335,14 @@ int run_bench_model(const BenchModelArgs& a) {
       w.key("infer_ms_" + n + "_dense").value(1e3 * r.by_path[0].wall_s);
       w.key("infer_ms_" + n + "_sparse").value(1e3 * r.by_path[1].wall_s);
       w.key("infer_ms_" + n + "_local").value(1e3 * r.by_path[2].wall_s);
-      w.key("infer_path_" + n).value(path_name(r.chosen));
+      w.key("infer_path_" + n).value(to_string(r.chosen));
       w.key("infer_gflops_" + n).value(r.flops / r.by_path[3].wall_s / 1e9);
     }
     w.key("train_minibatch_envs")
         .value(train.envs)
         .key("train_minibatch_robots")
         .value(train.robots);
-    w.key("train_path").value(path_name(train.chosen));
+    w.key("train_path").value(to_string(train.chosen));
     w.key("train_ms").value(1e3 * tt.wall_s);
     w.key("train_transitions_per_s").value(transitions / tt.wall_s);
     w.key("train_transitions_per_s_cpu").value(transitions / tt.cpu_s);

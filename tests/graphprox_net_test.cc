@@ -68,20 +68,6 @@ TEST_F(GraphProxNetTest, ConfigIsValidated) {
 const MessagePassing kPaths[] = {MessagePassing::kDense, MessagePassing::kSparse,
                                  MessagePassing::kLocal};
 
-const char* path_name(MessagePassing mode) {
-  switch (mode) {
-    case MessagePassing::kDense:
-      return "dense";
-    case MessagePassing::kSparse:
-      return "sparse";
-    case MessagePassing::kLocal:
-      return "local";
-    case MessagePassing::kAuto:
-      break;
-  }
-  return "auto";
-}
-
 // actor_critic_conformance_test runs the automatic path; these are the
 // explicit ones.
 TEST_F(GraphProxNetTest, EveryPathGivesShapedOutputsAndReachesEveryParameter) {
@@ -129,7 +115,7 @@ void expect_paths_agree(GraphProxNet& net, const ModelInputs& in,
   net->set_message_passing(MessagePassing::kAuto);
   const auto names = net->named_parameters().keys();
   for (size_t m = 1; m < paths.size(); ++m) {
-    const std::string vs = std::string(path_name(paths[m])) + " vs " + path_name(paths[0]);
+    const std::string vs = std::string(to_string(paths[m])) + " vs " + to_string(paths[0]);
     expect_close(outs[m].logits, outs[0].logits, "logits, " + vs);
     expect_close(outs[m].values, outs[0].values, "values, " + vs);
     for (size_t k = 0; k < grads[0].size(); ++k)
@@ -385,7 +371,7 @@ TEST_F(GraphProxNetTest, DISABLED_Bench) {
   for (const auto& map : {warehouse(40, 40), open_map(40, 40)}) {
     for (MessagePassing mode : kPaths) {
       net->set_message_passing(mode);
-      const char* name = path_name(mode);
+      const char* name = to_string(mode);
       for (int robots : {30, 100}) {
         Inputs in(map, 1, robots, 1);
         torch::NoGradGuard no_grad;

@@ -354,6 +354,20 @@ ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& 
   return out;
 }
 
+const char* to_string(MessagePassing mode) {
+  switch (mode) {
+    case MessagePassing::kDense:
+      return "dense";
+    case MessagePassing::kSparse:
+      return "sparse";
+    case MessagePassing::kLocal:
+      return "local";
+    case MessagePassing::kAuto:
+      break;
+  }
+  return "auto";
+}
+
 int64_t parameter_count(torch::nn::Module& module) {
   int64_t count = 0;
   for (const auto& p : module.parameters()) count += p.numel();

@@ -71,6 +71,8 @@ namespace gp {
 
 // kAuto picks one of the others per forward call (choose_message_passing).
 enum class MessagePassing { kDense, kSparse, kLocal, kAuto };
+// "dense", "sparse", "local", "auto".
+const char* to_string(MessagePassing mode);
 
 class GraphProxNetImpl : public ActorCriticImpl {
  public:
