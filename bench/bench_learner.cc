@@ -51,6 +51,7 @@ struct TrainFigures {
   int64_t transitions = 0;  // robot transitions in the batch (acting ones)
   int epochs = 0;
   double update_s = 0;  // median over the timed updates
+  PpoTiming timing;     // of the last timed update
   double rollout_env_steps_per_s = 0;
 };
 
@@ -92,10 +93,23 @@ TrainFigures bench_train(const RunSetup& setup, int updates, std::vector<Traject
     f.transitions = trainer.update(batch).samples;
     times.push_back(seconds_since(t0));
   }
+  f.timing = trainer.timing();
   f.chunks = static_cast<int>(want);
   f.epochs = setup.ppo.epochs;
   f.update_s = median(times);
   return f;
+}
+
+// One line: where the last update's time went.
+void print_update_split(const TrainFigures& t) {
+  const PpoTiming& p = t.timing;
+  const double all = std::max(1e-9, p.total_s());
+  const auto pct = [&](double s) { return 100.0 * s / all; };
+  std::printf(
+      "update  split: featurise %.0f%%, prepare forward %.0f%%, GAE %.0f%%, forward %.0f%%, loss "
+      "%.0f%%, backward %.0f%%, optimiser %.0f%% (of %.2f s timed)\n",
+      pct(p.featurise_s), pct(p.prepare_forward_s), pct(p.gae_s), pct(p.forward_s), pct(p.loss_s),
+      pct(p.backward_s), pct(p.optimiser_s), p.total_s());
 }
 
 // ---------------------------------------------------------------- ingest
@@ -248,6 +262,15 @@ void write_json(const BenchLearnerArgs& a, const TrainFigures& t, const IngestFi
   w.key("transitions_per_s").value(t.transitions / t.update_s);
   w.key("epoch_transitions_per_s").value(t.transitions * t.epochs / t.update_s);
   w.key("rollout_env_steps_per_s").value(t.rollout_env_steps_per_s);
+  w.key("split_s").begin_object();
+  w.key("featurise")
+      .value(t.timing.featurise_s)
+      .key("prepare_forward")
+      .value(t.timing.prepare_forward_s);
+  w.key("gae").value(t.timing.gae_s).key("forward").value(t.timing.forward_s);
+  w.key("loss").value(t.timing.loss_s).key("backward").value(t.timing.backward_s);
+  w.key("optimiser").value(t.timing.optimiser_s);
+  w.end_object();
   w.end_object();
   for (const auto* f : {&raw, &full}) {
     if (f->sent == 0 && f->taken == 0) continue;  // not run (training floors)
@@ -289,6 +312,7 @@ int bench(BenchLearnerArgs a) {
         "epochs: %.2f s per update = %.0f robot-transitions/s (%.0f per epoch pass)\n",
         t.chunks, static_cast<long long>(t.transitions), t.epochs, t.update_s,
         t.transitions / t.update_s, t.transitions * t.epochs / t.update_s);
+    print_update_split(t);
     std::printf("rollout one actor, %d envs: %.0f env-steps/s\n", setup.actor.envs,
                 t.rollout_env_steps_per_s);
     std::printf("(the ingest and end-to-end phases measure single-floor configs: skipped)\n");
@@ -300,6 +324,7 @@ int bench(BenchLearnerArgs a) {
       "%.0f robot-transitions/s (%.0f per epoch pass)\n",
       t.chunks, setup.actor.chunk_steps, static_cast<long long>(t.transitions), t.epochs,
       t.update_s, t.transitions / t.update_s, t.transitions * t.epochs / t.update_s);
+  print_update_split(t);
   std::printf("rollout one actor, %d envs: %.0f env-steps/s = %.0f robot-transitions/s\n",
               setup.actor.envs, t.rollout_env_steps_per_s,
               t.rollout_env_steps_per_s * setup.robots);

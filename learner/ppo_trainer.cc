@@ -11,6 +11,7 @@
 
 #include "learner/gae.h"
 #include "learner/learning_rate.h"
+#include "util/clock.h"
 
 namespace gp {
 namespace {
@@ -82,10 +83,16 @@ void PpoTrainer::forget_other_floors(const RolloutBatch& b) {
 ModelOutput PpoTrainer::forward_scenes(const RolloutBatch& b, const int32_t* scenes, int count,
                                        FeatureBatch& features) {
   Featuriser& featuriser = featuriser_for(b, b.scene_floor(scenes[0]));
+  auto t0 = std::chrono::steady_clock::now();
   views_.resize(static_cast<size_t>(count));
   for (int k = 0; k < count; ++k) views_[k] = b.scene(scenes[k]);
   featuriser.featurise(views_.data(), count, features);
-  return model_->forward(wrap_inputs(features, featuriser.map_tensors()));
+  timing_.featurise_s += seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  ModelOutput out = model_->forward(wrap_inputs(features, featuriser.map_tensors()));
+  (torch::GradMode::is_enabled() ? timing_.forward_s : timing_.prepare_forward_s) +=
+      seconds_since(t0);
+  return out;
 }
 
 PreparedBatch PpoTrainer::prepare(const RolloutBatch& b) {
@@ -128,6 +135,7 @@ PreparedBatch PpoTrainer::prepare(const RolloutBatch& b) {
     std::copy(v, v + n, p.old_values.begin() + at);
     std::copy(nv, nv + n, next_values.begin() + at);
   }
+  const auto gae_start = std::chrono::steady_clock::now();
   p.advantages.resize(entries);
   p.returns.resize(entries);
   GaeInputs in;
@@ -143,6 +151,7 @@ PreparedBatch PpoTrainer::prepare(const RolloutBatch& b) {
               p.advantages.data(), p.returns.data());
   p.explained_variance = explained_variance(p.old_values, p.returns, b.active);
   if (config_.value_norm) value_norm_.update(p.returns.data(), b.active.data(), entries);
+  timing_.gae_s += seconds_since(gae_start);
   return p;
 }
 
@@ -271,11 +280,20 @@ PpoStats PpoTrainer::optimise(const PreparedBatch& p) {
       const int lo = static_cast<int>(static_cast<int64_t>(j_count) * q / parts);
       const int hi = static_cast<int>(static_cast<int64_t>(j_count) * (q + 1) / parts);
       part.assign(order.begin() + lo, order.begin() + hi);
+      const auto t0 = std::chrono::steady_clock::now();
+      const double inside_before = timing_.featurise_s + timing_.forward_s;
       Losses l = losses(p, part);
+      const double inside = timing_.featurise_s + timing_.forward_s - inside_before;
+      const auto t1 = std::chrono::steady_clock::now();
       optimizer_.zero_grad();
       l.total.backward();
+      const auto t2 = std::chrono::steady_clock::now();
       const double norm = torch::nn::utils::clip_grad_norm_(model_->parameters(), max_norm);
       optimizer_.step();
+      timing_.backward_s += std::chrono::duration<double>(t2 - t1).count();
+      timing_.optimiser_s += seconds_since(t2);
+      // losses() timed its featurising and forward passes; the rest is the loss.
+      timing_.loss_s += std::chrono::duration<double>(t1 - t0).count() - inside;
       if (!last) continue;
       stats.policy_loss += l.policy.item<double>() / parts;
       stats.value_loss += l.value.item<double>() / parts;
@@ -311,6 +329,7 @@ PpoStats PpoTrainer::evaluate(const PreparedBatch& p) {
 }
 
 PpoStats PpoTrainer::update(const RolloutBatch& batch) {
+  timing_ = {};
   const PreparedBatch p = prepare(batch);
   const PpoStats stats = optimise(p);
   env_steps_ += static_cast<uint64_t>(batch.num_transitions());

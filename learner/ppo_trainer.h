@@ -68,6 +68,18 @@ struct PpoStats {
   double expert_agreement = 0.0;
 };
 
+// Where the last update's wall time went, in seconds: featurising the scenes
+// (prepare and minibatches), the network's forward passes (prepare's
+// no-grad critic pass apart), the losses, backward, gradient clipping with
+// the optimiser step, and GAE.
+struct PpoTiming {
+  double featurise_s = 0, prepare_forward_s = 0, gae_s = 0, forward_s = 0, loss_s = 0,
+         backward_s = 0, optimiser_s = 0;
+  double total_s() const {
+    return featurise_s + prepare_forward_s + gae_s + forward_s + loss_s + backward_s + optimiser_s;
+  }
+};
+
 // A batch with its advantages fixed, [transition * N + robot]; returns and
 // old values in reward units.
 struct PreparedBatch {
@@ -100,6 +112,8 @@ class PpoTrainer {
   double learning_rate() const;
   torch::optim::Adam& optimizer() { return optimizer_; }
   Rng& rng() { return rng_; }  // the minibatch shuffle; saved in checkpoints
+  // Of the last update() (or of prepare + optimise since the last update).
+  const PpoTiming& timing() const { return timing_; }
 
  private:
   struct Losses {
@@ -128,6 +142,7 @@ class PpoTrainer {
   ValueNorm value_norm_;
   Rng rng_;
   uint64_t env_steps_ = 0;
+  PpoTiming timing_;
 };
 
 }  // namespace gp
