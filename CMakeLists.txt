@@ -34,6 +34,7 @@ if(GRAPHPROX_WITH_TORCH)
   # Torch adds -D_GLIBCXX_USE_CXX11_ABI=1 through its imported target; its
   # headers are included as SYSTEM (common/model) so -Werror applies to ours only.
   find_package(Torch REQUIRED)
+  find_package(Gloo REQUIRED)  # learner ranks (c10d ProcessGroupGloo); libgloo-dev
   add_subdirectory(common/model)
   add_subdirectory(common/policy)
 endif()

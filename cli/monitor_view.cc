@@ -140,6 +140,14 @@ std::string MonitorView::dashboard(int width, bool colour) const {
                     "received, %llu trained",
                     s.samples_per_s(), s.lag_min(), s.lag_mean(), s.lag_max(),
                     ull(s.chunks_received()), ull(s.chunks_trained())));
+  if (s.ranks_size() > 0) {
+    out.push_back(printf_string("ranks     %d learner ranks", s.ranks_size()));
+    for (const auto& r : s.ranks()) {
+      out.push_back(printf_string("  %3u  pid %-7u %-14s %llu chunks received, %llu trained",
+                                  r.rank(), r.pid(), r.host().c_str(), ull(r.chunks_received()),
+                                  ull(r.chunks_trained())));
+    }
+  }
 
   std::string actors = printf_string("actors    %u alive · ", s.actors_alive());
   const std::string lost = std::to_string(s.actors_lost()) + " lost";
@@ -195,6 +203,12 @@ std::string MonitorView::lines() const {
                 graphprox::proto::ActorRunState_Name(a.state()).c_str(), ull(a.policy_version()),
                 a.env_steps_per_s(), ull(a.chunks_sent()), a.restarts()) +
             refused + "\n";
+  }
+  for (const auto& r : s.ranks()) {
+    text += printf_string(
+        "           learner rank %u pid %u on %s: %llu chunks received, %llu "
+        "trained\n",
+        r.rank(), r.pid(), r.host().c_str(), ull(r.chunks_received()), ull(r.chunks_trained()));
   }
   if (!s.dropped().empty()) text += "           dropped: " + drops_text(s.dropped()) + "\n";
   return text;

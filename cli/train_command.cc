@@ -10,6 +10,11 @@
 // tells the learner once. Each run folder gets a DDS partition of its own
 // unless --partition says otherwise, so two runs with the same run id on one
 // host never train on each other's data.
+//
+// --learners W starts W learner ranks (graphprox-learner --rank R
+// --world-size W --rendezvous 127.0.0.1:<free port>); rank 0 is the learner
+// above (logs/learner.log), rank R logs to logs/learner-R.log. A stop goes to
+// every rank; the run's exit status is rank 0's.
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -28,6 +33,7 @@
 #include "transport/dds_node.h"
 #include "transport/stop_signals.h"
 #include "util/child_process.h"
+#include "util/free_port.h"
 #include "util/input_error.h"
 #include "util/machine.h"
 
@@ -40,6 +46,7 @@ using std::chrono::milliseconds;
 struct TrainArgs {
   std::string config, run_dir, partition;
   int actors = 2;
+  int learners = 1;
   bool resume = false;
   std::string init_policy;
   double checkpoint_period_s = 60.0;
@@ -62,6 +69,7 @@ std::string progress_line(const graphprox::proto::Status& s) {
   }
   std::string lost;
   if (s.actors_lost() > 0) lost = " (" + std::to_string(s.actors_lost()) + " lost)";
+  if (s.ranks_size() > 1) lost += " | learners " + std::to_string(s.ranks_size());
   char line[360];
   std::snprintf(line, sizeof line,
                 "[%6.0fs] v%-5llu steps %-9llu%s | success %5.1f%% return %7.3f (%llu episodes)"
@@ -104,8 +112,8 @@ std::string last_error_line(const fs::path& log) {
 }
 
 // Says how the learner ended and, when it failed, why (its log's last error).
-void report_learner_end(const ChildExit& e, const fs::path& log) {
-  std::cout << "learner: " << e.describe();
+void report_learner_end(const std::string& who, const ChildExit& e, const fs::path& log) {
+  std::cout << who << ": " << e.describe();
   if (!(e.exited && e.status == 0)) {
     const std::string why = last_error_line(log);
     if (!why.empty()) std::cout << "\n  " << why;
@@ -147,10 +155,26 @@ int run_train(const TrainArgs& a) {
   if (a.max_wall_s > 0)
     learner_argv.insert(learner_argv.end(), {"--max-wall", std::to_string(a.max_wall_s)});
 
+  if (a.learners > 1) {
+    const std::string rendezvous = "127.0.0.1:" + std::to_string(free_loopback_port());
+    learner_argv.insert(learner_argv.end(),
+                        {"--world-size", std::to_string(a.learners), "--rendezvous", rendezvous});
+  }
+  const auto rank_log = [&](int rank) {
+    return rank == 0 ? learner_log
+                     : fs::path(run_dir) / "logs" / ("learner-" + std::to_string(rank) + ".log");
+  };
+
   transport::install_stop_signals(transport::SecondSignal::kCount);
-  ChildOptions learner_options{child_env, learner_log.string()};
-  learner_options.own_process_group = true;
-  ChildProcess learner(learner_argv, learner_options);
+  std::vector<ChildProcess> learners;  // by rank
+  for (int rank = 0; rank < a.learners; ++rank) {
+    ChildOptions learner_options{child_env, rank_log(rank).string()};
+    learner_options.own_process_group = true;
+    std::vector<std::string> argv = learner_argv;
+    if (a.learners > 1) argv.insert(argv.end(), {"--rank", std::to_string(rank)});
+    learners.emplace_back(argv, learner_options);
+  }
+  ChildProcess& learner = learners[0];
   const auto start_actor = [&](int id) {
     ChildOptions o{
         child_env,
@@ -185,7 +209,7 @@ int run_train(const TrainArgs& a) {
     if (transport::stop_signal_count() >= 2) {
       std::cout << "aborting: killing the learner and the actors (no final checkpoint)"
                 << std::endl;
-      learner.stop(milliseconds(0));
+      for (ChildProcess& rank : learners) rank.stop(milliseconds(0));
       for (ChildProcess& actor : actors) actor.stop(milliseconds(0));
       node.shutdown();
       return 130;
@@ -194,7 +218,7 @@ int run_train(const TrainArgs& a) {
       std::cout << "stopping: asking the learner to finish (final checkpoint and export); "
                    "Ctrl-C again aborts"
                 << std::endl;
-      learner.signal(SIGTERM);
+      for (ChildProcess& rank : learners) rank.signal(SIGTERM);
       stopping = true;
     }
     if (!learner.running()) break;
@@ -222,7 +246,12 @@ int run_train(const TrainArgs& a) {
       std::cout << "actor " << i << ": " << end.describe() << "\n";
     }
   }
-  report_learner_end(learner_exit, learner_log);
+  report_learner_end("learner", learner_exit, learner_log);
+  for (int rank = 1; rank < a.learners; ++rank) {
+    auto e = learners[rank].wait_for(milliseconds(10000));
+    const ChildExit end = e ? *e : learners[rank].stop(milliseconds(5000));
+    report_learner_end("learner rank " + std::to_string(rank), end, rank_log(rank));
+  }
   std::cout << "actor restarts: " << restarts << "\n";
   if (learner_exit.exited && learner_exit.status == 0) {
     std::cout << "policy: " << (fs::path(run_dir) / "policy.pt").string() << "\n";
@@ -239,6 +268,9 @@ Action add_train_command(CLI::App& app) {
   cmd->add_option("--config", args->config, "Run configuration (.textproto)")->required();
   cmd->add_option("--actors", args->actors, "Actor processes (default 2)")
       ->check(CLI::Range(1, 60));
+  cmd->add_option("--learners", args->learners,
+                  "Data-parallel learner ranks (default 1); each trains a share of the chunks")
+      ->check(CLI::Range(1, 16));
   cmd->add_option("--run-dir", args->run_dir, "Run folder (default runs/<run id>)");
   cmd->add_option("--partition", args->partition,
                   "DDS partition of the run (default: one of the run folder's own; give "

@@ -17,7 +17,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libprotobuf-dev protobuf-compiler
   libeigen3-dev
-  libtorch-dev libopenblas0-pthread
+  libtorch-dev libopenblas0-pthread libgloo-dev
   python3 python3-torch
   libspdlog-dev libfmt-dev
   libcli11-dev

@@ -7,8 +7,12 @@ set(GRAPHPROX_LEARNER_SOURCES chunk_validator.cc chunk_ingest.cc checkpoint_stor
 set(GRAPHPROX_LEARNER_DEPS graphprox_common)
 if(GRAPHPROX_WITH_TORCH)
   list(APPEND GRAPHPROX_LEARNER_SOURCES ppo_trainer.cc trainer_state.cc training_loop.cc
-       learner_checkpoint.cc learner_service.cc)
-  list(APPEND GRAPHPROX_LEARNER_DEPS graphprox_model graphprox_policy)
+       learner_checkpoint.cc learner_service.cc learner_ranks.cc rank_exchange.cc)
+  list(APPEND GRAPHPROX_LEARNER_DEPS graphprox_model graphprox_policy gloo)
+  # c10d's ProcessGroupGloo and TCPStore are in Debian's libtorch_cpu, behind
+  # these guards in its headers (learner_ranks.cc alone includes them).
+  set_source_files_properties(learner_ranks.cc PROPERTIES COMPILE_DEFINITIONS
+                              "USE_C10D_GLOO;USE_DISTRIBUTED;USE_C10D")
 endif()
 add_library(graphprox_learner STATIC ${GRAPHPROX_LEARNER_SOURCES})
 target_include_directories(graphprox_learner PUBLIC ${PROJECT_SOURCE_DIR})

@@ -10,7 +10,12 @@ size_t ChunkIngest::take_from(transport::TrajectoryReader& reader, size_t max, d
   return taken.size();
 }
 
+uint32_t chunk_rank(const graphprox::proto::TrajectoryChunk& chunk, uint32_t world_size) {
+  return (chunk.actor_id() + chunk.env_id()) % world_size;
+}
+
 void ChunkIngest::offer(graphprox::proto::TrajectoryChunk chunk) {
+  if (world_size_ > 1 && chunk_rank(chunk, world_size_) != rank_) return;  // another rank's
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++received_;

@@ -20,6 +20,10 @@
 
 namespace gp {
 
+// The learner rank that trains a chunk: its actor's and environment's ids
+// spread over the ranks, so every actor's environments are shared among them.
+uint32_t chunk_rank(const graphprox::proto::TrajectoryChunk& chunk, uint32_t world_size);
+
 class ChunkIngest {
  public:
   ChunkIngest(const GridMap& map, uint64_t model_hash, int robots, int chunk_steps,
@@ -34,6 +38,12 @@ class ChunkIngest {
   // One chunk: validated, version-checked, queued or counted as dropped.
   void offer(graphprox::proto::TrajectoryChunk chunk);
 
+  // Learner ranks: only the chunks of `rank` (chunk_rank) are taken, others
+  // are left to their ranks, uncounted. Before the first offer.
+  void set_rank(uint32_t rank, uint32_t world_size) {
+    rank_ = rank;
+    world_size_ = world_size;
+  }
   // The newest version the learner has published; newer chunks are future.
   void set_newest_version(uint64_t v) { newest_version_.store(v); }
 
@@ -55,6 +65,7 @@ class ChunkIngest {
   const ChunkValidator validator_;
   IngestQueue& queue_;
   std::atomic<uint64_t> newest_version_{0};
+  uint32_t rank_ = 0, world_size_ = 1;
   mutable std::mutex mutex_;
   uint64_t received_ = 0;
   std::map<uint32_t, uint64_t> received_by_actor_;

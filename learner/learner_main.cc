@@ -1,4 +1,5 @@
-// graphprox-learner --config F --run-dir D [--resume | --init-policy P]: the learner service
+// graphprox-learner --config F --run-dir D [--resume | --init-policy P]
+//   [--rank R --world-size W --rendezvous HOST:PORT]: the learner service
 // (learner/learner_service.h).
 
 #include <CLI/CLI.hpp>
@@ -33,6 +34,18 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--actor-timeout", o.actor_timeout_s,
                  "Seconds without a heartbeat before an actor counts as lost (default 5)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--rank", o.ranks.rank, "This learner's rank among --world-size (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--world-size", o.ranks.world_size,
+                 "Data-parallel learner ranks training together (default 1)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--rendezvous", o.ranks.rendezvous,
+                 "HOST:PORT where rank 0 serves the ranks' store (with --world-size > 1)");
+  app.add_option("--rank-address", o.ranks.address,
+                 "This rank's address for the ranks' connections (default 127.0.0.1)");
+  app.add_option("--rank-timeout", o.ranks.timeout_s,
+                 "Seconds a rank waits for the others before the run fails (default 60)")
       ->check(CLI::PositiveNumber);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   return gp::run_command_line(app, argc, argv, [&] {

@@ -11,6 +11,7 @@
 #include "learner/chunk_ingest.h"
 #include "learner/ingest_queue.h"
 #include "learner/learner_checkpoint.h"
+#include "learner/rank_exchange.h"
 #include "learner/receive_thread.h"
 #include "learner/rival_learners.h"
 #include "learner/run_dir.h"
@@ -50,12 +51,23 @@ class Learner {
         roster_(o.actor_timeout_s),
         loop_(setup_, &floors_) {
     transport::apply_environment_overrides(setup_.transport);
-    init_policy_json_ = start_training(o, store_, setup_.run_id, loop_, ingest_);
+    check_rank_options(o.ranks);
+    ingest_.set_rank(static_cast<uint32_t>(o.ranks.rank),
+                     static_cast<uint32_t>(o.ranks.world_size));
+    // The other ranks take rank 0's starting state (RankExchange::share_start).
+    if (lead()) init_policy_json_ = start_training(o, store_, setup_.run_id, loop_, ingest_);
   }
 
   int run();
 
  private:
+  bool lead() const { return options_.ranks.rank == 0; }
+  void join_ranks();
+  // The run goes on when no rank saw an end (a collective with ranks).
+  std::optional<std::string> agreed_end();
+  // Whether this update happens: some rank has chunks (a collective with ranks).
+  bool agreed_batch(bool have_chunks);
+  graphprox::proto::Checkpoint checkpoint();
   void publish_weights();
   Status status(graphprox::proto::LearnerPhase phase);
   void publish_status(graphprox::proto::LearnerPhase phase);
@@ -77,7 +89,50 @@ class Learner {
   std::unique_ptr<transport::WeightsWriter> weights_;
   std::unique_ptr<transport::StatusWriter> status_;
   std::unique_ptr<ReceiveThread> receiver_;
+  std::unique_ptr<LearnerRanks> ranks_;
+  std::unique_ptr<RankExchange> exchange_;
+  uint64_t exchanges_ = 0;  // updates reported among the ranks
 };
+
+void Learner::join_ranks() {
+  const RankOptions& r = options_.ranks;
+  spdlog::info("learner rank {} of {}: joining the ranks at {} (this rank's address {})", r.rank,
+               r.world_size, r.rendezvous, r.address);
+  ranks_ = std::make_unique<LearnerRanks>(r);
+  loop_.set_reducer(ranks_.get());
+  exchange_ = std::make_unique<RankExchange>(*ranks_, identity_);
+  exchange_->share_start(assemble_checkpoint(setup_.run_id, loop_, ingest_), loop_, ingest_);
+  ingest_.set_newest_version(loop_.version());
+  spdlog::info("learner rank {} of {}: joined at policy version {}", r.rank, r.world_size,
+               loop_.version());
+}
+
+std::optional<std::string> Learner::agreed_end() {
+  std::optional<std::string> end;
+  if (lead()) {
+    end = end_reason_now();
+  } else if (transport::stop_requested()) {
+    end = "stop signal";
+  }
+  if (!ranks_) return end;
+  double vote = end ? 1.0 : 0.0;
+  ranks_->max(&vote, 1);
+  if (vote > 0 && !end) end = "another learner rank ended the run";
+  return end;
+}
+
+bool Learner::agreed_batch(bool have_chunks) {
+  if (!ranks_) return have_chunks;
+  double vote = have_chunks ? 1.0 : 0.0;
+  ranks_->max(&vote, 1);
+  return vote > 0;
+}
+
+graphprox::proto::Checkpoint Learner::checkpoint() {
+  graphprox::proto::Checkpoint c = assemble_checkpoint(setup_.run_id, loop_, ingest_);
+  if (exchange_) exchange_->add_to(c);
+  return c;
+}
 
 void Learner::publish_weights() {
   // Before the write: an actor's first chunk of the new version can arrive
@@ -90,6 +145,7 @@ Status Learner::status(graphprox::proto::LearnerPhase phase) {
   Status s;
   loop_.report(s);
   ingest_.report(s);
+  if (exchange_) exchange_->add_to(s, loop_, ingest_);
   roster_.report(s);
   add_transport_drops(node_->counters(), *s.mutable_dropped());
   s.set_finished(phase == graphprox::proto::finished);
@@ -130,26 +186,34 @@ void Learner::note_waiting() {
 int Learner::run() {
   transport::install_stop_signals();
   node_ = std::make_unique<transport::DdsNode>(setup_.run_id, "learner", setup_.transport);
-  {
-    transport::StatusReader statuses = node_->reader<Status>();
-    if (auto rival = find_rival(statuses, identity_, kRivalWaitS))
-      refuse_rival(*rival, setup_.run_id, *node_);
+  std::optional<transport::ControlWriter> control;
+  if (lead()) {
+    {
+      transport::StatusReader statuses = node_->reader<Status>();
+      if (auto rival = find_rival(statuses, identity_, kRivalWaitS))
+        refuse_rival(*rival, setup_.run_id, *node_);
+    }
+    // Only now, with the run known to be this learner's, is the run dir written.
+    run_dir_.keep_config_copy(options_.config_path);
+    run_dir_.write_dds_file(setup_.run_id, setup_.transport.domain_id, node_->partition(),
+                            identity_);
+    if (!init_policy_json_.empty()) run_dir_.write_init_policy(init_policy_json_);
+    run_dir_.open_metrics();
   }
-  // Only now, with the run known to be this learner's, is the run dir written.
-  run_dir_.keep_config_copy(options_.config_path);
-  run_dir_.write_dds_file(setup_.run_id, setup_.transport.domain_id, node_->partition(), identity_);
-  if (!init_policy_json_.empty()) run_dir_.write_init_policy(init_policy_json_);
-  run_dir_.open_metrics();
-  weights_ =
-      std::make_unique<transport::WeightsWriter>(node_->writer<graphprox::proto::PolicyWeights>());
-  status_ = std::make_unique<transport::StatusWriter>(node_->writer<Status>());
-  transport::ControlWriter control = node_->writer<graphprox::proto::Control>();
-  publish_status(graphprox::proto::starting);
-  publish_weights();
-  spdlog::info("learner of run '{}' on DDS domain {}, partition {}: policy version {} published",
-               setup_.run_id, setup_.transport.domain_id, node_->partition(), loop_.version());
+  if (options_.ranks.world_size > 1) join_ranks();
+  if (lead()) {
+    weights_ = std::make_unique<transport::WeightsWriter>(
+        node_->writer<graphprox::proto::PolicyWeights>());
+    status_ = std::make_unique<transport::StatusWriter>(node_->writer<Status>());
+    control.emplace(node_->writer<graphprox::proto::Control>());
+    publish_status(graphprox::proto::starting);
+    publish_weights();
+    spdlog::info("learner of run '{}' on DDS domain {}, partition {}: policy version {} published",
+                 setup_.run_id, setup_.transport.domain_id, node_->partition(), loop_.version());
+  }
 
-  receiver_ = std::make_unique<ReceiveThread>(*node_, ingest_, roster_, identity_);
+  // Only rank 0 watches for rival learners: the other ranks publish no status.
+  receiver_ = std::make_unique<ReceiveThread>(*node_, ingest_, roster_, identity_, lead());
   Clock::time_point last_status = Clock::now(), last_checkpoint = Clock::now();
   Clock::time_point last_wait_note = Clock::now();
   uint64_t checkpointed_version = loop_.version();  // a resumed run's newest checkpoint holds it
@@ -157,16 +221,21 @@ int Learner::run() {
   int exit_status = 0;
   try {
     for (;;) {
-      if (std::optional<std::string> end = end_reason_now()) {
+      if (std::optional<std::string> end = agreed_end()) {
         why = std::move(*end);
         break;
       }
       std::vector<graphprox::proto::TrajectoryChunk> chunks = loop_.next_batch(queue_);
-      if (!chunks.empty()) {
+      if (agreed_batch(!chunks.empty())) {
+        // Another rank's batch is ready: this one trains on what it has.
+        if (chunks.empty()) chunks = queue_.pop(loop_.batch_share(), std::chrono::milliseconds(0));
         const uint64_t before = loop_.version();
         loop_.train_on(std::move(chunks));
-        if (loop_.version() != before) publish_weights();
+        ingest_.set_newest_version(loop_.version());
+        if (exchange_) exchange_->after_update(++exchanges_, loop_, ingest_);
+        if (lead() && loop_.version() != before) publish_weights();
       }
+      if (!lead()) continue;
       const double since_status = seconds_since(last_status);
       if (since_status >= options_.status_period_s) {
         loop_.end_status_period(since_status);
@@ -177,7 +246,7 @@ int Learner::run() {
       // moved on since the last (an equal one would overwrite it unchanged).
       if (seconds_since(last_checkpoint) >= options_.checkpoint_period_s && loop_.updates() > 0 &&
           loop_.version() != checkpointed_version) {
-        store_.save(assemble_checkpoint(setup_.run_id, loop_, ingest_));
+        store_.save(checkpoint());
         checkpointed_version = loop_.version();
         last_checkpoint = Clock::now();
       }
@@ -189,12 +258,27 @@ int Learner::run() {
     spdlog::info("finishing: {}", why);
   } catch (const std::exception& e) {
     spdlog::error("training failed: {}", e.what());
+    why = std::string("training failed: ") + e.what();
     exit_status = 1;
   }
   receiver_->stop();
   // Chunks still queued are never trained on: the queue counts them
   // (at_shutdown), so that received = trained + dropped holds in the final status.
   queue_.close();
+  if (exchange_ && exit_status == 0) {
+    try {
+      exchange_->finish(loop_, ingest_);
+    } catch (const std::exception& e) {
+      spdlog::error("the ranks' final reports failed: {}", e.what());
+      exit_status = 1;
+    }
+  }
+  if (!lead()) {
+    spdlog::info("learner rank {} done ({}): {} chunks received, {} trained", options_.ranks.rank,
+                 why, ingest_.received(), loop_.chunks_trained());
+    node_->shutdown();
+    return exit_status;
+  }
   if (receiver_->displaced()) {
     // The run is the older learner's: no checkpoint, no export, and no STOP
     // (which would stop its actors).
@@ -211,17 +295,20 @@ int Learner::run() {
         ingest_.received(), setup_.transport.domain_id, node_->partition());
     exit_status = 1;
   } else {
-    const std::string saved = store_.save(assemble_checkpoint(setup_.run_id, loop_, ingest_));
+    // A lost rank ends here too: the checkpoint keeps the updates made.
+    const std::string saved = store_.save(checkpoint());
     const std::string policy = run_dir_.file("policy.pt");
     export_policy(setup_, setup_.model, loop_.network(), loop_.version(), policy);
+    std::map<uint32_t, uint64_t> by_actor = ingest_.received_by_actor();
+    if (exchange_) exchange_->add_to(by_actor);
     run_dir_.write_summary(
         status(graphprox::proto::finished),
-        {options_.config_path, to_string(setup_.model.kind), exit_status == 0 ? why : "failed",
-         setup_.floors ? 0 : setup_.robots, ingest_.received_by_actor()});
+        {options_.config_path, to_string(setup_.model.kind),
+         exit_status == 0 ? why : "failed: " + why, setup_.floors ? 0 : setup_.robots, by_actor});
     spdlog::info("final checkpoint {}, policy {}", saved, policy);
   }
   spdlog::info("chunks received by actor: {}", ingest_.describe_received_by_actor());
-  stop_actors(control, *status_, why, [this] { publish_status(graphprox::proto::finished); });
+  stop_actors(*control, *status_, why, [this] { publish_status(graphprox::proto::finished); });
   node_->shutdown();
   return exit_status;
 }

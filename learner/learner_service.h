@@ -13,6 +13,17 @@
 //                   success, or SIGINT/SIGTERM) a final checkpoint, the
 //                   exported policy <run dir>/policy.pt, STOP to the actors.
 //
+// Data-parallel ranks (ranks.world_size > 1, learner/learner_ranks.h): every
+// rank receives the chunks and trains its share (chunk_rank); each update is
+// one collective PPO step over the union of the ranks' batches. Rank 0 alone
+// publishes weights and statuses (with the ranks and their counts), writes
+// the run folder and the checkpoints and stops the actors; the others take
+// rank 0's starting state and report to it after every update
+// (learner/rank_exchange.h). The ranks agree before every batch whether the
+// run goes on, so a signal to any rank ends them all; a lost rank makes the
+// others' collectives fail, and rank 0 then ends with a checkpoint and the
+// policy. A resumed run may have another world size.
+//
 // Every dropped chunk is counted by reason in Status.dropped, once, by the
 // part that drops it (transport/drop_reason.h): the transport's receive
 // checks, the validator's reasons and future (ChunkIngest), queue_full and
@@ -21,6 +32,8 @@
 
 #include <cstdint>
 #include <string>
+
+#include "learner/learner_ranks.h"
 
 namespace gp {
 
@@ -40,6 +53,7 @@ struct LearnerOptions {
   uint64_t min_episodes = 20;    // episodes in the window before the target counts
   double max_wall_s = 0.0;       // 0 = none
   double actor_timeout_s = 5.0;  // an actor without a heartbeat this long is lost
+  RankOptions ranks;             // one learner by default
 };
 
 // Runs until an end condition; returns the process exit status. Throws

@@ -1,6 +1,7 @@
 #include "learner/ppo_trainer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <limits>
@@ -150,7 +151,11 @@ PreparedBatch PpoTrainer::prepare(const RolloutBatch& b) {
   compute_gae(in, static_cast<float>(config_.gamma), static_cast<float>(config_.gae_lambda),
               p.advantages.data(), p.returns.data());
   p.explained_variance = explained_variance(p.old_values, p.returns, b.active);
-  if (config_.value_norm) value_norm_.update(p.returns.data(), b.active.data(), entries);
+  if (config_.value_norm) {
+    std::array<double, 3> sums = ValueNorm::sums(p.returns.data(), b.active.data(), entries);
+    if (reducer_) reducer_->sum(sums.data(), sums.size());
+    value_norm_.update_from_sums(sums[0], sums[1], sums[2]);
+  }
   timing_.gae_s += seconds_since(gae_start);
   return p;
 }
@@ -168,15 +173,10 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
   std::vector<int64_t> actions(total), expert(total);
   std::vector<float> old_logp(total), adv(total), target(total), old_value(total), mask(total),
       expert_mask(total);
-  std::vector<torch::Tensor> logits_parts, value_parts;
-  if (group_features_.size() < groups.size()) group_features_.resize(groups.size());
-  size_t dst = 0, g = 0;
-  std::vector<int32_t> scenes;
+  size_t dst = 0;
   for (const auto& [key, js] : groups) {
-    const int n = key.second, m = static_cast<int>(js.size());
-    scenes.clear();
+    const int n = key.second;
     for (const int32_t j : js) {
-      scenes.push_back(b.state_scene[j]);
       for (int i = 0; i < n; ++i, ++dst) {
         const size_t src = static_cast<size_t>(b.robot_begin[j]) + i;
         actions[dst] = b.actions[src];
@@ -190,6 +190,40 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
         expert_mask[dst] = labelled ? 1.0f : 0.0f;
       }
     }
+  }
+  // With ranks: the counts and the advantages' moments of the union minibatch.
+  double count_all = 0, adv_mean = 0, adv_std = 0, expert_count_all = 0;
+  if (reducer_) {
+    double moments[3] = {0, 0, 0};
+    for (size_t k = 0; k < total; ++k) {
+      moments[0] += mask[k];
+      moments[1] += static_cast<double>(mask[k]) * adv[k];
+      moments[2] += expert_mask[k];
+    }
+    reducer_->sum(moments, 3);
+    count_all = std::max(moments[0], 1.0);
+    expert_count_all = std::max(moments[2], 1.0);
+    adv_mean = moments[1] / count_all;
+    double square = 0;
+    for (size_t k = 0; k < total; ++k)
+      square += mask[k] * (adv[k] - adv_mean) * (adv[k] - adv_mean);
+    reducer_->sum(&square, 1);
+    adv_std = std::sqrt(square / count_all);
+  }
+  if (total == 0) {  // a rank without transitions in this minibatch
+    Losses l;
+    l.total = l.policy = l.value = l.entropy = l.approx_kl = l.clip_fraction = l.imitation =
+        l.agreement = torch::zeros({});
+    return l;
+  }
+  std::vector<torch::Tensor> logits_parts, value_parts;
+  if (group_features_.size() < groups.size()) group_features_.resize(groups.size());
+  size_t g = 0;
+  std::vector<int32_t> scenes;
+  for (const auto& [key, js] : groups) {
+    const int n = key.second, m = static_cast<int>(js.size());
+    scenes.clear();
+    for (const int32_t j : js) scenes.push_back(b.state_scene[j]);
     const ModelOutput out = forward_scenes(b, scenes.data(), m, group_features_[g++]);
     logits_parts.push_back(out.logits.reshape({static_cast<int64_t>(m) * n, kNumActions}));
     value_parts.push_back(out.values.reshape({static_cast<int64_t>(m) * n}));
@@ -205,9 +239,13 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
   const torch::Tensor logits = torch::cat(logits_parts, 0);
   const torch::Tensor values = torch::cat(value_parts, 0);
   const torch::Tensor t_mask = tensor(mask);
-  const torch::Tensor count = t_mask.sum().clamp_min(1.0);
   torch::Tensor t_adv = tensor(adv);
-  {
+  torch::Tensor count;
+  if (reducer_) {
+    count = torch::full({}, count_all, f32);
+    t_adv = (t_adv - adv_mean) / (adv_std + 1e-8);
+  } else {
+    count = t_mask.sum().clamp_min(1.0);
     const torch::Tensor mean = masked_mean(t_adv, t_mask, count);
     const torch::Tensor var = masked_mean((t_adv - mean).pow(2), t_mask, count);
     t_adv = (t_adv - mean) / (var.sqrt() + 1e-8);
@@ -235,7 +273,8 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
   l.total = ppo_weight * l.policy + config_.value_coef * l.value - config_.entropy_coef * l.entropy;
   if (imitation_.enabled()) {
     const torch::Tensor e_mask = tensor(expert_mask);
-    const torch::Tensor e_count = e_mask.sum().clamp_min(1.0);
+    const torch::Tensor e_count =
+        reducer_ ? torch::full({}, expert_count_all, f32) : e_mask.sum().clamp_min(1.0);
     const torch::Tensor t_expert = torch::from_blob(expert.data(), {rows, 1}, i64).clone();
     l.imitation = -masked_mean(logp_all.gather(1, t_expert).squeeze(1), e_mask, e_count);
     l.total = l.total + imitation_.loss_coef * l.imitation;
@@ -261,11 +300,13 @@ PpoStats PpoTrainer::optimise(const PreparedBatch& p) {
   stats.explained_variance = p.explained_variance;
   stats.samples = b.active_samples();
   const int j_count = b.num_transitions();
-  if (j_count == 0) return stats;
+  double most = j_count;  // transitions of the rank with the most
+  if (reducer_) reducer_->max(&most, 1);
+  if (most == 0) return stats;
   for (auto& group : optimizer_.param_groups()) {
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(stats.learning_rate);
   }
-  const int parts = std::min(config_.minibatches, j_count);
+  const int parts = std::min(config_.minibatches, static_cast<int>(most));
   const double max_norm =
       config_.max_grad_norm > 0.0 ? config_.max_grad_norm : std::numeric_limits<double>::infinity();
   std::vector<int32_t> order(static_cast<size_t>(j_count));
@@ -286,8 +327,9 @@ PpoStats PpoTrainer::optimise(const PreparedBatch& p) {
       const double inside = timing_.featurise_s + timing_.forward_s - inside_before;
       const auto t1 = std::chrono::steady_clock::now();
       optimizer_.zero_grad();
-      l.total.backward();
+      if (l.total.requires_grad()) l.total.backward();
       const auto t2 = std::chrono::steady_clock::now();
+      if (reducer_) reducer_->sum_gradients(model_->parameters());
       const double norm = torch::nn::utils::clip_grad_norm_(model_->parameters(), max_norm);
       optimizer_.step();
       timing_.backward_s += std::chrono::duration<double>(t2 - t1).count();
@@ -304,6 +346,22 @@ PpoStats PpoTrainer::optimise(const PreparedBatch& p) {
       stats.imitation_loss += l.imitation.item<double>() / parts;
       stats.expert_agreement += l.agreement.item<double>() / parts;
     }
+  }
+  if (reducer_) {
+    // Each rank's losses are its share of the union's (divided by the union's counts).
+    double shares[] = {stats.policy_loss,      stats.value_loss,
+                       stats.entropy,          stats.approx_kl,
+                       stats.clip_fraction,    stats.imitation_loss,
+                       stats.expert_agreement, static_cast<double>(stats.samples)};
+    reducer_->sum(shares, std::size(shares));
+    stats.policy_loss = shares[0];
+    stats.value_loss = shares[1];
+    stats.entropy = shares[2];
+    stats.approx_kl = shares[3];
+    stats.clip_fraction = shares[4];
+    stats.imitation_loss = shares[5];
+    stats.expert_agreement = shares[6];
+    stats.samples = static_cast<int64_t>(shares[7]);
   }
   return stats;
 }
@@ -330,9 +388,14 @@ PpoStats PpoTrainer::evaluate(const PreparedBatch& p) {
 
 PpoStats PpoTrainer::update(const RolloutBatch& batch) {
   timing_ = {};
+  double transitions = batch.num_transitions();
+  if (reducer_) reducer_->sum(&transitions, 1);
+  if (transitions == 0) return {};
   const PreparedBatch p = prepare(batch);
-  const PpoStats stats = optimise(p);
-  env_steps_ += static_cast<uint64_t>(batch.num_transitions());
+  PpoStats stats = optimise(p);
+  stats.transitions = static_cast<int64_t>(transitions);
+  env_steps_ += static_cast<uint64_t>(transitions);
+  if (reducer_) timing_.allreduce_s = reducer_->take_seconds();
   return stats;
 }
 

@@ -25,6 +25,15 @@
 //     weighted by imitation.ppo_coef (0: imitation only; the critic still
 //     learns the behaviour's values, ready for PPO to start from).
 //
+// Data-parallel ranks (set_reducer): every rank updates on its own batch and
+// the losses are those of the union of the ranks' batches - counts,
+// advantage normalisation and the value normaliser's statistics are summed
+// over the ranks, and gradients are summed before clipping - so every rank
+// takes the same steps. Minibatch q of the union is the union of the ranks'
+// minibatches q; each rank makes min(minibatches, the most transitions any
+// rank has) of them, some possibly empty. update() and evaluate() are then
+// collective calls.
+//
 // Chunks may come from many floors with different robot counts (training
 // floors): scenes are featurised per floor (a featuriser per floor of the
 // batch) and a minibatch runs one forward pass per floor and robot count.
@@ -44,6 +53,7 @@
 
 #include "config/training_config.h"
 #include "features/featuriser.h"
+#include "learner/rank_reducer.h"
 #include "learner/rollout_batch.h"
 #include "learner/value_norm.h"
 #include "model/actor_critic.h"
@@ -66,6 +76,7 @@ struct PpoStats {
   // acting robots whose most likely action is the expert's.
   double imitation_loss = 0.0;
   double expert_agreement = 0.0;
+  int64_t transitions = 0;  // trained by update(), summed over the ranks
 };
 
 // Where the last update's wall time went, in seconds: featurising the scenes
@@ -75,6 +86,9 @@ struct PpoStats {
 struct PpoTiming {
   double featurise_s = 0, prepare_forward_s = 0, gae_s = 0, forward_s = 0, loss_s = 0,
          backward_s = 0, optimiser_s = 0;
+  // With ranks: the time inside their collectives, already counted in the
+  // phases above (gradients in optimiser_s, statistics in loss_s and gae_s).
+  double allreduce_s = 0;
   double total_s() const {
     return featurise_s + prepare_forward_s + gae_s + forward_s + loss_s + backward_s + optimiser_s;
   }
@@ -94,8 +108,14 @@ class PpoTrainer {
   PpoTrainer(ActorCritic model, std::shared_ptr<const GridMap> map, const PpoConfig& config,
              uint64_t seed, FeatureSpec features = {});
 
-  // prepare + optimise, then counts the batch's transitions as env steps.
   void set_imitation(const ImitationConfig& imitation) { imitation_ = imitation; }
+  // Trains as one of the ranks `reducer` joins (null: alone); it must
+  // outlive the trainer's updates.
+  void set_reducer(RankReducer* reducer) { reducer_ = reducer; }
+  bool distributed() const { return reducer_ != nullptr; }
+
+  // prepare + optimise, then counts the transitions (of every rank) as env
+  // steps; without any, nothing happens (stats.transitions = 0).
   PpoStats update(const RolloutBatch& batch);
 
   PreparedBatch prepare(const RolloutBatch& batch);
@@ -133,6 +153,7 @@ class PpoTrainer {
   PpoConfig config_;
   FeatureSpec features_spec_;
   ImitationConfig imitation_;
+  RankReducer* reducer_ = nullptr;
   Featuriser featuriser_;  // the run's map
   std::unordered_map<const GridMap*, std::unique_ptr<Featuriser>> floor_featurisers_;
   FeatureBatch features_;

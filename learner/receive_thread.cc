@@ -5,8 +5,9 @@
 namespace gp {
 
 ReceiveThread::ReceiveThread(transport::DdsNode& node, ChunkIngest& ingest, ActorRoster& roster,
-                             LearnerIdentity self)
+                             LearnerIdentity self, bool watch_rivals)
     : self_(std::move(self)),
+      watch_rivals_(watch_rivals),
       thread_([this, &node, &ingest, &roster] { loop(node, ingest, roster); }) {}
 
 void ReceiveThread::stop() {
@@ -26,7 +27,7 @@ void ReceiveThread::loop(transport::DdsNode& node, ChunkIngest& ingest, ActorRos
   RivalWatch watch(self_);
   while (!stop_.load()) {
     ingest.take_from(chunks, 64, 0.05);
-    watch_rivals(statuses, watch);
+    if (watch_rivals_) watch_rivals(statuses, watch);
     for (auto& h : heartbeats.take_all(256, 0.0)) roster.heard(std::move(h.message));
   }
 }

@@ -20,8 +20,10 @@ namespace gp {
 
 class ReceiveThread {
  public:
+  // watch_rivals = false: statuses are not read (learner ranks other than 0,
+  // which see rank 0's status).
   ReceiveThread(transport::DdsNode& node, ChunkIngest& ingest, ActorRoster& roster,
-                LearnerIdentity self);
+                LearnerIdentity self, bool watch_rivals = true);
   ~ReceiveThread() { stop(); }
   ReceiveThread(const ReceiveThread&) = delete;
   ReceiveThread& operator=(const ReceiveThread&) = delete;
@@ -37,6 +39,7 @@ class ReceiveThread {
   void watch_rivals(transport::StatusReader& statuses, RivalWatch& watch);
 
   const LearnerIdentity self_;
+  const bool watch_rivals_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> displaced_{false};
   mutable std::mutex mutex_;

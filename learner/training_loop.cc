@@ -77,9 +77,18 @@ void TrainingLoop::save(graphprox::proto::Checkpoint& c) {
   drops_.add_to(*c.mutable_dropped());
 }
 
+size_t TrainingLoop::batch_share() const {
+  const int world = reducer_ ? reducer_->world_size() : 1;
+  return static_cast<size_t>((setup_.ppo.batch_chunks + world - 1) / world);
+}
+
+void TrainingLoop::set_reducer(RankReducer* reducer) {
+  reducer_ = reducer;
+  trainer_->set_reducer(reducer);
+}
+
 std::vector<TrajectoryChunk> TrainingLoop::next_batch(IngestQueue& queue) const {
-  std::vector<TrajectoryChunk> chunks =
-      queue.pop(static_cast<size_t>(setup_.ppo.batch_chunks), std::chrono::milliseconds(100));
+  std::vector<TrajectoryChunk> chunks = queue.pop(batch_share(), std::chrono::milliseconds(100));
   // Fewer chunks than a batch and none arriving: every actor is waiting
   // for this update (actor.collects_per_version), so train on what is here.
   if (chunks.empty() && queue.size() > 0 && seconds_since(queue.last_push()) > kPartialBatchS)
@@ -104,15 +113,19 @@ void TrainingLoop::train_on(std::vector<TrajectoryChunk> chunks) {
     lag_max_ = std::max(lag_max_, static_cast<double>(lag));
     batch.add(c, floor_of(c));
     ++kept;
-    for (const auto& end : c.episode_ends()) episodes_.add(end.metrics());
+    for (const auto& end : c.episode_ends()) {
+      episodes_.add(end.metrics());
+      if (reducer_) new_episodes_.push_back(end.metrics());
+    }
   }
-  if (kept == 0) {
-    lag_min_ = lag_max_ = 0;
-    return;
-  }
-  lag_mean_ = lag_sum / static_cast<double>(kept);
-  last_ = trainer_->update(batch);
+  if (kept == 0) lag_min_ = lag_max_ = 0;
+  // Ranks update together, also those left without a chunk.
+  if (kept == 0 && !trainer_->distributed()) return;
+  if (kept > 0) lag_mean_ = lag_sum / static_cast<double>(kept);
+  const PpoStats stats = trainer_->update(batch);
   chunks_trained_ += kept;
+  if (stats.transitions == 0) return;  // no rank had one
+  last_ = stats;
   samples_since_status_ += static_cast<uint64_t>(last_.samples);
   ++updates_;
   ++version_;

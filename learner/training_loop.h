@@ -5,8 +5,9 @@
 // publishes what it reports; nothing here touches DDS or the run folder, so
 // another learner rank can drive the same loop.
 //
-//   next_batch  ppo.batch_chunks chunks, or fewer when none arrived for 0.5 s
-//               (every actor then waits for this update)
+//   next_batch  ppo.batch_chunks chunks (its share of them with learner
+//               ranks), or fewer when none arrived for 0.5 s (every actor
+//               then waits for this update)
 //   train_on    drops chunks older than ppo.max_policy_lag (stale, counted
 //               here), adds the episodes the rest finished, one PPO update,
 //               version + 1
@@ -15,7 +16,10 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "checkpoint.pb.h"
@@ -47,8 +51,24 @@ class TrainingLoop {
   // its drops (added into Checkpoint.dropped).
   void save(graphprox::proto::Checkpoint& checkpoint);
 
+  // Trains as one of the ranks `reducer` joins (learner/rank_reducer.h):
+  // train_on() is then a collective call, made by every rank, with or
+  // without chunks.
+  void set_reducer(RankReducer* reducer);
+  // Chunks per update for this rank: ppo.batch_chunks over the ranks, rounded up.
+  size_t batch_share() const;
   std::vector<graphprox::proto::TrajectoryChunk> next_batch(IngestQueue& queue) const;
   void train_on(std::vector<graphprox::proto::TrajectoryChunk> chunks);
+  // Episodes that another rank's chunks finished (rank 0 keeps the window).
+  void add_episode(const graphprox::proto::EpisodeSummary& e) { episodes_.add(e); }
+  // With ranks: the episodes this rank's chunks finished since the last take.
+  std::vector<graphprox::proto::EpisodeSummary> take_new_episodes() {
+    return std::exchange(new_episodes_, {});
+  }
+  uint64_t chunks_trained() const { return chunks_trained_; }
+  // The loop's drops (stale) added into `out`, by name.
+  void add_drops_to(std::map<std::string, uint64_t>& out) const { drops_.add_to(out); }
+  const PpoTiming& timing() const { return trainer_->timing(); }
 
   // Samples per second over the `seconds` since the last call.
   void end_status_period(double seconds);
@@ -69,9 +89,11 @@ class TrainingLoop {
 
   const RunSetup& setup_;
   FloorCache* floors_;
+  RankReducer* reducer_ = nullptr;
   ActorCritic model_;
   std::unique_ptr<PpoTrainer> trainer_;
   EpisodeWindow episodes_;
+  std::vector<graphprox::proto::EpisodeSummary> new_episodes_;  // with ranks
   PpoStats last_;
   DropCounts drops_;  // stale
   uint64_t version_ = 0, updates_ = 0, chunks_trained_ = 0;

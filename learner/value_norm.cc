@@ -7,19 +7,28 @@ namespace gp {
 
 ValueNorm::ValueNorm(double beta, double epsilon) : beta_(beta), epsilon_(epsilon) {}
 
-void ValueNorm::update(const float* values, const unsigned char* mask, size_t count) {
-  double sum = 0.0, sum_sq = 0.0;
-  size_t used = 0;
+std::array<double, 3> ValueNorm::sums(const float* values, const unsigned char* mask,
+                                      size_t count) {
+  std::array<double, 3> s = {0.0, 0.0, 0.0};
   for (size_t k = 0; k < count; ++k) {
     if (mask && !mask[k]) continue;
-    sum += values[k];
-    sum_sq += static_cast<double>(values[k]) * values[k];
-    ++used;
+    s[0] += values[k];
+    s[1] += static_cast<double>(values[k]) * values[k];
+    s[2] += 1.0;
   }
-  if (used == 0) return;
+  return s;
+}
+
+void ValueNorm::update(const float* values, const unsigned char* mask, size_t count) {
+  const std::array<double, 3> s = sums(values, mask, count);
+  update_from_sums(s[0], s[1], s[2]);
+}
+
+void ValueNorm::update_from_sums(double sum, double sum_sq, double count) {
+  if (count <= 0.0) return;
   const double w = beta_;
-  running_mean = w * running_mean + (1.0 - w) * sum / used;
-  running_mean_sq = w * running_mean_sq + (1.0 - w) * sum_sq / used;
+  running_mean = w * running_mean + (1.0 - w) * sum / count;
+  running_mean_sq = w * running_mean_sq + (1.0 - w) * sum_sq / count;
   debias = w * debias + (1.0 - w);
 }
 

@@ -7,6 +7,7 @@
 // model's last layer; ValueNorm only needs the critic's output, so it works
 // for every ActorCritic (GNN or CNN).
 
+#include <array>
 #include <cstddef>
 
 namespace gp {
@@ -19,6 +20,11 @@ class ValueNorm {
   // Folds in the mean and variance of `values[k]` where mask[k] (all when
   // mask is null).
   void update(const float* values, const unsigned char* mask, size_t count);
+  // The same from the values' sum, sum of squares and count (summed over
+  // learner ranks); a count of 0 changes nothing.
+  void update_from_sums(double sum, double sum_sq, double count);
+  // {sum, sum of squares, count} of values[k] where mask[k].
+  static std::array<double, 3> sums(const float* values, const unsigned char* mask, size_t count);
 
   double mean() const;
   double stddev() const;

@@ -1,6 +1,6 @@
 // The monitor's dashboard and plain lines from a sequence of statuses: the
 // progress bar, the rate and ETA, the success sparkline, the actors and the
-// drops, and lines that fit the terminal.
+// drops, the learner ranks, and lines that fit the terminal.
 
 #include "cli/monitor_view.h"
 
@@ -128,6 +128,30 @@ TEST(MonitorViewTest, ImitationAndCurriculumShowOnlyWhenTheRunHasThem) {
             std::string::npos)
       << text;
   EXPECT_NE(view.lines().find("imitation 0.4321 agree 0.875 density 0.070"), std::string::npos)
+      << view.lines();
+}
+
+TEST(MonitorViewTest, LearnerRanksShowOnlyWhenThereAreSeveral) {
+  MonitorView view;
+  Status s = status(60, 6000, 5, 100);
+  view.add(s);
+  EXPECT_EQ(view.dashboard(120, false).find("learner ranks"), std::string::npos);
+  for (uint32_t r = 0; r < 2; ++r) {
+    graphprox::proto::LearnerRankState& rank = *s.add_ranks();
+    rank.set_rank(r);
+    rank.set_host("h" + std::to_string(r));
+    rank.set_pid(100 + r);
+    rank.set_chunks_received(40 + r);
+    rank.set_chunks_trained(38 + r);
+  }
+  view.add(s);
+  const std::string text = view.dashboard(120, false);
+  EXPECT_NE(text.find("2 learner ranks"), std::string::npos) << text;
+  EXPECT_NE(text.find("pid 101     h1             41 chunks received, 39 trained"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(view.lines().find("learner rank 1 pid 101 on h1: 41 chunks received, 39 trained"),
+            std::string::npos)
       << view.lines();
 }
 

@@ -25,42 +25,20 @@
 #include "model/torch_runtime.h"
 #include "test_floors.h"
 #include "test_maps.h"
+#include "test_rollouts.h"
 
 namespace gp {
 namespace {
 
-constexpr int kRobots = 4;
+constexpr int kRobots = test::kRolloutRobots;
+using test::copy_of;
 
-std::shared_ptr<const GridMap> small_map() {
-  return test::map_from_rows({"........", "..@@....", "........", "....@@..", "........",
-                              "..@.....", "........", "........"});
-}
+std::shared_ptr<const GridMap> small_map() { return test::rollout_map(); }
+GraphProxConfig small_config() { return test::rollout_net_config(); }
 
-GraphProxConfig small_config() {
-  GraphProxConfig c;
-  c.layers = 2;
-  c.width = 8;
-  c.hidden = 16;
-  c.actor_radius = 1;
-  return c;
-}
-
-// Two collects of 4 envs x 16 steps by a fresh model seeded with `seed`.
+// Two collects of 4 envs x 16 steps by `model`, seeded with `seed`.
 RolloutBatch rollout(const ActorCritic& model, uint64_t seed) {
-  const auto map = small_map();
-  SimConfig sim;
-  sim.max_steps = 12;
-  RolloutOptions o;
-  o.num_envs = 4;
-  o.chunk_steps = 16;
-  o.seed = seed;
-  RolloutWorker w(map, sim, std::make_unique<RandomTaskSource>(map, kRobots, seed), o);
-  w.set_policy(model, 1);
-  RolloutBatch b(kRobots);
-  for (int r = 0; r < 2; ++r) {
-    for (const auto& c : w.collect()) b.add(c);
-  }
-  return b;
+  return test::batch_of(test::rollout_chunks(model, seed));
 }
 
 // log pi(a | s) of every transition and robot by the model.
@@ -87,17 +65,6 @@ class PpoTrainerTest : public ::testing::Test {
   }
   ActorCritic model;
 };
-
-// A new network with `from`'s parameters and buffers.
-ActorCritic copy_of(const ActorCritic& from) {
-  ActorCritic to = GraphProxNet(small_config()).ptr();
-  torch::NoGradGuard no_grad;
-  const auto src = from->named_parameters();
-  for (auto& p : to->named_parameters()) p.value().copy_(src[p.key()]);
-  const auto src_buffers = from->named_buffers();
-  for (auto& b : to->named_buffers()) b.value().copy_(src_buffers[b.key()]);
-  return to;
-}
 
 bool same_parameters(const ActorCritic& a, const ActorCritic& b) {
   const auto pb = b->named_parameters();

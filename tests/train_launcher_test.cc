@@ -8,7 +8,9 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <map>
 #include <regex>
 #include <set>
 
@@ -95,6 +97,109 @@ TEST_F(TrainLauncherTest, CtrlCToTheWholeProcessGroupFinishesTheRunCleanly) {
   const test::Json summary = test::parse_json(slurp(run_dir + "/summary.json"));
   EXPECT_EQ(summary["end"].string, "signal 15");  // the launcher's SIGTERM, once
   EXPECT_GE(summary["updates"].number, 1);
+}
+
+// Learner ranks: `train --learners 2` on the quickstart config reaches the
+// success one learner reaches within the same env-step budget, its status
+// lists both ranks, and every chunk either rank received is trained or
+// counted as dropped.
+TEST_F(TrainLauncherTest, TwoLearnerRanksLearnTheQuickstartAsOneLearnerDoes) {
+  const std::string quickstart =
+      std::string(GRAPHPROX_SOURCE_DIR) + "/configs/quickstart.textproto";
+  std::map<int, test::Json> finals;
+  for (const int learners : {1, 2}) {
+    const std::string run_dir = path("run-" + std::to_string(learners));
+    const std::string log = "train-" + std::to_string(learners) + ".log";
+    ChildProcess train = start_train({"--config", quickstart, "--actors", "2", "--learners",
+                                      std::to_string(learners), "--run-dir", run_dir},
+                                     log);
+    const ChildExit end = finish(train, milliseconds(600000));
+    const std::string out = slurp(path(log));
+    ASSERT_TRUE(end.exited && end.status == 0) << end.describe() << "\n" << out;
+    finals[learners] = test::parse_json(slurp(run_dir + "/summary.json"));
+    const test::Json last = last_status(run_dir);
+    EXPECT_EQ(last["phase"].string, "finished");
+    if (learners == 2) {
+      EXPECT_NE(out.find("| learners 2 |"), std::string::npos) << out;
+      EXPECT_NE(out.find("learner rank 1: exit status 0"), std::string::npos) << out;
+      const std::vector<Json>& ranks = last["ranks"].array;
+      ASSERT_EQ(ranks.size(), 2u);
+      double received = 0, trained = 0;
+      for (size_t r = 0; r < 2; ++r) {
+        EXPECT_EQ(ranks[r]["rank"].number, static_cast<double>(r));
+        EXPECT_GT(ranks[r]["chunks_trained"].number, 0) << "each rank trains a share";
+        received += ranks[r]["chunks_received"].number;
+        trained += ranks[r]["chunks_trained"].number;
+      }
+      EXPECT_EQ(received, last["chunks_received"].number);
+      EXPECT_EQ(trained, last["chunks_trained"].number);
+      double dropped = 0;
+      for (const auto& [reason, n] : last["dropped"].object) dropped += n.number;
+      EXPECT_EQ(received, trained + dropped);
+    } else {
+      EXPECT_TRUE(!last.has("ranks") || last["ranks"].array.empty()) << "one learner lists none";
+    }
+  }
+  const double one = finals[1]["rolling_success_rate"].number;
+  const double two = finals[2]["rolling_success_rate"].number;
+  std::printf(
+      "quickstart rolling success: 1 rank %.1f%% at %.0f env steps, 2 ranks %.1f%% at %.0f\n", one,
+      finals[1]["env_steps"].number, two, finals[2]["env_steps"].number);
+  EXPECT_GE(one, 90.0);
+  EXPECT_GE(two, one - 5.0);
+  EXPECT_LE(finals[2]["env_steps"].number, finals[1]["env_steps"].number + 4096);
+}
+
+// Ctrl-C with learner ranks: every rank stops, rank 0 leaves its checkpoint
+// and the policy.
+TEST_F(TrainLauncherTest, CtrlCWithTwoLearnerRanksLeavesACheckpointAndThePolicy) {
+  const std::string run_dir = path("run");
+  ChildProcess train = start_train(
+      {"--config", config(10000000), "--actors", "2", "--learners", "2", "--run-dir", run_dir},
+      "train.log");
+  ASSERT_TRUE(wait_for_training(run_dir, train)) << slurp(path("train.log"));
+  ASSERT_EQ(::kill(-train.pid(), SIGINT), 0);
+  const ChildExit end = finish(train);
+  const std::string out = slurp(path("train.log"));
+  EXPECT_TRUE(end.exited && end.status == 0) << end.describe() << "\n" << out;
+  EXPECT_NE(out.find("learner: exit status 0"), std::string::npos) << out;
+  EXPECT_NE(out.find("learner rank 1: exit status 0"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(run_dir + "/policy.pt"));
+  EXPECT_TRUE(has_checkpoint(run_dir));
+  EXPECT_NE(slurp(run_dir + "/logs/learner-1.log").find("learner rank 1 done"), std::string::npos);
+}
+
+// A lost rank (killed) fails the others' next collective: rank 0 ends the
+// run with a checkpoint and the policy, and the run resumes with another
+// world size.
+TEST_F(TrainLauncherTest, ALostLearnerRankEndsTheRunWithACheckpointThatResumesWithOneRank) {
+  const std::string run_dir = path("run");
+  ChildProcess train = start_train(
+      {"--config", config(10000000), "--actors", "2", "--learners", "2", "--run-dir", run_dir},
+      "train.log");
+  ASSERT_TRUE(wait_for_training(run_dir, train)) << slurp(path("train.log"));
+  const test::Json status = last_status(run_dir);
+  ASSERT_EQ(status["ranks"].array.size(), 2u);
+  const auto rank1 = static_cast<pid_t>(status["ranks"].array[1]["pid"].number);
+  ASSERT_EQ(::kill(rank1, SIGKILL), 0);
+  const ChildExit end = finish(train);
+  const std::string out = slurp(path("train.log"));
+  EXPECT_TRUE(end.exited && end.status == 1) << end.describe() << "\n" << out;
+  EXPECT_NE(out.find("learner rank 1: killed by signal 9"), std::string::npos) << out;
+  EXPECT_NE(slurp(run_dir + "/logs/learner.log").find("training failed"), std::string::npos);
+  EXPECT_TRUE(fs::exists(run_dir + "/policy.pt"));
+  ASSERT_TRUE(has_checkpoint(run_dir));
+  const test::Json summary = test::parse_json(slurp(run_dir + "/summary.json"));
+  const double version = summary["policy_version"].number;
+  const auto budget = static_cast<uint64_t>(summary["env_steps"].number) + 2048;
+
+  const auto [end2, out2] =
+      run({kBin + "/graphprox", "train", "--config", config(budget), "--actors", "1", "--learners",
+           "1", "--run-dir", run_dir, "--resume"});
+  ASSERT_TRUE(end2.exited && end2.status == 0) << end2.describe() << "\n" << out2;
+  const test::Json resumed = test::parse_json(slurp(run_dir + "/summary.json"));
+  EXPECT_GT(resumed["policy_version"].number, version);
+  EXPECT_EQ(resumed["end"].string, "env-step budget reached");
 }
 
 // Two terminals, one config (one run id), two run folders: each run gets a
