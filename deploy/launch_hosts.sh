@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Starts one GraphProx run on several hosts over ssh: the learner on one host,
-# actors on the others (README.md, "Run on several machines").
+# Starts one GraphProx run on several hosts over ssh: the learner on one host
+# (or data-parallel learner ranks on several), actors on the others
+# (README.md, "Run on several machines").
 #
-#   deploy/launch_hosts.sh start --learner HOST --actors HOST[,HOST...] --config FILE [options]
+#   deploy/launch_hosts.sh start --learner HOST[,HOST...] --actors HOST[,HOST...] --config FILE [options]
 #   deploy/launch_hosts.sh status|stop|collect [--state DIR]
 #
 # HOST is an ssh target, optionally with the address the other hosts reach it
@@ -13,7 +14,11 @@
 # (its interface, the peer list), copies it, the run config and any --copy
 # files to --remote-dir on every host, starts the learner and then the actors
 # with nohup, and records the pids in the state dir.
-#   --learner HOST           the learner's host (it may run actors too)
+#   --learner HOST,...       the learner's host (it may run actors too); with
+#                            several, one learner rank on each, rank 0 on the
+#                            first (graphprox-learner --rank R --world-size W
+#                            --rendezvous ADDRESS0:PORT --rank-address ADDRESS)
+#   --rendezvous-port N      the port rank 0 serves the ranks' store on (29500)
 #   --actors HOST,...        actor hosts (repeatable); --actors-per-host N (1)
 #   --config FILE            the run config (copied; its run_id names the run)
 #   --copy FILE              another file the config needs, copied beside it (repeatable)
@@ -28,10 +33,11 @@
 #   --resume                 start the learner with --resume
 #   --learner-args "ARGS"    more learner flags (e.g. "--max-wall 3600")
 # status: whether each recorded process is alive, and its last log line.
-# stop: SIGTERM to the learner (final checkpoint and export, then it stops the
-#   actors), waits up to --timeout S (180), then SIGTERM to actors still running.
-# collect: copies the logs and the learner's metrics.jsonl, summary.json and
-#   policy.pt into the state dir.
+# stop: SIGTERM to the learner (every rank; final checkpoint and export, then
+#   it stops the actors), waits up to --timeout S (180), then SIGTERM to actors
+#   still running.
+# collect: copies the logs and the learner's (rank 0's) metrics.jsonl,
+#   summary.json and policy.pt into the state dir.
 # Every command: --state DIR (runs/hosts/RUN_ID; `start` prints it), --dry-run
 # (print the ssh/scp commands instead of running them), --ssh CMD and --scp CMD
 # (the programs used, default `ssh -o BatchMode=yes` and `scp -q -o BatchMode=yes`).
@@ -60,14 +66,15 @@ case "$action" in
   *) die "unknown command '$action' (start, status, stop, collect)" ;;
 esac
 
-learner="" actors=() per_host=1 config="" copies=() interface=auto multicast=""
+learners=() actors=() per_host=1 rendezvous_port=29500 config="" copies=() interface=auto multicast=""
 declare -A interface_of=()
 bin_dir=/opt/graphprox/bin remote_dir="" domain="" resume="" learner_args=""
 state="" dry_run=0 timeout_s=180
 ssh_cmd="ssh -o BatchMode=yes" scp_cmd="scp -q -o BatchMode=yes"
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --learner) learner=${2:?}; shift 2 ;;
+    --learner) IFS=', ' read -r -a more <<< "${2:?}"; learners+=("${more[@]}"); shift 2 ;;
+    --rendezvous-port) rendezvous_port=${2:?}; shift 2 ;;
     --actors) IFS=', ' read -r -a more <<< "${2:?}"; actors+=("${more[@]}"); shift 2 ;;
     --actors-per-host) per_host=${2:?}; shift 2 ;;
     --config) config=${2:?}; shift 2 ;;
@@ -123,7 +130,10 @@ copy_from() { # copy_from HOST REMOTE_PATH LOCAL
 
 # ------------------------------------------------------------------ start
 if [[ "$action" == start ]]; then
-  [[ -n "$learner" ]] || die "--learner is required"
+  [[ ${#learners[@]} -gt 0 ]] || die "--learner is required"
+  learner=${learners[0]}
+  [[ "$rendezvous_port" =~ ^[1-9][0-9]*$ && "$rendezvous_port" -le 65535 ]] ||
+    die "--rendezvous-port must be 1..65535, not '$rendezvous_port'"
   [[ ${#actors[@]} -gt 0 ]] || die "--actors is required"
   [[ -f "$config" ]] || die "--config: no such file '$config'"
   [[ "$per_host" =~ ^[1-9][0-9]*$ ]] || die "--actors-per-host must be a positive integer"
@@ -134,9 +144,9 @@ if [[ "$action" == start ]]; then
   remote_dir=${remote_dir:-graphprox/$run_id}
   state=${state:-runs/hosts/$run_id}
 
-  # Every distinct host, learner first; the peer list is their addresses.
-  hosts=("$learner")
-  for h in "${actors[@]}"; do
+  # Every distinct host, learners first; the peer list is their addresses.
+  hosts=()
+  for h in "${learners[@]}" "${actors[@]}"; do
     [[ " ${hosts[*]} " == *" $h "* ]] || hosts+=("$h")
   done
   peers=""
@@ -197,8 +207,18 @@ if [[ "$action" == start ]]; then
   }
   bin=$(printf '%q' "$bin_dir")
   cfg=$(printf '%q' "$config_name")
-  start_on "$learner" learner 0 learner.log \
-    "$bin/graphprox-learner --config $cfg --run-dir run $resume $learner_args"
+  world=${#learners[@]}
+  for rank in $(seq 0 $((world - 1))); do
+    h=${learners[$rank]}
+    ranks="" log=learner.log
+    if ((world > 1)); then
+      ranks="--rank $rank --world-size $world --rendezvous $(printf '%q' "$(address_of "$learner"):$rendezvous_port")"
+      ranks+=" --rank-address $(printf '%q' "$(address_of "$h")")"
+      ((rank == 0)) || log="learner-$rank.log"
+    fi
+    start_on "$h" learner "$rank" "$log" \
+      "$bin/graphprox-learner --config $cfg --run-dir run $resume $learner_args${ranks:+ $ranks}"
+  done
   id=1
   for h in "${actors[@]}"; do
     for _ in $(seq "$per_host"); do
@@ -248,7 +268,7 @@ case "$action" in
   collect)
     while read -r role id host pid rdir log; do
       copy_from "$host" "$rdir/$log" "$state/$log"
-      if [[ "$role" == learner ]]; then
+      if [[ "$role" == learner && "$id" == 0 ]]; then
         for f in metrics.jsonl summary.json policy.pt; do
           copy_from "$host" "$rdir/run/$f" "$state/$f" || echo "no $f yet on $host" >&2
         done

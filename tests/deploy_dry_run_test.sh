@@ -86,6 +86,14 @@ for id in 3 4; do
   check "launch: actor $id on n3" has "$out" "n3 'cd graphprox/quickstart && CYCLONEDDS_URI=\"file://\$PWD/cyclonedds-n3.xml\" GRAPHPROX_DDS_DOMAIN=7 nohup /opt/gp/bin/graphprox-actor --config run.textproto --actor-id $id > actor-$id.log"
 done
 check "launch: four actors" test "$(count "$out" "graphprox-actor --config")" -eq 4
+out=$("$src/deploy/launch_hosts.sh" start --learner n1=10.0.0.1,n4=10.0.0.4 --actors n2 \
+  --config run.textproto --interface eth0 --rendezvous-port 4000 --dry-run 2>&1)
+check "launch: learner rank 0 on n1" has "$out" "--run-dir run   --rank 0 --world-size 2 --rendezvous 10.0.0.1:4000 --rank-address 10.0.0.1 > learner.log"
+check "launch: learner rank 1 on n4" has "$out" "--run-dir run   --rank 1 --world-size 2 --rendezvous 10.0.0.1:4000 --rank-address 10.0.0.4 > learner-1.log"
+check "launch: every host a peer" has "$out" "--peers 10.0.0.1,10.0.0.4,n2 "
+status=0
+"$src/deploy/launch_hosts.sh" start --learner n1 --actors n2 --config run.textproto --rendezvous-port 0 --dry-run > /dev/null 2>&1 || status=$?
+check "launch: a bad --rendezvous-port exits 2" test "$status" -eq 2
 out=$("$src/deploy/launch_hosts.sh" start --learner n1 --actors n2 --config run.textproto --dry-run 2>&1)
 check "launch: --interface auto asks each host's route" has "$out" "ip -o route get"
 status=0
@@ -103,10 +111,18 @@ chmod +x fake/scontrol
 out=$(PATH="$work/fake:$PATH" SLURM_JOB_ID=42 SLURM_JOB_NODELIST='c[1-3]' SLURM_SUBMIT_DIR="$work" \
   SLURM_CPUS_PER_TASK=4 GRAPHPROX_DRY_RUN=1 GRAPHPROX_ACTORS_PER_NODE=2 GRAPHPROX_LEARNER_ARGS=--resume \
   bash "$src/deploy/slurm/graphprox.sbatch" run.textproto 2>&1)
-check "sbatch: learner on the first node" has "$out" "ROLE=learner ROUTE_TO=c2 srun --nodes=1 --ntasks=1 --nodelist=c1 --cpus-per-task=4"
+check "sbatch: learner on the first node" has "$out" "ROLE=learner ROUTE_TO=c2 srun --nodes=1 --ntasks=1 --ntasks-per-node=1 --nodelist=c1 --cpus-per-task=4"
 check "sbatch: learner flags" has "$out" "learner --resume"
 check "sbatch: actors on the others" has "$out" "ROLE=actor ROUTE_TO=c1 srun --nodes=2 --ntasks=4 --ntasks-per-node=2 --cpus-per-task=4 --exclude=c1"
 check "sbatch: nothing made by a dry run" test ! -e runs
+out=$(PATH="$work/fake:$PATH" SLURM_JOB_ID=42 SLURM_JOB_NODELIST='c[1-3]' SLURM_SUBMIT_DIR="$work" \
+  GRAPHPROX_DRY_RUN=1 GRAPHPROX_LEARNER_NODES=2 bash "$src/deploy/slurm/graphprox.sbatch" run.textproto 2>&1)
+check "sbatch: two learner ranks on the first two nodes" has "$out" "ROLE=learner ROUTE_TO=c3 srun --nodes=2 --ntasks=2 --ntasks-per-node=1 --nodelist=c1,c2"
+check "sbatch: actors on the node left" has "$out" "ROLE=actor ROUTE_TO=c1 srun --nodes=1 --ntasks=1 --ntasks-per-node=1 --cpus-per-task=1 --exclude=c1,c2"
+status=0
+PATH="$work/fake:$PATH" SLURM_JOB_ID=42 SLURM_JOB_NODELIST='c[1-3]' SLURM_SUBMIT_DIR="$work" GRAPHPROX_DRY_RUN=1 \
+  GRAPHPROX_LEARNER_NODES=3 bash "$src/deploy/slurm/graphprox.sbatch" run.textproto > /dev/null 2>&1 || status=$?
+check "sbatch: no node left for actors exits 2" test "$status" -eq 2
 status=0
 PATH="$work/fake:$PATH" SLURM_JOB_ID=42 SLURM_JOB_NODELIST=c1 SLURM_SUBMIT_DIR="$work" GRAPHPROX_DRY_RUN=1 \
   bash "$src/deploy/slurm/graphprox.sbatch" > /dev/null 2>&1 || status=$?

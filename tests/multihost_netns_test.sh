@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# Training across three "hosts": network namespaces joined by a bridge, the
-# learner in h1 and one actor each in h2 and h3, every process with a Cyclone
-# config made from deploy/cyclonedds/multihost.xml.in (the host's interface,
-# multicast off, the three addresses as peers). Passes when the learner
-# finishes its env-step budget (exit 0, policy.pt written) with chunks from
-# both actors, the three processes were in three different network
-# namespaces, none of them joined the DDS multicast group, and the traffic
-# went through the bridge.
+# Training across four "hosts": network namespaces joined by a bridge, two
+# learner ranks in h1 and h2 (rank 0 in h1 serves their store; gradients go
+# between them over Gloo) and one actor each in h3 and h4, every process with
+# a Cyclone config made from deploy/cyclonedds/multihost.xml.in (the host's
+# interface, multicast off, the four addresses as peers). Passes when the
+# learner finishes its env-step budget (exit 0, policy.pt written) with
+# chunks from both actors trained by both ranks, the four processes were in
+# four different network namespaces, none of them joined the DDS multicast
+# group, and the traffic went through the bridge.
 #
 #   tests/multihost_netns_test.sh BIN_DIR SOURCE_DIR [--via-launcher]
 #
@@ -53,7 +54,7 @@ done
 # Namespaces of an earlier run that was killed outright (SIGKILL, e.g. a
 # ctest timeout: no trap ran), removed once their owner is gone and they
 # are empty.
-for ns in $(ip netns list 2> /dev/null | awk '{print $1}' | grep -E '^gp-mh[0-9]+-(sw|h[123])$' || true); do
+for ns in $(ip netns list 2> /dev/null | awk '{print $1}' | grep -E '^gp-mh[0-9]+-(sw|h[1234])$' || true); do
   owner=${ns#gp-mh}
   owner=${owner%%-*}
   if ! kill -0 "$owner" 2> /dev/null && [[ -z "$(ip netns pids "$ns" 2> /dev/null)" ]]; then
@@ -65,10 +66,11 @@ done
 # in /run/netns, interface names are per namespace, so only these need to be.
 tag="gp-mh$$"
 sw="$tag-sw"
-hosts=("$tag-h1" "$tag-h2" "$tag-h3")
+hosts=("$tag-h1" "$tag-h2" "$tag-h3" "$tag-h4")
 subnet="10.77.$(($$ % 250 + 1))"
 domain=$((30 + $$ % 190))
 run_id="multihost-$$"
+rendezvous_port=$((20000 + $$ % 9000)) # rank 0's store, on h1's address
 work=$(mktemp -d "${TMPDIR:-/tmp}/gp-multihost.XXXXXX")
 
 created=()    # namespaces to remove
@@ -121,7 +123,7 @@ created+=("$sw")
 ip -n "$sw" link set lo up
 ip -n "$sw" link add br0 type bridge
 ip -n "$sw" link set br0 up
-for i in 1 2 3; do
+for i in 1 2 3 4; do
   ns=${hosts[$((i - 1))]}
   ip netns add "$ns"
   created+=("$ns")
@@ -142,8 +144,8 @@ for ns in "${hosts[@]}"; do
 done
 
 # One Cyclone file per host from the template, as deploy/ makes them.
-peers="$subnet.1,$subnet.2,$subnet.3"
-for i in 1 2 3; do
+peers="$subnet.1,$subnet.2,$subnet.3,$subnet.4"
+for i in 1 2 3 4; do
   "$src_dir/deploy/cyclonedds/make_config.sh" --interface eth0 --peers "$peers" \
     --out "$work/cyclonedds-h$i.xml"
   grep -q "<AllowMulticast>false</AllowMulticast>" "$work/cyclonedds-h$i.xml" ||
@@ -166,7 +168,7 @@ bridge_bytes() { # rx+tx bytes of bridge port p$1
     awk '{s += $1} END {print s}'
 }
 declare -A bytes_before
-for i in 1 2 3; do bytes_before[$i]=$(bridge_bytes "$i"); done
+for i in 1 2 3 4; do bytes_before[$i]=$(bridge_bytes "$i"); done
 
 # ------------------------------------------------------------------ the run
 # Waits (bounded) for a pid; sets $status to its exit status (127 for a pid
@@ -198,13 +200,19 @@ if ((via_launcher == 0)); then
       "$@" > "$log" 2>&1 &
     started+=("$!")
   }
-  start_in 1 "$work/learner.log" "$bin_dir/graphprox-learner" --config "$work/run.textproto" \
-    --run-dir "$work/run" --max-wall "$run_limit_s"
-  start_in 2 "$work/actor1.log" "$bin_dir/graphprox-actor" --config "$work/run.textproto" --actor-id 1
-  start_in 3 "$work/actor2.log" "$bin_dir/graphprox-actor" --config "$work/run.textproto" --actor-id 2
+  for rank in 0 1; do
+    log=$work/learner.log
+    ((rank == 0)) || log=$work/learner-1.log
+    start_in $((rank + 1)) "$log" "$bin_dir/graphprox-learner" --config "$work/run.textproto" \
+      --run-dir "$work/run-$rank" --max-wall "$run_limit_s" --rank "$rank" --world-size 2 \
+      --rendezvous "$subnet.1:$rendezvous_port" --rank-address "$subnet.$((rank + 1))"
+  done
+  start_in 3 "$work/actor1.log" "$bin_dir/graphprox-actor" --config "$work/run.textproto" --actor-id 1
+  start_in 4 "$work/actor2.log" "$bin_dir/graphprox-actor" --config "$work/run.textproto" --actor-id 2
   learner_log=$work/learner.log
+  rank1_log=$work/learner-1.log
   actor_logs=("" "$work/actor1.log" "$work/actor2.log")
-  run="$work/run"
+  run="$work/run-0"
   cyclone_h1="$work/cyclonedds-h1.xml"
 else
   # Stand-ins: "ssh HOST CMD" runs CMD in namespace HOST from its home folder,
@@ -218,35 +226,38 @@ else
     'cp "$(map "$1")" "$(map "$2")"' > "$work/fake-scp"
   chmod +x "$work/fake-ssh" "$work/fake-scp"
   specs=()
-  for i in 1 2 3; do
+  for i in 1 2 3 4; do
     mkdir -p "$work/home/${hosts[$((i - 1))]}"
     specs+=("${hosts[$((i - 1))]}=$subnet.$i")
   done
   launch=("$src_dir/deploy/launch_hosts.sh")
   common=(--state "$work/state" --ssh "$work/fake-ssh" --scp "$work/fake-scp")
-  "${launch[@]}" start --learner "${specs[0]}" --actors "${specs[1]},${specs[2]}" \
+  "${launch[@]}" start --learner "${specs[0]},${specs[1]}" --actors "${specs[2]},${specs[3]}" \
     --config "$work/run.textproto" --bin-dir "$bin_dir" --domain "$domain" \
+    --rendezvous-port "$rendezvous_port" \
     --learner-args "--max-wall $run_limit_s" "${common[@]}" > "$work/launch.log" 2>&1 ||
     fail "launch_hosts.sh start failed: $(cat "$work/launch.log")"
   while read -r _ _ _ pid _ _; do started+=("$pid"); done < "$work/state/processes"
-  [[ ${#started[@]} -eq 3 ]] || fail "launch_hosts.sh recorded ${#started[@]} processes, expected 3"
+  [[ ${#started[@]} -eq 4 ]] || fail "launch_hosts.sh recorded ${#started[@]} processes, expected 4"
   remote="graphprox/$run_id"
   learner_log="$work/home/${hosts[0]}/$remote/learner.log"
-  actor_logs=("" "$work/home/${hosts[1]}/$remote/actor-1.log" "$work/home/${hosts[2]}/$remote/actor-2.log")
+  rank1_log="$work/home/${hosts[1]}/$remote/learner-1.log"
+  actor_logs=("" "$work/home/${hosts[2]}/$remote/actor-1.log" "$work/home/${hosts[3]}/$remote/actor-2.log")
   run="$work/home/${hosts[0]}/$remote/run"
   cyclone_h1="$work/home/${hosts[0]}/$remote/cyclonedds-$subnet.1.xml"
   grep -q '<NetworkInterface name="eth0"/>' "$cyclone_h1" ||
     fail "the launcher did not find eth0 as the learner host's interface"
 fi
 learner=${started[0]}
-actor1=${started[1]}
-actor2=${started[2]}
+rank1=${started[1]}
+actor1=${started[2]}
+actor2=${started[3]}
 
 # Each process in its own network namespace, none in ours.
 sleep 0.5
 declare -A seen_ns
 own_ns=$(readlink /proc/$$/ns/net)
-for who in "learner:$learner:1" "actor1:$actor1:2" "actor2:$actor2:3"; do
+for who in "learner:$learner:1" "rank1:$rank1:2" "actor1:$actor1:3" "actor2:$actor2:4"; do
   IFS=: read -r name pid i <<< "$who"
   ns=$(readlink "/proc/$pid/ns/net") || fail "$name (pid $pid) exited at once"
   [[ "$ns" != "$own_ns" ]] || fail "$name runs in the test's own network namespace"
@@ -268,6 +279,7 @@ wait_for_line() { # wait_for_line FILE PATTERN SECONDS
   done
 }
 wait_for_line "$learner_log" "policy version 0 published" 60
+wait_for_line "$rank1_log" "learner rank 1 of 2: joined at policy version 0" 60
 wait_for_line "${actor_logs[1]}" "actor 1 of run" 60
 wait_for_line "${actor_logs[2]}" "actor 2 of run" 60
 spdp_port=$((7400 + 250 * domain))
@@ -285,8 +297,8 @@ if ((via_launcher == 0)); then
   wait_bounded "$learner" $((run_limit_s + 30))
   t1=$(date +%s.%N)
   [[ "$status" == 0 ]] || fail "learner ended with '$status'"
-  # The learner tells the actors to stop at the end of the run.
-  for a in "$actor1" "$actor2"; do
+  # Rank 1 ends with rank 0; the learner tells the actors to stop.
+  for a in "$rank1" "$actor1" "$actor2"; do
     wait_bounded "$a" 20
     [[ "$status" == 0 ]] || fail "actor pid $a ended with '$status'"
   done
@@ -310,16 +322,16 @@ else
   echo "graphprox monitor in ${hosts[2]}: $(grep -o '"env_steps": *[0-9]*' <<< "$mon" | head -n 1)"
   st=$("${launch[@]}" status "${common[@]}" 2>&1)
   echo "$st"
-  [[ $(grep -c ": running |" <<< "$st") -eq 3 ]] || fail "launch_hosts.sh status did not show 3 running"
+  [[ $(grep -c ": running |" <<< "$st") -eq 4 ]] || fail "launch_hosts.sh status did not show 4 running"
   "${launch[@]}" stop --timeout 60 "${common[@]}" || fail "launch_hosts.sh stop failed"
   t1=$(date +%s.%N)
   # Not our children (nohup under the stand-in ssh): no exit status to read.
-  for pid in "$learner" "$actor1" "$actor2"; do
+  for pid in "$learner" "$rank1" "$actor1" "$actor2"; do
     wait_bounded "$pid" 20
     [[ "$status" != timeout ]] || fail "pid $pid still runs after stop"
   done
   "${launch[@]}" collect "${common[@]}" || fail "launch_hosts.sh collect failed"
-  for f in learner.log actor-1.log actor-2.log metrics.jsonl summary.json policy.pt; do
+  for f in learner.log learner-1.log actor-1.log actor-2.log metrics.jsonl summary.json policy.pt; do
     [[ -s "$work/state/$f" ]] || fail "collect did not fetch $f"
   done
   end_reason="signal 15"
@@ -342,12 +354,25 @@ min_steps=$budget
 ((via_launcher)) && min_steps=$stop_after
 [[ -n "$env_steps" && "$env_steps" -ge "$min_steps" ]] || fail "env_steps '$env_steps' below $min_steps"
 [[ -n "$chunks" && "$chunks" -gt 0 ]] || fail "chunks_received is '$chunks'"
+# Both ranks trained a share, and rank 1 came from h2's address.
+rank_trained=$(/usr/bin/python3 -c 'import json, sys
+s = json.loads(sys.argv[1])
+print(" ".join(str(r.get("chunks_trained", 0)) for r in s.get("ranks", [])))' "$last")
+read -r -a per_rank <<< "$rank_trained"
+[[ ${#per_rank[@]} -eq 2 ]] || fail "the status lists ${#per_rank[@]} learner ranks, expected 2"
+for r in 0 1; do
+  ((per_rank[r] > 0)) || fail "learner rank $r trained no chunk"
+done
+grep -q "learner rank 1 done" "$rank1_log" || fail "rank 1 did not end cleanly"
+grep -q "joining the ranks at $subnet.1:$rendezvous_port (this rank's address $subnet.2)" "$rank1_log" ||
+  fail "rank 1 did not join rank 0 at $subnet.1:$rendezvous_port from $subnet.2"
+echo "learner ranks: chunks trained ${per_rank[*]}"
 
 for id in 1 2; do
   sent=$(sed -n "s/.*actor $id stops .*: \([0-9]*\) chunks sent.*/\1/p" "${actor_logs[$id]}")
   [[ -n "$sent" && "$sent" -gt 0 ]] || fail "actor $id sent no chunks (log: '$sent')"
-  # The learner saw this actor by heartbeat, with the pid we started in h$((id + 1)).
-  pid=${started[$id]}
+  # The learner saw this actor by heartbeat, with the pid we started in h$((id + 2)).
+  pid=${started[$((id + 1))]} # after the two learner ranks
   grep -q "actor $id joined: host .*, pid $pid\$" "$learner_log" ||
     fail "the learner never logged actor $id (pid $pid) joining"
   got=$(sed -n "s/.*\"$id\": *\([0-9]*\).*/\1/p" "$run/summary.json" | head -n 1)
@@ -355,7 +380,7 @@ for id in 1 2; do
   echo "actor $id: $sent chunks sent, $got received by the learner"
 done
 
-for i in 1 2 3; do
+for i in 1 2 3 4; do
   delta=$(($(bridge_bytes "$i") - bytes_before[$i]))
   ((delta > 10000)) || fail "bridge port p$i carried only $delta bytes"
   echo "bridge port p$i (${hosts[$((i - 1))]}): $delta bytes"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One GraphProx run on a Slurm allocation (README.md, "Run on several
-# machines"): the learner on the first node, actors on the others through
-# srun, every process with a Cyclone file made on its node from
+# machines"): the learner on the first node (or learner ranks on the first
+# GRAPHPROX_LEARNER_NODES nodes), actors on the others through srun, every process with a Cyclone file made on its node from
 # deploy/cyclonedds/multihost.xml.in (unicast discovery, the allocation's
 # nodes as peers). Submit from the repository root, which must be on a
 # filesystem every node sees:
@@ -10,6 +10,9 @@
 #
 # RUN_DIR (default runs/slurm-JOBID) must be shared too. Environment, all optional:
 #   GRAPHPROX_BIN          the binaries (default: build/bin of the repository)
+#   GRAPHPROX_LEARNER_NODES  data-parallel learner ranks, one per node on the
+#                          first nodes (default 1); rank 0 on the first node
+#                          serves their store at GRAPHPROX_RENDEZVOUS_PORT (29500)
 #   GRAPHPROX_ACTORS_PER_NODE  actors on each actor node (default 1; submit
 #                          with --ntasks-per-node of at least that)
 #   GRAPHPROX_IFACE        network interface on every node (default: the one
@@ -41,15 +44,18 @@ per_node=${GRAPHPROX_ACTORS_PER_NODE:-1}
 dry=${GRAPHPROX_DRY_RUN:-0}
 
 mapfile -t nodes < <(scontrol show hostnames "$SLURM_JOB_NODELIST")
-if [[ ${#nodes[@]} -lt 2 ]]; then
-  echo "graphprox.sbatch: needs at least 2 nodes (one host: graphprox train)" >&2
+world=${GRAPHPROX_LEARNER_NODES:-1}
+[[ "$world" =~ ^[1-9][0-9]*$ ]] || { echo "graphprox.sbatch: GRAPHPROX_LEARNER_NODES must be a positive integer, not '$world'" >&2; exit 2; }
+if [[ ${#nodes[@]} -lt $((world + 1)) ]]; then
+  echo "graphprox.sbatch: needs at least $((world + 1)) nodes ($world for the learner, one for actors; one host: graphprox train)" >&2
   exit 2
 fi
 learner_node=${nodes[0]}
-actor_nodes=("${nodes[@]:1}")
+learner_nodes=("${nodes[@]:0:$world}")
+actor_nodes=("${nodes[@]:$world}")
 peers=$(IFS=,; echo "${nodes[*]}")
 n_actors=$((${#actor_nodes[@]} * per_node))
-echo "graphprox: learner on $learner_node, $n_actors actors on ${actor_nodes[*]}, run dir $run_dir"
+echo "graphprox: learner on ${learner_nodes[*]}, $n_actors actors on ${actor_nodes[*]}, run dir $run_dir"
 ((dry)) || mkdir -p "$run_dir/logs"
 
 # What every task runs on its node: make this node's Cyclone file (named by
@@ -70,9 +76,19 @@ export CYCLONEDDS_URI="file://$xml"
 if [[ "$ROLE" == actor ]]; then
   exec "$BIN/graphprox-actor" --config "$CONFIG" --actor-id $((SLURM_PROCID + 1)) > "$RUN_DIR/logs/actor-$((SLURM_PROCID + 1)).log" 2>&1
 fi
-exec "$BIN/graphprox-learner" --config "$CONFIG" --run-dir "$RUN_DIR" "$@" > "$RUN_DIR/logs/learner.log" 2>&1'
+log="$RUN_DIR/logs/learner.log"
+ranks=()
+if ((WORLD > 1)); then
+  # Rank R on the R-th learner node; the ranks connect on this interface.
+  own=$(ip -o -4 addr show dev "$iface" | awk "NR == 1 {sub(/\/.*/, \"\", \$4); print \$4}")
+  ranks=(--rank "$SLURM_PROCID" --world-size "$WORLD" --rendezvous "$RENDEZVOUS" --rank-address "$own")
+  ((SLURM_PROCID == 0)) || log="$RUN_DIR/logs/learner-$SLURM_PROCID.log"
+fi
+exec "$BIN/graphprox-learner" --config "$CONFIG" --run-dir "$RUN_DIR" "${ranks[@]}" "$@" > "$log" 2>&1'
 
-export SRC="$src" CONFIG="$config" RUN_DIR="$run_dir" BIN="$bin" PEERS="$peers"
+rendezvous_addr=$(getent ahostsv4 "$learner_node" | awk 'NR == 1 {print $1}' || true)
+export SRC="$src" CONFIG="$config" RUN_DIR="$run_dir" BIN="$bin" PEERS="$peers" WORLD="$world"
+export RENDEZVOUS="${rendezvous_addr:-$learner_node}:${GRAPHPROX_RENDEZVOUS_PORT:-29500}"
 launch() { # launch ROLE ROUTE_TO SRUN-FLAGS... -- ARGS...
   local role=$1 route_to=$2
   shift 2
@@ -88,12 +104,13 @@ launch() { # launch ROLE ROUTE_TO SRUN-FLAGS... -- ARGS...
 
 read -r -a learner_args <<< "${GRAPHPROX_LEARNER_ARGS:-}"
 cpus=${SLURM_CPUS_PER_TASK:-1}
-launch learner "${actor_nodes[0]}" --nodes=1 --ntasks=1 --nodelist="$learner_node" --cpus-per-task="$cpus" \
-  --kill-on-bad-exit=1 -- "${learner_args[@]}"
+learner_list=$(IFS=,; echo "${learner_nodes[*]}")
+launch learner "${actor_nodes[0]}" --nodes="$world" --ntasks="$world" --ntasks-per-node=1 \
+  --nodelist="$learner_list" --cpus-per-task="$cpus" --kill-on-bad-exit=1 -- "${learner_args[@]}"
 learner_step=$!
 # Actors on the remaining nodes, one step; each task's actor id is SLURM_PROCID + 1.
 launch actor "$learner_node" --nodes="${#actor_nodes[@]}" --ntasks="$n_actors" \
-  --ntasks-per-node="$per_node" --cpus-per-task="$cpus" --exclude="$learner_node" --
+  --ntasks-per-node="$per_node" --cpus-per-task="$cpus" --exclude="$learner_list" --
 actors_step=$!
 ((dry)) && exit 0
 
