@@ -109,12 +109,30 @@ cli::Action add_bench_command(CLI::App& app) {
       ->delimiter(',')
       ->check(CLI::Range(1, 64));
   learner
+      ->add_option("--compare-actors", learner_args->compare_actors,
+                   "Actors of the asynchronous and learner-ranks end-to-end runs (0 skips them)")
+      ->check(CLI::Range(0, 64));
+  learner
+      ->add_option("--learners", learner_args->learners,
+                   "Learner ranks of the ranks phase and runs (default 2; 1 skips them)")
+      ->check(CLI::Range(1, 16));
+  learner
+      ->add_option("--net-latency-us", learner_args->net_latency_us,
+                   "Projection: the network's latency per message, microseconds (default 30)")
+      ->check(CLI::PositiveNumber);
+  learner
+      ->add_option("--net-gbit", learner_args->net_gbit,
+                   "Projection: the network's bandwidth, Gbit/s (default 10)")
+      ->check(CLI::PositiveNumber);
+  learner
       ->add_option("--e2e-seconds", learner_args->e2e_seconds,
                    "Wall time of each end-to-end run (0 skips them)")
       ->check(CLI::Range(0.0, 86400.0));
   learner->add_option("--json", learner_args->json_path, "Also write the figures as JSON");
   // The publisher child process (started by the command itself).
   add_publisher_options(learner, learner_args->publish, learner_args->publisher);
+  learner->add_option("--rank-child", learner_args->rank_child)->group("");
+  learner->add_option("--rendezvous", learner_args->rendezvous)->group("");
 
   auto flood_args = std::make_shared<BenchFloodArgs>();
   CLI::App* flood = cmd->add_subcommand(
