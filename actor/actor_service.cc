@@ -62,6 +62,7 @@ int run_actor(const ActorOptions& o) {
   DropCounts rejected;  // weights refused after parsing, by reason
   double first_weights_s = 0.0;
   uint64_t steps_at_beat = 0;
+  double idle_s = 0.0, idle_at_beat = 0.0;  // time not collecting (waiting)
   uint64_t collect_version = 0;
   int collects_at_version = 0;
   graphprox::proto::ActorRunState state = graphprox::proto::waiting_for_weights;
@@ -69,6 +70,7 @@ int run_actor(const ActorOptions& o) {
   Clock::time_point waiting_since = start, last_wait_note = start;
 
   while (!transport::stop_requested()) {
+    const Clock::time_point iteration = Clock::now();
     if (o.max_wall_s > 0 && seconds_since(start) >= o.max_wall_s) {
       stop_reason = "wall-time limit";
       break;
@@ -146,11 +148,14 @@ int run_actor(const ActorOptions& o) {
       h.set_state(state);
       h.set_first_weights_s(first_weights_s);
       h.set_density_bound(worker.density_bound());
+      h.set_idle_share(dt < 1e6 && dt > 0 ? std::min(1.0, (idle_s - idle_at_beat) / dt) : 0.0);
+      h.set_idle_s(idle_s);
       rejected.add_to(*h.mutable_dropped());
       add_transport_drops(node.counters(), *h.mutable_dropped());
       heartbeat.write(h);
       last_beat = Clock::now();
       steps_at_beat = worker.env_steps();
+      idle_at_beat = idle_s;
     }
     if (state == graphprox::proto::waiting_for_weights ||
         state == graphprox::proto::waiting_for_learner) {
@@ -164,6 +169,7 @@ int run_actor(const ActorOptions& o) {
     }
     if (state != graphprox::proto::running) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      idle_s += seconds_since(iteration);  // the whole turn, the wait for weights included
       continue;
     }
     ++collects_at_version;

@@ -140,6 +140,7 @@ std::string MonitorView::dashboard(int width, bool colour) const {
                     "received, %llu trained",
                     s.samples_per_s(), s.lag_min(), s.lag_mean(), s.lag_max(),
                     ull(s.chunks_received()), ull(s.chunks_trained())));
+  if (const std::string lags = lag_text(s); !lags.empty()) out.push_back("lag       " + lags);
   if (s.ranks_size() > 0) {
     out.push_back(printf_string("ranks     %d learner ranks", s.ranks_size()));
     for (const auto& r : s.ranks()) {
@@ -161,9 +162,9 @@ std::string MonitorView::dashboard(int width, bool colour) const {
     const std::string state = a.alive() ? st.green(name) : st.red(name);
     out.push_back(printf_string("  %3u  pid %-7u %-14s ", a.actor_id(), a.pid(), a.host().c_str()) +
                   state +
-                  printf_string("  v%llu  %.0f env steps/s  %llu chunks  %u restarts",
+                  printf_string("  v%llu  %.0f env steps/s  %llu chunks  idle %.0f%%  %u restarts",
                                 ull(a.policy_version()), a.env_steps_per_s(), ull(a.chunks_sent()),
-                                a.restarts()) +
+                                100.0 * a.idle_share(), a.restarts()) +
                   refused);
   }
   if (!s.dropped().empty()) out.push_back("dropped   " + st.red(drops_text(s.dropped())));
@@ -197,13 +198,14 @@ std::string MonitorView::lines() const {
     std::string refused = refused_by(a.actor_id());
     if (!refused.empty()) refused = ", refused " + refused;
     text += printf_string(
-                "           actor %u pid %u on %s: %s, v%llu, %.0f env steps/s, %llu chunks, %u "
-                "restarts",
+                "           actor %u pid %u on %s: %s, v%llu, %.0f env steps/s, %llu chunks, idle "
+                "%.0f%%, %u restarts",
                 a.actor_id(), a.pid(), a.host().c_str(),
                 graphprox::proto::ActorRunState_Name(a.state()).c_str(), ull(a.policy_version()),
-                a.env_steps_per_s(), ull(a.chunks_sent()), a.restarts()) +
+                a.env_steps_per_s(), ull(a.chunks_sent()), 100.0 * a.idle_share(), a.restarts()) +
             refused + "\n";
   }
+  if (const std::string lags = lag_text(s); !lags.empty()) text += "           lag: " + lags + "\n";
   for (const auto& r : s.ranks()) {
     text += printf_string(
         "           learner rank %u pid %u on %s: %llu chunks received, %llu "
@@ -212,6 +214,19 @@ std::string MonitorView::lines() const {
   }
   if (!s.dropped().empty()) text += "           dropped: " + drops_text(s.dropped()) + "\n";
   return text;
+}
+
+std::string lag_text(const graphprox::proto::Status& s) {
+  uint64_t total = 0;
+  for (const uint64_t n : s.lag_chunks()) total += n;
+  if (total == 0) return "";
+  std::string out;
+  for (int k = 0; k < s.lag_chunks_size(); ++k) {
+    const bool stale = k + 1 == s.lag_chunks_size();
+    out += (out.empty() ? "" : " · ") + (stale ? std::string("stale") : std::to_string(k)) +
+           printf_string(" %.0f%%", 100.0 * static_cast<double>(s.lag_chunks(k)) / total);
+  }
+  return out + " of " + std::to_string(total) + " chunks";
 }
 
 std::string sparkline(const std::vector<double>& values, double lo, double hi) {

@@ -45,6 +45,9 @@ class MonitorView {
 };
 
 // ▁▂▃▄▅▆▇█ of `values` scaled from lo to hi (clamped), the newest last.
+// The policy lag of the run's chunks as shares, "0 62% · 1 30% · stale 8% of
+// 500 chunks"; empty before any chunk was trained.
+std::string lag_text(const graphprox::proto::Status& s);
 std::string sparkline(const std::vector<double>& values, double lo, double hi);
 // "[█████▌    ]" with `width` cells between the brackets, eighths for the tip.
 std::string progress_bar(double fraction, int width);

@@ -44,6 +44,8 @@ void ActorRoster::report(graphprox::proto::Status& s, Clock::time_point now) {
     out->set_restarts(a.restarts);
     out->set_env_steps_per_s(a.last.env_steps_per_s());
     out->set_chunks_sent(a.last.chunks_sent());
+    out->set_idle_share(a.last.idle_share());
+    out->set_idle_s(a.last.idle_s());
     ++(out->alive() ? alive : lost);
     if (out->alive()) density_sum += a.last.density_bound();
     restarts += a.restarts;

@@ -36,6 +36,7 @@ void RankExchange::share_start(const graphprox::proto::Checkpoint& start, Traini
   sent_trained_ = loop.chunks_trained();
   sent_dropped_ = ingest.dropped();
   sent_by_actor_ = ingest.received_by_actor();
+  sent_lags_ = loop.lag_chunks();
   exchange("hello", loop, ingest);  // rank 0 learns every rank's host and pid
 }
 
@@ -58,6 +59,12 @@ graphprox::proto::RankReport RankExchange::report(TrainingLoop& loop, const Chun
     (*r.mutable_received_by_actor())[k] = v;
   sent_by_actor_ = std::move(by_actor);
   for (auto& e : loop.take_new_episodes()) *r.add_episodes() = std::move(e);
+  const std::vector<uint64_t>& lags = loop.lag_chunks();
+  sent_lags_.resize(lags.size(), 0);
+  for (size_t k = 0; k < lags.size(); ++k) {
+    r.add_lag_chunks(lags[k] - sent_lags_[k]);
+    sent_lags_[k] = lags[k];
+  }
   return r;
 }
 
@@ -71,6 +78,7 @@ void RankExchange::merge(const graphprox::proto::RankReport& r, TrainingLoop& lo
   for (const auto& [k, v] : r.dropped()) others_dropped_[k] += v;
   for (const auto& [k, v] : r.received_by_actor()) others_by_actor_[k] += v;
   for (const auto& e : r.episodes()) loop.add_episode(e);
+  loop.add_lag_chunks(r.lag_chunks());
 }
 
 void RankExchange::exchange(const std::string& key, TrainingLoop& loop, const ChunkIngest& ingest) {

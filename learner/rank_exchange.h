@@ -6,8 +6,9 @@
 //                so all ranks begin with the same parameters and optimiser.
 //   after_update every rank but 0 reports what it received, trained and
 //                dropped since its last report and the episodes its chunks
-//                finished (proto RankReport); rank 0 adds them to its
-//                episode window and to the counts of its status, its
+//                finished and the policy lags of its chunks (proto
+//                RankReport); rank 0 adds them to its episode window, its
+//                lag counts and to the counts of its status, its
 //                checkpoints and its summary. So rank 0 alone speaks for the
 //                run: received = trained + dropped holds over all ranks.
 //   finish       the same once more after the queues closed.
@@ -57,6 +58,7 @@ class RankExchange {
   uint64_t sent_received_ = 0, sent_trained_ = 0;
   std::map<std::string, uint64_t> sent_dropped_;
   std::map<uint32_t, uint64_t> sent_by_actor_;
+  std::vector<uint64_t> sent_lags_;
   // Rank 0: the other ranks' totals, by rank.
   std::map<uint32_t, graphprox::proto::LearnerRankState> others_;
   std::map<std::string, uint64_t> others_dropped_;

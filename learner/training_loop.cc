@@ -36,7 +36,8 @@ TrainingLoop::TrainingLoop(const RunSetup& setup, FloorCache* floors)
       floors_(floors),
       model_(seeded_model(setup)),
       trainer_(std::make_unique<PpoTrainer>(model_, setup.map, setup.ppo, setup.seed,
-                                            setup.model.features)) {
+                                            setup.model.features)),
+      lag_chunks_(static_cast<size_t>(setup.ppo.max_policy_lag) + 2, 0) {
   trainer_->set_imitation(setup.imitation);
 }
 
@@ -104,6 +105,7 @@ void TrainingLoop::train_on(std::vector<TrajectoryChunk> chunks) {
   uint64_t kept = 0;
   for (const TrajectoryChunk& c : chunks) {
     const uint64_t lag = version_ - std::min(version_, c.policy_version());
+    ++lag_chunks_[std::min<uint64_t>(lag, lag_chunks_.size() - 1)];
     if (lag > static_cast<uint64_t>(setup_.ppo.max_policy_lag)) {
       drops_.add(DropReason::kStale);
       continue;
@@ -131,6 +133,11 @@ void TrainingLoop::train_on(std::vector<TrajectoryChunk> chunks) {
   ++version_;
 }
 
+void TrainingLoop::add_lag_chunks(const google::protobuf::RepeatedField<uint64_t>& more) {
+  for (int k = 0; k < more.size() && k < static_cast<int>(lag_chunks_.size()); ++k)
+    lag_chunks_[static_cast<size_t>(k)] += more.Get(k);
+}
+
 void TrainingLoop::end_status_period(double seconds) {
   samples_per_s_ = static_cast<double>(samples_since_status_) / seconds;
   samples_since_status_ = 0;
@@ -146,6 +153,7 @@ void TrainingLoop::report(Status& s) const {
   s.set_lag_min(lag_min_);
   s.set_lag_mean(lag_mean_);
   s.set_lag_max(lag_max_);
+  for (const uint64_t n : lag_chunks_) s.add_lag_chunks(n);
   const EpisodeAverages e = episodes_.averages();
   // The last update's losses and the episode window's averages, as the
   // Status fields of the same names.

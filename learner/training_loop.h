@@ -66,6 +66,10 @@ class TrainingLoop {
     return std::exchange(new_episodes_, {});
   }
   uint64_t chunks_trained() const { return chunks_trained_; }
+  // Chunks by lag since this process started (Status.lag_chunks).
+  const std::vector<uint64_t>& lag_chunks() const { return lag_chunks_; }
+  // Another rank's, added to this loop's (rank 0 reports the run's).
+  void add_lag_chunks(const google::protobuf::RepeatedField<uint64_t>& more);
   // The loop's drops (stale) added into `out`, by name.
   void add_drops_to(std::map<std::string, uint64_t>& out) const { drops_.add_to(out); }
   const PpoTiming& timing() const { return trainer_->timing(); }
@@ -102,6 +106,9 @@ class TrainingLoop {
   // Samples-per-second over the last status period, and lag over the last update.
   uint64_t samples_since_status_ = 0;
   double lag_min_ = 0, lag_mean_ = 0, lag_max_ = 0;
+  // Chunks by policy lag since this process started; the last entry counts
+  // the stale ones (Status.lag_chunks).
+  std::vector<uint64_t> lag_chunks_;
   double samples_per_s_ = 0;
 };
 

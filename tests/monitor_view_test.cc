@@ -155,6 +155,28 @@ TEST(MonitorViewTest, LearnerRanksShowOnlyWhenThereAreSeveral) {
       << view.lines();
 }
 
+TEST(MonitorViewTest, PolicyLagSharesAndIdleActorsShow) {
+  MonitorView view;
+  Status s = status(60, 6000, 5, 100);
+  view.add(s);
+  EXPECT_EQ(view.dashboard(120, false).find("lag       0"), std::string::npos)
+      << "no lag line before any chunk";
+  for (const uint64_t n : {60, 30, 0, 10}) s.add_lag_chunks(n);
+  auto* a = s.add_actors();
+  a->set_actor_id(1);
+  a->set_alive(true);
+  a->set_state(graphprox::proto::waiting_for_update);
+  a->set_idle_share(0.35);
+  view.add(s);
+  const std::string text = view.dashboard(120, false);
+  EXPECT_NE(text.find("lag       0 60% · 1 30% · 2 0% · stale 10% of 100 chunks"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("idle 35%"), std::string::npos) << text;
+  EXPECT_NE(view.lines().find("lag: 0 60% · 1 30%"), std::string::npos) << view.lines();
+  EXPECT_NE(view.lines().find("idle 35%"), std::string::npos) << view.lines();
+}
+
 TEST(MonitorViewTest, Helpers) {
   EXPECT_EQ(sparkline({0, 50, 100, -5, 200}, 0, 100), "▁▅█▁█");
   EXPECT_EQ(progress_bar(0.0, 4), "[    ]");

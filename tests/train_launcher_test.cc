@@ -102,7 +102,7 @@ TEST_F(TrainLauncherTest, CtrlCToTheWholeProcessGroupFinishesTheRunCleanly) {
 // Learner ranks: `train --learners 2` on the quickstart config reaches the
 // success one learner reaches within the same env-step budget, its status
 // lists both ranks, and every chunk either rank received is trained or
-// counted as dropped.
+// counted as dropped, and the policy lag of every trained chunk is counted.
 TEST_F(TrainLauncherTest, TwoLearnerRanksLearnTheQuickstartAsOneLearnerDoes) {
   const std::string quickstart =
       std::string(GRAPHPROX_SOURCE_DIR) + "/configs/quickstart.textproto";
@@ -119,6 +119,12 @@ TEST_F(TrainLauncherTest, TwoLearnerRanksLearnTheQuickstartAsOneLearnerDoes) {
     finals[learners] = test::parse_json(slurp(run_dir + "/summary.json"));
     const test::Json last = last_status(run_dir);
     EXPECT_EQ(last["phase"].string, "finished");
+    // Every chunk trained or dropped as stale is in the lag counts, over every rank.
+    double lagged = 0;
+    for (const Json& n : last["lag_chunks"].array) lagged += n.number;
+    const double stale = last["dropped"].has("stale") ? last["dropped"]["stale"].number : 0;
+    EXPECT_EQ(lagged, last["chunks_trained"].number + stale);
+    EXPECT_GT(last["lag_chunks"].array.front().number, 0) << "some chunks had no lag";
     if (learners == 2) {
       EXPECT_NE(out.find("| learners 2 |"), std::string::npos) << out;
       EXPECT_NE(out.find("learner rank 1: exit status 0"), std::string::npos) << out;
