@@ -212,8 +212,13 @@ TEST_F(FaultTest, KilledLearnerResumesAndTheActorsCarryOnWithoutARestart) {
 
   l.signal(SIGKILL);
   ASSERT_TRUE(l.wait_for(milliseconds(10000)));
-  const std::vector<std::string> names = checkpoints();
-  ASSERT_TRUE(is_final_checkpoint(names.back()));
+  // A kill during a checkpoint's write leaves its temporary file; the newest
+  // complete checkpoint is what a resume reads.
+  std::vector<std::string> names = checkpoints();
+  names.erase(std::remove_if(names.begin(), names.end(),
+                             [](const std::string& n) { return !is_final_checkpoint(n); }),
+              names.end());
+  ASSERT_FALSE(names.empty());
   const Checkpoint newest = read_checkpoint(names.back());
   ASSERT_GT(newest.policy_version(), 0u);
   EXPECT_EQ(newest.trainer_rng_size(), 4);

@@ -36,7 +36,12 @@ QosPtr common_qos(Topic topic, const TransportSettings& settings, bool writer) {
     case Topic::kControl:
       dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, blocking);
       dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      // The topics are keyless: every writer's samples share one instance,
+      // so a reader keeping only the last would let any other writer's
+      // sample (a refused one included) replace the learner's before it is
+      // taken, and actors waiting for that version would wait for good.
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST,
+                       writer || topic == Topic::kStatus ? 1 : kCommandReaderDepth);
       break;
     case Topic::kHeartbeat:
       dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);

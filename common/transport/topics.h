@@ -48,10 +48,13 @@ using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 // Writer and reader QoS of a topic:
 //   trajectory  reliable, keep-all, volatile; trajectory_queue samples at most
 //               (a full writer blocks up to max_blocking_time: back-pressure)
-//   weights     reliable, transient-local, keep-last 1 (late joiners get the newest)
+//   weights     reliable, transient-local, keep-last 1 per writer (late joiners
+//               get the newest), kCommandReaderDepth per reader
 //   status      reliable, transient-local, keep-last 1
 //   heartbeat   best-effort, keep-last 1 per writer, heartbeat_queue per reader
-//   control     reliable, transient-local, keep-last 1 (a late actor still sees stop)
+//   control     reliable, transient-local, keep-last 1 per writer (a late actor
+//               still sees stop), kCommandReaderDepth per reader
+inline constexpr int32_t kCommandReaderDepth = 8;
 QosPtr writer_qos(Topic topic, const TransportSettings& settings);
 QosPtr reader_qos(Topic topic, const TransportSettings& settings);
 
