@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -36,6 +35,7 @@
 #include "modelspec/model_proto.h"
 #include "transport/dds_node.h"
 #include "transport/drop_reason.h"
+#include "util/atomic_file.h"
 #include "util/child_process.h"
 #include "util/clock.h"
 #include "util/free_port.h"
@@ -316,11 +316,8 @@ struct EndToEnd {
 // ppo.max_policy_lag times (at least 2) per version. Written beside the
 // config, so that paths in it still resolve; the caller removes it.
 std::string write_async_config(const std::string& config, const RunSetup& setup) {
-  std::ifstream in(config);
-  std::stringstream text;
-  text << in.rdbuf();
   graphprox::proto::RunConfig c;
-  if (!google::protobuf::TextFormat::ParseFromString(text.str(), &c))
+  if (!google::protobuf::TextFormat::ParseFromString(read_file(config), &c))
     throw std::runtime_error("bench learner: " + config + " does not parse");
   c.mutable_actor()->set_collects_per_version(
       static_cast<uint32_t>(std::max(2, setup.ppo.max_policy_lag)));
@@ -328,7 +325,7 @@ std::string write_async_config(const std::string& config, const RunSetup& setup)
   google::protobuf::TextFormat::PrintToString(c, &out);
   const fs::path p = fs::path(config).parent_path() / (".bench-async-" + std::to_string(getpid()) +
                                                        "-" + fs::path(config).filename().string());
-  std::ofstream(p) << out;
+  write_file_atomically(p.string(), out);
   return p.string();
 }
 

@@ -231,7 +231,8 @@ int Learner::run() {
         if (chunks.empty()) chunks = queue_.pop(loop_.batch_share(), std::chrono::milliseconds(0));
         const uint64_t before = loop_.version();
         loop_.train_on(std::move(chunks));
-        ingest_.set_newest_version(loop_.version());
+        // Rank 0's publish_weights() tells its ingest; the others' learn it here.
+        if (!lead()) ingest_.set_newest_version(loop_.version());
         if (exchange_) exchange_->after_update(++exchanges_, loop_, ingest_);
         if (lead() && loop_.version() != before) publish_weights();
       }

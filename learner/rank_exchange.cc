@@ -31,7 +31,6 @@ void RankExchange::share_start(const graphprox::proto::Checkpoint& start, Traini
                                ": rank 0's starting state does not parse");
     loop.restore(c);
   }
-  loop.take_new_episodes();
   sent_received_ = ingest.received();
   sent_trained_ = loop.chunks_trained();
   sent_dropped_ = ingest.dropped();
@@ -87,7 +86,6 @@ void RankExchange::exchange(const std::string& key, TrainingLoop& loop, const Ch
                report(loop, ingest).SerializeAsString());
     return;
   }
-  loop.take_new_episodes();  // rank 0's own are in its window already
   for (int k = 1; k < ranks_.world_size(); ++k) {
     graphprox::proto::RankReport r;
     if (!r.ParseFromString(ranks_.take("report/" + key + "/" + std::to_string(k))))

@@ -117,7 +117,7 @@ void TrainingLoop::train_on(std::vector<TrajectoryChunk> chunks) {
     ++kept;
     for (const auto& end : c.episode_ends()) {
       episodes_.add(end.metrics());
-      if (reducer_) new_episodes_.push_back(end.metrics());
+      if (reducer_ && reducer_->rank() != 0) new_episodes_.push_back(end.metrics());
     }
   }
   if (kept == 0) lag_min_ = lag_max_ = 0;

@@ -61,7 +61,8 @@ class TrainingLoop {
   void train_on(std::vector<graphprox::proto::TrajectoryChunk> chunks);
   // Episodes that another rank's chunks finished (rank 0 keeps the window).
   void add_episode(const graphprox::proto::EpisodeSummary& e) { episodes_.add(e); }
-  // With ranks: the episodes this rank's chunks finished since the last take.
+  // Ranks other than 0: the episodes this rank's chunks finished since the
+  // last take (rank 0 keeps its own in its window).
   std::vector<graphprox::proto::EpisodeSummary> take_new_episodes() {
     return std::exchange(new_episodes_, {});
   }
