@@ -43,7 +43,7 @@ std::string waiting_note(graphprox::proto::ActorRunState state, const RunSetup& 
 }  // namespace
 
 int run_actor(const ActorOptions& o) {
-  RunSetup setup = load_run_config(o.config_path);
+  RunSetup setup = load_training_config(o.config_path);
   transport::apply_environment_overrides(setup.transport);
   transport::install_stop_signals();
   RolloutWorker worker(setup, o.actor_id, setup.model.features);

@@ -45,14 +45,21 @@ cli::Action add_bench_command(CLI::App& app) {
   sim->add_option("--seconds", *seconds, "Measuring time per case")->check(CLI::Range(0.1, 600.0));
   auto planners_args = std::make_shared<BenchPlannersArgs>();
   CLI::App* planners = cmd->add_subcommand(
-      "planners", "CBS success and solve time on 40x40 warehouses; PIBT ms per step");
+      "planners",
+      "CBS success and solve time on 40x40 warehouses; PIBT ms per step; LaCAM solve time on "
+      "the MovingAI warehouse");
   planners->add_option("--cbs-robots", planners_args->cbs_robots, "Robot counts for CBS")
       ->delimiter(',');
   planners->add_option("--pibt-robots", planners_args->pibt_robots, "Robot counts for PIBT")
       ->delimiter(',');
+  planners->add_option("--lacam-robots", planners_args->lacam_robots, "Robot counts for LaCAM")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 5000));
   planners->add_option("--instances", planners_args->instances, "Instances per robot count")
       ->check(CLI::Range(1, 1000));
-  planners->add_option("--time-limit", planners_args->time_limit_s, "CBS limit per instance, s")
+  planners
+      ->add_option("--time-limit", planners_args->time_limit_s,
+                   "CBS and LaCAM limit per instance, s")
       ->check(CLI::Range(0.01, 3600.0));
   planners->add_option("--seed", planners_args->seed, "Task seed");
   planners->add_option("--json", planners_args->json_path, "Also write the figures as JSON");

@@ -1,5 +1,6 @@
 // graphprox bench planners: CBS success rate and solve times on 40x40
-// warehouses, PIBT milliseconds per step at scale. Prints, asserts nothing.
+// warehouses, PIBT milliseconds per step at scale, LaCAM solve times on the
+// MovingAI warehouse under both goal rules. Prints, asserts nothing.
 
 #include <algorithm>
 #include <chrono>
@@ -7,15 +8,18 @@
 #include <cstdio>
 #include <iostream>
 
+#include "bench/bench_config.h"
 #include "bench/bench_planners.h"
 #include "bench/json_output.h"
 #include "config/run_config.h"
 #include "eval/evaluation.h"
 #include "eval/pibt_controller.h"
 #include "planners/cbs.h"
+#include "planners/lacam.h"
 #include "planners/plan_validator.h"
 #include "util/json_writer.h"
 #include "util/stats.h"
+#include "warehouse/movingai.h"
 #include "warehouse/warehouse_generator.h"
 
 namespace gp::bench {
@@ -34,6 +38,73 @@ struct PibtRow {
   int robots = 0;
   MethodSummary summary;
 };
+
+struct LacamRow {
+  int robots = 0;
+  GoalRule rule = GoalRule::kStay;
+  int instances = 0, solved = 0, invalid = 0;
+  std::vector<double> solved_s;
+  std::vector<double> soc_ratio;  // sum of costs / sum of shortest-path distances
+};
+
+// LaCAM on warehouse-10-20-10-2-1 with the first `robots` rows of
+// random-k.scen, k = 1..instances (at most 5: the scenario files shipped).
+std::vector<LacamRow> bench_lacam(const BenchPlannersArgs& a) {
+  const std::string dir = std::string(GRAPHPROX_SOURCE_DIR) + "/data/mapf-benchmark/";
+  const auto map =
+      std::make_shared<const GridMap>(read_movingai_map(dir + "warehouse-10-20-10-2-1.map"));
+  const int files = std::min(a.instances, 5);
+  std::printf("LaCAM on %s, random-1..%d.scen, %.0f s limit each\n", map->name().c_str(), files,
+              a.time_limit_s);
+  std::vector<LacamRow> rows;
+  for (const GoalRule rule : {GoalRule::kStandard, GoalRule::kStay}) {
+    for (int robots : a.lacam_robots) {
+      LacamRow row;
+      row.robots = robots;
+      row.rule = rule;
+      for (int k = 1; k <= files; ++k) {
+        const Scenario scen = read_movingai_scen(dir + "warehouse-10-20-10-2-1-random-" +
+                                                 std::to_string(k) + ".scen");
+        Task task;
+        for (int i = 0; i < robots && i < static_cast<int>(scen.entries.size()); ++i) {
+          const ScenarioEntry& e = scen.entries[static_cast<size_t>(i)];
+          task.starts.push_back(map->node_at(e.start_x, e.start_y));
+          task.goals.push_back(map->node_at(e.goal_x, e.goal_y));
+        }
+        PlannerLimits limits;
+        limits.time_limit_s = a.time_limit_s;
+        limits.max_steps = 5000;
+        limits.goal_rule = rule;
+        const PlanResult r = LacamPlanner(a.seed).solve(map, task, limits);
+        ++row.instances;
+        if (r.solved) {
+          if (!validate_plan(*map, task, r.plan, true, rule).ok) {
+            ++row.invalid;
+            continue;
+          }
+          ++row.solved;
+          row.solved_s.push_back(r.solve_s);
+          DistanceCache distances(map);
+          double shortest = 0;
+          for (int i = 0; i < task.num_robots(); ++i)
+            shortest += distances.to(task.goals[i])[task.starts[i]];
+          row.soc_ratio.push_back(static_cast<double>(r.plan.sum_of_costs()) / shortest);
+        }
+        std::fprintf(stderr, "  lacam (%s rule) %4d robots, random-%d: %s in %.2f s (%s)\n",
+                     to_string(rule), robots, k, r.solved ? "solved" : "failed", r.solve_s,
+                     r.message.c_str());
+      }
+      std::printf(
+          "  %s rule, %4d robots: solved %d/%d, median solve %.3f s, sum of costs %.3fx the "
+          "shortest paths%s\n",
+          to_string(rule), robots, row.solved, row.instances, median(row.solved_s),
+          median(row.soc_ratio), row.invalid ? " (INVALID PLANS)" : "");
+      std::fflush(stdout);
+      rows.push_back(row);
+    }
+  }
+  return rows;
+}
 
 }  // namespace
 
@@ -98,6 +169,7 @@ int run_bench_planners(const BenchPlannersArgs& a) {
     std::fflush(stdout);
     pibt_rows.push_back(std::move(row));
   }
+  const std::vector<LacamRow> lacam_rows = bench_lacam(a);
   if (!a.json_path.empty()) {
     JsonWriter w;
     w.begin_object().key("map").value(map->name()).key("time_limit_s").value(a.time_limit_s);
@@ -115,6 +187,15 @@ int run_bench_planners(const BenchPlannersArgs& a) {
       w.key("ms_per_step").value(r.summary.decision_ms.mean);
       w.key("success_rate").value(r.summary.success_rate.mean);
       w.key("all_success_rate").value(r.summary.all_success_rate.mean);
+      w.end_object();
+    }
+    w.end_array();
+    w.key("lacam").begin_array();
+    for (const LacamRow& r : lacam_rows) {
+      w.begin_object().key("robots").value(r.robots).key("goal_rule").value(to_string(r.rule));
+      w.key("instances").value(r.instances).key("solved").value(r.solved);
+      w.key("invalid").value(r.invalid).key("median_solve_s").value(median(r.solved_s));
+      w.key("median_soc_over_shortest").value(median(r.soc_ratio));
       w.end_object();
     }
     w.end_array().end_object();

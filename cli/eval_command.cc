@@ -48,7 +48,11 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
             << setup.map->height() << ", " << setup.map->num_nodes() << " free cells)\n"
             << "tasks: " << setup.make_tasks(options.seed)->describe() << "\n"
             << "episodes: " << options.episodes << ", time limit " << setup.sim.max_steps
-            << " steps" << (setup.sim.lifelong_goals ? ", lifelong goals" : "") << "\n\n";
+            << " steps"
+            << (setup.sim.lifelong_goals                     ? ", lifelong goals"
+                : setup.sim.goal_rule == GoalRule::kStandard ? ", standard goal rule"
+                                                             : "")
+            << "\n\n";
   std::vector<MethodSummary> summaries;
   Progress progress("eval", a.quiet);
   options.on_episode = [&](int e, const EpisodeResult& r) { progress.episode_done(e, r); };

@@ -32,17 +32,30 @@ struct PlanArgs {
 };
 
 // The executed episode as a plan: each robot's cells up to its arrival (it
-// stays on its goal afterwards), or every simulated step if it never
-// arrived; plan.h's plan JSON says why this keeps the tool's metrics.
-Plan plan_of(const EpisodeTrace& trace, PlanOutcome& outcome) {
+// stays on its goal afterwards; under the standard rule its last arrival,
+// after which it stays), or every simulated step if it never arrived (or,
+// under the standard rule, left its goal again); plan.h's plan JSON says
+// why this keeps the tool's metrics.
+Plan plan_of(const EpisodeTrace& trace, GoalRule rule, PlanOutcome& outcome) {
   Plan plan;
   plan.paths.resize(trace.robots());
   outcome.arrival.assign(trace.robots(), std::nullopt);
+  const int last = trace.frames() - 1;
   for (int i = 0; i < trace.robots(); ++i) {
     auto& path = plan.paths[i];
-    for (int t = 0; t < trace.frames(); ++t) {
+    int end = last;
+    if (rule == GoalRule::kStandard) {
+      // The first frame of the final stretch on the goal.
+      int t = last;
+      while (t >= 0 && trace.positions(t)[i] == trace.goals(t)[i]) --t;
+      if (t < last) {
+        end = t + 1;
+        outcome.arrival[i] = end;
+      }
+    }
+    for (int t = 0; t <= end; ++t) {
       path.push_back(trace.positions(t)[i]);
-      if (path.back() == trace.goals(t)[i]) {
+      if (rule == GoalRule::kStay && path.back() == trace.goals(t)[i]) {
         outcome.arrival[i] = t;
         break;
       }
@@ -76,6 +89,7 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   PlanOutcome outcome;
   outcome.seed = seed;
   outcome.max_steps = m.max_steps;
+  outcome.goal_rule = setup.sim.goal_rule;
   outcome.steps = trace.frames() - 1;
   if (const auto* planner = dynamic_cast<const PlannerController*>(controller.get())) {
     outcome.planner_solved = planner->last_result().solved;
@@ -89,8 +103,9 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   outcome.edge_collisions = m.edge_collisions;
   outcome.illegal_actions = m.illegal_actions;
   outcome.embed_grid = setup.config.map().has_warehouse();
-  const Plan plan = plan_of(trace, outcome);
-  const PlanCheck check = validate_plan(*setup.map, task, plan, /*require_goals=*/false);
+  const Plan plan = plan_of(trace, setup.sim.goal_rule, outcome);
+  const PlanCheck check =
+      validate_plan(*setup.map, task, plan, /*require_goals=*/false, setup.sim.goal_rule);
   if (!check.ok) throw std::logic_error("the recorded plan breaks the rules: " + check.error);
   // The file's own promise: its paths give the measured costs.
   if (outcome.steps != m.steps || plan.makespan() != m.makespan ||

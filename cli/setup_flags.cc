@@ -15,6 +15,10 @@ void add_setup_flags(CLI::App& cmd, SetupFlags& f) {
   cmd.add_option("--scen", f.scen, "MovingAI .scen file (its first N rows are episode 0)");
   cmd.add_option("--agents", f.agents, "Number of robots (overrides the config)");
   cmd.add_option("--max-steps", f.max_steps, "Episode time limit (default: config, else 500)");
+  cmd.add_option("--goal-rule", f.goal_rule,
+                 "stay (a robot on its goal is done) or standard (textbook MAPF: it may leave "
+                 "again) (default: config, else stay)")
+      ->check(CLI::IsMember({"stay", "standard"}));
   cmd.add_option("--time-limit", f.time_limit_s,
                  "Planner compute limit per instance, s (default: config, else 300)");
   cmd.add_option("--policy", f.policies,
@@ -52,6 +56,14 @@ RunSetup make_setup(const SetupFlags& f, const CLI::App& cmd) {
     setup.sim.max_steps = f.max_steps;
   }
   setup.planner_limits.max_steps = setup.sim.max_steps;
+  if (cmd.count("--goal-rule")) {
+    setup.sim.goal_rule = f.goal_rule == "standard" ? GoalRule::kStandard : GoalRule::kStay;
+    if (setup.sim.goal_rule == GoalRule::kStandard && setup.sim.lifelong_goals)
+      throw InputError(
+          "--goal-rule", 0,
+          "\"standard\" is a rule for one-shot episodes; the config has lifelong goals");
+  }
+  setup.planner_limits.goal_rule = setup.sim.goal_rule;
   if (cmd.count("--time-limit")) {
     if (!(f.time_limit_s > 0.0 && f.time_limit_s <= 86400.0)) {
       throw InputError("--time-limit", 0,

@@ -18,6 +18,7 @@ struct SetupFlags {
   std::string config, map, scen;
   int agents = 0;
   int max_steps = 0;
+  std::string goal_rule;  // "stay" or "standard"; empty: the config's
   double time_limit_s = 0.0;
   // Learned methods: --policy [METHOD=]FILE (repeatable), --policy-mode.
   std::vector<std::string> policies;

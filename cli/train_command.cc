@@ -123,7 +123,7 @@ void report_learner_end(const std::string& who, const ChildExit& e, const fs::pa
 }
 
 int run_train(const TrainArgs& a) {
-  RunSetup setup = load_run_config(a.config);  // bad configs fail here, before any process
+  RunSetup setup = load_training_config(a.config);  // bad configs fail here, before any process
   transport::apply_environment_overrides(setup.transport);
   const std::string run_dir = a.run_dir.empty() ? "runs/" + setup.run_id : a.run_dir;
   std::error_code ec;

@@ -5,8 +5,9 @@ common/planners/plan.h), standard library only; shares no code with the tool.
 It reads the plan JSON and the map (--map FILE, else the "grid" rows the JSON
 carries for generated floors, else the file the JSON's "map" names), checks
 every path against the simulator's rules (start cell, one free 4-neighbour or
-a wait per step, no two robots on one cell, no swaps, a robot on its goal is
-done and stays), recomputes arrivals, steps, makespan, sum of costs and the
+a wait per step, no two robots on one cell, no swaps; under the "stay" goal
+rule a robot on its goal is done and stays, under "standard" it may leave
+again and its arrival is its last), recomputes arrivals, steps, makespan, sum of costs and the
 other metrics from the paths and the step limit alone, and compares them with
 what the JSON says (and, with --eval, with `graphprox eval --episodes 1
 --json` on the same instance and seed).
@@ -87,6 +88,7 @@ def cell(c):
 
 def check(plan, grid, max_steps):
     """Returns (metrics, problems): the recomputed numbers and every rule broken."""
+    goal_rule = plan.get("goal_rule", "stay")
     problems = []
     height, width = len(grid), len(grid[0]) if grid else 0
     agents = plan["agents"]
@@ -117,8 +119,13 @@ def check(plan, grid, max_steps):
         return None, problems
 
     # Goal rule "stay": the first time a robot stands on its goal it is done.
+    # "standard": it may leave again; its arrival is the last, where its path
+    # ends (it stays on its goal after that).
     arrival = []
     for i, path in enumerate(paths):
+        if goal_rule == "standard":
+            arrival.append(len(path) - 1 if path[-1] == goals[i] else None)
+            continue
         first = next((t for t, c in enumerate(path) if c == goals[i]), None)
         if first is not None and first != len(path) - 1:
             problems.append(f"robot {i}: reaches its goal at t={first} but its path goes on to "
@@ -228,8 +235,9 @@ def main():
         if max_steps is None:
             raise InputProblem(f"{args.plan}: a version 1 plan does not record its step limit; "
                                "give --max-steps N")
-        if plan.get("goal_rule", "stay") != "stay":
-            raise InputProblem(f"{args.plan}: goal_rule '{plan['goal_rule']}' is not 'stay'")
+        if plan.get("goal_rule", "stay") not in ("stay", "standard"):
+            raise InputProblem(f"{args.plan}: goal_rule '{plan['goal_rule']}' is neither "
+                               "'stay' nor 'standard'")
         grid = load_map(plan, args.plan, args.map)
         eval_json = None
         if args.eval:

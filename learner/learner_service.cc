@@ -43,7 +43,7 @@ class Learner {
  public:
   explicit Learner(const LearnerOptions& o)
       : options_(o),
-        setup_(load_run_config(o.config_path)),
+        setup_(load_training_config(o.config_path)),
         run_dir_(o.run_dir),
         store_(run_dir_.path(), o.keep_checkpoints),
         queue_(std::max<size_t>(4 * static_cast<size_t>(setup_.ppo.batch_chunks), 64)),

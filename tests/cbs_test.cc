@@ -15,14 +15,7 @@
 namespace gp {
 namespace {
 
-Task task_of(const GridMap& m, const std::vector<std::array<int, 4>>& robots) {
-  Task t;
-  for (auto [sx, sy, gx, gy] : robots) {
-    t.starts.push_back(m.node_at(sx, sy));
-    t.goals.push_back(m.node_at(gx, gy));
-  }
-  return t;
-}
+using test::task_of;
 
 PlanResult solve(std::shared_ptr<const GridMap> m, const Task& t, double limit = 30) {
   PlannerLimits limits;

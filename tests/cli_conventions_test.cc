@@ -140,8 +140,8 @@ TEST_F(CliConventionsTest, UnknownMethodListsEveryMethodLearnedOnesToo) {
     const RunResult r = run({command, "--method", "teleport", "--map", kMap, "--agents", "3", out,
                              "/nonexistent-dir/out"});
     EXPECT_EQ(r.status, 2) << r.output;
-    for (const char* m : {"teleport", "random", "greedy", "pibt", "cbs", "graphprox", "mappo",
-                          "graphprox+shield"}) {
+    for (const char* m : {"teleport", "random", "greedy", "pibt", "cbs", "lacam", "graphprox",
+                          "mappo", "graphprox+shield"}) {
       EXPECT_TRUE(contains(r.output, m)) << m << " missing from:\n" << r.output;
     }
   }

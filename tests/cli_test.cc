@@ -374,8 +374,8 @@ void expect_valid_plan_json(const Json& plan, const std::string& method, size_t 
   }
 }
 
-TEST_F(CliTest, PlanWritesAValidJointPlanForCbsAndPibt) {
-  for (const char* method : {"cbs", "pibt"}) {
+TEST_F(CliTest, PlanWritesAValidJointPlanForCbsPibtAndLacam) {
+  for (const char* method : {"cbs", "pibt", "lacam"}) {
     SCOPED_TRACE(method);
     const std::string out = path(std::string(method) + ".json");
     const RunResult r = run({"plan", "--method", method, "--map", kMap, "--scen", kScen, "--agents",

@@ -182,6 +182,10 @@ TEST(ConfigErrors, ProtobufMessagesKeepFileLineAndColumn) {
   // (protobuf reports this one after the value)
   expect_error(kMap + "robots: 3\nsim { lifelong_goals: maybe }\n", 3, 29,
                {"sim.lifelong_goals", "maybe"});
+  expect_error(kMap + "robots: 3\nsim { goal_rule: \"textbook\" }\n", 3, 0,
+               {"sim.goal_rule", "\"stay\" or \"standard\"", "\"textbook\""});
+  expect_error(kMap + "robots: 3\nsim { lifelong_goals: true goal_rule: \"standard\" }\n", 3, 0,
+               {"sim.goal_rule", "lifelong"});
   expect_error(kMap + "robots 3\n", 2, 8, {"robots", "Expected \":\""});
   expect_error(kMap + "run_id: \"x\n", 2, 11, {"run_id", "String literals cannot cross line"});
 }

@@ -56,14 +56,7 @@ Task random_task(const std::shared_ptr<const GridMap>& map, int robots, uint64_t
   return task;
 }
 
-Task task_of(const GridMap& map, const std::vector<std::array<int, 4>>& robots) {
-  Task task;
-  for (const auto& r : robots) {
-    task.starts.push_back(map.node_at(r[0], r[1]));
-    task.goals.push_back(map.node_at(r[2], r[3]));
-  }
-  return task;
-}
+using test::task_of;
 
 PlannerLimits limits(int max_steps = 2000) {
   PlannerLimits l;

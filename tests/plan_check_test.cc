@@ -79,7 +79,8 @@ class PlanCheckTest : public gp::test::TempDirTest {
       if (ours.type == Json::Type::kNull) {
         EXPECT_EQ(e[key]["mean"].type, Json::Type::kNull);
       } else {
-        EXPECT_DOUBLE_EQ(ours.number, e[key]["mean"].number);
+        // The eval JSON prints 10 significant digits.
+        EXPECT_NEAR(ours.number, e[key]["mean"].number, 1e-8 * std::abs(ours.number));
       }
     }
     // ... and those plan prints.
@@ -113,6 +114,23 @@ TEST_F(PlanCheckTest, SolvedCbsInstance) {
   EXPECT_EQ(o.checked["arrived"].number, 15);
   EXPECT_EQ(o.checked["steps"].number, o.checked["makespan"].number);
   EXPECT_LT(o.checked["makespan"].number, o.plan["max_steps"].number);
+}
+
+// LaCAM where CBS gives up: 120 robots on the random map under the
+// standard rule, checked by the independent checker (which reads the rule
+// from the plan); and under the stay rule at 40.
+TEST_F(PlanCheckTest, SolvedLacamInstanceAtADensityCbsCannotSolve) {
+  const Outcome o = run_all("lacam", {"--map", kRandomMap, "--agents", "120", "--goal-rule",
+                                      "standard", "--time-limit", "60", "--seed", "3"});
+  EXPECT_EQ(o.plan["goal_rule"].string, "standard");
+  EXPECT_TRUE(o.plan["finished"].boolean);
+  EXPECT_TRUE(o.plan["planner_solved"].boolean);
+  EXPECT_EQ(o.checked["arrived"].number, 120);
+  const Outcome stay = run_all(
+      "lacam", {"--map", kRandomMap, "--agents", "40", "--time-limit", "60", "--seed", "3"});
+  EXPECT_EQ(stay.plan["goal_rule"].string, "stay");
+  EXPECT_TRUE(stay.plan["finished"].boolean);
+  EXPECT_EQ(stay.checked["arrived"].number, 40);
 }
 
 TEST_F(PlanCheckTest, CbsTimeoutScoresEveryRobotAtTheStepLimit) {

@@ -126,6 +126,16 @@ TEST_F(RunConfigTest, DefaultsWhenOptionalFieldsAreLeftOut) {
   EXPECT_EQ(no_id.run_id, "graphprox");
 }
 
+TEST_F(RunConfigTest, TheStandardGoalRuleIsForEvaluationNotTraining) {
+  const std::string path = write("standard.textproto", warehouse_config("robots: 5") +
+                                                           "sim {\n  goal_rule: \"standard\"\n}\n");
+  EXPECT_EQ(load_run_config(path).sim.goal_rule, GoalRule::kStandard);
+  EXPECT_EQ(parse_run_config(warehouse_config("robots: 5"), "inline").sim.goal_rule,
+            GoalRule::kStay);
+  expect_error_at(test::expect_input_error([&] { load_training_config(path); }), path, 6,
+                  {"sim.goal_rule", "training", "\"standard\""});
+}
+
 TEST_F(RunConfigTest, GoodMovingAiConfigWithAbsolutePaths) {
   const std::string path = write("movingai.textproto", "map { file: " + quoted(kWarehouseMap) +
                                                            " }\n"

@@ -140,6 +140,48 @@ TEST_F(SimRules, ARobotOnItsGoalIsDoneStaysAndMayOnlyWait) {
   EXPECT_EQ(at(1), P(2, 0));
 }
 
+TEST_F(SimRules, UnderTheStandardRuleARobotMayLeaveItsGoalAndItsLastArrivalCounts) {
+  SimConfig cfg;
+  cfg.goal_rule = GoalRule::kStandard;
+  cfg.reward = {-0.1f, 2.0f, -1.0f};
+  // Robot 1 starts on its goal above the pocket and steps aside for robot 0.
+  start({".....", "@@.@@"}, {{0, 0, 4, 0}, {2, 0, 2, 0}}, cfg);
+  EXPECT_FALSE(sim_->done()[1]);
+  uint8_t mask[2 * kNumActions];
+  sim_->action_mask(mask);
+  EXPECT_EQ(std::vector<uint8_t>(mask + kNumActions, mask + 2 * kNumActions),
+            (std::vector<uint8_t>{1, 0, 1, 1, 1}));
+  step({kEast, kSouth});  // 1 leaves its goal: it pays the goal back
+  EXPECT_EQ(at(1), P(2, 1));
+  EXPECT_FLOAT_EQ(sim_->rewards()[1], -2.0f - 0.1f);
+  step({kEast, kWait});
+  step({kEast, kWait});
+  step({kEast, kNorth});  // 0 arrives at t=4, 1 comes back at t=4
+  EXPECT_FLOAT_EQ(sim_->rewards()[1], 2.0f);
+  ASSERT_TRUE(sim_->over());
+  const EpisodeMetrics& m = sim_->metrics();
+  EXPECT_EQ(m.arrived, 2);
+  EXPECT_EQ(m.makespan, 4);
+  EXPECT_EQ(m.sum_of_costs, 4 + 4);
+  EXPECT_EQ(m.collisions(), 0);
+}
+
+TEST_F(SimRules, UnderTheStandardRuleTheEpisodeEndsOnlyWhenAllAreOnTheirGoalsAtOnce) {
+  SimConfig cfg;
+  cfg.goal_rule = GoalRule::kStandard;
+  cfg.max_steps = 3;
+  start({"....."}, {{0, 0, 1, 0}, {4, 0, 3, 0}}, cfg);
+  step({kEast, kWait});  // 0 arrives at t=1 ...
+  step({kEast, kWait});  // ... and leaves again
+  EXPECT_FALSE(sim_->over());
+  step({kWait, kWest});  // 1 arrives at t=3 with 0 off its goal: the limit
+  ASSERT_TRUE(sim_->over());
+  const EpisodeMetrics& m = sim_->metrics();
+  EXPECT_EQ(m.arrived, 1);
+  EXPECT_EQ(m.makespan, 3);
+  EXPECT_EQ(m.sum_of_costs, 3 + 3);
+}
+
 TEST_F(SimRules, MetricsOfAnEpisodeEveryRobotFinishes) {
   start({"....."}, {{0, 0, 2, 0}, {4, 0, 3, 0}});
   step({kEast, kWest});  // robot 1 arrives at t=1

@@ -95,6 +95,16 @@ RunSetup load_run_config(const std::string& path) {
   return parse_run_config(text.str(), path);
 }
 
+RunSetup load_training_config(const std::string& path) {
+  RunSetup s = load_run_config(path);
+  if (s.sim.goal_rule != GoalRule::kStay)
+    throw InputError(path, s.sim_goal_rule_line,
+                     "sim.goal_rule: training takes the \"stay\" rule only, got \"" +
+                         std::string(to_string(s.sim.goal_rule)) +
+                         "\" (use it with eval and plan)");
+  return s;
+}
+
 RunSetup setup_from_files(const std::string& map_path, const std::string& scen_path, int robots) {
   RunSetup s;
   std::string map_file = map_path;

@@ -36,6 +36,7 @@ struct RunSetup {
   std::optional<Scenario> scenario;  // set when tasks come from a .scen
   int robots = 0;
   SimConfig sim;
+  int sim_goal_rule_line = 0;    // where sim.goal_rule is set (0: not set)
   PlannerLimits planner_limits;  // planners.*; max_steps follows sim.max_steps
   double greedy_epsilon = 0.1;
   int eval_episodes = 100;
@@ -58,6 +59,10 @@ struct RunSetup {
 
 RunSetup load_run_config(const std::string& path);
 RunSetup parse_run_config(const std::string& text, const std::string& path);
+// load_run_config for training (train, the actor, the learner): also refuses
+// settings that only evaluation takes (sim.goal_rule "standard": the
+// rollouts, their chunks and the learner's returns assume the stay rule).
+RunSetup load_training_config(const std::string& path);
 
 // A setup from --map / --scen / --agents flags. map_path may be empty when
 // scen_path is given (the scenario names its map). Errors name the flag.

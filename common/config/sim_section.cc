@@ -1,4 +1,5 @@
-// The sim section: episode length, lifelong goals and the reward weights.
+// The sim section: episode length, lifelong goals, the goal rule and the
+// reward weights.
 #include "config/sections.h"
 
 #include <cmath>
@@ -30,6 +31,20 @@ void load_sim_section(RunSetup& s, const FieldLocator& loc) {
   const proto::SimulatorConfig& sim = s.config.sim();
   if (sim.has_max_steps()) s.sim.max_steps = checked_uint(loc, "sim.max_steps", sim.max_steps());
   if (sim.has_lifelong_goals()) s.sim.lifelong_goals = sim.lifelong_goals();
+  if (sim.has_goal_rule()) {
+    s.sim_goal_rule_line = loc.line("sim.goal_rule");
+    if (sim.goal_rule() == "stay") {
+      s.sim.goal_rule = GoalRule::kStay;
+    } else if (sim.goal_rule() == "standard") {
+      s.sim.goal_rule = GoalRule::kStandard;
+    } else {
+      loc.fail("sim.goal_rule",
+               "must be \"stay\" or \"standard\", got \"" + sim.goal_rule() + "\"");
+    }
+    if (s.sim.goal_rule == GoalRule::kStandard && s.sim.lifelong_goals)
+      loc.fail("sim.goal_rule",
+               "\"standard\" is a rule for one-shot episodes; lifelong goals never finish");
+  }
   load_reward(sim.reward(), s.sim.reward, loc);
 }
 

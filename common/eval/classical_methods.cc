@@ -5,6 +5,7 @@
 #include "eval/planner_controller.h"
 #include "eval/random_controller.h"
 #include "planners/cbs.h"
+#include "planners/lacam.h"
 
 namespace gp {
 
@@ -22,6 +23,11 @@ void register_classical_methods(MethodRegistry& r) {
   r.add({"cbs", "Conflict-Based Search, the whole instance planned ahead", true, true, "",
          [](const MethodRequest& q) {
            return std::make_unique<PlannerController>(std::make_unique<CbsPlanner>(),
+                                                      q.options.limits);
+         }});
+  r.add({"lacam", "LaCAM, search over configurations with PIBT as successor generator (complete)",
+         true, true, "", [](const MethodRequest& q) {
+           return std::make_unique<PlannerController>(std::make_unique<LacamPlanner>(),
                                                       q.options.limits);
          }});
 }

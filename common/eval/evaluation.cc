@@ -181,6 +181,7 @@ std::string eval_json(const RunSetup& setup, const EvalOptions& options,
   w.key("seed").value(static_cast<unsigned long long>(options.seed));
   w.key("max_steps").value(setup.sim.max_steps);
   w.key("lifelong_goals").value(setup.sim.lifelong_goals);
+  w.key("goal_rule").value(to_string(setup.sim.goal_rule));
   w.key("planner_time_limit_s").value(setup.planner_limits.time_limit_s);
   w.end_object();
   w.key("machine").value(machine_description());

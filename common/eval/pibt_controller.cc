@@ -11,13 +11,19 @@ void PibtController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
     pibt_ = std::make_unique<PibtStepper>(sim.map_ptr(), sim.num_robots());
     next_.assign(sim.num_robots(), -1);
   }
+  arrived_.assign(sim.num_robots(), 0);
   pibt_->reset(sim.goals(), seed);
 }
 
 void PibtController::act(const WarehouseSim& sim, uint8_t* actions) {
   if (!pibt_) throw std::logic_error("PibtController::act before begin_episode");
-  pibt_->step(sim.positions(), sim.goals(), sim.done(), next_.data());
   const int32_t* pos = sim.positions();
+  const uint8_t* done = sim.done();
+  if (sim.config().goal_rule == GoalRule::kStandard && !sim.config().lifelong_goals) {
+    for (int i = 0, n = sim.num_robots(); i < n; ++i) arrived_[i] |= pos[i] == sim.goals()[i];
+    done = arrived_.data();
+  }
+  pibt_->step(pos, sim.goals(), done, next_.data());
   for (int i = 0, n = sim.num_robots(); i < n; ++i) {
     actions[i] = static_cast<uint8_t>(action_between(sim.map(), pos[i], next_[i]));
   }

@@ -3,7 +3,10 @@
 // PIBT step from the simulator's current positions, goals and done flags, so
 // the decision time measured per step is PIBT's real per-step time. Its moves
 // never conflict, so the simulator counts zero collisions. See
-// planners/pibt.h for the algorithm and its paper.
+// planners/pibt.h for the algorithm and its paper. Under the standard goal
+// rule it still keeps every robot that arrived on its goal (the stay rule's
+// moves are legal under the standard rule; textbook PIBT, which lets them be
+// pushed off again, livelocks far more often on these floors).
 
 #include <memory>
 #include <vector>
@@ -25,6 +28,7 @@ class PibtController final : public Controller {
  private:
   std::unique_ptr<PibtStepper> pibt_;
   std::vector<int32_t> next_;
+  std::vector<uint8_t> arrived_;  // standard rule: reached its goal this episode
 };
 
 }  // namespace gp

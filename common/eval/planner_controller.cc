@@ -15,6 +15,7 @@ void PlannerController::begin_episode(const WarehouseSim& sim, uint64_t /*seed*/
   task.goals.assign(sim.goals(), sim.goals() + sim.num_robots());
   PlannerLimits limits = limits_;
   limits.max_steps = std::min(limits.max_steps, sim.config().max_steps - sim.t());
+  limits.goal_rule = sim.config().goal_rule;
   result_ = planner_->solve(sim.map_ptr(), task, limits);
   start_t_ = sim.t();
   if (!result_.solved) spdlog::debug("{}: {}", planner_->name(), result_.message);

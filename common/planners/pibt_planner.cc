@@ -19,23 +19,6 @@ std::string at(const GridMap& map, int node) {
   return "(" + std::to_string(map.x_of(node)) + "," + std::to_string(map.y_of(node)) + ")";
 }
 
-void check_task(const GridMap& map, const Task& task) {
-  const int n = task.num_robots();
-  if (static_cast<int>(task.goals.size()) != n)
-    throw std::invalid_argument("PibtPlanner: task has different numbers of starts and goals");
-  std::vector<uint8_t> start_used(map.num_nodes(), 0), goal_used(map.num_nodes(), 0);
-  for (int i = 0; i < n; ++i) {
-    const int s = task.starts[i], g = task.goals[i];
-    if (s < 0 || s >= map.num_nodes() || g < 0 || g >= map.num_nodes())
-      throw std::invalid_argument("PibtPlanner: robot " + std::to_string(i) +
-                                  " has a node off the map");
-    if (start_used[s] || goal_used[g])
-      throw std::invalid_argument("PibtPlanner: robot " + std::to_string(i) +
-                                  " shares its start or goal with another robot");
-    start_used[s] = goal_used[g] = 1;
-  }
-}
-
 }  // namespace
 
 PibtPlanner::PibtPlanner(uint64_t seed, int attempts) : seed_(seed), attempts_(attempts) {
@@ -101,7 +84,7 @@ PlanResult PibtPlanner::solve(std::shared_ptr<const GridMap> map, const Task& ta
     return std::chrono::duration<double>(Clock::now() - begin).count();
   };
   const GridMap& m = *map;
-  check_task(m, task);
+  check_planner_task(m, task, "PibtPlanner");
   const int n = task.num_robots();
   PlanResult r;
   for (int i = 0; i < n; ++i) {

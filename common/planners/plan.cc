@@ -2,10 +2,28 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 #include "util/json_writer.h"
 
 namespace gp {
+
+void check_planner_task(const GridMap& map, const Task& task, const std::string& planner) {
+  const int n = task.num_robots();
+  if (static_cast<int>(task.goals.size()) != n)
+    throw std::invalid_argument(planner + ": task has different numbers of starts and goals");
+  std::vector<uint8_t> start_used(map.num_nodes(), 0), goal_used(map.num_nodes(), 0);
+  for (int i = 0; i < n; ++i) {
+    const int s = task.starts[i], g = task.goals[i];
+    if (s < 0 || s >= map.num_nodes() || g < 0 || g >= map.num_nodes())
+      throw std::invalid_argument(planner + ": robot " + std::to_string(i) +
+                                  " has a node off the map");
+    if (start_used[s] || goal_used[g])
+      throw std::invalid_argument(planner + ": robot " + std::to_string(i) +
+                                  " shares its start or goal with another robot");
+    start_used[s] = goal_used[g] = 1;
+  }
+}
 
 int Plan::makespan() const {
   int longest = 0;
@@ -57,7 +75,7 @@ std::string plan_json(const GridMap& map, const std::string& map_path, const std
   head.key("method").value(method);
   head.key("seed").value(static_cast<unsigned long long>(outcome.seed));
   head.key("max_steps").value(outcome.max_steps);
-  head.key("goal_rule").value("stay");
+  head.key("goal_rule").value(to_string(outcome.goal_rule));
   head.key("steps").value(outcome.steps);
   head.key("finished").value(outcome.arrived == plan.num_robots());
   head.key("planner_solved");

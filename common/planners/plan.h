@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "warehouse/goal_rule.h"
 #include "warehouse/grid_map.h"
 #include "warehouse/tasks.h"
 
@@ -28,6 +29,11 @@ struct Plan {
   int64_t sum_of_costs() const;
 };
 
+// Throws std::invalid_argument("<planner>: ...") for a task a planner cannot
+// take: different numbers of starts and goals, a node off the map, two
+// robots sharing a start or a goal.
+void check_planner_task(const GridMap& map, const Task& task, const std::string& planner);
+
 // The action that takes a robot from node `from` to the adjacent node `to`
 // (kWait when equal); -1 if they are not adjacent.
 int action_between(const GridMap& map, int from, int to);
@@ -38,7 +44,9 @@ struct PlanOutcome {
   uint64_t seed = 0;
   int max_steps = 0;  // the episode's step limit
   int steps = 0;      // steps simulated (the episode ends when all arrived or at max_steps)
-  // Per robot: the step it first stood on its goal, nullopt if it never did.
+  GoalRule goal_rule = GoalRule::kStay;
+  // Per robot: the step it first stood on its goal (standard rule: began its
+  // final stay there), nullopt if it never did.
   std::vector<std::optional<int>> arrival;
   // Whole-instance planners (cbs): whether the search returned a solution.
   // nullopt for methods that decide step by step (pibt, greedy, random, learned).
@@ -63,7 +71,9 @@ struct PlanOutcome {
 //   "method", "seed"  what ran: episode 0 of `graphprox eval --seed S` is this plan
 //   "max_steps"     the step limit of the episode
 //   "goal_rule"     "stay": a robot that stands on its goal is done there and
-//                   never moves again (reaching it at t = 0 counts)
+//                   never moves again (reaching it at t = 0 counts);
+//                   "standard": it may leave again, and its arrival is the
+//                   first step of its final stay on the goal
 //   "steps"         steps simulated: max(arrival) when every robot arrived,
 //                   else max_steps (the episode only ends early when all arrived)
 //   "finished"      every robot arrived within max_steps
@@ -81,7 +91,8 @@ struct PlanOutcome {
 // robot's path ends on its arrival step (it stays on its goal after that);
 // a robot that never arrived has steps + 1 cells, every simulated step. So
 // for every robot len(path) - 1 is its cost, and:
-//   arrival     first t with path[t] == goal, null if none
+//   arrival     first t with path[t] == goal, null if none (standard rule:
+//               the last t, where the path ends on the goal)
 //   makespan    max_steps if some arrival is null, else the largest arrival
 //               (0 when every robot starts on its goal)
 //   sum_of_costs  sum over robots of arrival, max_steps where it is null

@@ -26,7 +26,7 @@ std::string ended_note(const Plan& plan, int i, int t) {
 }
 
 PlanCheck check_path(const GridMap& map, const Task& task, const Plan& plan, int i,
-                     bool require_goals) {
+                     bool require_goals, GoalRule rule) {
   const auto& path = plan.paths[i];
   if (path.empty()) return fail(robot(i) + ": empty path");
   for (size_t t = 0; t < path.size(); ++t) {
@@ -58,7 +58,7 @@ PlanCheck check_path(const GridMap& map, const Task& task, const Plan& plan, int
       return fail(robot(i) + ": path ends on " + cell(map, path.back()) +
                   " at t=" + std::to_string(path.size() - 1) + ", its goal is " + cell(map, goal));
     }
-    for (size_t t = 0; t + 1 < path.size(); ++t) {
+    for (size_t t = 0; rule == GoalRule::kStay && t + 1 < path.size(); ++t) {
       if (path[t] == goal) {
         return fail(robot(i) + " at t=" + std::to_string(t) + ": reaches its goal " +
                     cell(map, goal) + " before its final step t=" +
@@ -71,8 +71,8 @@ PlanCheck check_path(const GridMap& map, const Task& task, const Plan& plan, int
 
 }  // namespace
 
-PlanCheck validate_plan(const GridMap& map, const Task& task, const Plan& plan,
-                        bool require_goals) {
+PlanCheck validate_plan(const GridMap& map, const Task& task, const Plan& plan, bool require_goals,
+                        GoalRule rule) {
   const int n = plan.num_robots();
   if (n != task.num_robots() || static_cast<int>(task.goals.size()) != task.num_robots()) {
     return fail("plan has " + std::to_string(n) + " paths, task " +
@@ -86,7 +86,7 @@ PlanCheck validate_plan(const GridMap& map, const Task& task, const Plan& plan,
     }
   }
   for (int i = 0; i < n; ++i) {
-    PlanCheck c = check_path(map, task, plan, i, require_goals);
+    PlanCheck c = check_path(map, task, plan, i, require_goals, rule);
     if (!c.ok) return c;
   }
 

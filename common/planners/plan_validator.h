@@ -6,6 +6,7 @@
 #include <string>
 
 #include "planners/plan.h"
+#include "warehouse/goal_rule.h"
 
 namespace gp {
 
@@ -18,9 +19,9 @@ struct PlanCheck {
 // stays or moves to a free 4-neighbour (no jumps, no obstacles, nothing off
 // the map); no two robots on one node at any time (a robot stays on its last
 // node forever); no two robots swap along an edge. If `require_goals`, every
-// path ends on its goal and does not visit the goal earlier (a robot on its
-// goal is done and stays).
+// path ends on its goal and, under the stay rule, does not visit the goal
+// earlier (a robot on its goal is done and stays).
 PlanCheck validate_plan(const GridMap& map, const Task& task, const Plan& plan,
-                        bool require_goals = true);
+                        bool require_goals = true, GoalRule rule = GoalRule::kStay);
 
 }  // namespace gp

@@ -2,6 +2,8 @@
 // Simulator settings; the defaults here are the documented defaults of the
 // config fields in proto/config.proto (sim.*).
 
+#include "warehouse/goal_rule.h"
+
 namespace gp {
 
 struct RewardWeights {
@@ -24,6 +26,7 @@ struct RewardWeights {
 struct SimConfig {
   int max_steps = 500;
   bool lifelong_goals = false;
+  GoalRule goal_rule = GoalRule::kStay;
   RewardWeights reward;
 };
 

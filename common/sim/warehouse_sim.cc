@@ -21,6 +21,7 @@ WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config,
   if (config_.max_steps < 1) throw std::invalid_argument("WarehouseSim: max_steps must be >= 1");
   for (auto* v : {&pos_, &goal_, &target_, &arrival_step_, &moves_}) v->assign(n_, 0);
   done_.assign(n_, 0);
+  on_goal_.assign(n_, 0);
   stays_.assign(n_, 0);
   blocked_.assign(n_, 0);
   reward_.assign(n_, 0.0f);
@@ -90,6 +91,7 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
   std::fill(moves_.begin(), moves_.end(), 0);
   std::fill(arrival_step_.begin(), arrival_step_.end(), 0);
   std::fill(elapsed_.begin(), elapsed_.end(), 0);
+  for (int i = 0; i < n_; ++i) on_goal_[i] = pos_[i] == goal_[i];
   for (int i = 0; i < n_; ++i) tie_[i] = static_cast<float>(tie_rng_.next() >> 40) * 0x1.0p-24f;
   for (int i = 0; i < n_; ++i) {
     if (pos_[i] == goal_[i]) finish_arrival(i);
@@ -124,7 +126,9 @@ void WarehouseSim::update_priority() {
 void WarehouseSim::finish_arrival(int robot) {
   arrival_step_[robot] = t_;
   elapsed_[robot] = 0;
-  if (config_.lifelong_goals) {
+  if (standard() && !config_.lifelong_goals) {
+    --remaining_;  // on its goal, free to leave again
+  } else if (config_.lifelong_goals) {
     ++metrics_.goals_reached;
     is_goal_[goal_[robot]] = 0;
     goal_[robot] = draw_free_goal(robot);
@@ -220,7 +224,24 @@ void WarehouseSim::step(const uint8_t* actions) {
   const int remaining_before = remaining_;
   for (int i = 0; i < n_; ++i) {
     if (done_[i]) continue;
-    if (pos_[i] == goal_[i]) {
+    const bool on_goal = pos_[i] == goal_[i];
+    if (standard() && !config_.lifelong_goals) {
+      const bool was_on_goal = on_goal_[i] != 0;
+      on_goal_[i] = on_goal;
+      if (on_goal && !was_on_goal) {
+        reward_[i] += config_.reward.goal;
+        finish_arrival(i);
+      } else if (!on_goal) {
+        if (was_on_goal) {
+          reward_[i] -= config_.reward.goal;
+          ++remaining_;
+        }
+        reward_[i] += config_.reward.step;
+        ++elapsed_[i];
+      }
+      continue;
+    }
+    if (on_goal) {
       reward_[i] += config_.reward.goal;
       finish_arrival(i);
     } else {
@@ -265,7 +286,7 @@ void WarehouseSim::finalise_metrics() {
   m.sum_of_costs = 0;
   m.moves_of_arrived = 0;
   for (int i = 0; i < n_; ++i) {
-    const bool arrived = config_.lifelong_goals ? pos_[i] == goal_[i] : done_[i] != 0;
+    const bool arrived = config_.lifelong_goals || standard() ? pos_[i] == goal_[i] : done_[i] != 0;
     if (arrived) {
       ++m.arrived;
       m.makespan = std::max(m.makespan, arrival_step_[i]);

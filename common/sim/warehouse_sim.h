@@ -6,7 +6,10 @@
 //  * An action that leaves the map or enters an obstacle is illegal; it is
 //    executed as wait and counted (action_mask() forbids it).
 //  * A robot on its goal is done and stays there (unless lifelong goals are on,
-//    in which case it gets a new goal and goes on).
+//    in which case it gets a new goal and goes on). Under the standard MAPF
+//    rule (SimConfig::goal_rule) no robot is ever done: one on its goal may
+//    leave again, the episode ends when all are on their goals at once, and a
+//    robot's cost is its last arrival.
 //  * Vertex conflict: two or more robots intend to end the step on the same
 //    node (a waiting robot intends to end on its own node). None of the movers
 //    among them moves. Counted as (robots intending that node) - 1.
@@ -18,8 +21,9 @@
 // After a step no two robots share a node and no two swapped.
 //
 // Rewards per robot and step (SimConfig::reward): step while off the goal,
-// goal on arrival, collision when its own move was blocked by a conflict, and
-// the optional shortest-path progress term.
+// goal on arrival (and -goal for leaving it under the standard rule, so that
+// coming back earns nothing), collision when its own move was blocked by a
+// conflict, and the optional shortest-path progress term.
 //
 // PIBT's priority per robot (planners/pibt.h): elapsed = steps since the
 // robot last reached its goal (0 at reset; a done robot stays at 0; with
@@ -67,7 +71,8 @@ class WarehouseSim {
 
   const int32_t* positions() const { return pos_.data(); }
   const int32_t* goals() const { return goal_.data(); }
-  // 1 for robots on their goal that are done (classic mode).
+  // 1 for robots on their goal that are done (classic mode, stay rule; never
+  // under the standard rule).
   const uint8_t* done() const { return done_.data(); }
   // Rewards of the last step, one per robot (reset() keeps them, so a
   // batch that resets finished episodes can still read them).
@@ -108,7 +113,9 @@ class WarehouseSim {
   // and, with progress_around_parked, after a step in which robots parked.
   int32_t* distances_of(int robot) { return dist_.data() + size_t(robot) * map_->num_nodes(); }
   void refresh_distances(int robot);
-  bool around_parked() const { return shaping() && config_.reward.progress_around_parked; }
+  bool around_parked() const {
+    return shaping() && config_.reward.progress_around_parked && !standard();
+  }
 
   std::shared_ptr<const GridMap> map_;
   SimConfig config_;
@@ -117,13 +124,15 @@ class WarehouseSim {
   Rng tie_rng_;  // the priority tie-breakers
   int t_ = 0;
   bool over_ = true;
-  int remaining_ = 0;  // robots not yet done (classic mode)
+  bool standard() const { return config_.goal_rule == GoalRule::kStandard; }
+  int remaining_ = 0;  // robots not yet done (classic mode); off their goals (standard rule)
   int last_collisions_ = 0;
   EpisodeMetrics metrics_;
 
   // Per robot.
   std::vector<int32_t> pos_, goal_, target_, arrival_step_, moves_;
   std::vector<uint8_t> done_, stays_, blocked_;
+  std::vector<uint8_t> on_goal_;  // standard rule: on its goal after the last step
   std::vector<float> reward_;
   std::vector<int32_t> elapsed_;  // steps since the last goal
   std::vector<float> tie_, priority_;

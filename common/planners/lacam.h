@@ -1,0 +1,51 @@
+#pragma once
+// LaCAM, Lazy Constraints Addition search for MAPF: K. Okumura, "LaCAM:
+// Search-Based Algorithm for Quick Multi-Agent Pathfinding", AAAI 2023.
+//
+// A depth-first search over joint configurations. Each configuration's
+// successor comes from a configuration generator (PIBT, one step), run
+// under a chain of constraints ("robot i goes to node v"); each time a
+// configuration is visited, one more constraint chain of a breadth-first
+// tree is tried, so that, given time, every successor of every reachable
+// configuration is generated. LaCAM is therefore complete: it finds a
+// solution when one exists, and when it has generated every reachable
+// configuration without reaching the goals it reports that there is none.
+//
+// Under either goal rule (PlannerLimits::goal_rule). Under the standard MAPF
+// rule, LaCAM's own, a robot may leave its goal again and a plan ends where
+// all are on their goals at once. Under the stay rule a robot on its goal is
+// done and stays (a configuration-level fact, so the search needs no more
+// state): every successor keeps those robots where they are, arrivals that
+// would wall another robot off from its goal are not generated, and "no
+// solution" means none under that rule. The stay rule makes the successor
+// generator's job much harder (arrivals are for good), and its plans are
+// far longer than PIBT's on dense floors.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "planners/planner.h"
+
+namespace gp {
+
+class LacamPlanner final : public Planner {
+ public:
+  // `seed` drives the tie-breaking of the configuration generator and the
+  // order in which constraints are tried.
+  explicit LacamPlanner(uint64_t seed = 0) : seed_(seed) {}
+  std::string name() const override { return "lacam"; }
+  // solved = false with timed_out at the time limit, at limits.max_nodes
+  // configurations, or with a solution longer than limits.max_steps (the
+  // message says which); solved = false, timed_out = false and a message
+  // starting "no solution" when the search space is exhausted.
+  // nodes_expanded counts configuration visits, nodes_generated new
+  // configurations. Throws std::invalid_argument for a malformed task.
+  PlanResult solve(std::shared_ptr<const GridMap> map, const Task& task,
+                   const PlannerLimits& limits) override;
+
+ private:
+  uint64_t seed_;
+};
+
+}  // namespace gp
