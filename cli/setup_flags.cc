@@ -109,7 +109,7 @@ std::unique_ptr<Controller> make_method(const std::string& method, const RunSetu
   request.options = method_options(setup, flags, cmd);
   if (info->policy_kind.empty()) return info->make(request);
   // METHOD=FILE entries name their method; graphprox=FILE also serves
-  // graphprox+shield unless that has its own entry; a bare FILE serves the
+  // graphprox+shield and graphprox+pibt unless they have their own entry; a bare FILE serves the
   // methods of the kind its policy was trained as.
   const std::string& kind = info->policy_kind;
   std::vector<std::string> exact, candidates;

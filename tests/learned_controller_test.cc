@@ -152,6 +152,22 @@ TEST_F(LearnedControllerTest, TheShieldedPolicyNeverCollides) {
   EXPECT_GT(plain_collisions, 0);  // without it, this policy does collide
 }
 
+TEST_F(LearnedControllerTest, ThePibtGuidedPolicyNeverCollidesAndEveryRobotArrives) {
+  PolicySampling guided{PolicyMode::kSample};
+  guided.pibt = true;
+  for (const char* method : {"graphprox+pibt", "mappo+pibt"}) {
+    LearnedController c(method, std::string(method) == "mappo+pibt" ? mappo_policy_ : policy_,
+                        guided);
+    EXPECT_EQ(c.name(), method);
+    for (uint64_t seed = 0; seed < 5; ++seed) {
+      const EpisodeMetrics m = episode(c, seed);
+      EXPECT_EQ(m.collisions(), 0) << method << " seed " << seed;
+      EXPECT_EQ(m.illegal_actions, 0) << method << " seed " << seed;
+      EXPECT_TRUE(m.all_arrived()) << method << " seed " << seed;
+    }
+  }
+}
+
 TEST_F(LearnedControllerTest, RefusesAPolicyOfAnotherKind) {
   const InputError e =
       test::expect_input_error([&] { LearnedController("mappo", policy_, {PolicyMode::kSample}); });

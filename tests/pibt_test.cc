@@ -110,6 +110,37 @@ TEST(Pibt, OneRobotTakesAShortestPath) {
   EXPECT_EQ(r.plan.makespan(), 7);
 }
 
+TEST(Pibt, PreferencesBreakTiesAmongEquallyShortMovesOnly) {
+  // From (1,1) to (3,3) north-west corner free: east and south are both
+  // shortest, wait and the other two are not.
+  const auto map = test::map_from_rows({".....", ".....", ".....", ".....", "....."});
+  const int start = map->node_at(1, 1), goal = map->node_at(3, 3);
+  PibtStepper pibt(map, 1);
+  const uint8_t done = 0;
+  int32_t next = -1;
+  float preference[kNumActions] = {};
+  for (const int favourite : {int{kEast}, int{kSouth}}) {
+    for (uint64_t seed = 0; seed < 8; ++seed) {
+      std::fill(preference, preference + kNumActions, 0.0f);
+      preference[favourite] = 0.9f;
+      pibt.reset(&goal, seed);
+      pibt.set_preferences(preference);
+      pibt.step(&start, &goal, &done, &next);
+      EXPECT_EQ(next, map->next(start, favourite)) << "seed " << seed;
+    }
+  }
+  // Preferring to wait, or to go back, does not beat a shorter move.
+  for (const int favourite : {int{kWait}, int{kNorth}}) {
+    std::fill(preference, preference + kNumActions, 0.0f);
+    preference[favourite] = 1.0f;
+    pibt.reset(&goal, 1);
+    pibt.set_preferences(preference);
+    pibt.step(&start, &goal, &done, &next);
+    EXPECT_TRUE(next == map->next(start, kEast) || next == map->next(start, kSouth));
+  }
+  pibt.set_preferences(nullptr);
+}
+
 TEST(Pibt, TwoRobotsPassEachOtherUsingABay) {
   // A corridor with one side bay: one robot must step aside. Plain PIBT
   // fails here for some seeds; swap emulation backs off to the bay.

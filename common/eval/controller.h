@@ -47,6 +47,10 @@ struct PolicySampling {
   double temperature = 1.0;
   // Moves that would collide become waits before the step (eval/conflict_shield.h).
   bool shield = false;
+  // Instead of sampling: PIBT whose robots break ties among equally short
+  // moves by the policy's probabilities (PibtStepper::set_preferences;
+  // collision-free by construction; mode and temperature do not matter).
+  bool pibt = false;
 };
 
 // Settings of the methods, from the config's `planners` section and flags.

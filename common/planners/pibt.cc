@@ -152,7 +152,9 @@ bool PibtStepper::plan_robot(int i, int parent) {
   for (int a = 0; a < kNumActions; ++a) {
     const int u = row[a];
     if (u < 0) continue;
-    const double k = (backs_off ? -d[u] : d[u]) + rng_.uniform();
+    const double k = backs_off     ? -d[u] + rng_.uniform()
+                     : preference_ ? d[u] - 0.5 * preference_[i * kNumActions + a]
+                                   : d[u] + rng_.uniform();
     int j = count++;
     for (; j > 0 && key[j - 1] > k; --j) {  // insertion sort, best first
       key[j] = key[j - 1];

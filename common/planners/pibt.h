@@ -81,6 +81,17 @@ class PibtStepper {
   // a done robot must stay done. Goals may differ from the last call
   // (lifelong goals).
   void step(const int32_t* positions, const int32_t* goals, const uint8_t* done, int32_t* next);
+  // For the following step() calls: robot i still tries its moves in
+  // increasing distance to its goal, but among moves of equal distance in
+  // decreasing preference[i * kNumActions + a] (a the action leading there;
+  // values in [0, 1], e.g. a policy's probabilities) instead of at random.
+  // The rest of PIBT is unchanged (priorities, inheritance, the goal rule,
+  // swaps; a pushed robot that yields still backs away from its goal). Why
+  // not the preference alone: a top-priority robot that prefers to wait
+  // stalls PIBT (with a learned policy's ranking alone, 51 % of 300 robots
+  // arrived on the MovingAI warehouse). The array must stay valid until the
+  // next call; nullptr restores random tie-breaking.
+  void set_preferences(const float* preference) { preference_ = preference; }
 
   int num_robots() const { return n_; }
   const GridMap& map() const { return *map_; }
@@ -136,8 +147,9 @@ class PibtStepper {
   std::vector<int32_t> order_;                // robots not done, by priority
   std::vector<int32_t> safe_step_, safe_at_;  // goal_is_safe cache: step, arrivals
   std::vector<uint8_t> safe_;
-  const int32_t* pos_ = nullptr;  // the current step's positions
-  int32_t* next_ = nullptr;       // the current step's output
+  const float* preference_ = nullptr;  // see set_preferences
+  const int32_t* pos_ = nullptr;       // the current step's positions
+  int32_t* next_ = nullptr;            // the current step's output
   // Per node.
   std::vector<int32_t> occ_now_, occ_next_;
   std::vector<int32_t> goal_owner_;  // robot whose goal the node is, or -1

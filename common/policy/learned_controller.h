@@ -2,17 +2,21 @@
 // An exported policy (model/policy_file.h) as a Controller: every step it
 // featurises the scene, runs the network (no grad, one scene) and picks each
 // robot's action from the masked policy. Illegal actions have probability 0,
-// so they are never chosen.
+// so they are never chosen. With PolicySampling::pibt the probabilities are
+// instead each robot's preference order in one PIBT step (planners/pibt.h):
+// the policy proposes, PIBT keeps the moves free of conflicts.
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "eval/conflict_shield.h"
 #include "eval/controller.h"
 #include "features/featuriser.h"
 #include "model/actor_critic.h"
 #include "model/policy_file.h"
+#include "planners/pibt.h"
 #include "util/rng.h"
 
 namespace gp {
@@ -45,6 +49,7 @@ class LearnedController final : public Controller {
   void act(const WarehouseSim& sim, uint8_t* actions) override;
 
  private:
+  void act_pibt(const WarehouseSim& sim, const float* probs, uint8_t* actions);
   std::string name_;
   PolicySampling sampling_;
   ConflictShield shield_;
@@ -53,6 +58,9 @@ class LearnedController final : public Controller {
   const GridMap* featurised_map_ = nullptr;
   FeatureBatch batch_;
   Rng rng_;
+  std::unique_ptr<PibtStepper> pibt_;  // sampling_.pibt: per map and robot count
+  std::vector<int32_t> next_;
+  std::vector<uint8_t> arrived_;  // standard goal rule: reached its goal this episode
 };
 
 }  // namespace gp

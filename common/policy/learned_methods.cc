@@ -10,14 +10,21 @@ namespace {
 // The decoding a request leaves unset comes from the policy file's recorded
 // decoding, else sample at temperature 1 (the decoding PPO trains with;
 // argmax deadlocks head-on, RESULTS.md).
-std::unique_ptr<Controller> make_learned(const MethodRequest& q, bool shield) {
+enum class Guard { kNone, kShield, kPibt };
+
+std::unique_ptr<Controller> make_learned(const MethodRequest& q, Guard guard) {
   LoadedPolicy policy = load_policy(q.policy_path);
   const PolicyDecoding recorded = policy.decoding.value_or(PolicyDecoding{});
   PolicySampling sampling;
   sampling.mode = q.decoding.mode.value_or(recorded.mode == "argmax" ? PolicyMode::kArgmax
                                                                      : PolicyMode::kSample);
   sampling.temperature = q.decoding.temperature.value_or(recorded.temperature);
-  sampling.shield = shield;
+  sampling.shield = guard == Guard::kShield;
+  sampling.pibt = guard == Guard::kPibt;
+  if (sampling.pibt) {
+    spdlog::info("{}: PIBT with ties among equally short moves broken by the policy", q.method);
+    return std::make_unique<LearnedController>(q.method, std::move(policy), sampling);
+  }
   spdlog::info("{}: {} decoding{} ({})", q.method,
                sampling.mode == PolicyMode::kArgmax ? "argmax" : "sample",
                sampling.mode == PolicyMode::kArgmax
@@ -29,8 +36,13 @@ std::unique_ptr<Controller> make_learned(const MethodRequest& q, bool shield) {
   return std::make_unique<LearnedController>(q.method, std::move(policy), sampling);
 }
 
-std::unique_ptr<Controller> plain(const MethodRequest& q) { return make_learned(q, false); }
-std::unique_ptr<Controller> shielded(const MethodRequest& q) { return make_learned(q, true); }
+std::unique_ptr<Controller> plain(const MethodRequest& q) { return make_learned(q, Guard::kNone); }
+std::unique_ptr<Controller> shielded(const MethodRequest& q) {
+  return make_learned(q, Guard::kShield);
+}
+std::unique_ptr<Controller> pibt_guided(const MethodRequest& q) {
+  return make_learned(q, Guard::kPibt);
+}
 
 }  // namespace
 
@@ -43,6 +55,10 @@ void register_learned_methods(MethodRegistry& r) {
          "graphprox", shielded});
   r.add({"mappo+shield", "a MAPPO CNN policy behind the conflict shield", true, false, "mappo",
          shielded});
+  r.add({"graphprox+pibt", "PIBT, ties among equally short moves broken by a GraphProx policy",
+         true, false, "graphprox", pibt_guided});
+  r.add({"mappo+pibt", "PIBT, ties among equally short moves broken by a MAPPO CNN policy", true,
+         false, "mappo", pibt_guided});
 }
 
 }  // namespace gp
