@@ -64,6 +64,9 @@ const char* const kMetricDefinitions = R"(## Metric definitions
 The same for every method (`common/sim/episode_metrics.h`); each figure is the
 mean ± standard deviation over the episodes of a setting.
 
+- **goal rule** (in each section's line): `stay`, a robot on its goal is done
+  and stays there; `standard`, the textbook MAPF rule, it may leave again and
+  the episode ends when all are on their goals at once.
 - **success %**: robots on their goal when the episode ends, percent of robots.
 - **all-success %**: episodes in which every robot reached its goal.
 - **makespan**: the step at which the last robot arrived; the time limit when
@@ -98,9 +101,15 @@ const char* const kPaperTable = R"(### The paper's table (reference, not measure
 | GraphProx | 99.5 | 305 | 0.3 | 19.1 |
 )";
 
+// The goal rule an eval file's tasks ran under; files from before the
+// standard rule existed ran under the stay rule.
+std::string goal_rule_of(const Json& tasks) {
+  return tasks.has("goal_rule") ? tasks["goal_rule"].string : "stay";
+}
+
 // The files of one section, comma separated, merged: every file must hold the
-// same tasks (map, robots, episodes, seed, time limit), and a method may
-// appear in only one of them.
+// same tasks (map, robots, episodes, seed, time limit, goal rule), and a
+// method may appear in only one of them.
 Json read_section(const std::string& paths) {
   Json merged;
   std::string first;
@@ -118,6 +127,8 @@ Json read_section(const std::string& paths) {
         if (a.type != b.type || a.number != b.number || a.string != b.string)
           throw InputError(path, 0, std::string("tasks.") + k + " differs from " + first);
       }
+      if (goal_rule_of(merged["tasks"]) != goal_rule_of(j["tasks"]))
+        throw InputError(path, 0, "tasks.goal_rule differs from " + first);
       for (const auto& [name, m] : j["methods"].object) {
         if (merged["methods"].has(name))
           throw InputError(path, 0, "method " + name + " is also in " + first);
@@ -138,7 +149,8 @@ void write_section(std::ostream& out, const std::string& title, const std::strin
   out << "`" << path << "`: " << t["map"].string << " (" << fmt(t["free_cells"].number, 0)
       << " free cells), " << fmt(t["robots"].number, 0) << " robots, "
       << fmt(t["episodes"].number, 0) << " episodes, seed " << fmt(t["seed"].number, 0)
-      << ", time limit " << fmt(t["max_steps"].number, 0) << " steps";
+      << ", time limit " << fmt(t["max_steps"].number, 0) << " steps, goal rule "
+      << goal_rule_of(t);
   if (t.has("planner_time_limit_s"))
     out << ", planner limit " << fmt(t["planner_time_limit_s"].number, 0) << " s per episode";
   if (t.has("config")) out << "; config `" << t["config"].string << "`";

@@ -7,13 +7,17 @@
 #                                               # results/*.json present
 #   bash deploy/make_results.sh learned         # the learned policies of every section, no planners
 #   bash deploy/make_results.sh report          # only the page
+#   bash deploy/make_results.sh search          # LaCAM, LaCAM* and PIBT over the policy (issue 19)
 # Sections: paper (40x40, 30 robots), scale100 (40x40, 100 robots), cbs100
 # (CBS with the paper's 5-minute limit, 20 episodes), movingai100 and
 # movingai300 (zero-shot on the MovingAI warehouse map against PIBT), and the
 # floors of issue 18 that no policy trained on (configs/generalisation/):
 # gen-warehouse40-aisle1-100, gen-rooms32-60, gen-random32-100,
 # gen-warehouse1300-195 and gen-movingai-warehouse-300-random-2..5
-# (`generalisation` runs them all).
+# (`generalisation` runs them all); search-warehouse40-100 and
+# search-warehouse40-100-standard (LaCAM under each goal rule) and
+# search-warehouse1300-195-standard (LaCAM and LaCAM* at 15% density), and
+# graphprox+pibt on the MovingAI sections (`search` runs them all).
 # Needs a build (build/bin/graphprox).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -66,13 +70,36 @@ learned() {
       --policy "$general" --json "results/$1-learned.json" --quiet ;;
   esac
 }
-all_sections=(paper scale100 cbs100 movingai100 movingai300 "${gen_sections[@]}")
+# Search-based methods (issue 19), in files of their own (results/<section>-search.json).
+search_sections=(search-warehouse40-100 search-warehouse40-100-standard
+  search-warehouse1300-195-standard)
+search() {
+  case "$1" in
+    search-warehouse40-100) $bin eval --method lacam --config configs/warehouse40-100.textproto \
+      --episodes 100 --seed 1 --time-limit 60 --json results/$1-search.json --quiet ;;
+    search-warehouse40-100-standard) $bin eval --method lacam --goal-rule standard \
+      --config configs/warehouse40-100.textproto --episodes 100 --seed 1 --time-limit 60 \
+      --json results/$1-search.json --quiet ;;
+    search-warehouse1300-195-standard)
+      $bin eval --method lacam --goal-rule standard --config configs/generalisation/warehouse1300-195.textproto \
+        --time-limit 60 --json results/$1-lacam.json --quiet
+      $bin eval --method lacam-star --goal-rule standard --config configs/generalisation/warehouse1300-195.textproto \
+        --time-limit 10 --json results/$1-search.json --quiet ;;
+    gen-movingai-warehouse-300-random-*) $bin eval --method graphprox+pibt \
+      --config "configs/generalisation/${1#gen-}.textproto" --policy "$general" \
+      --json "results/$1-search.json" --quiet ;;
+  esac
+}
+all_sections=(paper scale100 cbs100 movingai100 movingai300 "${gen_sections[@]}" "${search_sections[@]}")
 run_section() {
   case "$1" in
     learned) for s in paper scale100 movingai100 movingai300 "${gen_sections[@]}"; do
         echo "== $s (learned)"; learned "$s"; done ;;
     generalisation) for s in "${gen_sections[@]}"; do echo "== $s"; planners "$s"; learned "$s"; done ;;
-    paper|scale100|cbs100|movingai100|movingai300|gen-*) planners "$1"; learned "$1" ;;
+    search) for s in "${search_sections[@]}" gen-movingai-warehouse-300-random-{2,3,4,5}; do
+        echo "== $s (search)"; search "$s"; done ;;
+    search-*) search "$1" ;;
+    paper|scale100|cbs100|movingai100|movingai300|gen-*) planners "$1"; learned "$1"; search "$1" ;;
     *) echo "unknown section '$1'" >&2; exit 2 ;;
   esac
 }
@@ -97,12 +124,16 @@ title() {
     gen-random32-100) echo "Unseen: MovingAI random-32-32-20, 100 robots" ;;
     gen-warehouse1300-195) echo "Unseen: 1,302-free-cell warehouse, 195 robots (15%), 128 steps" ;;
     gen-movingai-warehouse-300-random-*) echo "Unseen: MovingAI warehouse, 300 robots, random-${1##*-}.scen, 1000 steps" ;;
+    search-warehouse40-100) echo "Search: 40x40 warehouse, 100 robots, stay rule" ;;
+    search-warehouse40-100-standard) echo "Search: 40x40 warehouse, 100 robots, standard MAPF rule" ;;
+    search-warehouse1300-195-standard) echo "Search: 1,302-free-cell warehouse, 195 robots (15%), 128 steps, standard MAPF rule (LaCAM* 10 s)" ;;
   esac
 }
 args=()
 for s in "${all_sections[@]}"; do
   files=()
-  for f in results/$s.json results/$s-planners.json results/$s-learned.json; do
+  for f in results/$s.json results/$s-planners.json results/$s-learned.json results/$s-lacam.json \
+    results/$s-search.json; do
     [[ -f $f ]] && files+=("$f")
   done
   [[ ${#files[@]} -gt 0 ]] && args+=(--section "$(title $s)=$(IFS=,; echo "${files[*]}")")

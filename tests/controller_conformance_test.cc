@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <vector>
 
@@ -163,7 +164,8 @@ TEST_P(ControllerConformance, PassesTheChecksOnEveryScene) {
 INSTANTIATE_TEST_SUITE_P(Registered, ControllerConformance, ::testing::ValuesIn(registered_names()),
                          [](const ::testing::TestParamInfo<std::string>& p) {
                            std::string name = p.param;
-                           std::replace(name.begin(), name.end(), '+', '_');
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return name;
                          });
 

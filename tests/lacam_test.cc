@@ -125,6 +125,32 @@ TEST(LacamTest, SolvesEverySmallInstanceCbsSolvesIncludingOnesWherePibtFails) {
   solves_what_cbs_solves(7, GoalRule::kStay);
 }
 
+// LaCAM*: given time, its plans' sum of costs comes down to CBS's optimum
+// (stay rule, where CBS is optimal), below plain LaCAM's first plan.
+TEST(LacamTest, TheAnytimeRefinementReachesCbsOptimalSumOfCosts) {
+  const auto m = map_from_rows({"......", ".@..@.", "......", "..@@..", "......", ".@...."});
+  int improved = 0, instances = 0;
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    RandomTaskSource tasks(m, 5, seed);
+    Task t;
+    tasks.make(0, t);
+    const PlanResult optimal = CbsPlanner().solve(m, t, limits(GoalRule::kStay, 5));
+    if (!optimal.solved) continue;
+    ++instances;
+    const PlanResult first = solve(m, t, seed);
+    PlanResult refined =
+        LacamPlanner(seed, /*anytime=*/true).solve(m, t, limits(GoalRule::kStay, 3));
+    ASSERT_TRUE(refined.solved) << "seed " << seed << ": " << refined.message;
+    EXPECT_TRUE(validate_plan(*m, t, refined.plan).ok) << "seed " << seed;
+    EXPECT_EQ(refined.plan.sum_of_costs(), optimal.plan.sum_of_costs())
+        << "seed " << seed << ": " << refined.message;
+    EXPECT_LE(refined.plan.sum_of_costs(), first.plan.sum_of_costs()) << "seed " << seed;
+    improved += refined.plan.sum_of_costs() < first.plan.sum_of_costs();
+  }
+  EXPECT_GE(instances, 8);
+  EXPECT_GE(improved, 1) << "plain LaCAM was already optimal on every instance";
+}
+
 TEST(LacamTest, SolvesTheFortyByFortyWarehouseWithOneHundredRobots) {
   const auto m = std::make_shared<const GridMap>(generate_warehouse(WarehouseSpec{}));
   for (uint64_t seed = 1; seed <= 3; ++seed) {

@@ -30,6 +30,12 @@ void register_classical_methods(MethodRegistry& r) {
            return std::make_unique<PlannerController>(std::make_unique<LacamPlanner>(),
                                                       q.options.limits);
          }});
+  r.add({"lacam-star",
+         "LaCAM*, LaCAM refining its plan's sum of costs for the whole time limit (anytime)", true,
+         true, "", [](const MethodRequest& q) {
+           return std::make_unique<PlannerController>(
+               std::make_unique<LacamPlanner>(0, /*anytime=*/true), q.options.limits);
+         }});
 }
 
 }  // namespace gp

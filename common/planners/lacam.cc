@@ -37,6 +37,10 @@ struct Constraint {
 struct Node {
   Config q;
   Node* parent = nullptr;
+  // LaCAM*: cost from the start along parent links (sum of costs so far),
+  // the sum of distances to the goals, and the known successors.
+  int64_t g = 0, h = 0;
+  std::vector<Node*> neighbours;
   std::vector<double> priority;           // LaCAM's: grows while a robot is off its goal
   std::vector<int32_t> order;             // robots by decreasing priority
   std::deque<const Constraint*> pending;  // the constraint tree, breadth first
@@ -44,12 +48,14 @@ struct Node {
 
 class Search {
  public:
-  Search(std::shared_ptr<const GridMap> map, const Task& task, uint64_t seed, bool standard)
+  Search(std::shared_ptr<const GridMap> map, const Task& task, uint64_t seed, bool standard,
+         bool anytime)
       : map_(*map),
         cache_(map),
         task_(task),
         n_(task.num_robots()),
         standard_(standard),
+        anytime_(anytime),
         rng_(seed) {
     dist_.reserve(static_cast<size_t>(n_));
     for (int i = 0; i < n_; ++i) dist_.push_back(&cache_.to(task.goals[i]));
@@ -81,27 +87,32 @@ class Search {
     }
     std::vector<Node*> open = {make_node(task_.starts, nullptr)};
     Config next_q(static_cast<size_t>(n_));
+    Node* goal = nullptr;  // the goal configuration, once reached
+    int64_t first_cost = -1;
+    int improvements = 0;
     while (!open.empty()) {
-      if ((r.nodes_expanded & 255) == 0 && seconds() >= limits.time_limit_s) {
-        r.timed_out = true;
-        r.message = "time limit after " + std::to_string(explored_.size()) + " configurations";
-        break;
-      }
-      if (static_cast<int64_t>(explored_.size()) >= limits.max_nodes) {
-        r.timed_out = true;
-        r.message = "node limit: " + std::to_string(explored_.size()) + " configurations";
+      const bool out_of_time = (r.nodes_expanded & 255) == 0 && seconds() >= limits.time_limit_s;
+      const bool out_of_nodes = static_cast<int64_t>(explored_.size()) >= limits.max_nodes;
+      if (out_of_time || out_of_nodes) {
+        if (!goal) {
+          r.timed_out = true;
+          r.message =
+              out_of_time
+                  ? "time limit after " + std::to_string(explored_.size()) + " configurations"
+                  : "node limit: " + std::to_string(explored_.size()) + " configurations";
+        }
         break;
       }
       Node* node = open.back();
-      if (node->q == task_.goals) {
-        r.plan = backtrack(node);
-        r.solved = r.plan.makespan() <= limits.max_steps;
-        if (!r.solved) {
-          r.timed_out = true;
-          r.message = "solution of " + std::to_string(r.plan.makespan()) + " steps exceeds " +
-                      std::to_string(limits.max_steps);
-        }
-        break;
+      if (goal && node->g + node->h >= goal->g) {  // cannot lead to a cheaper plan
+        open.pop_back();
+        continue;
+      }
+      if (!goal && node->q == task_.goals) {
+        goal = node;
+        first_cost = goal->g;
+        if (!anytime_) break;
+        continue;
       }
       if (node->pending.empty()) {
         open.pop_back();
@@ -114,6 +125,9 @@ class Search {
       if (!generate_best(*node, c, next_q)) continue;
       auto found = explored_.find(next_q);
       if (found != explored_.end()) {
+        const int64_t before = goal ? goal->g : 0;
+        rewrite(node, found->second, goal, open);
+        if (goal && goal->g < before) ++improvements;
         open.push_back(found->second);  // visited again: its next constraint is tried
         continue;
       }
@@ -125,9 +139,22 @@ class Search {
       ++r.nodes_generated;
       open.push_back(make_node(next_q, node));
     }
-    if (!r.solved && !r.timed_out)
+    if (goal) {
+      r.plan = backtrack(goal);
+      r.solved = r.plan.makespan() <= limits.max_steps;
+      if (!r.solved) {
+        r.timed_out = true;
+        r.message = "solution of " + std::to_string(r.plan.makespan()) + " steps exceeds " +
+                    std::to_string(limits.max_steps);
+      } else if (anytime_) {
+        r.message = "sum of costs " + std::to_string(first_cost) + " first, " +
+                    std::to_string(goal->g) + " after " + std::to_string(improvements) +
+                    " improvements" + (open.empty() ? " (optimal: search exhausted)" : "");
+      }
+    } else if (!r.timed_out) {
       r.message = "no solution: every reachable configuration (" +
                   std::to_string(explored_.size()) + ") searched";
+    }
     r.solve_s = seconds();
     return r;
   }
@@ -136,11 +163,47 @@ class Search {
   // On its goal for good (the stay rule); never under the standard rule.
   bool done(int i, const Config& q) const { return !standard_ && q[i] == task_.goals[i]; }
 
+  // Robots that are not on their goal at both ends of the step: its cost.
+  int64_t edge_cost(const Config& from, const Config& to) const {
+    int64_t cost = 0;
+    for (int i = 0; i < n_; ++i) cost += from[i] != task_.goals[i] || to[i] != task_.goals[i];
+    return cost;
+  }
+
+  // LaCAM*: `from` reached the known configuration `to`. Shorter routes it
+  // opens are propagated through the known successors (Dijkstra over the
+  // explored graph); nodes that became cheaper than the best plan are
+  // searched again.
+  void rewrite(Node* from, Node* to, const Node* goal, std::vector<Node*>& open) {
+    if (std::find(from->neighbours.begin(), from->neighbours.end(), to) == from->neighbours.end())
+      from->neighbours.push_back(to);
+    if (!anytime_) return;
+    std::deque<Node*> queue = {from};
+    while (!queue.empty()) {
+      Node* n = queue.front();
+      queue.pop_front();
+      for (Node* m : n->neighbours) {
+        const int64_t g = n->g + edge_cost(n->q, m->q);
+        if (g >= m->g) continue;
+        m->g = g;
+        m->parent = n;
+        queue.push_back(m);
+        if (goal && m->g + m->h < goal->g) open.push_back(m);
+      }
+    }
+  }
+
   Node* make_node(const Config& q, Node* parent) {
     nodes_.push_back(std::make_unique<Node>());
     Node* node = nodes_.back().get();
     node->q = q;
     node->parent = parent;
+    if (parent) {
+      node->g = parent->g + edge_cost(parent->q, q);
+      parent->neighbours.push_back(node);
+      node->neighbours.push_back(parent);
+    }
+    for (int i = 0; i < n_; ++i) node->h += (*dist_[i])[q[i]];
     // Priorities after LaCAM's: at the start the distance to the goal
     // (scaled below 1); then +1 for every step that brought the robot no
     // closer to its goal, back to the fraction when it got closer (LaCAM
@@ -437,6 +500,7 @@ class Search {
   const Task& task_;
   const int n_;
   const bool standard_;
+  const bool anytime_;  // LaCAM*: refine until the time limit or exhaustion
   Rng rng_;
   std::vector<const std::vector<int32_t>*> dist_;
   std::vector<std::unique_ptr<Node>> nodes_;
@@ -459,7 +523,7 @@ class Search {
 PlanResult LacamPlanner::solve(std::shared_ptr<const GridMap> map, const Task& task,
                                const PlannerLimits& limits) {
   check_planner_task(*map, task, "LacamPlanner");
-  Search search(std::move(map), task, seed_, limits.goal_rule == GoalRule::kStandard);
+  Search search(std::move(map), task, seed_, limits.goal_rule == GoalRule::kStandard, anytime_);
   return search.run(limits);
 }
 

@@ -32,9 +32,16 @@ namespace gp {
 class LacamPlanner final : public Planner {
  public:
   // `seed` drives the tie-breaking of the configuration generator and the
-  // order in which constraints are tried.
-  explicit LacamPlanner(uint64_t seed = 0) : seed_(seed) {}
-  std::string name() const override { return "lacam"; }
+  // order in which constraints are tried. `anytime`: LaCAM* (Okumura, IJCAI
+  // 2023): after the first solution the search goes on, keeping each
+  // configuration's cheapest known route (sum of costs) up to date as new
+  // edges between known configurations appear and pruning what cannot beat
+  // the best plan (sum of distances as the bound), until the time limit or
+  // until nothing is left to search, which proves the plan optimal.
+  explicit LacamPlanner(uint64_t seed = 0, bool anytime = false) : seed_(seed), anytime_(anytime) {}
+  std::string name() const override { return anytime_ ? "lacam-star" : "lacam"; }
+  // LaCAM* returns its best plan at the time limit (solved, not timed
+  // out; the message gives the first and final sum of costs).
   // solved = false with timed_out at the time limit, at limits.max_nodes
   // configurations, or with a solution longer than limits.max_steps (the
   // message says which); solved = false, timed_out = false and a message
@@ -46,6 +53,7 @@ class LacamPlanner final : public Planner {
 
  private:
   uint64_t seed_;
+  bool anytime_;
 };
 
 }  // namespace gp
