@@ -16,7 +16,7 @@
 # gen-warehouse1300-195 and gen-movingai-warehouse-300-random-2..5
 # (`generalisation` runs them all); search-warehouse40-100 and
 # search-warehouse40-100-standard (LaCAM under each goal rule) and
-# search-warehouse1300-195-standard (LaCAM and LaCAM* at 15% density), and
+# search-warehouse1300-195-standard (LaCAM, LaCAM* and graphprox+lacam at 15% density), and
 # graphprox+pibt on the MovingAI sections (`search` runs them all).
 # Needs a build (build/bin/graphprox).
 set -euo pipefail
@@ -84,7 +84,9 @@ search() {
       $bin eval --method lacam --goal-rule standard --config configs/generalisation/warehouse1300-195.textproto \
         --time-limit 60 --json results/$1-lacam.json --quiet
       $bin eval --method lacam-star --goal-rule standard --config configs/generalisation/warehouse1300-195.textproto \
-        --time-limit 10 --json results/$1-search.json --quiet ;;
+        --time-limit 10 --json results/$1-search.json --quiet
+      $bin eval --method graphprox+lacam --goal-rule standard --config configs/generalisation/warehouse1300-195.textproto \
+        --policy "$general" --time-limit 60 --json results/$1-learned.json --quiet ;;
     gen-movingai-warehouse-300-random-*) $bin eval --method graphprox+pibt \
       --config "configs/generalisation/${1#gen-}.textproto" --policy "$general" \
       --json "results/$1-search.json" --quiet ;;

@@ -12,6 +12,8 @@
 #include "model/mappo_cnn.h"
 #include "model/policy_file.h"
 #include "model/policy_weights.h"
+#include "planners/plan_validator.h"
+#include "policy/policy_preferences.h"
 #include "test_maps.h"
 #include "test_support.h"
 #include "warehouse/tasks.h"
@@ -164,6 +166,25 @@ TEST_F(LearnedControllerTest, ThePibtGuidedPolicyNeverCollidesAndEveryRobotArriv
       EXPECT_EQ(m.collisions(), 0) << method << " seed " << seed;
       EXPECT_EQ(m.illegal_actions, 0) << method << " seed " << seed;
       EXPECT_TRUE(m.all_arrived()) << method << " seed " << seed;
+    }
+  }
+}
+
+TEST_F(LearnedControllerTest, LacamOverThePolicyPlansEveryEpisodeUnderBothRules) {
+  for (const GoalRule rule : {GoalRule::kStay, GoalRule::kStandard}) {
+    for (uint64_t seed = 0; seed < 4; ++seed) {
+      RandomTaskSource tasks(map_, 6, seed);
+      Task task;
+      tasks.make(0, task);
+      PlannerLimits limits;
+      limits.time_limit_s = 30;
+      limits.goal_rule = rule;
+      auto planner = make_policy_lacam("graphprox+lacam", load_policy(policy_));
+      EXPECT_EQ(planner->name(), "graphprox+lacam");
+      const PlanResult r = planner->solve(map_, task, limits);
+      ASSERT_TRUE(r.solved) << to_string(rule) << " seed " << seed << ": " << r.message;
+      const PlanCheck check = validate_plan(*map_, task, r.plan, true, rule);
+      EXPECT_TRUE(check.ok) << check.error;
     }
   }
 }

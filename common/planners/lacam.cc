@@ -41,6 +41,7 @@ struct Node {
   // the sum of distances to the goals, and the known successors.
   int64_t g = 0, h = 0;
   std::vector<Node*> neighbours;
+  std::vector<float> preference;          // LacamPreferences' output, when given
   std::vector<double> priority;           // LaCAM's: grows while a robot is off its goal
   std::vector<int32_t> order;             // robots by decreasing priority
   std::deque<const Constraint*> pending;  // the constraint tree, breadth first
@@ -49,13 +50,15 @@ struct Node {
 class Search {
  public:
   Search(std::shared_ptr<const GridMap> map, const Task& task, uint64_t seed, bool standard,
-         bool anytime)
+         bool anytime, const LacamPreferences& preferences)
       : map_(*map),
+        map_ptr_(map),
         cache_(map),
         task_(task),
         n_(task.num_robots()),
         standard_(standard),
         anytime_(anytime),
+        preferences_(preferences),
         rng_(seed) {
     dist_.reserve(static_cast<size_t>(n_));
     for (int i = 0; i < n_; ++i) dist_.push_back(&cache_.to(task.goals[i]));
@@ -225,6 +228,13 @@ class Search {
     std::iota(node->order.begin(), node->order.end(), 0);
     std::stable_sort(node->order.begin(), node->order.end(),
                      [&](int a, int b) { return node->priority[a] > node->priority[b]; });
+    if (preferences_) {
+      std::vector<uint8_t> done_flags(static_cast<size_t>(n_));
+      std::vector<float> priority(node->priority.begin(), node->priority.end());
+      for (int i = 0; i < n_; ++i) done_flags[i] = done(i, q);
+      node->preference.assign(static_cast<size_t>(n_) * kNumActions, 0.0f);
+      preferences_(map_ptr_, q, task_.goals, done_flags, priority, node->preference.data());
+    }
     constraints_.push_back(std::make_unique<Constraint>());
     node->pending.push_back(constraints_.back().get());
     explored_.emplace(node->q, node);
@@ -306,6 +316,9 @@ class Search {
   bool generate_best(const Node& node, const Constraint* c, Config& out) {
     int64_t best = -1;
     for (int k = 0; k < kGenerators; ++k) {
+      // With preferences the first run follows them (and wins ties); the
+      // others break ties at random.
+      guided_ = k == 0 && !node.preference.empty();
       if (!generate(node, c, candidate_)) continue;
       int64_t f = 0;
       for (int i = 0; i < n_; ++i) {
@@ -324,6 +337,7 @@ class Search {
   // constraints conflict or PIBT finds no free node for a robot.
   bool generate(const Node& node, const Constraint* c, Config& out) {
     q_ = &node.q;
+    node_ = &node;
     for (int i = 0; i < n_; ++i) occ_now_[node.q[i]] = i;
     bool ok = true;
     for (; c && c->who >= 0 && ok; c = c->parent) ok = reserve(c->who, c->where);
@@ -363,13 +377,30 @@ class Search {
     const Config& q = *q_;
     int candidates[kNumActions];
     int count = 0;
-    for (int a = 0; a < kNumActions; ++a) {
-      const int v = map_.next(q[i], a);
-      if (v >= 0) candidates[count++] = v;
-    }
-    for (int k = count - 1; k > 0; --k) std::swap(candidates[k], candidates[rng_.below(k + 1)]);
     const std::vector<int32_t>& d = *dist_[i];
-    std::stable_sort(candidates, candidates + count, [&](int a, int b) { return d[a] < d[b]; });
+    if (!guided_) {  // by distance, ties at random
+      for (int a = 0; a < kNumActions; ++a) {
+        const int v = map_.next(q[i], a);
+        if (v >= 0) candidates[count++] = v;
+      }
+      for (int k = count - 1; k > 0; --k) std::swap(candidates[k], candidates[rng_.below(k + 1)]);
+      std::stable_sort(candidates, candidates + count, [&](int a, int b) { return d[a] < d[b]; });
+    } else {  // by distance, ties by preference
+      const float* preference = node_->preference.data() + i * kNumActions;
+      double key[kNumActions];
+      for (int a = 0; a < kNumActions; ++a) {
+        const int v = map_.next(q[i], a);
+        if (v < 0) continue;
+        candidates[count] = v;
+        key[count++] = d[v] - 0.5 * preference[a];
+      }
+      for (int k = 1; k < count; ++k) {  // insertion sort by key
+        for (int j = k; j > 0 && key[j] < key[j - 1]; --j) {
+          std::swap(key[j], key[j - 1]);
+          std::swap(candidates[j], candidates[j - 1]);
+        }
+      }
+    }
     // The swap operation: when going on would only push the robot ahead into
     // a dead end (or i must clear the way for one behind it), i backs away,
     // worst node first, and pulls that robot after it.
@@ -496,11 +527,15 @@ class Search {
   }
 
   const GridMap& map_;
+  std::shared_ptr<const GridMap> map_ptr_;
   DistanceCache cache_;
   const Task& task_;
   const int n_;
   const bool standard_;
   const bool anytime_;  // LaCAM*: refine until the time limit or exhaustion
+  const LacamPreferences& preferences_;
+  const Node* node_ = nullptr;  // generate()'s node (its preferences)
+  bool guided_ = false;         // this generate() follows node_'s preferences
   Rng rng_;
   std::vector<const std::vector<int32_t>*> dist_;
   std::vector<std::unique_ptr<Node>> nodes_;
@@ -523,7 +558,8 @@ class Search {
 PlanResult LacamPlanner::solve(std::shared_ptr<const GridMap> map, const Task& task,
                                const PlannerLimits& limits) {
   check_planner_task(*map, task, "LacamPlanner");
-  Search search(std::move(map), task, seed_, limits.goal_rule == GoalRule::kStandard, anytime_);
+  Search search(std::move(map), task, seed_, limits.goal_rule == GoalRule::kStandard, anytime_,
+                preferences_);
   return search.run(limits);
 }
 

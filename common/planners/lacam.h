@@ -22,12 +22,24 @@
 // far longer than PIBT's on dense floors.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "planners/planner.h"
 
 namespace gp {
+
+// A configuration's move preferences for the successor generator, e.g. a
+// policy's probabilities: given the robots' nodes, goals, done flags (the
+// stay rule's; all 0 under the standard rule) and LaCAM's priorities, writes
+// num_robots * kNumActions values in [0, 1] to `out`; higher goes first
+// among moves of equal distance to the goal.
+using LacamPreferences =
+    std::function<void(const std::shared_ptr<const GridMap>& map, const std::vector<int32_t>& nodes,
+                       const std::vector<int32_t>& goals, const std::vector<uint8_t>& done,
+                       const std::vector<float>& priority, float* out)>;
 
 class LacamPlanner final : public Planner {
  public:
@@ -38,8 +50,16 @@ class LacamPlanner final : public Planner {
   // edges between known configurations appear and pruning what cannot beat
   // the best plan (sum of distances as the bound), until the time limit or
   // until nothing is left to search, which proves the plan optimal.
-  explicit LacamPlanner(uint64_t seed = 0, bool anytime = false) : seed_(seed), anytime_(anytime) {}
-  std::string name() const override { return anytime_ ? "lacam-star" : "lacam"; }
+  // `preferences` (optional): the generator's robots break ties among
+  // equally short moves by them, computed once per new configuration,
+  // instead of at random; `name` then names the method.
+  explicit LacamPlanner(uint64_t seed = 0, bool anytime = false,
+                        LacamPreferences preferences = nullptr, std::string name = "")
+      : seed_(seed),
+        anytime_(anytime),
+        preferences_(std::move(preferences)),
+        name_(name.empty() ? (anytime ? "lacam-star" : "lacam") : std::move(name)) {}
+  std::string name() const override { return name_; }
   // LaCAM* returns its best plan at the time limit (solved, not timed
   // out; the message gives the first and final sum of costs).
   // solved = false with timed_out at the time limit, at limits.max_nodes
@@ -54,6 +74,8 @@ class LacamPlanner final : public Planner {
  private:
   uint64_t seed_;
   bool anytime_;
+  LacamPreferences preferences_;
+  std::string name_;
 };
 
 }  // namespace gp

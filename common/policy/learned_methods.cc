@@ -2,7 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include "eval/planner_controller.h"
 #include "policy/learned_controller.h"
+#include "policy/policy_preferences.h"
+#include "util/input_error.h"
 
 namespace gp {
 namespace {
@@ -44,6 +47,19 @@ std::unique_ptr<Controller> pibt_guided(const MethodRequest& q) {
   return make_learned(q, Guard::kPibt);
 }
 
+// LaCAM whose generator breaks ties by the policy (policy/policy_preferences.h).
+std::unique_ptr<Controller> lacam_guided(const MethodRequest& q) {
+  LoadedPolicy policy = load_policy(q.policy_path);
+  const std::string kind = q.method.substr(0, q.method.find('+'));
+  if (policy.kind != kind) {
+    throw InputError(policy.path, 0,
+                     "holds a " + policy.kind + " policy, not one for --method " + q.method);
+  }
+  spdlog::info("{}: LaCAM with ties broken by the policy", q.method);
+  return std::make_unique<PlannerController>(make_policy_lacam(q.method, std::move(policy)),
+                                             q.options.limits);
+}
+
 }  // namespace
 
 // Each line: name, description, collision_free, plans_ahead, policy_kind, factory
@@ -57,6 +73,10 @@ void register_learned_methods(MethodRegistry& r) {
          shielded});
   r.add({"graphprox+pibt", "PIBT, ties among equally short moves broken by a GraphProx policy",
          true, false, "graphprox", pibt_guided});
+  r.add({"graphprox+lacam", "LaCAM, ties among equally short moves broken by a GraphProx policy",
+         true, true, "graphprox", lacam_guided});
+  r.add({"mappo+lacam", "LaCAM, ties among equally short moves broken by a MAPPO CNN policy", true,
+         true, "mappo", lacam_guided});
   r.add({"mappo+pibt", "PIBT, ties among equally short moves broken by a MAPPO CNN policy", true,
          false, "mappo", pibt_guided});
 }
