@@ -126,7 +126,8 @@ TEST(LacamTest, SolvesEverySmallInstanceCbsSolvesIncludingOnesWherePibtFails) {
 }
 
 // LaCAM*: given time, its plans' sum of costs comes down to CBS's optimum
-// (stay rule, where CBS is optimal), below plain LaCAM's first plan.
+// (stay rule, where CBS is optimal), below plain LaCAM's first plan. The
+// searches run until they are exhausted (the time limits are only a bound).
 TEST(LacamTest, TheAnytimeRefinementReachesCbsOptimalSumOfCosts) {
   const auto m = map_from_rows({"......", ".@..@.", "......", "..@@..", "......", ".@...."});
   int improved = 0, instances = 0;
@@ -134,13 +135,15 @@ TEST(LacamTest, TheAnytimeRefinementReachesCbsOptimalSumOfCosts) {
     RandomTaskSource tasks(m, 5, seed);
     Task t;
     tasks.make(0, t);
-    const PlanResult optimal = CbsPlanner().solve(m, t, limits(GoalRule::kStay, 5));
+    const PlanResult optimal = CbsPlanner().solve(m, t, limits(GoalRule::kStay, 300));
     if (!optimal.solved) continue;
     ++instances;
     const PlanResult first = solve(m, t, seed);
     PlanResult refined =
-        LacamPlanner(seed, /*anytime=*/true).solve(m, t, limits(GoalRule::kStay, 3));
+        LacamPlanner(seed, /*anytime=*/true).solve(m, t, limits(GoalRule::kStay, 300));
     ASSERT_TRUE(refined.solved) << "seed " << seed << ": " << refined.message;
+    EXPECT_NE(refined.message.find("optimal: search exhausted"), std::string::npos)
+        << "seed " << seed << ": " << refined.message;
     EXPECT_TRUE(validate_plan(*m, t, refined.plan).ok) << "seed " << seed;
     EXPECT_EQ(refined.plan.sum_of_costs(), optimal.plan.sum_of_costs())
         << "seed " << seed << ": " << refined.message;
