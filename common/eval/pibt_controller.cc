@@ -12,10 +12,16 @@ void PibtController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
     next_.assign(sim.num_robots(), -1);
   }
   arrived_.assign(sim.num_robots(), 0);
-  pibt_->reset(sim.goals(), seed);
+  if (ties_ == Ties::kSeeded) {
+    pibt_->reset(sim.goals(), seed);
+    return;
+  }
+  std::vector<float> ties(sim.num_robots());
+  for (int i = 0; i < sim.num_robots(); ++i) ties[i] = sim.tie(i);
+  pibt_->reset(sim.goals(), seed, ties.data());
 }
 
-void PibtController::act(const WarehouseSim& sim, uint8_t* actions) {
+void PibtController::act(const WarehouseSim& sim, const float* preferences, uint8_t* actions) {
   if (!pibt_) throw std::logic_error("PibtController::act before begin_episode");
   const int32_t* pos = sim.positions();
   const uint8_t* done = sim.done();
@@ -23,7 +29,9 @@ void PibtController::act(const WarehouseSim& sim, uint8_t* actions) {
     for (int i = 0, n = sim.num_robots(); i < n; ++i) arrived_[i] |= pos[i] == sim.goals()[i];
     done = arrived_.data();
   }
+  pibt_->set_preferences(preferences);
   pibt_->step(pos, sim.goals(), done, next_.data());
+  pibt_->set_preferences(nullptr);
   for (int i = 0, n = sim.num_robots(); i < n; ++i) {
     actions[i] = static_cast<uint8_t>(action_between(sim.map(), pos[i], next_[i]));
   }

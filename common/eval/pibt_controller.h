@@ -18,14 +18,23 @@ namespace gp {
 
 class PibtController final : public Controller {
  public:
-  PibtController() = default;
+  // Where the robots' initial tie-breakers come from: drawn from the
+  // episode's seed (the pibt method), or the simulator's own per-robot ties,
+  // which the learned policies see as inputs (the +pibt methods).
+  enum class Ties { kSeeded, kSimulator };
+
+  explicit PibtController(Ties ties = Ties::kSeeded) : ties_(ties) {}
   std::string name() const override { return "pibt"; }
   // Seeds PIBT's tie-breaking; distance tables are kept across episodes on
   // the same map.
   void begin_episode(const WarehouseSim& sim, uint64_t seed) override;
-  void act(const WarehouseSim& sim, uint8_t* actions) override;
+  void act(const WarehouseSim& sim, uint8_t* actions) override { act(sim, nullptr, actions); }
+  // One step in which robots break ties among equally short moves by
+  // `preferences` (N x 5, PibtStepper::set_preferences); null for none.
+  void act(const WarehouseSim& sim, const float* preferences, uint8_t* actions);
 
  private:
+  Ties ties_;
   std::unique_ptr<PibtStepper> pibt_;
   std::vector<int32_t> next_;
   std::vector<uint8_t> arrived_;  // standard rule: reached its goal this episode

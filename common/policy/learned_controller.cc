@@ -4,7 +4,6 @@
 
 #include "model/model_registry.h"
 #include "model/policy_source.h"
-#include "planners/plan.h"
 #include "util/input_error.h"
 
 namespace gp {
@@ -45,32 +44,7 @@ void LearnedController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
     featuriser_ = std::make_unique<Featuriser>(sim.map_ptr(), policy_.features);
     featurised_map_ = &sim.map();
   }
-  if (!sampling_.pibt) return;
-  const int n = sim.num_robots();
-  if (!pibt_ || &pibt_->map() != &sim.map() || pibt_->num_robots() != n) {
-    pibt_ = std::make_unique<PibtStepper>(sim.map_ptr(), n);
-    next_.assign(n, -1);
-  }
-  std::vector<float> ties(n);
-  for (int i = 0; i < n; ++i) ties[i] = sim.tie(i);
-  pibt_->reset(sim.goals(), seed, ties.data());
-  arrived_.assign(n, 0);
-}
-
-// One PIBT step with the policy's probabilities as each robot's preferences.
-void LearnedController::act_pibt(const WarehouseSim& sim, const float* probs, uint8_t* actions) {
-  const int32_t* pos = sim.positions();
-  const uint8_t* done = sim.done();
-  if (sim.config().goal_rule == GoalRule::kStandard && !sim.config().lifelong_goals) {
-    // As the pibt method: a robot that arrived stays (valid under both rules).
-    for (int i = 0, n = sim.num_robots(); i < n; ++i) arrived_[i] |= pos[i] == sim.goals()[i];
-    done = arrived_.data();
-  }
-  pibt_->set_preferences(probs);
-  pibt_->step(pos, sim.goals(), done, next_.data());
-  pibt_->set_preferences(nullptr);
-  for (int i = 0, n = sim.num_robots(); i < n; ++i)
-    actions[i] = static_cast<uint8_t>(action_between(sim.map(), pos[i], next_[i]));
+  if (sampling_.pibt) pibt_.begin_episode(sim, seed);
 }
 
 void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
@@ -83,7 +57,7 @@ void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
   const torch::Tensor probs = torch::softmax(logits, -1).contiguous();
   const float* p = probs.data_ptr<float>();
   if (sampling_.pibt) {
-    act_pibt(sim, p, actions);
+    pibt_.act(sim, p, actions);
     return;
   }
   const uint8_t* mask = batch_.action_mask.data();

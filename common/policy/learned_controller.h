@@ -13,10 +13,10 @@
 
 #include "eval/conflict_shield.h"
 #include "eval/controller.h"
+#include "eval/pibt_controller.h"
 #include "features/featuriser.h"
 #include "model/actor_critic.h"
 #include "model/policy_file.h"
-#include "planners/pibt.h"
 #include "util/rng.h"
 
 namespace gp {
@@ -49,7 +49,6 @@ class LearnedController final : public Controller {
   void act(const WarehouseSim& sim, uint8_t* actions) override;
 
  private:
-  void act_pibt(const WarehouseSim& sim, const float* probs, uint8_t* actions);
   std::string name_;
   PolicySampling sampling_;
   ConflictShield shield_;
@@ -58,9 +57,7 @@ class LearnedController final : public Controller {
   const GridMap* featurised_map_ = nullptr;
   FeatureBatch batch_;
   Rng rng_;
-  std::unique_ptr<PibtStepper> pibt_;  // sampling_.pibt: per map and robot count
-  std::vector<int32_t> next_;
-  std::vector<uint8_t> arrived_;  // standard goal rule: reached its goal this episode
+  PibtController pibt_{PibtController::Ties::kSimulator};  // sampling_.pibt
 };
 
 }  // namespace gp
