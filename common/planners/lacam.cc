@@ -499,7 +499,9 @@ class Search {
       const int u = map_.next(q[i], a);
       if (u < 0) continue;
       const int k = occ_now_[u];
-      if (k < 0 || k == i || next_[k] >= 0 || done(k, q) || q[k] == best) continue;
+      // As lacam3: k may have decided already; i still backs away (k is not
+      // pulled then). Requiring k undecided left 1-wide corridors livelocked.
+      if (k < 0 || k == i || done(k, q) || q[k] == best) continue;
       if (swap_required(k, i, q[i], best) && swap_possible(best, q[i])) return k;
     }
     return -1;
