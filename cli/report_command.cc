@@ -73,6 +73,10 @@ mean ± standard deviation over the episodes of a setting.
   some robot never did.
 - **sum of costs**: per robot, the step of its final arrival (the time limit if
   it never arrived), summed over robots.
+- **SoC / shortest**: the sum of costs over the sum of each robot's
+  shortest-path distance to its goal (a lower bound of any plan's), over the
+  episodes in which every robot arrived; 1.000 would be optimal for every
+  robot at once. Only in sections measured since it was added.
 - **collisions**: conflicts the simulator prevented (vertex: robots minus one
   per contested cell; edge: one per attempted swap), per episode. Moves are
   never executed into a conflict, so this counts attempts.
@@ -158,16 +162,21 @@ void write_section(std::ostream& out, const std::string& title, const std::strin
   if (j.has("machine")) out << " Measured on " << j["machine"].string;
   if (j.has("generated_utc")) out << " at " << j["generated_utc"].string;
   out << ".\n\n";
+  // Files written before the ratio existed have no such column.
+  bool ratio = false;
+  for (const auto& [name, m] : j["methods"].object) ratio |= m.has("soc_over_shortest");
   out << "| method | success % | makespan | collisions | avg path | all-success % | sum of costs "
-         "| decision ms | solve s | timeouts |\n";
-  out << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      << (ratio ? "| SoC / shortest " : "") << "| decision ms | solve s | timeouts |\n";
+  out << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |" << (ratio ? " --- |" : "")
+      << "\n";
   for (const auto& [name, m] : j["methods"].object) {
     out << "| " << name << " | " << mean_std(m, "success_rate", 1) << " | "
         << mean_std(m, "makespan", 1) << " | " << mean_std(m, "collisions", 2) << " | "
         << mean_std(m, "avg_path_length", 1) << " | " << mean_std(m, "all_success_rate", 1) << " | "
-        << mean_std(m, "sum_of_costs", 0) << " | " << mean_std(m, "decision_ms", 3) << " | "
-        << mean_std(m, "solve_s", 3) << " | " << fmt(m["timeouts"].number, 0) << "/"
-        << fmt(m["episodes"].number, 0) << " |\n";
+        << mean_std(m, "sum_of_costs", 0) << " | ";
+    if (ratio) out << mean_std(m, "soc_over_shortest", 3) << " | ";
+    out << mean_std(m, "decision_ms", 3) << " | " << mean_std(m, "solve_s", 3) << " | "
+        << fmt(m["timeouts"].number, 0) << "/" << fmt(m["episodes"].number, 0) << " |\n";
   }
   out << "\n";
 }

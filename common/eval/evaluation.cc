@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "planners/distance_table.h"
 #include "util/clock.h"
 #include "util/json_writer.h"
 #include "util/machine.h"
@@ -56,10 +57,15 @@ MethodSummary evaluate(const RunSetup& setup, Controller& controller, const Eval
   Task task;
   std::vector<EpisodeResult> results;
   results.reserve(options.episodes);
+  DistanceCache distances(setup.map);
   for (int e = 0; e < options.episodes; ++e) {
     tasks->make(static_cast<uint64_t>(e), task);
     sim.reset(task, static_cast<uint64_t>(e));
     EpisodeResult r;
+    if (!setup.sim.lifelong_goals) {
+      for (int i = 0; i < task.num_robots(); ++i)
+        r.shortest_sum += distances.distance(task.starts[i], task.goals[i]);
+    }
     const auto begin = Clock::now();
     controller.begin_episode(sim, method_seed(options.seed, static_cast<uint64_t>(e)));
     double solve = seconds_since(begin);
@@ -86,7 +92,7 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
   MethodSummary s;
   s.method = method;
   s.episodes = static_cast<int>(episodes.size());
-  std::vector<double> success, all, makespan, soc, coll, path, dec, solve;
+  std::vector<double> success, all, makespan, soc, coll, path, dec, solve, ratio;
   for (const EpisodeResult& r : episodes) {
     const EpisodeMetrics& m = r.metrics;
     success.push_back(m.success_rate());
@@ -95,6 +101,8 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
     soc.push_back(static_cast<double>(m.sum_of_costs));
     coll.push_back(static_cast<double>(m.collisions()));
     if (m.arrived > 0) path.push_back(m.avg_path_length());
+    if (m.all_arrived() && r.shortest_sum > 0)
+      ratio.push_back(static_cast<double>(m.sum_of_costs) / static_cast<double>(r.shortest_sum));
     dec.push_back(r.decision_ms);
     solve.push_back(r.solve_s);
     s.timeouts += r.timed_out ? 1 : 0;
@@ -105,6 +113,7 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
   s.sum_of_costs = mean_std(soc);
   s.collisions = mean_std(coll);
   s.avg_path_length = path.empty() ? MeanStd{std::nan(""), std::nan("")} : mean_std(path);
+  s.soc_over_shortest = ratio.empty() ? MeanStd{std::nan(""), std::nan("")} : mean_std(ratio);
   s.decision_ms = mean_std(dec);
   s.solve_s = mean_std(solve);
   s.per_episode = std::move(episodes);
@@ -122,6 +131,7 @@ std::string format_table(const std::vector<MethodSummary>& summaries) {
       {"all-success %", [](const MethodSummary& s) { return pm(s.all_success_rate, 1); }},
       {"makespan", [](const MethodSummary& s) { return pm(s.makespan, 1); }},
       {"sum of costs", [](const MethodSummary& s) { return pm(s.sum_of_costs, 0); }},
+      {"SoC / shortest", [](const MethodSummary& s) { return pm(s.soc_over_shortest, 3); }},
       {"collisions", [](const MethodSummary& s) { return pm(s.collisions, 1); }},
       {"avg path", [](const MethodSummary& s) { return pm(s.avg_path_length, 1); }},
       {"decision ms", [](const MethodSummary& s) { return pm(s.decision_ms, 4); }},
@@ -194,6 +204,7 @@ std::string eval_json(const RunSetup& setup, const EvalOptions& options,
     write_mean_std(w, "all_success_rate", s.all_success_rate);
     write_mean_std(w, "makespan", s.makespan);
     write_mean_std(w, "sum_of_costs", s.sum_of_costs);
+    write_mean_std(w, "soc_over_shortest", s.soc_over_shortest);
     write_mean_std(w, "collisions", s.collisions);
     write_mean_std(w, "avg_path_length", s.avg_path_length);
     write_mean_std(w, "decision_ms", s.decision_ms);

@@ -21,6 +21,9 @@ struct EpisodeResult {
   double decision_ms = 0.0;  // mean wall time of one act() call
   double solve_s = 0.0;      // begin_episode() plus every act() of the episode
   bool timed_out = false;
+  // Sum over robots of the start-to-goal distance: the sum of costs' lower
+  // bound. 0 in lifelong mode, where goals change.
+  int64_t shortest_sum = 0;
 };
 
 struct MethodSummary {
@@ -32,6 +35,9 @@ struct MethodSummary {
   MeanStd sum_of_costs;
   MeanStd collisions;
   MeanStd avg_path_length;  // over episodes where at least one robot arrived
+  // Sum of costs over the sum of shortest paths, over the episodes where
+  // every robot arrived (NaN when none did).
+  MeanStd soc_over_shortest;
   MeanStd decision_ms;
   MeanStd solve_s;
   int timeouts = 0;

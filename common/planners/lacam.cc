@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "planners/distance_table.h"
+#include "planners/plan_refiner.h"
+#include "planners/scatter_paths.h"
 #include "util/rng.h"
 
 namespace gp {
@@ -18,6 +20,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Config = std::vector<int32_t>;
 constexpr int kGenerators = 10;
+// Scatter paths may be this many steps longer than shortest (lacam3's
+// SCATTER_MARGIN), and take at most this share of the time limit.
+constexpr int kScatterMargin = 10;
+constexpr double kScatterTimeShare = 0.5;
 
 struct ConfigHash {
   size_t operator()(const Config& q) const {
@@ -88,13 +94,18 @@ class Search {
       r.solve_s = seconds();
       return r;
     }
+    scatter_ = std::make_unique<ScatterPaths>(map_, task_, dist_, rng_.next(), kScatterMargin,
+                                              kScatterTimeShare * limits.time_limit_s);
     std::vector<Node*> open = {make_node(task_.starts, nullptr)};
     Config next_q(static_cast<size_t>(n_));
     Node* goal = nullptr;  // the goal configuration, once reached
     int64_t first_cost = -1;
     int improvements = 0;
+    // LaCAM*'s own search gets half the time left after the first plan; the
+    // plan refiner the rest.
+    double search_until = limits.time_limit_s;
     while (!open.empty()) {
-      const bool out_of_time = (r.nodes_expanded & 255) == 0 && seconds() >= limits.time_limit_s;
+      const bool out_of_time = (r.nodes_expanded & 255) == 0 && seconds() >= search_until;
       const bool out_of_nodes = static_cast<int64_t>(explored_.size()) >= limits.max_nodes;
       if (out_of_time || out_of_nodes) {
         if (!goal) {
@@ -115,6 +126,7 @@ class Search {
         goal = node;
         first_cost = goal->g;
         if (!anytime_) break;
+        search_until = seconds() + 0.5 * (limits.time_limit_s - seconds());
         continue;
       }
       if (node->pending.empty()) {
@@ -150,9 +162,19 @@ class Search {
         r.message = "solution of " + std::to_string(r.plan.makespan()) + " steps exceeds " +
                     std::to_string(limits.max_steps);
       } else if (anytime_) {
-        r.message = "sum of costs " + std::to_string(first_cost) + " first, " +
+        r.message = "steps off goals " + std::to_string(first_cost) + " first, " +
                     std::to_string(goal->g) + " after " + std::to_string(improvements) +
-                    " improvements" + (open.empty() ? " (optimal: search exhausted)" : "");
+                    " improvements";
+        if (open.empty()) {
+          r.message += " (optimal: search exhausted)";
+        } else {
+          const RefineStats s =
+              refine_plan(map_, task_, dist_, standard_ ? GoalRule::kStandard : GoalRule::kStay,
+                          limits.max_steps, rng_.next(), limits.time_limit_s - seconds(), r.plan);
+          r.message += "; refined: sum of costs " + std::to_string(s.cost_before) + " to " +
+                       std::to_string(s.cost_after) + " (" + std::to_string(s.accepted) + " of " +
+                       std::to_string(s.neighbourhoods) + " neighbourhoods kept)";
+        }
       }
     } else if (!r.timed_out) {
       r.message = "no solution: every reachable configuration (" +
@@ -401,6 +423,11 @@ class Search {
         }
       }
     }
+    // A robot on its scatter path tries the path's next node first.
+    const int planned = scatter_->next(i, q[i]);
+    for (int k = 1; k < count && planned >= 0; ++k) {
+      if (candidates[k] == planned) std::rotate(candidates, candidates + k, candidates + k + 1);
+    }
     // The swap operation: when going on would only push the robot ahead into
     // a dead end (or i must clear the way for one behind it), i backs away,
     // worst node first, and pulls that robot after it.
@@ -540,6 +567,7 @@ class Search {
   bool guided_ = false;         // this generate() follows node_'s preferences
   Rng rng_;
   std::vector<const std::vector<int32_t>*> dist_;
+  std::unique_ptr<ScatterPaths> scatter_;  // built by run()
   std::vector<std::unique_ptr<Node>> nodes_;
   std::vector<std::unique_ptr<Constraint>> constraints_;
   std::unordered_map<Config, Node*, ConfigHash> explored_;

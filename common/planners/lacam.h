@@ -20,6 +20,14 @@
 // solution" means none under that rule. The stay rule makes the successor
 // generator's job much harder (arrivals are for good), and its plans are
 // far longer than PIBT's on dense floors.
+//
+// As in Okumura's lacam3 ("Engineering LaCAM*", AAMAS 2024): the generator
+// is PIBT with the swap operation, run ten times per visit keeping the
+// lowest edge cost plus sum of distances, and each robot first tries the
+// next node of its space-utilisation path (planners/scatter_paths.h, up to
+// half the time limit to compute). LaCAM* gives its own search half the
+// time left after the first plan and then refines the plan
+// (planners/plan_refiner.h) until the limit.
 
 #include <cstdint>
 #include <functional>
