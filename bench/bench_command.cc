@@ -55,6 +55,11 @@ cli::Action add_bench_command(CLI::App& app) {
   planners->add_option("--lacam-robots", planners_args->lacam_robots, "Robot counts for LaCAM")
       ->delimiter(',')
       ->check(CLI::Range(1, 5000));
+  planners
+      ->add_option("--lacam-rules", planners_args->lacam_rules,
+                   "Goal rules for LaCAM: standard, stay or both")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"standard", "stay"}));
   planners->add_option("--instances", planners_args->instances, "Instances per robot count")
       ->check(CLI::Range(1, 1000));
   planners

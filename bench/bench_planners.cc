@@ -57,7 +57,8 @@ std::vector<LacamRow> bench_lacam(const BenchPlannersArgs& a) {
   std::printf("LaCAM on %s, random-1..%d.scen, %.0f s limit each\n", map->name().c_str(), files,
               a.time_limit_s);
   std::vector<LacamRow> rows;
-  for (const GoalRule rule : {GoalRule::kStandard, GoalRule::kStay}) {
+  for (const std::string& rule_name : a.lacam_rules) {
+    const GoalRule rule = rule_name == "stay" ? GoalRule::kStay : GoalRule::kStandard;
     for (int robots : a.lacam_robots) {
       LacamRow row;
       row.robots = robots;

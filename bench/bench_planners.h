@@ -11,6 +11,7 @@ struct BenchPlannersArgs {
   std::vector<int> pibt_robots = {100, 300, 1000};
   // LaCAM on the MovingAI warehouse, first N rows of random-1..instances.scen.
   std::vector<int> lacam_robots = {100, 300, 1000};
+  std::vector<std::string> lacam_rules = {"standard", "stay"};  // goal rules to run LaCAM under
   int instances = 5;
   double time_limit_s = 60.0;
   uint64_t seed = 1;

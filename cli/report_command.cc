@@ -75,8 +75,9 @@ mean ± standard deviation over the episodes of a setting.
   it never arrived), summed over robots.
 - **SoC / shortest**: the sum of costs over the sum of each robot's
   shortest-path distance to its goal (a lower bound of any plan's), over the
-  episodes in which every robot arrived; 1.000 would be optimal for every
-  robot at once. Only in sections measured since it was added.
+  episodes in which every robot arrived; 1.000 means every robot took a
+  shortest path without waiting. Only in sections measured since it was
+  added.
 - **collisions**: conflicts the simulator prevented (vertex: robots minus one
   per contested cell; edge: one per attempted swap), per episode. Moves are
   never executed into a conflict, so this counts attempts.
