@@ -46,10 +46,15 @@ std::string episode_line(const std::string& command, const std::string& method, 
                          const EpisodeResult& result) {
   const EpisodeMetrics& m = result.metrics;
   char buf[160];
-  std::snprintf(buf, sizeof buf, ": success %.1f%% (%d/%d), makespan %d, %.3f s", m.success_rate(),
-                m.arrived, m.robots, m.makespan, result.solve_s);
+  if (result.lifelong) {
+    std::snprintf(buf, sizeof buf, ", %.3f s", result.solve_s);
+  } else {
+    std::snprintf(buf, sizeof buf, ": success %.1f%% (%d/%d), makespan %d, %.3f s",
+                  m.success_rate(), m.arrived, m.robots, m.makespan, result.solve_s);
+  }
   return command + ": " + method + " episode " + std::to_string(e + 1) + "/" +
-         std::to_string(episodes) + buf + (result.timed_out ? " (timed out)" : "");
+         std::to_string(episodes) + (result.lifelong ? ": " + lifelong_summary(m) : "") + buf +
+         (result.timed_out ? " (timed out)" : "");
 }
 
 Progress::Progress(std::string command, bool quiet)

@@ -52,7 +52,7 @@ int run_render(RenderArgs a, CLI::App& cmd) {
   write_output(a.out, svg);
   const EpisodeMetrics& m = trace.metrics();
   const std::string outcome = trace.lifelong()
-                                  ? std::to_string(m.goals_reached) + " goals reached"
+                                  ? lifelong_summary(m)
                                   : std::to_string(m.arrived) + "/" + std::to_string(m.robots) +
                                         " arrived, makespan " + std::to_string(m.makespan);
   std::printf("%s: %s, collisions %lld, %d steps drawn, %.1f kB\n", controller->name().c_str(),

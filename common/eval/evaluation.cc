@@ -1,5 +1,6 @@
 #include "eval/evaluation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -62,6 +63,7 @@ MethodSummary evaluate(const RunSetup& setup, Controller& controller, const Eval
     tasks->make(static_cast<uint64_t>(e), task);
     sim.reset(task, static_cast<uint64_t>(e));
     EpisodeResult r;
+    r.lifelong = setup.sim.lifelong_goals;
     if (!setup.sim.lifelong_goals) {
       for (int i = 0; i < task.num_robots(); ++i)
         r.shortest_sum += distances.distance(task.starts[i], task.goals[i]);
@@ -88,11 +90,41 @@ MethodSummary evaluate(const RunSetup& setup, Controller& controller, const Eval
   return summarise(controller.name(), std::move(results));
 }
 
+namespace {
+
+// The nearest-rank percentile q (0..100) of `values`; NaN when empty.
+double percentile(std::vector<int32_t> values, double q) {
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  const size_t rank =
+      static_cast<size_t>(std::ceil(q / 100.0 * static_cast<double>(values.size())));
+  return values[std::max<size_t>(rank, 1) - 1];
+}
+
+MeanStd mean_std_or_nan(const std::vector<double>& v) {
+  return v.empty() ? MeanStd{std::nan(""), std::nan("")} : mean_std(v);
+}
+
+}  // namespace
+
+std::string lifelong_summary(const EpisodeMetrics& m) {
+  double sum = 0;
+  for (const int32_t t : m.service_times) sum += t;
+  const double mean = m.service_times.empty() ? std::nan("") : sum / m.service_times.size();
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "%lld goals reached, %.3f goals/step, service mean %.1f steps (p95 %.0f)",
+                static_cast<long long>(m.goals_reached), m.throughput(), mean,
+                percentile(m.service_times, 95));
+  return buf;
+}
+
 MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> episodes) {
   MethodSummary s;
   s.method = method;
   s.episodes = static_cast<int>(episodes.size());
   std::vector<double> success, all, makespan, soc, coll, path, dec, solve, ratio;
+  std::vector<double> throughput, service_mean, service_p95, coll_rate;
   for (const EpisodeResult& r : episodes) {
     const EpisodeMetrics& m = r.metrics;
     success.push_back(m.success_rate());
@@ -103,6 +135,17 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
     if (m.arrived > 0) path.push_back(m.avg_path_length());
     if (m.all_arrived() && r.shortest_sum > 0)
       ratio.push_back(static_cast<double>(m.sum_of_costs) / static_cast<double>(r.shortest_sum));
+    if (r.lifelong) {
+      s.lifelong = true;
+      throughput.push_back(m.throughput());
+      coll_rate.push_back(m.collisions_per_robot_step());
+      if (!m.service_times.empty()) {
+        double sum = 0;
+        for (const int32_t t : m.service_times) sum += t;
+        service_mean.push_back(sum / static_cast<double>(m.service_times.size()));
+        service_p95.push_back(percentile(m.service_times, 95));
+      }
+    }
     dec.push_back(r.decision_ms);
     solve.push_back(r.solve_s);
     s.timeouts += r.timed_out ? 1 : 0;
@@ -113,7 +156,11 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
   s.sum_of_costs = mean_std(soc);
   s.collisions = mean_std(coll);
   s.avg_path_length = path.empty() ? MeanStd{std::nan(""), std::nan("")} : mean_std(path);
-  s.soc_over_shortest = ratio.empty() ? MeanStd{std::nan(""), std::nan("")} : mean_std(ratio);
+  s.soc_over_shortest = mean_std_or_nan(ratio);
+  s.throughput = mean_std_or_nan(throughput);
+  s.service_mean = mean_std_or_nan(service_mean);
+  s.service_p95 = mean_std_or_nan(service_p95);
+  s.collisions_per_robot_step = mean_std_or_nan(coll_rate);
   s.decision_ms = mean_std(dec);
   s.solve_s = mean_std(solve);
   s.per_episode = std::move(episodes);
@@ -141,6 +188,20 @@ std::string format_table(const std::vector<MethodSummary>& summaries) {
          return std::to_string(s.timeouts) + "/" + std::to_string(s.episodes);
        }},
   };
+  // Lifelong runs: the figures that mean something when goals keep coming.
+  static const Column kLifelongColumns[] = {
+      {"method", [](const MethodSummary& s) { return s.method; }},
+      {"goals / step", [](const MethodSummary& s) { return pm(s.throughput, 3); }},
+      {"service mean", [](const MethodSummary& s) { return pm(s.service_mean, 1); }},
+      {"service p95", [](const MethodSummary& s) { return pm(s.service_p95, 1); }},
+      {"collisions / robot-step",
+       [](const MethodSummary& s) { return pm(s.collisions_per_robot_step, 4); }},
+      {"decision ms", [](const MethodSummary& s) { return pm(s.decision_ms, 4); }},
+      {"solve s", [](const MethodSummary& s) { return pm(s.solve_s, 3); }},
+  };
+  const bool lifelong = !summaries.empty() && summaries.front().lifelong;
+  std::vector<Column> columns(std::begin(kColumns), std::end(kColumns));
+  if (lifelong) columns.assign(std::begin(kLifelongColumns), std::end(kLifelongColumns));
   std::vector<std::vector<std::string>> rows;
   std::vector<size_t> width;
   // Width in characters, counting the two-byte '±' once.
@@ -150,10 +211,10 @@ std::string format_table(const std::vector<MethodSummary>& summaries) {
     return w;
   };
   rows.emplace_back();
-  for (const Column& col : kColumns) rows.back().push_back(col.title);
+  for (const Column& col : columns) rows.back().push_back(col.title);
   for (const MethodSummary& s : summaries) {
     rows.emplace_back();
-    for (const Column& col : kColumns) rows.back().push_back(col.cell(s));
+    for (const Column& col : columns) rows.back().push_back(col.cell(s));
   }
   width.assign(rows.front().size(), 0);
   for (const auto& row : rows) {
@@ -205,6 +266,12 @@ std::string eval_json(const RunSetup& setup, const EvalOptions& options,
     write_mean_std(w, "makespan", s.makespan);
     write_mean_std(w, "sum_of_costs", s.sum_of_costs);
     write_mean_std(w, "soc_over_shortest", s.soc_over_shortest);
+    if (s.lifelong) {
+      write_mean_std(w, "throughput", s.throughput);
+      write_mean_std(w, "service_time_mean", s.service_mean);
+      write_mean_std(w, "service_time_p95", s.service_p95);
+      write_mean_std(w, "collisions_per_robot_step", s.collisions_per_robot_step);
+    }
     write_mean_std(w, "collisions", s.collisions);
     write_mean_std(w, "avg_path_length", s.avg_path_length);
     write_mean_std(w, "decision_ms", s.decision_ms);

@@ -24,6 +24,7 @@ struct EpisodeResult {
   // Sum over robots of the start-to-goal distance: the sum of costs' lower
   // bound. 0 in lifelong mode, where goals change.
   int64_t shortest_sum = 0;
+  bool lifelong = false;  // goals kept coming (sim.lifelong_goals)
 };
 
 struct MethodSummary {
@@ -38,6 +39,11 @@ struct MethodSummary {
   // Sum of costs over the sum of shortest paths, over the episodes where
   // every robot arrived (NaN when none did).
   MeanStd soc_over_shortest;
+  // Lifelong mode (goals keep coming): goals reached per step; per goal,
+  // the steps from assignment to arrival (each episode's mean and 95th
+  // percentile); prevented conflicts per robot-step.
+  bool lifelong = false;
+  MeanStd throughput, service_mean, service_p95, collisions_per_robot_step;
   MeanStd decision_ms;
   MeanStd solve_s;
   int timeouts = 0;
@@ -71,6 +77,10 @@ RecordedEpisode record_episode(WarehouseSim& sim, Controller& controller, const 
 MethodSummary evaluate(const RunSetup& setup, Controller& controller, const EvalOptions& options);
 
 MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> episodes);
+
+// A lifelong episode in a line: "G goals reached, T goals/step, service
+// mean M steps (p95 P)" (the nearest-rank 95th percentile).
+std::string lifelong_summary(const EpisodeMetrics& m);
 
 // The table printed by `graphprox eval`.
 std::string format_table(const std::vector<MethodSummary>& summaries);

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 namespace gp {
 
@@ -25,13 +26,27 @@ struct EpisodeMetrics {
   int64_t moves_of_arrived = 0;
   // Actions that tried to leave the map or enter an obstacle (executed as wait).
   int64_t illegal_actions = 0;
-  // Lifelong mode: goals reached (each robot gets a new goal on arrival).
+  // Lifelong mode: goals reached (each robot gets a new goal on arrival),
+  // and for each, in the order reached, the steps from its assignment (the
+  // episode's start or the robot's previous arrival) to its arrival.
   int64_t goals_reached = 0;
+  std::vector<int32_t> service_times;
 
   int64_t collisions() const { return vertex_collisions + edge_collisions; }
   // Percent of robots on their goal at the end (the paper's success rate).
   double success_rate() const { return robots ? 100.0 * arrived / robots : 0.0; }
   bool all_arrived() const { return arrived == robots; }
+  // Lifelong: goals reached per step; NaN before the first step.
+  double throughput() const {
+    return steps ? static_cast<double>(goals_reached) / steps
+                 : std::numeric_limits<double>::quiet_NaN();
+  }
+  // Prevented conflicts per robot per step; NaN before the first step.
+  double collisions_per_robot_step() const {
+    return steps && robots
+               ? static_cast<double>(collisions()) / (static_cast<double>(steps) * robots)
+               : std::numeric_limits<double>::quiet_NaN();
+  }
   // Mean moves per arrived robot; NaN when none arrived.
   double avg_path_length() const {
     return arrived ? static_cast<double>(moves_of_arrived) / arrived

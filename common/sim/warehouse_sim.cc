@@ -90,6 +90,7 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
   std::fill(done_.begin(), done_.end(), 0);
   std::fill(moves_.begin(), moves_.end(), 0);
   std::fill(arrival_step_.begin(), arrival_step_.end(), 0);
+  assigned_step_.assign(n_, 0);
   std::fill(elapsed_.begin(), elapsed_.end(), 0);
   for (int i = 0; i < n_; ++i) on_goal_[i] = pos_[i] == goal_[i];
   for (int i = 0; i < n_; ++i) tie_[i] = static_cast<float>(tie_rng_.next() >> 40) * 0x1.0p-24f;
@@ -130,6 +131,8 @@ void WarehouseSim::finish_arrival(int robot) {
     --remaining_;  // on its goal, free to leave again
   } else if (config_.lifelong_goals) {
     ++metrics_.goals_reached;
+    metrics_.service_times.push_back(t_ - assigned_step_[robot]);
+    assigned_step_[robot] = t_;
     is_goal_[goal_[robot]] = 0;
     goal_[robot] = draw_free_goal(robot);
     is_goal_[goal_[robot]] = 1;

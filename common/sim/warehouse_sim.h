@@ -137,9 +137,10 @@ class WarehouseSim {
   std::vector<int32_t> elapsed_;  // steps since the last goal
   std::vector<float> tie_, priority_;
   std::vector<int32_t> worklist_;
-  std::vector<int32_t> dist_;       // progress shaping: num_robots x num_nodes, else empty
-  std::vector<int32_t> bfs_queue_;  // scratch of refresh_distances
-  std::vector<uint8_t> parked_;     // progress_around_parked: per node, a done robot rests there
+  std::vector<int32_t> assigned_step_;  // lifelong: when each robot got its current goal
+  std::vector<int32_t> dist_;           // progress shaping: num_robots x num_nodes, else empty
+  std::vector<int32_t> bfs_queue_;      // scratch of refresh_distances
+  std::vector<uint8_t> parked_;  // progress_around_parked: per node, a done robot rests there
   // Per node.
   std::vector<int32_t> occ_;       // robot on the node, -1 if none
   std::vector<int32_t> intended_;  // robots intending to end the step on the node
