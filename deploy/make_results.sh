@@ -16,7 +16,8 @@
 # gen-warehouse1300-195 and gen-movingai-warehouse-300-random-2..5
 # (`generalisation` runs them all); search-warehouse40-100 and
 # search-warehouse40-100-standard (LaCAM under each goal rule) and
-# search-warehouse1300-195-standard (LaCAM, LaCAM* and graphprox+lacam at 15% density), and
+# search-warehouse1300-195-standard (LaCAM, LaCAM* and graphprox+lacam at 15% density),
+# search-movingai300-standard and search-movingai1000-standard (LaCAM at MovingAI scale), and
 # graphprox+pibt on the MovingAI sections (`search` runs them all).
 # Needs a build (build/bin/graphprox).
 set -euo pipefail
@@ -72,7 +73,7 @@ learned() {
 }
 # Search-based methods (issue 19), in files of their own (results/<section>-search.json).
 search_sections=(search-warehouse40-100 search-warehouse40-100-standard
-  search-warehouse1300-195-standard)
+  search-warehouse1300-195-standard search-movingai300-standard search-movingai1000-standard)
 search() {
   case "$1" in
     search-warehouse40-100) $bin eval --method lacam --config configs/warehouse40-100.textproto \
@@ -87,6 +88,10 @@ search() {
         --time-limit 10 --json results/$1-search.json --quiet
       $bin eval --method graphprox+lacam --goal-rule standard --config configs/generalisation/warehouse1300-195.textproto \
         --policy "$general" --time-limit 60 --json results/$1-learned.json --quiet ;;
+    search-movingai300-standard|search-movingai1000-standard) n=${1#search-movingai}
+      $bin eval --method lacam --goal-rule standard --config configs/movingai-warehouse-300.textproto \
+        --agents "${n%-standard}" --max-steps 5000 --episodes 10 --seed 1 --time-limit 60 \
+        --json "results/$1-search.json" --quiet ;;
     gen-movingai-warehouse-300-random-*) $bin eval --method graphprox+pibt \
       --config "configs/generalisation/${1#gen-}.textproto" --policy "$general" \
       --json "results/$1-search.json" --quiet ;;
@@ -129,6 +134,8 @@ title() {
     search-warehouse40-100) echo "Search: 40x40 warehouse, 100 robots, stay rule" ;;
     search-warehouse40-100-standard) echo "Search: 40x40 warehouse, 100 robots, standard MAPF rule" ;;
     search-warehouse1300-195-standard) echo "Search: 1,302-free-cell warehouse, 195 robots (15%), 128 steps, standard MAPF rule (LaCAM* 10 s)" ;;
+    search-movingai300-standard) echo "Search: MovingAI warehouse-10-20-10-2-1, 300 robots, standard MAPF rule" ;;
+    search-movingai1000-standard) echo "Search: MovingAI warehouse-10-20-10-2-1, 1,000 robots, standard MAPF rule" ;;
   esac
 }
 args=()
