@@ -92,13 +92,8 @@ MethodSummary evaluate(const RunSetup& setup, Controller& controller, const Eval
 
 namespace {
 
-// The nearest-rank percentile q (0..100) of `values`; NaN when empty.
-double percentile(std::vector<int32_t> values, double q) {
-  if (values.empty()) return std::nan("");
-  std::sort(values.begin(), values.end());
-  const size_t rank =
-      static_cast<size_t>(std::ceil(q / 100.0 * static_cast<double>(values.size())));
-  return values[std::max<size_t>(rank, 1) - 1];
+double service_time_p95(const EpisodeMetrics& m) {
+  return percentile(std::vector<double>(m.service_times.begin(), m.service_times.end()), 95);
 }
 
 MeanStd mean_std_or_nan(const std::vector<double>& v) {
@@ -114,8 +109,7 @@ std::string lifelong_summary(const EpisodeMetrics& m) {
   char buf[160];
   std::snprintf(buf, sizeof buf,
                 "%lld goals reached, %.3f goals/step, service mean %.1f steps (p95 %.0f)",
-                static_cast<long long>(m.goals_reached), m.throughput(), mean,
-                percentile(m.service_times, 95));
+                static_cast<long long>(m.goals_reached), m.throughput(), mean, service_time_p95(m));
   return buf;
 }
 
@@ -143,7 +137,7 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
         double sum = 0;
         for (const int32_t t : m.service_times) sum += t;
         service_mean.push_back(sum / static_cast<double>(m.service_times.size()));
-        service_p95.push_back(percentile(m.service_times, 95));
+        service_p95.push_back(service_time_p95(m));
       }
     }
     dec.push_back(r.decision_ms);

@@ -1,6 +1,7 @@
 #pragma once
 // Mean and (population) standard deviation of a series of per-episode
-// values, and the median the benchmarks report.
+// values, the median the benchmarks report and the percentiles of eval's
+// lifelong service times.
 
 #include <algorithm>
 #include <cmath>
@@ -30,6 +31,15 @@ inline double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t m = v.size() / 2;
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// The nearest-rank percentile q (0..100]: the smallest value with at least
+// q% of the values at or below it; NaN for no values.
+inline double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<size_t>(std::ceil(q / 100.0 * static_cast<double>(v.size())));
+  return v[std::max<size_t>(rank, 1) - 1];
 }
 
 }  // namespace gp
