@@ -112,6 +112,26 @@ std::string goal_rule_of(const Json& tasks) {
   return tasks.has("goal_rule") ? tasks["goal_rule"].string : "stay";
 }
 
+// One file's methods, each name followed by " (LABEL)" when the file was
+// named as PATH#LABEL (two policies of one method in one section).
+Json read_labelled(const std::string& entry, std::string& path) {
+  const size_t hash = entry.rfind('#');
+  path = entry.substr(0, hash);
+  Json j = read_json_file(path);
+  if (hash == std::string::npos) return j;
+  const std::string label = entry.substr(hash + 1);
+  if (label.empty()) throw InputError(entry, 0, "empty label after '#'");
+  try {
+    Json renamed = j["methods"];
+    renamed.object.clear();
+    for (const auto& [name, m] : j["methods"].object) renamed.object[name + " (" + label + ")"] = m;
+    j.object["methods"] = renamed;
+  } catch (const JsonError& e) {
+    throw InputError(path, 0, std::string("not a graphprox eval file: ") + e.what());
+  }
+  return j;
+}
+
 // The files of one section, comma separated, merged: every file must hold the
 // same tasks (map, robots, episodes, seed, time limit, goal rule), and a
 // method may appear in only one of them.
@@ -119,8 +139,9 @@ Json read_section(const std::string& paths) {
   Json merged;
   std::string first;
   std::stringstream list(paths);
-  for (std::string path; std::getline(list, path, ',');) {
-    const Json j = read_json_file(path);
+  for (std::string entry; std::getline(list, entry, ',');) {
+    std::string path;
+    const Json j = read_labelled(entry, path);
     try {
       if (first.empty()) {
         merged = j;
@@ -322,7 +343,8 @@ Action add_report_command(CLI::App& app, std::string command_line) {
       "report", "The results page (Markdown) from eval JSON files and packaged policies");
   cmd->add_option("--section", args->sections,
                   "TITLE=EVAL.json[,EVAL.json...]: one table per section, the files' methods "
-                  "merged (repeatable)")
+                  "merged (repeatable); EVAL.json#LABEL names that file's methods "
+                  "\"METHOD (LABEL)\"")
       ->required();
   cmd->add_option("--policy", args->policies, "NAME=DIR of `graphprox package` (repeatable)");
   cmd->add_option("--paper-targets", args->paper_targets,

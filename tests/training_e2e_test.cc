@@ -114,6 +114,16 @@ TEST_F(TrainingTest, TrainRunsToItsBudgetAndExportsAPolicy) {
   EXPECT_NE(results.find("## Training"), std::string::npos) << results;
   EXPECT_NE(results.find("env-step budget reached"), std::string::npos) << results;
   EXPECT_NE(results.find("| pibt | "), std::string::npos) << results;
+  // The same methods twice in one section: refused, unless one file is labelled.
+  const auto [de, dout] = run({kBin + "/graphprox", "report", "--section",
+                               "Small=" + eval_json + "," + eval_json, "--out", path("d.md")});
+  EXPECT_TRUE(de.exited && de.status == 2) << dout;
+  EXPECT_NE(dout.find("method graphprox is also in"), std::string::npos) << dout;
+  const auto [le, lo] =
+      run({kBin + "/graphprox", "report", "--section",
+           "Small=" + eval_json + "," + eval_json + "#again", "--out", path("l.md")});
+  ASSERT_TRUE(le.exited && le.status == 0) << lo;
+  EXPECT_NE(slurp(path("l.md")).find("| graphprox (again) | "), std::string::npos);
   const auto [me, mo] = run({kBin + "/graphprox", "report", "--section",
                              "Small=" + eval_json + "," + other_json, "--out", path("z.md")});
   EXPECT_TRUE(me.exited && me.status == 2) << mo;
