@@ -8,6 +8,7 @@
 #   bash deploy/make_results.sh learned         # the learned policies of every section, no planners
 #   bash deploy/make_results.sh report          # only the page
 #   bash deploy/make_results.sh search          # LaCAM, LaCAM* and PIBT over the policy (issue 19)
+#   bash deploy/make_results.sh generalisation-ppo  # the general policy after PPO, on the unseen floors
 # Sections: paper (40x40, 30 robots), scale100 (40x40, 100 robots), cbs100
 # (CBS with the paper's 5-minute limit, 20 episodes), movingai100 and
 # movingai300 (zero-shot on the MovingAI warehouse map against PIBT), and the
@@ -33,6 +34,9 @@ mappo="mappo=$pol/warehouse40-30-mappo-parked/policy.pt"
 # The general policy in the making (issue 18): imitation of PIBT on a new
 # floor every episode. Its decoding is the one its file records.
 general="graphprox=$pol/floors-graphprox-imitation/policy.pt"
+# Its second stage, PPO from it (issue 18), shown beside it as
+# "graphprox (imitation then PPO)".
+general_ppo="graphprox=$pol/floors-graphprox-ppo/policy.pt"
 gen_sections=(gen-warehouse40-aisle1-100 gen-rooms32-60 gen-random32-100 gen-warehouse1300-195
   gen-movingai-warehouse-300-random-2 gen-movingai-warehouse-300-random-3
   gen-movingai-warehouse-300-random-4 gen-movingai-warehouse-300-random-5)
@@ -97,12 +101,20 @@ search() {
       --json "results/$1-search.json" --quiet ;;
   esac
 }
+learned_ppo() {
+  case "$1" in
+    gen-*) $bin eval --method graphprox,graphprox+shield --config "configs/generalisation/${1#gen-}.textproto" \
+      --policy "$general_ppo" --json "results/$1-ppo.json" --quiet ;;
+  esac
+}
 all_sections=(paper scale100 cbs100 movingai100 movingai300 "${gen_sections[@]}" "${search_sections[@]}")
 run_section() {
   case "$1" in
     learned) for s in paper scale100 movingai100 movingai300 "${gen_sections[@]}"; do
         echo "== $s (learned)"; learned "$s"; done ;;
-    generalisation) for s in "${gen_sections[@]}"; do echo "== $s"; planners "$s"; learned "$s"; done ;;
+    generalisation) for s in "${gen_sections[@]}"; do echo "== $s"; planners "$s"; learned "$s"
+        learned_ppo "$s"; done ;;
+    generalisation-ppo) for s in "${gen_sections[@]}"; do echo "== $s (PPO)"; learned_ppo "$s"; done ;;
     search) for s in "${search_sections[@]}" gen-movingai-warehouse-300-random-{2,3,4,5}; do
         echo "== $s (search)"; search "$s"; done ;;
     search-*) search "$1" ;;
@@ -145,6 +157,7 @@ for s in "${all_sections[@]}"; do
     results/$s-search.json; do
     [[ -f $f ]] && files+=("$f")
   done
+  [[ -f results/$s-ppo.json ]] && files+=("results/$s-ppo.json#imitation then PPO")
   [[ ${#files[@]} -gt 0 ]] && args+=(--section "$(title $s)=$(IFS=,; echo "${files[*]}")")
 done
 for p in "$pol"/*/; do
