@@ -83,16 +83,17 @@ TEST(Evaluation, TableAndJsonCarryEveryColumn) {
   opt.episodes = 2;
   const std::vector<MethodSummary> s = {evaluate(setup, r, opt)};
   const std::string table = format_table(s);
-  for (const char* col : {"success %", "all-success %", "makespan", "sum of costs",
-                          "SoC / shortest", "collisions", "avg path", "decision ms", "solve s", "timeouts"}) {
+  for (const char* col :
+       {"success %", "all-success %", "makespan", "sum of costs", "SoC / shortest", "collisions",
+        "avg path", "decision ms", "solve s", "timeouts"}) {
     EXPECT_NE(table.find(col), std::string::npos) << col;
   }
   const std::string json = eval_json(setup, opt, s);
   for (const char* key :
        {"\"tasks\"", "\"methods\"", "\"random\"", "\"episodes\": 2", "\"success_rate\"",
-        "\"all_success_rate\"", "\"makespan\"", "\"sum_of_costs\"", "\"soc_over_shortest\"", "\"collisions\"",
-        "\"avg_path_length\"", "\"decision_ms\"", "\"solve_s\"", "\"timeouts\"", "\"mean\"",
-        "\"std\""}) {
+        "\"all_success_rate\"", "\"makespan\"", "\"sum_of_costs\"", "\"soc_over_shortest\"",
+        "\"collisions\"", "\"avg_path_length\"", "\"decision_ms\"", "\"solve_s\"", "\"timeouts\"",
+        "\"mean\"", "\"std\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
 }
