@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "planners/distance_table.h"
 #include "util/clock.h"
 #include "util/json_writer.h"
 #include "util/machine.h"
 #include "util/rng.h"
+#include "warehouse/bfs.h"
 
 namespace gp {
 namespace {
@@ -58,15 +58,19 @@ MethodSummary evaluate(const RunSetup& setup, Controller& controller, const Eval
   Task task;
   std::vector<EpisodeResult> results;
   results.reserve(options.episodes);
-  DistanceCache distances(setup.map);
+  // One BFS per robot into one buffer: a cache of every goal's table would
+  // hold robots x nodes distances on a large floor.
+  std::vector<int32_t> dist(static_cast<size_t>(setup.map->num_nodes())), queue;
   for (int e = 0; e < options.episodes; ++e) {
     tasks->make(static_cast<uint64_t>(e), task);
     sim.reset(task, static_cast<uint64_t>(e));
     EpisodeResult r;
     r.lifelong = setup.sim.lifelong_goals;
     if (!setup.sim.lifelong_goals) {
-      for (int i = 0; i < task.num_robots(); ++i)
-        r.shortest_sum += distances.distance(task.starts[i], task.goals[i]);
+      for (int i = 0; i < task.num_robots(); ++i) {
+        bfs_distances_into(*setup.map, task.goals[i], dist.data(), queue);
+        r.shortest_sum += dist[task.starts[i]];
+      }
     }
     const auto begin = Clock::now();
     controller.begin_episode(sim, method_seed(options.seed, static_cast<uint64_t>(e)));
