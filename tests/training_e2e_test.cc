@@ -174,10 +174,21 @@ TEST_F(TrainingTest, ImitationOnTrainingFloorsOverDds) {
   EXPECT_EQ(summary["env_steps"].number, last["env_steps"].number);
   // An untrained policy is near uniform over the legal moves: its
   // cross-entropy is about log 3 = 1.1 or more, and its argmax agrees with
-  // PIBT on about a third of the robots. Trained, far less and on most.
-  EXPECT_GT(last["imitation_loss"].number, 0.0);
-  EXPECT_LT(last["imitation_loss"].number, 0.95);
-  EXPECT_GT(last["expert_agreement"].number, 0.6);
+  // PIBT on about a third of the robots. Trained, far less and on most,
+  // averaged over the updates: one update's figures depend on the floors of
+  // its batch (0.58 to 0.86 agreement from run to run), their mean far less.
+  double loss = 0, agreement = 0;
+  int updates = 0;
+  for (const std::string& line : lines) {
+    const test::Json m = test::parse_json(line);
+    if (!m.has("imitation_loss") || !(m["imitation_loss"].number > 0.0)) continue;
+    loss += m["imitation_loss"].number;
+    agreement += m["expert_agreement"].number;
+    ++updates;
+  }
+  ASSERT_GE(updates, 2);
+  EXPECT_LT(loss / updates, 0.95);
+  EXPECT_GT(agreement / updates, 0.6);
   // Every chunk's floor was rebuilt and accepted: no chunk refused, only
   // stale ones or those queued when the run ended.
   for (const auto& [reason, count] :
