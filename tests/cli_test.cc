@@ -493,10 +493,12 @@ TEST_F(CliTest, EvalAndPlanShowProgressOnStderrOnly) {
   ASSERT_EQ(shown.status, 0) << shown.output << shown_err;
   const auto [quiet, quiet_err] = split(with({"--json", path("b.json"), "--quiet"}), "quiet");
   ASSERT_EQ(quiet.status, 0) << quiet.output << quiet_err;
-  // stdout is the same but for the timing columns (decision ms, solve s).
+  // stdout is the same but for the timing columns (decision ms, solve s),
+  // found by their titles in the header row.
   auto untimed = [](const std::string& out) {
     std::istringstream in(out);
     std::string result;
+    std::vector<bool> timed;
     for (std::string l; std::getline(in, l);) {
       if (l.rfind("|", 0) != 0) {
         result += l + "\n";
@@ -509,8 +511,11 @@ TEST_F(CliTest, EvalAndPlanShowProgressOnStderrOnly) {
         c.erase(c.find_last_not_of(' ') + 1);
         cells.push_back(c);
       }
+      if (timed.empty()) {
+        for (const std::string& c : cells) timed.push_back(c == "decision ms" || c == "solve s");
+      }
       for (size_t i = 0; i < cells.size(); ++i)
-        if (i != 8 && i != 9) result += cells[i] + "|";
+        if (i >= timed.size() || !timed[i]) result += cells[i] + "|";
       result += "\n";
     }
     return result;
