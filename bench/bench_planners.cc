@@ -19,6 +19,7 @@
 #include "planners/plan_validator.h"
 #include "util/json_writer.h"
 #include "util/stats.h"
+#include "warehouse/bfs.h"
 #include "warehouse/movingai.h"
 #include "warehouse/warehouse_generator.h"
 
@@ -85,11 +86,8 @@ std::vector<LacamRow> bench_lacam(const BenchPlannersArgs& a) {
           }
           ++row.solved;
           row.solved_s.push_back(r.solve_s);
-          DistanceCache distances(map);
-          double shortest = 0;
-          for (int i = 0; i < task.num_robots(); ++i)
-            shortest += distances.to(task.goals[i])[task.starts[i]];
-          row.soc_ratio.push_back(static_cast<double>(r.plan.sum_of_costs()) / shortest);
+          row.soc_ratio.push_back(static_cast<double>(r.plan.sum_of_costs()) /
+                                  static_cast<double>(sum_of_shortest_paths(*map, task)));
         }
         std::fprintf(stderr, "  lacam (%s rule) %4d robots, random-%d: %s in %.2f s (%s)\n",
                      to_string(rule), robots, k, r.solved ? "solved" : "failed", r.solve_s,

@@ -13,6 +13,7 @@
 #include "planners/plan_validator.h"
 #include "planners/scatter_paths.h"
 #include "test_maps.h"
+#include "warehouse/bfs.h"
 #include "warehouse/tasks.h"
 #include "warehouse/warehouse_generator.h"
 
@@ -36,6 +37,7 @@ TEST(PlanRefinerTest, RemovesADetourAndWaits) {
   const Task t = task_of(*m, {{0, 0, 4, 0}, {0, 3, 4, 3}});
   const auto at = [&](int x, int y) { return m->node_at(x, y); };
   Plan p;
+  ASSERT_EQ(sum_of_shortest_paths(*m, t), 8);
   p.paths = {{at(0, 0), at(0, 1), at(0, 2), at(1, 2), at(2, 2), at(2, 2), at(3, 2), at(4, 2),
               at(4, 1), at(4, 0)},
              {at(0, 3), at(1, 3), at(2, 3), at(3, 3), at(4, 3)}};

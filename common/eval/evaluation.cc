@@ -58,20 +58,12 @@ MethodSummary evaluate(const RunSetup& setup, Controller& controller, const Eval
   Task task;
   std::vector<EpisodeResult> results;
   results.reserve(options.episodes);
-  // One BFS per robot into one buffer: a cache of every goal's table would
-  // hold robots x nodes distances on a large floor.
-  std::vector<int32_t> dist(static_cast<size_t>(setup.map->num_nodes())), queue;
   for (int e = 0; e < options.episodes; ++e) {
     tasks->make(static_cast<uint64_t>(e), task);
     sim.reset(task, static_cast<uint64_t>(e));
     EpisodeResult r;
     r.lifelong = setup.sim.lifelong_goals;
-    if (!setup.sim.lifelong_goals) {
-      for (int i = 0; i < task.num_robots(); ++i) {
-        bfs_distances_into(*setup.map, task.goals[i], dist.data(), queue);
-        r.shortest_sum += dist[task.starts[i]];
-      }
-    }
+    if (!setup.sim.lifelong_goals) r.shortest_sum = sum_of_shortest_paths(*setup.map, task);
     const auto begin = Clock::now();
     controller.begin_episode(sim, method_seed(options.seed, static_cast<uint64_t>(e)));
     double solve = seconds_since(begin);

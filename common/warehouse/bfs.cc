@@ -23,4 +23,14 @@ void bfs_distances_into(const GridMap& map, int goal, int32_t* dist, std::vector
   }
 }
 
+int64_t sum_of_shortest_paths(const GridMap& map, const Task& task) {
+  std::vector<int32_t> dist(static_cast<size_t>(map.num_nodes())), queue;
+  int64_t sum = 0;
+  for (int i = 0; i < task.num_robots(); ++i) {
+    bfs_distances_into(map, task.goals[i], dist.data(), queue);
+    sum += dist[task.starts[i]];
+  }
+  return sum;
+}
+
 }  // namespace gp

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "warehouse/grid_map.h"
+#include "warehouse/tasks.h"
 
 namespace gp {
 
@@ -20,5 +21,10 @@ inline constexpr int32_t kUnreachable = std::numeric_limits<int32_t>::max() / 4;
 // while its capacity is below num_nodes.
 void bfs_distances_into(const GridMap& map, int goal, int32_t* dist, std::vector<int32_t>& queue,
                         const uint8_t* blocked = nullptr);
+
+// The sum over robots of the distance from start to goal: the lower bound
+// that "SoC / shortest" divides by. One BFS per robot into one buffer (a table
+// per goal would hold robots x nodes distances on a large floor).
+int64_t sum_of_shortest_paths(const GridMap& map, const Task& task);
 
 }  // namespace gp
