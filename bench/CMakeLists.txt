@@ -8,7 +8,7 @@ graphprox_warnings(graphprox_bench)
 if(GRAPHPROX_WITH_TORCH)
   # bench model, learner, flood and soak run the network, the rollout and the
   # learner's PPO and receive path in-process.
-  target_sources(graphprox_bench PRIVATE bench_model.cc bench_learner.cc op_profile.cc bench_service.cc
+  target_sources(graphprox_bench PRIVATE bench_model.cc bench_learner.cc bench_lifelong.cc op_profile.cc bench_service.cc
                                          chunk_publisher.cc synthetic_actors.cc status_log.cc)
   target_link_libraries(graphprox_bench PUBLIC graphprox_actor graphprox_learner)
   target_compile_definitions(graphprox_bench PRIVATE GRAPHPROX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

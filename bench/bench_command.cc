@@ -9,6 +9,7 @@
 #include "bench/bench_transport.h"
 #ifdef GRAPHPROX_WITH_TORCH
 #include "bench/bench_learner.h"
+#include "bench/bench_lifelong.h"
 #include "bench/bench_model.h"
 #include "bench/bench_service.h"
 #endif
@@ -104,6 +105,22 @@ cli::Action add_bench_command(CLI::App& app) {
   model->add_option("--json", model_args->json_path, "Also write the figures as JSON");
   model->add_flag("--profile", model_args->profile,
                   "Also print where the training step's time goes, by LibTorch operator");
+  auto lifelong_args = std::make_shared<BenchLifelongArgs>();
+  CLI::App* lifelong = cmd->add_subcommand(
+      "lifelong", "PIBT and a learned policy in lifelong mode on a large warehouse: ms per step");
+  lifelong->add_option("--map", lifelong_args->map,
+                       "MovingAI .map; default the Robot Runners warehouse (500x140)");
+  lifelong->add_option("--robots", lifelong_args->robots, "Robot counts")
+      ->check(CLI::Range(1, 1000000));
+  lifelong->add_option("--steps", lifelong_args->steps, "Steps per run")
+      ->check(CLI::Range(1, 100000));
+  lifelong
+      ->add_option("--policy", lifelong_args->policy,
+                   "GraphProx policy file for the learned rows (none: PIBT only)")
+      ->check(CLI::ExistingFile);
+  lifelong->add_option("--threads", lifelong_args->threads, "Intra-op threads (LibTorch)")
+      ->check(CLI::Range(1, 256));
+  lifelong->add_option("--json", lifelong_args->json_path, "Also write the figures as JSON");
   auto learner_args = std::make_shared<BenchLearnerArgs>();
   CLI::App* learner = cmd->add_subcommand(
       "learner",
@@ -175,6 +192,7 @@ cli::Action add_bench_command(CLI::App& app) {
 #ifdef GRAPHPROX_WITH_TORCH
     if (model->parsed()) return run_bench_model(*model_args);
     if (learner->parsed()) return run_bench_learner(*learner_args);
+    if (lifelong->parsed()) return run_bench_lifelong(*lifelong_args);
     if (flood->parsed()) return run_bench_flood(*flood_args);
     if (soak->parsed()) return run_bench_soak(*soak_args);
 #endif

@@ -9,6 +9,7 @@
 
 #include "cli/commands.h"
 #include "config/run_config.h"
+#include "eval/evaluation.h"
 #include "util/input_error.h"
 
 namespace gp::cli {
@@ -60,6 +61,9 @@ int run_check(const std::string& config) {
             << " free cells (" << component << " in the largest connected component)\n"
             << "tasks:   " << s.make_tasks(s.seed)->describe() << "\n"
             << "robots:  " << s.robots << " (at most " << max_robots(s) << " fit)\n"
+            << (s.sim.lifelong_goals
+                    ? "goals:   lifelong, from " + lifelong_goal_source(s.sim) + "\n"
+                    : std::string())
             << "model:   " << describe_model(s.model) << "\n"
             << "budget:  "
             << (s.ppo.env_step_budget > 0 ? std::to_string(s.ppo.env_step_budget) + " env steps"

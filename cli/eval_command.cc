@@ -22,8 +22,36 @@ struct EvalArgs {
   std::string json;
   int episodes = 0;
   long long seed = -1;
+  std::vector<std::string> assigners;
   bool quiet = false;
 };
+
+// --assigner: the setups to run every method under, one per task assigner
+// (each method is then named "METHOD (ASSIGNER)"); just `setup` without it.
+std::vector<std::pair<std::string, RunSetup>> assigner_setups(const EvalArgs& a,
+                                                              const RunSetup& setup) {
+  if (a.assigners.empty()) return {{"", setup}};
+  const LifelongTasks* tasks = setup.sim.lifelong_tasks.get();
+  if (!tasks || tasks->kind != GoalSourceKind::kQueue) {
+    throw InputError("--assigner", 0,
+                     "applies to lifelong task queues (a task file that starts with 'queue', or "
+                     "a Robot Runners problem); this setup's goals come from " +
+                         lifelong_goal_source(setup.sim));
+  }
+  std::vector<std::pair<std::string, RunSetup>> out;
+  for (const std::string& name : a.assigners) {
+    if (name != "first_come" && name != "nearest")
+      throw InputError("--assigner", 0, "'" + name + "' is not in {first_come,nearest}");
+    for (const auto& [seen, _] : out)
+      if (seen == name) throw InputError("--assigner", 0, "'" + name + "' is listed twice");
+    auto t = std::make_shared<LifelongTasks>(*tasks);
+    t->assigner = name == "nearest" ? TaskAssigner::kNearest : TaskAssigner::kFirstCome;
+    RunSetup s = setup;
+    s.sim.lifelong_tasks = std::move(t);
+    out.emplace_back(name, std::move(s));
+  }
+  return out;
+}
 
 int run_eval(const EvalArgs& a, CLI::App& cmd) {
   const RunSetup setup = make_setup(a.setup, cmd);
@@ -41,6 +69,7 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
     }
     controllers.push_back(make_method(m, setup, a.setup, cmd));
   }
+  const auto setups = assigner_setups(a, setup);
   // Checked before hours of evaluation; an earlier file is replaced only at the end.
   if (!a.json.empty()) check_output(a.json, "--json");
 
@@ -49,18 +78,23 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
             << "tasks: " << setup.make_tasks(options.seed)->describe() << "\n"
             << "episodes: " << options.episodes << ", time limit " << setup.sim.max_steps
             << " steps"
-            << (setup.sim.lifelong_goals                     ? ", lifelong goals"
-                : setup.sim.goal_rule == GoalRule::kStandard ? ", standard goal rule"
-                                                             : "")
+            << (setup.sim.lifelong_goals
+                    ? ", lifelong goals from " + lifelong_goal_source(setup.sim)
+                : setup.sim.goal_rule == GoalRule::kStandard ? std::string(", standard goal rule")
+                                                             : std::string())
             << "\n\n";
   std::vector<MethodSummary> summaries;
   Progress progress("eval", a.quiet);
   options.on_episode = [&](int e, const EpisodeResult& r) { progress.episode_done(e, r); };
-  for (auto& c : controllers) {
-    spdlog::info("evaluating {} on {} episodes", c->name(), options.episodes);
-    progress.begin(c->name(), options.episodes);
-    summaries.push_back(evaluate(setup, *c, options));
-    progress.end();
+  for (const auto& [assigner, s] : setups) {
+    for (auto& c : controllers) {
+      const std::string name = assigner.empty() ? c->name() : c->name() + " (" + assigner + ")";
+      spdlog::info("evaluating {} on {} episodes", name, options.episodes);
+      progress.begin(name, options.episodes);
+      summaries.push_back(evaluate(s, *c, options));
+      summaries.back().method = name;
+      progress.end();
+    }
   }
   std::cout << format_table(summaries);
   if (!a.json.empty()) {
@@ -82,6 +116,10 @@ Action add_eval_command(CLI::App& app) {
   add_setup_flags(*cmd, args->setup);
   cmd->add_option("--episodes", args->episodes, "Episodes per method (default: config, else 100)");
   cmd->add_option("--seed", args->seed, "Task seed (default: config, else 1)");
+  cmd->add_option("--assigner", args->assigners,
+                  "Lifelong task queues: run every method under each of these task assigners "
+                  "(first_come, nearest), comma separated")
+      ->delimiter(',');
   cmd->add_option("--json", args->json, "Also write the results as JSON to this file");
   add_quiet_flag(*cmd, args->quiet);
   return [args, cmd] { return run_eval(*args, *cmd); };

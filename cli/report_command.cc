@@ -2,6 +2,7 @@
 // --json` files and packaged policies (`graphprox package`). Every figure on
 // the page comes from those files; the page says which command made it.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -27,6 +28,7 @@ struct Named {
 
 struct ReportArgs {
   std::vector<std::string> sections;  // TITLE=EVAL.json
+  std::vector<std::string> sweeps;    // TITLE=EVAL.json,...: lifelong throughput against robots
   std::vector<std::string> policies;  // NAME=PACKAGE_DIR
   std::string paper_targets;          // section title checked against the 40x40/30 targets
   std::string scale_targets;          // section title checked against the 100-robot targets
@@ -175,8 +177,14 @@ void write_section(std::ostream& out, const std::string& title, const std::strin
   out << "`" << path << "`: " << t["map"].string << " (" << fmt(t["free_cells"].number, 0)
       << " free cells), " << fmt(t["robots"].number, 0) << " robots, "
       << fmt(t["episodes"].number, 0) << " episodes, seed " << fmt(t["seed"].number, 0)
-      << ", time limit " << fmt(t["max_steps"].number, 0) << " steps, goal rule "
-      << goal_rule_of(t);
+      << ", time limit " << fmt(t["max_steps"].number, 0) << " steps, ";
+  const bool lifelong = t.has("lifelong_goals") && t["lifelong_goals"].boolean;
+  if (lifelong) {
+    out << "lifelong goals from "
+        << (t.has("goal_source") ? t["goal_source"].string : std::string("uniform free cells"));
+  } else {
+    out << "goal rule " << goal_rule_of(t);
+  }
   if (t.has("planner_time_limit_s"))
     out << ", planner limit " << fmt(t["planner_time_limit_s"].number, 0) << " s per episode";
   if (t.has("config")) out << "; config `" << t["config"].string << "`";
@@ -184,6 +192,20 @@ void write_section(std::ostream& out, const std::string& title, const std::strin
   if (j.has("machine")) out << " Measured on " << j["machine"].string;
   if (j.has("generated_utc")) out << " at " << j["generated_utc"].string;
   out << ".\n\n";
+  if (lifelong) {
+    out << "| method | goals / step | tasks / step | service mean | service p95 | collisions / "
+           "robot-step | decision ms | solve s |\n";
+    out << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    for (const auto& [name, m] : j["methods"].object) {
+      out << "| " << name << " | " << mean_std(m, "throughput", 3) << " | "
+          << mean_std(m, "tasks_per_step", 3) << " | " << mean_std(m, "service_time_mean", 1)
+          << " | " << mean_std(m, "service_time_p95", 1) << " | "
+          << mean_std(m, "collisions_per_robot_step", 4) << " | " << mean_std(m, "decision_ms", 3)
+          << " | " << mean_std(m, "solve_s", 3) << " |\n";
+    }
+    out << "\n";
+    return;
+  }
   // Files written before the ratio existed have no such column.
   bool ratio = false;
   for (const auto& [name, m] : j["methods"].object) ratio |= m.has("soc_over_shortest");
@@ -199,6 +221,52 @@ void write_section(std::ostream& out, const std::string& title, const std::strin
     if (ratio) out << mean_std(m, "soc_over_shortest", 3) << " | ";
     out << mean_std(m, "decision_ms", 3) << " | " << mean_std(m, "solve_s", 3) << " | "
         << fmt(m["timeouts"].number, 0) << "/" << fmt(m["episodes"].number, 0) << " |\n";
+  }
+  out << "\n";
+}
+
+// Lifelong throughput against the robot count: one row per file (each its
+// own robot count on the same floor), goals per step of each method.
+void write_sweep(std::ostream& out, const std::string& title, const std::string& paths) {
+  std::vector<std::pair<std::string, Json>> files;
+  std::vector<std::string> methods;
+  std::stringstream list(paths);
+  for (std::string entry; std::getline(list, entry, ',');) {
+    std::string path;
+    Json j = read_labelled(entry, path);
+    try {
+      if (!j["tasks"].has("lifelong_goals") || !j["tasks"]["lifelong_goals"].boolean)
+        throw InputError(path, 0, "not a lifelong evaluation (--sweep takes lifelong files)");
+      if (!files.empty() && j["tasks"]["map"].string != files.front().second["tasks"]["map"].string)
+        throw InputError(path, 0, "another map than " + files.front().first);
+      for (const auto& [name, m] : j["methods"].object) {
+        (void)m;
+        if (std::find(methods.begin(), methods.end(), name) == methods.end())
+          methods.push_back(name);
+      }
+    } catch (const JsonError& e) {
+      throw InputError(path, 0, std::string("not a graphprox eval file: ") + e.what());
+    }
+    files.emplace_back(path, std::move(j));
+  }
+  if (files.empty()) throw InputError("--sweep", 0, "no file named");
+  const Json& t = files.front().second["tasks"];
+  out << "## " << title << "\n\n";
+  out << t["map"].string << " (" << fmt(t["free_cells"].number, 0)
+      << " free cells), lifelong goals from "
+      << (t.has("goal_source") ? t["goal_source"].string : std::string("uniform free cells"))
+      << ", " << fmt(t["max_steps"].number, 0) << " steps, goals per step (mean ± std over "
+      << fmt(t["episodes"].number, 0) << " episodes); files `" << paths << "`.\n\n";
+  out << "| robots |";
+  for (const std::string& m : methods) out << " " << m << " |";
+  out << "\n| --- |";
+  for (size_t k = 0; k < methods.size(); ++k) out << " --- |";
+  out << "\n";
+  for (const auto& [path, j] : files) {
+    out << "| " << fmt(j["tasks"]["robots"].number, 0) << " |";
+    for (const std::string& m : methods)
+      out << " " << (j["methods"].has(m) ? mean_std(j["methods"][m], "throughput", 3) : "") << " |";
+    out << "\n";
   }
   out << "\n";
 }
@@ -318,6 +386,10 @@ int run_report(const ReportArgs& a) {
       throw InputError(s.path, 0, std::string("not a graphprox eval file: ") + e.what());
     }
   }
+  for (const std::string& arg : a.sweeps) {
+    const Named s = split_named(arg, "--sweep");
+    write_sweep(out, s.name, s.path);
+  }
   if (!a.policies.empty()) out << "## Training\n\n";
   for (const std::string& arg : a.policies) {
     const Named p = split_named(arg, "--policy");
@@ -346,6 +418,9 @@ Action add_report_command(CLI::App& app, std::string command_line) {
                   "merged (repeatable); EVAL.json#LABEL names that file's methods "
                   "\"METHOD (LABEL)\"")
       ->required();
+  cmd->add_option("--sweep", args->sweeps,
+                  "TITLE=EVAL.json[,EVAL.json...]: lifelong goals per step against the robot "
+                  "count, a row per file (repeatable)");
   cmd->add_option("--policy", args->policies, "NAME=DIR of `graphprox package` (repeatable)");
   cmd->add_option("--paper-targets", args->paper_targets,
                   "Section checked against the 40x40/30 targets");

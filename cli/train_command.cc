@@ -70,13 +70,16 @@ std::string progress_line(const graphprox::proto::Status& s) {
   std::string lost;
   if (s.actors_lost() > 0) lost = " (" + std::to_string(s.actors_lost()) + " lost)";
   if (s.ranks_size() > 1) lost += " | learners " + std::to_string(s.ranks_size());
-  char line[360];
+  // Lifelong runs: goals per step beside the success rate.
+  char goals[40] = "";
+  if (s.throughput() > 0) std::snprintf(goals, sizeof goals, " %.3f goals/step", s.throughput());
+  char line[400];
   std::snprintf(line, sizeof line,
-                "[%6.0fs] v%-5llu steps %-9llu%s | success %5.1f%% return %7.3f (%llu episodes)"
+                "[%6.0fs] v%-5llu steps %-9llu%s | success %5.1f%%%s return %7.3f (%llu episodes)"
                 " | %6.0f samples/s | actors %u%s | %s",
                 s.wall_s(), static_cast<unsigned long long>(s.policy_version()),
                 static_cast<unsigned long long>(s.env_steps()), progress.c_str(), s.success_rate(),
-                s.episode_return(), static_cast<unsigned long long>(s.episodes()),
+                goals, s.episode_return(), static_cast<unsigned long long>(s.episodes()),
                 s.samples_per_s(), s.actors_alive(), lost.c_str(),
                 graphprox::proto::LearnerPhase_Name(s.phase()).c_str());
   return line;

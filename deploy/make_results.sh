@@ -9,6 +9,7 @@
 #   bash deploy/make_results.sh report          # only the page
 #   bash deploy/make_results.sh search          # LaCAM, LaCAM* and PIBT over the policy (issue 19)
 #   bash deploy/make_results.sh generalisation-ppo  # the general policy after PPO, on the unseen floors
+#   bash deploy/make_results.sh lifelong        # lifelong throughput (issue 21)
 # Sections: paper (40x40, 30 robots), scale100 (40x40, 100 robots), cbs100
 # (CBS with the paper's 5-minute limit, 20 episodes), movingai100 and
 # movingai300 (zero-shot on the MovingAI warehouse map against PIBT), and the
@@ -19,7 +20,10 @@
 # search-warehouse40-100-standard (LaCAM under each goal rule) and
 # search-warehouse1300-195-standard (LaCAM, LaCAM* and graphprox+lacam at 15% density),
 # search-movingai300-standard and search-movingai1000-standard (LaCAM at MovingAI scale), and
-# graphprox+pibt on the MovingAI sections (`search` runs them all).
+# graphprox+pibt on the MovingAI sections (`search` runs them all);
+# lifelong-warehouse1300-32..192 (throughput against robots, goals on shelf
+# faces) and lifelong-robot-runners-maze40 and -warehouse2500 (the Robot
+# Runners examples under both task assigners; `lifelong` runs them all).
 # Needs a build (build/bin/graphprox).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -101,13 +105,30 @@ search() {
       --json "results/$1-search.json" --quiet ;;
   esac
 }
+# Lifelong operation (issue 21): PIBT, greedy, the general policy after PPO
+# and PIBT over it, on the same seeded goals.
+lifelong_robots=(32 64 96 128 160 192)
+lifelong_sections=()
+for n in "${lifelong_robots[@]}"; do lifelong_sections+=("lifelong-warehouse1300-$n"); done
+lifelong_sections+=(lifelong-robot-runners-maze40 lifelong-robot-runners-warehouse2500)
+lifelong() {
+  case "$1" in
+    lifelong-warehouse1300-*) $bin eval --method pibt,greedy,graphprox,graphprox+pibt \
+      --config configs/lifelong/warehouse1300-shelves-192.textproto --agents "${1##*-}" \
+      --policy "$general_ppo" --json "results/$1.json" --quiet ;;
+    lifelong-robot-runners-*) $bin eval --method pibt,greedy,graphprox,graphprox+pibt \
+      --config "configs/lifelong/${1#lifelong-}.textproto" --assigner first_come,nearest \
+      --policy "$general_ppo" --json "results/$1.json" --quiet ;;
+  esac
+}
 learned_ppo() {
   case "$1" in
     gen-*) $bin eval --method graphprox,graphprox+shield --config "configs/generalisation/${1#gen-}.textproto" \
       --policy "$general_ppo" --json "results/$1-ppo.json" --quiet ;;
   esac
 }
-all_sections=(paper scale100 cbs100 movingai100 movingai300 "${gen_sections[@]}" "${search_sections[@]}")
+all_sections=(paper scale100 cbs100 movingai100 movingai300 "${gen_sections[@]}" "${search_sections[@]}"
+  "${lifelong_sections[@]}")
 run_section() {
   case "$1" in
     learned) for s in paper scale100 movingai100 movingai300 "${gen_sections[@]}"; do
@@ -118,6 +139,8 @@ run_section() {
     search) for s in "${search_sections[@]}" gen-movingai-warehouse-300-random-{2,3,4,5}; do
         echo "== $s (search)"; search "$s"; done ;;
     search-*) search "$1" ;;
+    lifelong) for s in "${lifelong_sections[@]}"; do echo "== $s (lifelong)"; lifelong "$s"; done ;;
+    lifelong-*) lifelong "$1" ;;
     paper|scale100|cbs100|movingai100|movingai300|gen-*) planners "$1"; learned "$1"; search "$1" ;;
     *) echo "unknown section '$1'" >&2; exit 2 ;;
   esac
@@ -148,10 +171,15 @@ title() {
     search-warehouse1300-195-standard) echo "Search: 1,302-free-cell warehouse, 195 robots (15%), 128 steps, standard MAPF rule (LaCAM* 10 s)" ;;
     search-movingai300-standard) echo "Search: MovingAI warehouse-10-20-10-2-1, 300 robots, standard MAPF rule" ;;
     search-movingai1000-standard) echo "Search: MovingAI warehouse-10-20-10-2-1, 1,000 robots, standard MAPF rule" ;;
+    lifelong-warehouse1300-*) echo "Lifelong: 1,302-free-cell warehouse, goals on shelf faces, ${1##*-} robots, 256 steps" ;;
+    lifelong-robot-runners-maze40) echo "Lifelong: Robot Runners maze example, 40 robots, 500 steps" ;;
+    lifelong-robot-runners-warehouse2500) echo "Lifelong: Robot Runners warehouse example, 2,500 robots, 1,000 steps" ;;
   esac
 }
 args=()
 for s in "${all_sections[@]}"; do
+  # The smaller lifelong counts are rows of the sweep below, not tables.
+  [[ $s == lifelong-warehouse1300-* && $s != lifelong-warehouse1300-192 ]] && continue
   files=()
   for f in results/$s.json results/$s-planners.json results/$s-learned.json results/$s-lacam.json \
     results/$s-search.json; do
@@ -160,6 +188,12 @@ for s in "${all_sections[@]}"; do
   [[ -f results/$s-ppo.json ]] && files+=("results/$s-ppo.json#imitation then PPO")
   [[ ${#files[@]} -gt 0 ]] && args+=(--section "$(title $s)=$(IFS=,; echo "${files[*]}")")
 done
+# Throughput against robots: one row per robot count.
+sweep=()
+for n in "${lifelong_robots[@]}"; do
+  [[ -f results/lifelong-warehouse1300-$n.json ]] && sweep+=("results/lifelong-warehouse1300-$n.json")
+done
+[[ ${#sweep[@]} -gt 0 ]] && args+=(--sweep "Lifelong throughput against robots: 1,302-free-cell warehouse, goals on shelf faces=$(IFS=,; echo "${sweep[*]}")")
 for p in "$pol"/*/; do
   [[ -f $p/summary.json ]] && args+=(--policy "$(basename "$p")=${p%/}")
 done

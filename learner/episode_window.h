@@ -18,6 +18,7 @@ struct EpisodeAverages {
   double collisions = 0.0;
   double avg_path_length = 0.0;  // moves per arrived robot; NaN when none arrived
   double episode_return = 0.0;   // per robot
+  double throughput = 0.0;       // lifelong goals reached per step (0 in classic runs)
   size_t episodes = 0;
 };
 
@@ -46,7 +47,7 @@ class EpisodeWindow {
     EpisodeAverages a;
     a.episodes = window_.size();
     if (window_.empty()) return a;
-    uint64_t moves = 0, arrived = 0;
+    uint64_t moves = 0, arrived = 0, goals = 0, steps = 0;
     for (const auto& e : window_) {
       a.success_rate += e.robots() ? 100.0 * e.arrived() / e.robots() : 0.0;
       a.all_success_rate += e.arrived() == e.robots() ? 100.0 : 0.0;
@@ -55,6 +56,8 @@ class EpisodeWindow {
       a.episode_return += e.mean_return();
       moves += e.moves_of_arrived();
       arrived += e.arrived();
+      goals += e.goals_reached();
+      steps += e.steps();
     }
     const double n = static_cast<double>(window_.size());
     a.success_rate /= n;
@@ -62,6 +65,7 @@ class EpisodeWindow {
     a.makespan /= n;
     a.collisions /= n;
     a.episode_return /= n;
+    a.throughput = steps ? static_cast<double>(goals) / static_cast<double>(steps) : 0.0;
     a.avg_path_length = arrived ? static_cast<double>(moves) / static_cast<double>(arrived) : NAN;
     return a;
   }

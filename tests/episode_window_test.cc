@@ -36,6 +36,21 @@ TEST(EpisodeWindow, AveragesSuccessPerEpisodeAndPathLengthPerArrivedRobot) {
   EXPECT_DOUBLE_EQ(a.episode_return, 0.5);
 }
 
+TEST(EpisodeWindow, LifelongThroughputPoolsGoalsOverSteps) {
+  EpisodeWindow w(10);
+  graphprox::proto::EpisodeSummary a = episode(4, 1, 100, 0), b = episode(4, 3, 300, 0);
+  a.set_steps(100);
+  a.set_goals_reached(50);
+  b.set_steps(300);
+  b.set_goals_reached(250);
+  w.add(a);
+  w.add(b);
+  EXPECT_DOUBLE_EQ(w.averages().throughput, 300.0 / 400.0);
+  EpisodeWindow classic;
+  classic.add(episode(4, 4, 20, 40));
+  EXPECT_DOUBLE_EQ(classic.averages().throughput, 0.0);
+}
+
 TEST(EpisodeWindow, KeepsOnlyTheLastEpisodesButCountsThemAll) {
   EpisodeWindow w(2);
   w.add(episode(2, 0, 9, 0));

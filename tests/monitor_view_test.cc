@@ -131,6 +131,19 @@ TEST(MonitorViewTest, ImitationAndCurriculumShowOnlyWhenTheRunHasThem) {
       << view.lines();
 }
 
+TEST(MonitorViewTest, LifelongThroughputShowsOnlyWhenTheRunHasIt) {
+  MonitorView view;
+  Status s = status(60, 6000, 5, 100);
+  view.add(s);
+  EXPECT_EQ(view.dashboard(120, false).find("goals/step"), std::string::npos);
+  EXPECT_EQ(view.lines().find("goals/step"), std::string::npos);
+  s.set_throughput(5.25);
+  view.add(s);
+  EXPECT_NE(view.dashboard(140, false).find("· 5.250 goals/step"), std::string::npos)
+      << view.dashboard(140, false);
+  EXPECT_NE(view.lines().find("| goals/step 5.250"), std::string::npos) << view.lines();
+}
+
 TEST(MonitorViewTest, LearnerRanksShowOnlyWhenThereAreSeveral) {
   MonitorView view;
   Status s = status(60, 6000, 5, 100);

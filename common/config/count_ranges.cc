@@ -24,6 +24,7 @@ const std::map<std::string, CountRange>& ranges() {
       {"map.floor.width", {8, 256}},
       {"map.floor.height", {8, 256}},
       {"sim.max_steps", {1, 1000000}},
+      {"sim.lifelong.reveal", {1, 100000000}},
       {"eval.episodes", {1, 1000000}},
       {"planners.max_nodes", {1, 1000000000}},
       // Checked by modelspec/model_proto.cc; run_config_test checks that the two agree.

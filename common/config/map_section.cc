@@ -73,6 +73,18 @@ GridMap family_floor(const proto::FamilyFloor& f, const FieldLocator& loc) {
 
 void load_map_section(RunSetup& s, const FieldLocator& loc) {
   const proto::MapSource& m = s.config.map();
+  if (s.config.tasks().has_robot_runners()) {
+    const std::string& problem = s.config.tasks().robot_runners().problem();
+    if (problem.empty()) loc.fail("tasks.robot_runners.problem", "required (the problem's .json)");
+    if (s.config.has_map())
+      loc.fail("map", "leave it out: the Robot Runners problem names its map");
+    const std::string path = resolve_path(s.config_path, problem);
+    require_file(loc, "tasks.robot_runners.problem", path);
+    s.robot_runners = read_robot_runners_problem(path);
+    s.map = std::make_shared<const GridMap>(read_movingai_map(s.robot_runners->map_path));
+    s.map_source = s.robot_runners->map_path;
+    return;
+  }
   switch (m.source_case()) {
     case proto::MapSource::kFile: {
       const std::string path = resolve_path(s.config_path, m.file());

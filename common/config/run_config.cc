@@ -29,27 +29,68 @@ void load_run_fields(RunSetup& s, const FieldLocator& loc) {
 
 void load_robots(RunSetup& s, const FieldLocator& loc) {
   const proto::RunConfig& c = s.config;
-  if (loc.line("robots") == 0 && c.robots() == 0) {
-    throw InputError(s.config_path, 0, "robots: required (the number of robots, at least 1)");
+  if (s.robot_runners && loc.line("robots") == 0 && c.robots() == 0) {
+    set_robots(s, s.robot_runners->team_size, s.config_path, 0);
+  } else {
+    if (loc.line("robots") == 0 && c.robots() == 0) {
+      throw InputError(s.config_path, 0, "robots: required (the number of robots, at least 1)");
+    }
+    set_robots(s, static_cast<int>(std::min<uint32_t>(c.robots(), 1u << 30)), s.config_path,
+               loc.line("robots"));
   }
-  set_robots(s, static_cast<int>(std::min<uint32_t>(c.robots(), 1u << 30)), s.config_path,
-             loc.line("robots"));
 }
 
 }  // namespace
 
 std::unique_ptr<TaskSource> RunSetup::make_tasks(uint64_t task_seed) const {
+  if (robot_runners)
+    return std::make_unique<FixedStartsTaskSource>(starts, robot_runners->agents_path);
   if (scenario) return std::make_unique<ScenarioTaskSource>(map, *scenario, robots, task_seed);
   return std::make_unique<RandomTaskSource>(map, robots, task_seed);
 }
 
 int max_robots(const RunSetup& setup) {
+  if (setup.robot_runners) return setup.robot_runners->team_size;
   if (setup.scenario) return static_cast<int>(setup.scenario->entries.size());
   if (setup.map->largest_component() < 0) return 0;
   const int free =
       static_cast<int>(setup.map->component_nodes(setup.map->largest_component()).size());
   return free >= 2 ? free : 0;  // a lone robot still needs a goal apart from its start
 }
+
+namespace {
+
+// What depends on the robot count: a Robot Runners problem's starts and task
+// queue; a per-robot task file needs one line per robot and a queue at least
+// one revealed task per robot.
+void fit_lifelong_to_robots(RunSetup& s, const std::string& origin, int line) {
+  if (s.robot_runners) {
+    s.starts = robot_runners_starts(*s.robot_runners, *s.map, s.robots);
+    const TaskAssigner assigner = s.config.sim().lifelong().assigner() == "nearest"
+                                      ? TaskAssigner::kNearest
+                                      : TaskAssigner::kFirstCome;
+    s.sim.lifelong_tasks = std::make_shared<const LifelongTasks>(
+        robot_runners_queue(*s.robot_runners, *s.map, s.robots, assigner));
+    return;
+  }
+  const LifelongTasks* t = s.sim.lifelong_tasks.get();
+  if (!t) return;
+  const int lines = static_cast<int>(t->sequences.size());
+  if (t->kind == GoalSourceKind::kPerRobot && lines != s.robots) {
+    throw InputError(origin, line,
+                     "robots: " + std::to_string(s.robots) +
+                         " robots, but the per-robot task file " + t->origin + " has " +
+                         std::to_string(lines) + " goal sequences");
+  }
+  if (t->kind == GoalSourceKind::kQueue && t->open > 0 && t->open < s.robots) {
+    throw InputError(origin, line,
+                     "robots: " + std::to_string(s.robots) +
+                         " robots, but sim.lifelong.reveal is " + std::to_string(t->open) +
+                         "; reveal at least one task per robot");
+  }
+}
+
+}  // namespace
 
 void set_robots(RunSetup& setup, int robots, const std::string& origin, int line) {
   const std::string file = origin;
@@ -58,13 +99,15 @@ void set_robots(RunSetup& setup, int robots, const std::string& origin, int line
   const int most = max_robots(setup);
   if (robots > most) {
     const std::string what =
-        setup.scenario
+        setup.robot_runners ? "the Robot Runners problem's teamSize is " + std::to_string(most)
+        : setup.scenario
             ? "the scenario " + setup.scenario->path + " has " + std::to_string(most) + " rows"
             : "the largest connected component of " + setup.map_source + " has " +
                   std::to_string(most) + " usable free cells";
     throw InputError(file, line, "robots: " + std::to_string(robots) + " robots, but " + what);
   }
   setup.robots = robots;
+  fit_lifelong_to_robots(setup, origin, line);
 }
 
 RunSetup parse_run_config(const std::string& text, const std::string& path) {
@@ -102,6 +145,10 @@ RunSetup load_training_config(const std::string& path) {
                      "sim.goal_rule: training takes the \"stay\" rule only, got \"" +
                          std::string(to_string(s.sim.goal_rule)) +
                          "\" (use it with eval and plan)");
+  if (s.floors && s.sim.lifelong_tasks)
+    throw InputError(path, 0,
+                     "sim.lifelong: training floors change every episode; goal cells and task "
+                     "files belong to one map (use them with eval)");
   return s;
 }
 

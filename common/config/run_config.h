@@ -20,6 +20,7 @@
 #include "sim/sim_config.h"
 #include "transport_settings/transport_settings.h"
 #include "warehouse/grid_map.h"
+#include "warehouse/lifelong_tasks.h"
 #include "warehouse/movingai.h"
 #include "warehouse/tasks.h"
 
@@ -34,6 +35,10 @@ struct RunSetup {
   std::shared_ptr<const GridMap> map;
   std::string map_source;            // the .map path or the generator settings
   std::optional<Scenario> scenario;  // set when tasks come from a .scen
+  // Set when tasks come from a Robot Runners problem; `starts` are its first
+  // `robots` agents as nodes (sim.lifelong_tasks holds its task queue).
+  std::optional<RobotRunnersProblem> robot_runners;
+  std::vector<int32_t> starts;
   int robots = 0;
   SimConfig sim;
   int sim_goal_rule_line = 0;    // where sim.goal_rule is set (0: not set)

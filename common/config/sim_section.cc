@@ -6,6 +6,7 @@
 #include <string>
 
 #include "config/field_checks.h"
+#include "warehouse/lifelong_tasks.h"
 
 namespace gp {
 namespace {
@@ -23,6 +24,89 @@ void load_reward(const proto::RewardWeights& r, RewardWeights& out, const FieldL
   if (r.has_collision()) out.collision = checked_weight(loc, "sim.reward.collision", r.collision());
   if (r.has_progress()) out.progress = checked_weight(loc, "sim.reward.progress", r.progress());
   if (r.has_progress_around_parked()) out.progress_around_parked = r.progress_around_parked();
+}
+
+TaskAssigner assigner_of(const proto::LifelongGoals& l, const FieldLocator& loc) {
+  if (!l.has_assigner() || l.assigner() == "first_come") return TaskAssigner::kFirstCome;
+  if (l.assigner() == "nearest") return TaskAssigner::kNearest;
+  loc.fail("sim.lifelong.assigner",
+           "must be \"first_come\" or \"nearest\", got \"" + l.assigner() + "\"");
+}
+
+// sim.lifelong: the goal source on the section's map. Counts against the
+// robots (per-robot lines, revealed tasks) are checked once robots is known.
+void load_lifelong(RunSetup& s, const FieldLocator& loc) {
+  const proto::SimulatorConfig& sim = s.config.sim();
+  const proto::LifelongGoals& l = sim.lifelong();
+  if (s.robot_runners) {
+    if (!s.sim.lifelong_goals)
+      loc.fail("tasks.robot_runners",
+               "a Robot Runners problem is lifelong: set sim.lifelong_goals: true");
+    if (l.source_case() != proto::LifelongGoals::SOURCE_NOT_SET || l.has_reveal())
+      loc.fail("sim.lifelong",
+               "the Robot Runners problem gives the tasks and numTasksReveal; "
+               "only sim.lifelong.assigner applies");
+    assigner_of(l, loc);  // checked here, applied once robots is known
+    return;               // its queue is built once robots is known
+  }
+  if (!sim.has_lifelong()) return;
+  if (!s.sim.lifelong_goals) loc.fail("sim.lifelong", "needs sim.lifelong_goals: true");
+  const auto path_of = [&](const std::string& field, const std::string& file) {
+    if (file.empty()) loc.fail(field, "empty path");
+    const std::string path = resolve_path(s.config_path, file);
+    require_file(loc, field, path);
+    return path;
+  };
+  std::shared_ptr<LifelongTasks> tasks;
+  switch (l.source_case()) {
+    case proto::LifelongGoals::kFreeCells:
+    case proto::LifelongGoals::SOURCE_NOT_SET:
+      break;
+    case proto::LifelongGoals::kGoalCells: {
+      const proto::GoalCells& c = l.goal_cells();
+      switch (c.cells_case()) {
+        case proto::GoalCells::kShelfFaces:
+          if (!c.shelf_faces())
+            loc.fail("sim.lifelong.goal_cells.shelf_faces", "only true is meaningful");
+          tasks = std::make_shared<LifelongTasks>(
+              shelf_face_goals(*s.map, s.map_source + " shelf faces"));
+          break;
+        case proto::GoalCells::kMarks:
+          if (c.marks().empty())
+            loc.fail("sim.lifelong.goal_cells.marks", "give the marking characters");
+          if (!s.config.map().has_file() && !s.robot_runners)
+            loc.fail("sim.lifelong.goal_cells.marks",
+                     "needs a map file (map.file) to read the marks from");
+          tasks =
+              std::make_shared<LifelongTasks>(marked_goal_cells(*s.map, s.map_source, c.marks()));
+          break;
+        case proto::GoalCells::kFile:
+          tasks = std::make_shared<LifelongTasks>(
+              read_goal_cell_file(*s.map, path_of("sim.lifelong.goal_cells.file", c.file())));
+          break;
+        case proto::GoalCells::CELLS_NOT_SET:
+          loc.fail("sim.lifelong.goal_cells",
+                   "give shelf_faces: true, marks: \"...\" or file: \"...\"");
+      }
+      break;
+    }
+    case proto::LifelongGoals::kTaskFile:
+      tasks = std::make_shared<LifelongTasks>(
+          read_task_file(*s.map, path_of("sim.lifelong.task_file", l.task_file())));
+      break;
+  }
+  const bool queue = tasks && tasks->kind == GoalSourceKind::kQueue;
+  if (l.has_assigner() && !queue)
+    loc.fail("sim.lifelong.assigner",
+             "applies to task queues only (a task file that starts with 'queue')");
+  if (l.has_reveal() && !queue)
+    loc.fail("sim.lifelong.reveal",
+             "applies to task queues only (a task file that starts with 'queue')");
+  if (queue) {
+    tasks->assigner = assigner_of(l, loc);
+    if (l.has_reveal()) tasks->open = checked_uint(loc, "sim.lifelong.reveal", l.reveal());
+  }
+  s.sim.lifelong_tasks = std::move(tasks);
 }
 
 }  // namespace
@@ -46,6 +130,7 @@ void load_sim_section(RunSetup& s, const FieldLocator& loc) {
                "\"standard\" is a rule for one-shot episodes; lifelong goals never finish");
   }
   load_reward(sim.reward(), s.sim.reward, loc);
+  load_lifelong(s, loc);
 }
 
 }  // namespace gp

@@ -98,6 +98,10 @@ MeanStd mean_std_or_nan(const std::vector<double>& v) {
 
 }  // namespace
 
+std::string lifelong_goal_source(const SimConfig& sim) {
+  return sim.lifelong_tasks ? sim.lifelong_tasks->describe() : LifelongTasks{}.describe();
+}
+
 std::string lifelong_summary(const EpisodeMetrics& m) {
   double sum = 0;
   for (const int32_t t : m.service_times) sum += t;
@@ -114,7 +118,7 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
   s.method = method;
   s.episodes = static_cast<int>(episodes.size());
   std::vector<double> success, all, makespan, soc, coll, path, dec, solve, ratio;
-  std::vector<double> throughput, service_mean, service_p95, coll_rate;
+  std::vector<double> throughput, service_mean, service_p95, coll_rate, tasks_rate;
   for (const EpisodeResult& r : episodes) {
     const EpisodeMetrics& m = r.metrics;
     success.push_back(m.success_rate());
@@ -128,6 +132,8 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
     if (r.lifelong) {
       s.lifelong = true;
       throughput.push_back(m.throughput());
+      tasks_rate.push_back(m.steps ? static_cast<double>(m.tasks_finished) / m.steps
+                                   : std::nan(""));
       coll_rate.push_back(m.collisions_per_robot_step());
       if (!m.service_times.empty()) {
         double sum = 0;
@@ -148,6 +154,7 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
   s.avg_path_length = path.empty() ? MeanStd{std::nan(""), std::nan("")} : mean_std(path);
   s.soc_over_shortest = mean_std_or_nan(ratio);
   s.throughput = mean_std_or_nan(throughput);
+  s.tasks_per_step = mean_std_or_nan(tasks_rate);
   s.service_mean = mean_std_or_nan(service_mean);
   s.service_p95 = mean_std_or_nan(service_p95);
   s.collisions_per_robot_step = mean_std_or_nan(coll_rate);
@@ -182,6 +189,7 @@ std::string format_table(const std::vector<MethodSummary>& summaries) {
   static const Column kLifelongColumns[] = {
       {"method", [](const MethodSummary& s) { return s.method; }},
       {"goals / step", [](const MethodSummary& s) { return pm(s.throughput, 3); }},
+      {"tasks / step", [](const MethodSummary& s) { return pm(s.tasks_per_step, 3); }},
       {"service mean", [](const MethodSummary& s) { return pm(s.service_mean, 1); }},
       {"service p95", [](const MethodSummary& s) { return pm(s.service_p95, 1); }},
       {"collisions / robot-step",
@@ -234,7 +242,11 @@ std::string eval_json(const RunSetup& setup, const EvalOptions& options,
   w.key("map").value(setup.map_source);
   w.key("map_size").begin_array().value(setup.map->width()).value(setup.map->height()).end_array();
   w.key("free_cells").value(setup.map->num_nodes());
-  w.key("source").value(setup.scenario ? "scenario" : "random");
+  w.key("source").value(setup.robot_runners ? "robot_runners"
+                        : setup.scenario    ? "scenario"
+                                            : "random");
+  if (setup.robot_runners)
+    w.key("robot_runners_problem").value(setup.config.tasks().robot_runners().problem());
   if (setup.scenario) w.key("scenario").value(setup.scenario->path);
   if (!setup.config_path.empty()) w.key("config").value(setup.config_path);
   w.key("robots").value(setup.robots);
@@ -242,6 +254,7 @@ std::string eval_json(const RunSetup& setup, const EvalOptions& options,
   w.key("seed").value(static_cast<unsigned long long>(options.seed));
   w.key("max_steps").value(setup.sim.max_steps);
   w.key("lifelong_goals").value(setup.sim.lifelong_goals);
+  if (setup.sim.lifelong_goals) w.key("goal_source").value(lifelong_goal_source(setup.sim));
   w.key("goal_rule").value(to_string(setup.sim.goal_rule));
   w.key("planner_time_limit_s").value(setup.planner_limits.time_limit_s);
   w.end_object();
@@ -258,6 +271,7 @@ std::string eval_json(const RunSetup& setup, const EvalOptions& options,
     write_mean_std(w, "soc_over_shortest", s.soc_over_shortest);
     if (s.lifelong) {
       write_mean_std(w, "throughput", s.throughput);
+      write_mean_std(w, "tasks_per_step", s.tasks_per_step);
       write_mean_std(w, "service_time_mean", s.service_mean);
       write_mean_std(w, "service_time_p95", s.service_p95);
       write_mean_std(w, "collisions_per_robot_step", s.collisions_per_robot_step);

@@ -44,6 +44,7 @@ struct MethodSummary {
   // percentile); prevented conflicts per robot-step.
   bool lifelong = false;
   MeanStd throughput, service_mean, service_p95, collisions_per_robot_step;
+  MeanStd tasks_per_step;  // lifelong: tasks finished per step (a Robot Runners task counts once)
   MeanStd decision_ms;
   MeanStd solve_s;
   int timeouts = 0;
@@ -81,6 +82,8 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
 // A lifelong episode in a line: "G goals reached, T goals/step, service
 // mean M steps (p95 P)" (the nearest-rank 95th percentile).
 std::string lifelong_summary(const EpisodeMetrics& m);
+// Where a lifelong run's goals come from, e.g. "uniform free cells".
+std::string lifelong_goal_source(const SimConfig& sim);
 
 // The table printed by `graphprox eval`.
 std::string format_table(const std::vector<MethodSummary>& summaries);

@@ -31,6 +31,9 @@ struct EpisodeMetrics {
   // episode's start or the robot's previous arrival) to its arrival.
   int64_t goals_reached = 0;
   std::vector<int32_t> service_times;
+  // Lifelong: tasks finished; a queued task of several errands (a Robot
+  // Runners task) counts once, at its last; otherwise equal to goals_reached.
+  int64_t tasks_finished = 0;
 
   int64_t collisions() const { return vertex_collisions + edge_collisions; }
   // Percent of robots on their goal at the end (the paper's success rate).

@@ -2,7 +2,10 @@
 // Simulator settings; the defaults here are the documented defaults of the
 // config fields in proto/config.proto (sim.*).
 
+#include <memory>
+
 #include "warehouse/goal_rule.h"
+#include "warehouse/lifelong_tasks.h"
 
 namespace gp {
 
@@ -26,6 +29,9 @@ struct RewardWeights {
 struct SimConfig {
   int max_steps = 500;
   bool lifelong_goals = false;
+  // With lifelong goals, where they come from (sim/goal_dispatcher.h); null
+  // means uniform free cells.
+  std::shared_ptr<const LifelongTasks> lifelong_tasks;
   GoalRule goal_rule = GoalRule::kStay;
   RewardWeights reward;
 };

@@ -38,6 +38,8 @@ WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config,
     bfs_queue_.reserve(map_->num_nodes());
   }
   if (around_parked()) parked_.assign(map_->num_nodes(), 0);
+  if (config_.lifelong_goals)
+    goals_ = std::make_unique<GoalDispatcher>(map_, config_.lifelong_tasks, n_);
 }
 
 void WarehouseSim::refresh_distances(int robot) {
@@ -59,6 +61,7 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
   std::fill(occ_.begin(), occ_.end(), -1);
   std::fill(is_goal_.begin(), is_goal_.end(), 0);
   std::fill(parked_.begin(), parked_.end(), 0);
+  const bool own_goals = goals_ && goals_->chooses_first_goals();
   for (int i = 0; i < n_; ++i) {
     const int s = task.starts[i], g = task.goals[i];
     if (s < 0 || s >= map_->num_nodes() || g < 0 || g >= map_->num_nodes()) {
@@ -69,7 +72,7 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
       throw std::invalid_argument("WarehouseSim::reset: robots " + std::to_string(occ_[s]) +
                                   " and " + std::to_string(i) + " share a start");
     }
-    if (is_goal_[g]) {
+    if (is_goal_[g] && !own_goals) {
       throw std::invalid_argument("WarehouseSim::reset: robot " + std::to_string(i) +
                                   " shares its goal with another robot");
     }
@@ -78,6 +81,7 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
     pos_[i] = s;
     goal_[i] = g;
   }
+  if (goals_) goals_->reset(pos_.data(), goal_.data(), rng_);
   t_ = 0;
   over_ = false;
   last_collisions_ = 0;
@@ -95,7 +99,7 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
   for (int i = 0; i < n_; ++i) on_goal_[i] = pos_[i] == goal_[i];
   for (int i = 0; i < n_; ++i) tie_[i] = static_cast<float>(tie_rng_.next() >> 40) * 0x1.0p-24f;
   for (int i = 0; i < n_; ++i) {
-    if (pos_[i] == goal_[i]) finish_arrival(i);
+    if (pos_[i] == goal_[i] && !idle(i)) finish_arrival(i);
   }
   update_priority();
   for (int i = 0; i < n_; ++i) refresh_distances(i);
@@ -103,21 +107,6 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
     over_ = true;
     finalise_metrics();
   }
-}
-
-int WarehouseSim::draw_free_goal(int robot) {
-  const auto& nodes = map_->component_nodes(map_->component_of(pos_[robot]));
-  const uint32_t size = static_cast<uint32_t>(nodes.size());
-  for (int attempt = 0; attempt < 64; ++attempt) {
-    const int v = nodes[rng_.below(size)];
-    if (v != pos_[robot] && !is_goal_[v]) return v;
-  }
-  const uint32_t offset = rng_.below(size);
-  for (uint32_t k = 0; k < size; ++k) {
-    const int v = nodes[(offset + k) % size];
-    if (v != pos_[robot] && !is_goal_[v]) return v;
-  }
-  return pos_[robot];  // every other node of the component is someone's goal
 }
 
 void WarehouseSim::update_priority() {
@@ -130,12 +119,14 @@ void WarehouseSim::finish_arrival(int robot) {
   if (standard() && !config_.lifelong_goals) {
     --remaining_;  // on its goal, free to leave again
   } else if (config_.lifelong_goals) {
-    ++metrics_.goals_reached;
-    metrics_.service_times.push_back(t_ - assigned_step_[robot]);
-    assigned_step_[robot] = t_;
-    is_goal_[goal_[robot]] = 0;
-    goal_[robot] = draw_free_goal(robot);
-    is_goal_[goal_[robot]] = 1;
+    // A next goal on the robot's own cell is reached at once.
+    do {
+      ++metrics_.goals_reached;
+      metrics_.service_times.push_back(t_ - assigned_step_[robot]);
+      assigned_step_[robot] = t_;
+      goal_[robot] = goals_->next_goal(robot, pos_[robot], rng_);
+    } while (goal_[robot] == pos_[robot] && !goals_->idle(robot));
+    metrics_.tasks_finished = goals_->tasks_finished();
     refresh_distances(robot);
   } else {
     done_[robot] = 1;
@@ -226,7 +217,7 @@ void WarehouseSim::step(const uint8_t* actions) {
   // Arrivals and rewards.
   const int remaining_before = remaining_;
   for (int i = 0; i < n_; ++i) {
-    if (done_[i]) continue;
+    if (done_[i] || idle(i)) continue;
     const bool on_goal = pos_[i] == goal_[i];
     if (standard() && !config_.lifelong_goals) {
       const bool was_on_goal = on_goal_[i] != 0;

@@ -6,7 +6,8 @@
 //  * An action that leaves the map or enters an obstacle is illegal; it is
 //    executed as wait and counted (action_mask() forbids it).
 //  * A robot on its goal is done and stays there (unless lifelong goals are on,
-//    in which case it gets a new goal and goes on). Under the standard MAPF
+//    in which case it gets a new goal from the GoalDispatcher and goes on; a
+//    robot the dispatcher has no goal for idles, earning nothing). Under the standard MAPF
 //    rule (SimConfig::goal_rule) no robot is ever done: one on its goal may
 //    leave again, the episode ends when all are on their goals at once, and a
 //    robot's cost is its last arrival.
@@ -37,6 +38,7 @@
 #include <vector>
 
 #include "sim/episode_metrics.h"
+#include "sim/goal_dispatcher.h"
 #include "sim/sim_config.h"
 #include "util/rng.h"
 #include "warehouse/grid_map.h"
@@ -47,11 +49,13 @@ namespace gp {
 class WarehouseSim {
  public:
   // `seed` drives the lifelong goal draws; classic episodes are deterministic
-  // given the task and the actions.
+  // given the task and the actions. Throws std::invalid_argument for lifelong
+  // tasks the dispatcher refuses.
   WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config, int num_robots, uint64_t seed);
 
   // Starts an episode. Throws std::invalid_argument if the task has the wrong
-  // number of robots, a node off the map, or shared starts or goals.
+  // number of robots, a node off the map, or shared starts or goals. Lifelong
+  // sources other than free cells replace the task's goals with their own.
   void reset(const Task& task, uint64_t episode = 0);
 
   // One step; `actions` has one value per robot. Throws std::logic_error when
@@ -105,7 +109,7 @@ class WarehouseSim {
 
  private:
   void finish_arrival(int robot);
-  int draw_free_goal(int robot);
+  bool idle(int robot) const { return goals_ && goals_->idle(robot); }
   void finalise_metrics();
   void update_priority();
   bool shaping() const { return config_.reward.progress != 0.0f; }
@@ -145,7 +149,8 @@ class WarehouseSim {
   std::vector<int32_t> occ_;       // robot on the node, -1 if none
   std::vector<int32_t> intended_;  // robots intending to end the step on the node
   std::vector<int32_t> claimant_;  // one of those robots (the unique one when intended_ == 1)
-  std::vector<uint8_t> is_goal_;   // lifelong: node is some robot's current goal
+  std::vector<uint8_t> is_goal_;   // reset(): node is some robot's goal
+  std::unique_ptr<GoalDispatcher> goals_;  // lifelong goals only
 };
 
 }  // namespace gp

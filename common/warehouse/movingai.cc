@@ -13,51 +13,10 @@
 #include <unordered_map>
 
 #include "util/input_error.h"
+#include "warehouse/text_input.h"
 
 namespace gp {
 namespace {
-
-std::ifstream open_for_reading(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open file: " + std::string(std::strerror(errno)));
-  return in;
-}
-
-// getline that also drops a trailing '\r' (files written on Windows).
-bool read_line(std::istream& in, std::string& line, int& line_no) {
-  if (!std::getline(in, line)) return false;
-  ++line_no;
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  return true;
-}
-
-bool parse_int(const std::string& s, int& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (errno != 0 || *end != '\0' || v < -2147483647L || v > 2147483647L) return false;
-  out = static_cast<int>(v);
-  return true;
-}
-
-bool parse_double(const std::string& s, double& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(s.c_str(), &end);
-  return errno == 0 && *end == '\0' && std::isfinite(out);
-}
-
-std::string printable(char c) {
-  if (c == '\t') return "'\\t'";
-  if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) {
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "0x%02x", static_cast<unsigned char>(c));
-    return buf;
-  }
-  return std::string("'") + c + "'";
-}
 
 // Reads "<keyword> <positive int>" header lines.
 int read_size_line(std::istream& in, const std::string& source, int& line_no,
@@ -81,12 +40,12 @@ int read_size_line(std::istream& in, const std::string& source, int& line_no,
 
 }  // namespace
 
-GridMap read_movingai_map(const std::string& path) {
+GridMap read_movingai_map(const std::string& path, std::string* chars) {
   auto in = open_for_reading(path);
-  return parse_movingai_map(in, path);
+  return parse_movingai_map(in, path, chars);
 }
 
-GridMap parse_movingai_map(std::istream& in, const std::string& source) {
+GridMap parse_movingai_map(std::istream& in, const std::string& source, std::string* chars) {
   int line_no = 0;
   std::string line;
   if (!read_line(in, line, line_no))
@@ -118,6 +77,7 @@ GridMap parse_movingai_map(std::istream& in, const std::string& source) {
   if (line != "map") throw InputError(source, line_no, "expected 'map', got '" + line + "'");
   std::vector<Cell> cells;
   cells.reserve(static_cast<size_t>(width) * static_cast<size_t>(height));
+  if (chars) chars->clear();
   for (int y = 0; y < height; ++y) {
     if (!read_line(in, line, line_no)) {
       throw InputError(
@@ -134,6 +94,7 @@ GridMap parse_movingai_map(std::istream& in, const std::string& source) {
         case '.':
         case 'G':
         case 'S':
+        case 'E':
           cells.push_back(Cell::kFree);
           break;
         case '@':
@@ -145,9 +106,10 @@ GridMap parse_movingai_map(std::istream& in, const std::string& source) {
         default:
           throw InputError(source, line_no,
                            "unknown map character " + printable(line[x]) +
-                               " at x=" + std::to_string(x) + " (allowed: . G S @ O T W)");
+                               " at x=" + std::to_string(x) + " (allowed: . G S E @ O T W)");
       }
     }
+    if (chars) chars->append(line);
   }
   while (read_line(in, line, line_no)) {
     if (line.find_first_not_of(" \t") != std::string::npos) {

@@ -2,8 +2,9 @@
 // MovingAI benchmark formats (Stern et al., SoCS 2019; movingai.com/benchmarks).
 //
 // .map: "type octile", "height H", "width W", "map", then H rows of W
-// characters; H and W in 1..65536, W * H at most kMaxMapCells. '.', 'G' and
-// 'S' (swamp) are passable; '@', 'O', 'T' and 'W' (water, not walkable from
+// characters; H and W in 1..65536, W * H at most kMaxMapCells. '.', 'G',
+// 'S' (swamp; a service point on Robot Runners maps) and 'E' (a Robot Runners
+// emitter) are passable; '@', 'O', 'T' and 'W' (water, not walkable from
 // land) are blocked. Anything else is rejected.
 //
 // .scen: "version 1" (or "version 1.0"), then rows of 9 tab-separated fields:
@@ -25,9 +26,11 @@ namespace gp {
 // a few million cells).
 inline constexpr int64_t kMaxMapCells = int64_t{1} << 24;
 
-GridMap read_movingai_map(const std::string& path);
+// With `chars`, also the map's characters, row-major (width * height).
+GridMap read_movingai_map(const std::string& path, std::string* chars = nullptr);
 // `source` names the stream in error messages and becomes the map's name.
-GridMap parse_movingai_map(std::istream& in, const std::string& source);
+GridMap parse_movingai_map(std::istream& in, const std::string& source,
+                           std::string* chars = nullptr);
 // Stations are written as '.', obstacles as '@'.
 void write_movingai_map(const GridMap& map, std::ostream& out);
 void write_movingai_map(const GridMap& map, const std::string& path);

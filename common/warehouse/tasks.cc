@@ -113,4 +113,20 @@ std::unique_ptr<TaskSource> ScenarioTaskSource::clone() const {
   return std::make_unique<ScenarioTaskSource>(map_, scen_, robots_, seed_);
 }
 
+FixedStartsTaskSource::FixedStartsTaskSource(std::vector<int32_t> starts, std::string origin)
+    : starts_(std::move(starts)), origin_(std::move(origin)) {
+  if (starts_.empty()) throw std::invalid_argument("need at least 1 robot, got 0");
+}
+
+void FixedStartsTaskSource::make(uint64_t, Task& out) {
+  out.starts = starts_;
+  out.goals = starts_;
+}
+
+std::string FixedStartsTaskSource::describe() const { return "starts from " + origin_; }
+
+std::unique_ptr<TaskSource> FixedStartsTaskSource::clone() const {
+  return std::make_unique<FixedStartsTaskSource>(*this);
+}
+
 }  // namespace gp

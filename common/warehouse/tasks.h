@@ -76,4 +76,19 @@ class ScenarioTaskSource final : public SeededTaskSource {
   std::vector<int32_t> rows_;            // scratch permutation
 };
 
+// The same starts every episode (a Robot Runners agents file); the goals
+// equal the starts, for a lifelong goal source to replace.
+class FixedStartsTaskSource final : public TaskSource {
+ public:
+  FixedStartsTaskSource(std::vector<int32_t> starts, std::string origin);
+  int num_robots() const override { return static_cast<int>(starts_.size()); }
+  void make(uint64_t episode, Task& out) override;
+  std::string describe() const override;
+  std::unique_ptr<TaskSource> clone() const override;
+
+ private:
+  std::vector<int32_t> starts_;
+  std::string origin_;
+};
+
 }  // namespace gp
