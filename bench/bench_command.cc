@@ -110,7 +110,8 @@ cli::Action add_bench_command(CLI::App& app) {
       "lifelong", "PIBT and a learned policy in lifelong mode on a large warehouse: ms per step");
   lifelong->add_option("--map", lifelong_args->map,
                        "MovingAI .map; default the Robot Runners warehouse (500x140)");
-  lifelong->add_option("--robots", lifelong_args->robots, "Robot counts")
+  lifelong->add_option("--robots", lifelong_args->robots, "Robot counts, comma separated")
+      ->delimiter(',')
       ->check(CLI::Range(1, 1000000));
   lifelong->add_option("--steps", lifelong_args->steps, "Steps per run")
       ->check(CLI::Range(1, 100000));
