@@ -62,9 +62,10 @@ struct RolloutWorker::Env {
   Task task;
   int n = 0;
   bool expert_drives = false;
-  double ret = 0.0;  // this episode's return, summed over robots
-  int chunk = -1;    // the open chunk in chunks_, or -1
-  int t0 = 0;        // the collect step the open chunk started at
+  bool lifelong = false;  // training floors: this episode has lifelong goals
+  double ret = 0.0;       // this episode's return, summed over robots
+  int chunk = -1;         // the open chunk in chunks_, or -1
+  int t0 = 0;             // the collect step the open chunk started at
   std::vector<uint8_t> actions, expert_actions;
   std::vector<int32_t> expert_next;
   std::vector<float> log_probs, values, ties;
@@ -159,8 +160,13 @@ void RolloutWorker::reset_env(int k) {
       e.map = floor.map;
       e.featuriser = std::make_shared<Featuriser>(floor.map, options_.features);
       e.n = floor.robots;
-      e.sim =
-          std::make_unique<WarehouseSim>(floor.map, sim_config_, e.n, derive_seed(floor.seed, 2));
+      SimConfig sim = sim_config_;
+      if (floor.lifelong) {
+        sim.lifelong_goals = true;
+        sim.lifelong_tasks = floor.goals;
+      }
+      e.lifelong = floor.lifelong;
+      e.sim = std::make_unique<WarehouseSim>(floor.map, sim, e.n, derive_seed(floor.seed, 2));
       e.tasks = std::make_unique<RandomTaskSource>(floor.map, e.n, derive_seed(floor.seed, 3));
       e.tasks->make(0, e.task);
       e.expert.reset();
@@ -347,10 +353,12 @@ void RolloutWorker::record_step(int k, int t) {
   }
   const EpisodeMetrics& m = sim.metrics();
   fill_summary(m, e.ret, end->mutable_metrics());
+  end->mutable_metrics()->set_lifelong(sim.config().lifelong_goals);
   ++episodes_;
   if (floors_) {
     // The chunk ends with its floor's episode: its last state is the final one.
-    floors_->record(m.robots ? 100.0 * m.arrived / m.robots : 0.0);
+    // Lifelong episodes end at the time limit, their success is not the curriculum's.
+    if (!e.lifelong) floors_->record(m.robots ? 100.0 * m.arrived / m.robots : 0.0);
     record_state(k, t + 1);
     close_chunk(k, local + 1);
     reset_env(k);

@@ -43,26 +43,35 @@ class EpisodeWindow {
     total_ = total;
   }
 
+  // Success, makespan and path over the one-shot episodes (a lifelong
+  // episode's end is only its time limit), throughput over the lifelong ones;
+  // collisions and return over all.
   EpisodeAverages averages() const {
     EpisodeAverages a;
     a.episodes = window_.size();
     if (window_.empty()) return a;
     uint64_t moves = 0, arrived = 0, goals = 0, steps = 0;
+    size_t one_shot = 0;
     for (const auto& e : window_) {
+      a.collisions += static_cast<double>(e.collisions());
+      a.episode_return += e.mean_return();
+      if (e.lifelong()) {
+        goals += e.goals_reached();
+        steps += e.steps();
+        continue;
+      }
+      ++one_shot;
       a.success_rate += e.robots() ? 100.0 * e.arrived() / e.robots() : 0.0;
       a.all_success_rate += e.arrived() == e.robots() ? 100.0 : 0.0;
       a.makespan += e.makespan();
-      a.collisions += static_cast<double>(e.collisions());
-      a.episode_return += e.mean_return();
       moves += e.moves_of_arrived();
       arrived += e.arrived();
-      goals += e.goals_reached();
-      steps += e.steps();
     }
     const double n = static_cast<double>(window_.size());
-    a.success_rate /= n;
-    a.all_success_rate /= n;
-    a.makespan /= n;
+    const double m = one_shot ? static_cast<double>(one_shot) : 1.0;
+    a.success_rate /= m;
+    a.all_success_rate /= m;
+    a.makespan /= m;
     a.collisions /= n;
     a.episode_return /= n;
     a.throughput = steps ? static_cast<double>(goals) / static_cast<double>(steps) : 0.0;

@@ -153,5 +153,29 @@ TEST(EpisodeFloors, CurriculumRisesOnlyOnSuccessAndStopsAtTheTop) {
   }
 }
 
+TEST(EpisodeFloors, LifelongFractionMarksThatShareHalfOfThemOnShelfFaces) {
+  TrainingFloorsConfig c = small_floors();
+  EpisodeFloors plain(c, 4);
+  c.lifelong_fraction = 0.5;
+  EpisodeFloors mixed(c, 4);
+  int lifelong = 0, faces = 0;
+  const int draws = 400;
+  for (int d = 0; d < draws; ++d) {
+    const EpisodeFloor p = plain.draw(), m = mixed.draw();
+    // The floors and robot counts are the ones drawn without lifelong episodes.
+    ASSERT_EQ(p.map->fingerprint(), m.map->fingerprint());
+    ASSERT_EQ(p.robots, m.robots);
+    EXPECT_FALSE(p.lifelong);
+    EXPECT_FALSE(m.goals && !m.lifelong);
+    lifelong += m.lifelong;
+    if (!m.goals) continue;
+    ++faces;
+    ASSERT_EQ(m.goals->kind, GoalSourceKind::kGoalCells);
+    for (const int32_t v : m.goals->goal_cells) EXPECT_EQ(m.map->node_type(v), NodeType::kPick);
+  }
+  EXPECT_NEAR(static_cast<double>(lifelong) / draws, 0.5, 0.08);
+  EXPECT_NEAR(static_cast<double>(faces) / lifelong, 0.5, 0.12);
+}
+
 }  // namespace
 }  // namespace gp

@@ -43,9 +43,15 @@ TEST(EpisodeWindow, LifelongThroughputPoolsGoalsOverSteps) {
   a.set_goals_reached(50);
   b.set_steps(300);
   b.set_goals_reached(250);
+  a.set_lifelong(true);
+  b.set_lifelong(true);
   w.add(a);
   w.add(b);
+  w.add(episode(4, 4, 20, 40));  // one-shot, all home
   EXPECT_DOUBLE_EQ(w.averages().throughput, 300.0 / 400.0);
+  // Success is the one-shot episodes' only: a lifelong end is just the time limit.
+  EXPECT_DOUBLE_EQ(w.averages().success_rate, 100.0);
+  EXPECT_DOUBLE_EQ(w.averages().makespan, 20.0);
   EpisodeWindow classic;
   classic.add(episode(4, 4, 20, 40));
   EXPECT_DOUBLE_EQ(classic.averages().throughput, 0.0);

@@ -339,6 +339,52 @@ TEST_F(RolloutWorkerTest, ExpertEpisodesFollowPibtWithoutCollisions) {
   EXPECT_GT(static_cast<double>(arrived) / robots, 0.9) << arrived << " of " << robots;
 }
 
+TEST_F(RolloutWorkerTest, LifelongTrainingEpisodesRunToTheLimitAndCountGoals) {
+  RolloutOptions o = floors_options(7, 1.0);
+  o.floors->lifelong_fraction = 1.0;
+  // A curriculum that any one-shot episode would raise.
+  o.floors->curriculum = true;
+  o.floors->curriculum_start = 0.05;
+  o.floors->curriculum_step = 0.05;
+  o.floors->curriculum_success = 1.0;
+  o.floors->curriculum_window = 1;
+  SimConfig sim;
+  sim.max_steps = 40;
+  RolloutWorker worker(small_map(), sim, nullptr, o);
+  worker.set_policy(small_model(5), 1);
+  FloorCache cache;
+  ChunkValidator validator(*small_map(), kModelHash, kRobots, kSteps);
+  validator.expect_floors(&cache, 6);
+  validator.expect_expert_actions();
+  int64_t goals = 0;
+  int ended = 0, goal_changes = 0;
+  for (int round = 0; round < 10; ++round) {
+    for (const TrajectoryChunk& c : worker.collect()) {
+      const auto rejection = validator.check(c);
+      ASSERT_FALSE(rejection) << rejection->detail;
+      ASSERT_EQ(c.actions(), c.expert_actions()) << "every episode is the expert's";
+      const int n = static_cast<int>(c.num_robots());
+      for (uint32_t t = 0; t + 1 < c.steps(); ++t)
+        for (int i = 0; i < n; ++i)
+          goal_changes +=
+              c.goals(static_cast<int>(t) * n + i) != c.goals(static_cast<int>(t + 1) * n + i);
+      for (const auto& e : c.episode_ends()) {
+        EXPECT_TRUE(e.metrics().lifelong());
+        EXPECT_TRUE(e.truncated()) << "a lifelong episode ends at its time limit";
+        EXPECT_EQ(e.metrics().steps(), 40u);
+        EXPECT_EQ(e.metrics().collisions(), 0u);
+        goals += static_cast<int64_t>(e.metrics().goals_reached());
+        ++ended;
+      }
+    }
+  }
+  EXPECT_GT(ended, 3);
+  EXPECT_GT(goals, ended) << "PIBT reaches more than one goal per episode";
+  EXPECT_GT(goal_changes, 0) << "goals change inside chunks";
+  // The curriculum only listens to one-shot episodes.
+  EXPECT_DOUBLE_EQ(worker.density_bound(), 0.05);
+}
+
 TEST_F(RolloutWorkerTest, TrainingFloorsReplayFromTheSeed) {
   const ActorCritic model = small_model(2);
   RolloutWorker a = floors_worker(8, 0.5), b = floors_worker(8, 0.5);

@@ -605,7 +605,8 @@ TEST_F(RunConfigTest, ImitationAndTrainingFloors) {
           "imitation { expert: \"pibt\" expert_episodes: 0.25 loss_coef: 2 }\n"
           "floors { families { warehouse: 2 maze: 1 } min_size: 20 max_size: 40\n"
           "         min_density: 0.02 max_density: 0.15 max_robots: 100\n"
-          "         curriculum { start: 0.05 step: 0.02 advance_success: 95 window: 20 } }\n",
+          "         curriculum { start: 0.05 step: 0.02 advance_success: 95 window: 20 }\n"
+          "         lifelong_fraction: 0.25 }\n",
       "inline.textproto");
   EXPECT_EQ(s.imitation.expert, Expert::kPibt);
   EXPECT_DOUBLE_EQ(s.imitation.expert_episodes, 0.25);
@@ -624,6 +625,7 @@ TEST_F(RunConfigTest, ImitationAndTrainingFloors) {
   EXPECT_DOUBLE_EQ(f.curriculum_step, 0.02);
   EXPECT_DOUBLE_EQ(f.curriculum_success, 95.0);
   EXPECT_EQ(f.curriculum_window, 20);
+  EXPECT_DOUBLE_EQ(f.lifelong_fraction, 0.25);
 
   const RunSetup e = parse_run_config(warehouse_config("robots: 5") + "floors {}\n", "x");
   ASSERT_TRUE(e.floors.has_value());
@@ -667,6 +669,10 @@ TEST_F(RunConfigTest, BadImitationAndFloorSettings) {
                     {"floors.curriculum.start", "got 0.5"});
   expect_bad_config(base + "floors { curriculum { window: 0 } }\n", 5,
                     {"floors.curriculum.window", "got 0"});
+  expect_bad_config(base + "floors { lifelong_fraction: 1.5 }\n", 5,
+                    {"floors.lifelong_fraction", "got 1.5"});
+  expect_bad_config(base + "sim { lifelong_goals: true }\nfloors { lifelong_fraction: 0.5 }\n", 6,
+                    {"floors.lifelong_fraction", "sim.lifelong_goals"});
 }
 
 TEST_F(RunConfigTest, BadRunId) {

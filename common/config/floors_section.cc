@@ -67,6 +67,13 @@ void load_floors_section(RunSetup& s, const FieldLocator& loc) {
   }
   if (p.has_max_robots()) o.max_robots = checked_uint(loc, f + "max_robots", p.max_robots());
   if (p.has_curriculum()) load_curriculum(p.curriculum(), o, loc);
+  if (p.has_lifelong_fraction()) {
+    o.lifelong_fraction =
+        checked_real(loc, f + "lifelong_fraction", p.lifelong_fraction(), 0, 1, false, false);
+    if (o.lifelong_fraction > 0 && s.sim.lifelong_goals)
+      loc.fail(f + "lifelong_fraction",
+               "sim.lifelong_goals already makes every episode lifelong; set one of them");
+  }
   s.floors = o;
 }
 

@@ -54,6 +54,7 @@ struct TrainingFloorsConfig {
   double curriculum_step = 0.01;
   double curriculum_success = 90.0;  // percent
   int curriculum_window = 50;
+  double lifelong_fraction = 0.0;  // floors.lifelong_fraction
 };
 
 struct ActorConfig {

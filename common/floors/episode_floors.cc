@@ -26,6 +26,14 @@ EpisodeFloor EpisodeFloors::draw() {
   // Starts and goals are distinct sets, a goal never its own start: at most free - 1 robots.
   const int most = std::max(1, std::min(config_.max_robots, free - 1));
   out.robots = std::clamp(static_cast<int>(std::lround(density * free)), 1, most);
+  if (config_.lifelong_fraction > 0 && rng.uniform() < config_.lifelong_fraction) {
+    out.lifelong = true;
+    int faces = 0;
+    for (int v = 0; v < out.map->num_nodes(); ++v)
+      faces += out.map->node_type(v) == NodeType::kPick;
+    if (rng.uniform() < 0.5 && faces >= 2)
+      out.goals = std::make_shared<const LifelongTasks>(shelf_face_goals(*out.map, "shelf faces"));
+  }
   return out;
 }
 

@@ -11,6 +11,10 @@
 // max_density, whenever the last curriculum.window episodes recorded since
 // the previous rise averaged curriculum.advance_success percent success.
 //
+// With floors.lifelong_fraction, that share of the episodes has lifelong
+// goals, half of those on the floor's shelf faces (when it has two or more),
+// half on any free cell; record() is for one-shot episodes only.
+//
 // Draw d is seeded with derive_seed(seed, d), so an actor's sequence of
 // floors replays from its seed.
 #include <cstdint>
@@ -19,6 +23,7 @@
 
 #include "config/training_config.h"
 #include "warehouse/grid_map.h"
+#include "warehouse/lifelong_tasks.h"
 
 namespace gp {
 
@@ -26,13 +31,17 @@ struct EpisodeFloor {
   std::shared_ptr<const GridMap> map;
   int robots = 0;
   uint64_t seed = 0;  // of this draw; the episode's tasks derive from it
+  // floors.lifelong_fraction: this episode has lifelong goals, from `goals`
+  // (null: uniform free cells).
+  bool lifelong = false;
+  std::shared_ptr<const LifelongTasks> goals;
 };
 
 class EpisodeFloors {
  public:
   EpisodeFloors(const TrainingFloorsConfig& config, uint64_t seed);
   EpisodeFloor draw();
-  // The success (percent) of an episode that ended; drives the curriculum.
+  // The success (percent) of a one-shot episode that ended; drives the curriculum.
   void record(double success_percent);
   double density_bound() const { return bound_; }
   uint64_t draws() const { return draws_; }
