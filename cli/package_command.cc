@@ -50,10 +50,10 @@ void package_policy(const PackageArgs& a, const fs::path& from, const fs::path& 
 // `episodes` tells `graphprox plot` which rows have episode metrics (0 before
 // any episode ended); curve files written before it was kept lack it.
 const char* const kCurveFields[] = {
-    "env_steps",          "wall_s",       "policy_version",  "success_rate",   "all_success_rate",
-    "makespan",           "collisions",   "avg_path_length", "episode_return", "episodes",
-    "policy_loss",        "value_loss",   "entropy",         "approx_kl",      "clip_fraction",
-    "explained_variance", "samples_per_s"};
+    "env_steps",          "wall_s",        "policy_version",  "success_rate",   "all_success_rate",
+    "makespan",           "collisions",    "avg_path_length", "episode_return", "episodes",
+    "policy_loss",        "value_loss",    "entropy",         "approx_kl",      "clip_fraction",
+    "explained_variance", "samples_per_s", "throughput"};
 
 // The status rows of metrics.jsonl after the first update, thinned evenly.
 std::string thin_curve(const fs::path& metrics, int points) {

@@ -352,8 +352,12 @@ void write_policy(std::ostream& out, const std::string& name, const std::string&
     if (!line.empty()) rows.push_back(parse_json(line));
   }
   if (rows.empty()) return;
-  out << "| env steps | wall min | success % | all-success % | return | collisions | entropy |\n";
-  out << "| --- | --- | --- | --- | --- | --- | --- |\n";
+  // Runs with lifelong episodes also show their goals per step.
+  bool lifelong = false;
+  for (const Json& r : rows) lifelong |= r.has("throughput") && r["throughput"].number > 0;
+  out << "| env steps | wall min | success % | all-success % | return | collisions | entropy |"
+      << (lifelong ? " goals / step |" : "") << "\n";
+  out << "| --- | --- | --- | --- | --- | --- | --- |" << (lifelong ? " --- |" : "") << "\n";
   const size_t keep = std::min<size_t>(rows.size(), 12);
   for (size_t k = 0; k < keep; ++k) {
     const Json& r = rows[keep == 1 ? rows.size() - 1 : k * (rows.size() - 1) / (keep - 1)];
@@ -361,7 +365,9 @@ void write_policy(std::ostream& out, const std::string& name, const std::string&
     out << "| " << fmt(num("env_steps"), 0) << " | " << fmt(num("wall_s") / 60.0, 1) << " | "
         << fmt(num("success_rate"), 1) << " | " << fmt(num("all_success_rate"), 1) << " | "
         << fmt(num("episode_return"), 2) << " | " << fmt(num("collisions"), 2) << " | "
-        << fmt(num("entropy"), 3) << " |\n";
+        << fmt(num("entropy"), 3) << " |";
+    if (lifelong) out << " " << fmt(num("throughput"), 3) << " |";
+    out << "\n";
   }
   out << "\n";
 }
