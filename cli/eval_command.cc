@@ -40,12 +40,13 @@ std::vector<std::pair<std::string, RunSetup>> assigner_setups(const EvalArgs& a,
   }
   std::vector<std::pair<std::string, RunSetup>> out;
   for (const std::string& name : a.assigners) {
-    if (name != "first_come" && name != "nearest")
+    const std::optional<TaskAssigner> assigner = parse_task_assigner(name);
+    if (!assigner)
       throw InputError("--assigner", 0, "'" + name + "' is not in {first_come,nearest}");
     for (const auto& [seen, _] : out)
       if (seen == name) throw InputError("--assigner", 0, "'" + name + "' is listed twice");
     auto t = std::make_shared<LifelongTasks>(*tasks);
-    t->assigner = name == "nearest" ? TaskAssigner::kNearest : TaskAssigner::kFirstCome;
+    t->assigner = *assigner;
     RunSetup s = setup;
     s.sim.lifelong_tasks = std::move(t);
     out.emplace_back(name, std::move(s));

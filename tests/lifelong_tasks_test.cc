@@ -308,5 +308,12 @@ TEST_F(LifelongTasksTest, BadRobotRunnersFilesFailAtTheirLine) {
   fails("1\n0\n", "1\nfive\n", 1, "t.tasks", 2, "got 'five'");
 }
 
+TEST(TaskAssignerNames, ParseIsTheInverseOfToStringAndRefusesOthers) {
+  for (TaskAssigner a : {TaskAssigner::kFirstCome, TaskAssigner::kNearest})
+    EXPECT_EQ(parse_task_assigner(to_string(a)), a);
+  EXPECT_FALSE(parse_task_assigner("Nearest").has_value());
+  EXPECT_FALSE(parse_task_assigner("").has_value());
+}
+
 }  // namespace
 }  // namespace gp

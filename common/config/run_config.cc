@@ -66,9 +66,9 @@ namespace {
 void fit_lifelong_to_robots(RunSetup& s, const std::string& origin, int line) {
   if (s.robot_runners) {
     s.starts = robot_runners_starts(*s.robot_runners, *s.map, s.robots);
-    const TaskAssigner assigner = s.config.sim().lifelong().assigner() == "nearest"
-                                      ? TaskAssigner::kNearest
-                                      : TaskAssigner::kFirstCome;
+    // sim.lifelong.assigner was checked when the section loaded.
+    const TaskAssigner assigner = parse_task_assigner(s.config.sim().lifelong().assigner())
+                                      .value_or(TaskAssigner::kFirstCome);
     s.sim.lifelong_tasks = std::make_shared<const LifelongTasks>(
         robot_runners_queue(*s.robot_runners, *s.map, s.robots, assigner));
     return;

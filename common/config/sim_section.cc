@@ -27,8 +27,8 @@ void load_reward(const proto::RewardWeights& r, RewardWeights& out, const FieldL
 }
 
 TaskAssigner assigner_of(const proto::LifelongGoals& l, const FieldLocator& loc) {
-  if (!l.has_assigner() || l.assigner() == "first_come") return TaskAssigner::kFirstCome;
-  if (l.assigner() == "nearest") return TaskAssigner::kNearest;
+  if (!l.has_assigner()) return TaskAssigner::kFirstCome;
+  if (const std::optional<TaskAssigner> a = parse_task_assigner(l.assigner())) return *a;
   loc.fail("sim.lifelong.assigner",
            "must be \"first_come\" or \"nearest\", got \"" + l.assigner() + "\"");
 }

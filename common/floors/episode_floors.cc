@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "util/input_error.h"
 #include "util/rng.h"
 #include "warehouse/floor_families.h"
 
@@ -28,11 +29,14 @@ EpisodeFloor EpisodeFloors::draw() {
   out.robots = std::clamp(static_cast<int>(std::lround(density * free)), 1, most);
   if (config_.lifelong_fraction > 0 && rng.uniform() < config_.lifelong_fraction) {
     out.lifelong = true;
-    int faces = 0;
-    for (int v = 0; v < out.map->num_nodes(); ++v)
-      faces += out.map->node_type(v) == NodeType::kPick;
-    if (rng.uniform() < 0.5 && faces >= 2)
-      out.goals = std::make_shared<const LifelongTasks>(shelf_face_goals(*out.map, "shelf faces"));
+    if (rng.uniform() < 0.5) {
+      try {
+        out.goals =
+            std::make_shared<const LifelongTasks>(shelf_face_goals(*out.map, "shelf faces"));
+      } catch (const InputError&) {
+        // Fewer than 2 shelf faces (an open random grid): goals on free cells.
+      }
+    }
   }
   return out;
 }

@@ -100,6 +100,12 @@ const char* to_string(TaskAssigner a) {
   return a == TaskAssigner::kNearest ? "nearest" : "first_come";
 }
 
+std::optional<TaskAssigner> parse_task_assigner(const std::string& name) {
+  for (TaskAssigner a : {TaskAssigner::kFirstCome, TaskAssigner::kNearest})
+    if (name == to_string(a)) return a;
+  return std::nullopt;
+}
+
 std::string LifelongTasks::describe() const {
   switch (kind) {
     case GoalSourceKind::kFreeCells:

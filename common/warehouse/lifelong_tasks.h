@@ -18,6 +18,7 @@
 // Every reader throws InputError naming the file and line.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,8 @@ enum class TaskAssigner {
   kNearest,    // the task whose first errand is fewest steps away (BFS)
 };
 const char* to_string(TaskAssigner a);
+// The assigner named `name` ("first_come", "nearest"); nullopt for any other.
+std::optional<TaskAssigner> parse_task_assigner(const std::string& name);
 
 struct LifelongTasks {
   GoalSourceKind kind = GoalSourceKind::kFreeCells;
