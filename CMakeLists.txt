@@ -16,6 +16,8 @@ option(GRAPHPROX_WITH_TORCH "Build the LibTorch models (common/model) and their 
 option(GRAPHPROX_FUZZ "Build the libFuzzer targets in fuzz/ (clang; see fuzz/README.md)" OFF)
 set(GRAPHPROX_DATA_DIR "${CMAKE_SOURCE_DIR}/data/mapf-benchmark"
     CACHE PATH "MovingAI benchmark files used by tests and examples")
+set(GRAPHPROX_POLICY_DIR "${CMAKE_SOURCE_DIR}/policies"
+    CACHE PATH "Committed policies: a learned method without --policy runs <dir>/<kind>/policy.pt")
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 include(cmake/Warnings.cmake)

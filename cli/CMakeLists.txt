@@ -7,6 +7,7 @@ add_library(graphprox_cli STATIC command_line.cc check_command.cc eval_command.c
                                report_command.cc plot_command.cc training_log.cc)
 target_include_directories(graphprox_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(graphprox_cli PUBLIC graphprox_common CLI11::CLI11)
+target_compile_definitions(graphprox_cli PRIVATE GRAPHPROX_POLICY_DIR="${GRAPHPROX_POLICY_DIR}")
 graphprox_warnings(graphprox_cli)
 if(GRAPHPROX_WITH_TORCH)
   # The commands that run a network: export and the learned methods.

@@ -63,12 +63,13 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
   if (cmd.count("--seed") && a.seed < 0) throw InputError("--seed", 0, "must be >= 0");
 
   std::vector<std::unique_ptr<Controller>> controllers;
+  std::vector<std::string> policies;  // per controller: the policy file it runs, or empty
   for (size_t i = 0; i < a.methods.size(); ++i) {
     const std::string& m = a.methods[i];
     if (std::find(a.methods.begin(), a.methods.begin() + i, m) != a.methods.begin() + i) {
       throw InputError("--method", 0, "method '" + m + "' is listed twice");
     }
-    controllers.push_back(make_method(m, setup, a.setup, cmd));
+    controllers.push_back(make_method(m, setup, a.setup, cmd, &policies.emplace_back()));
   }
   const auto setups = assigner_setups(a, setup);
   // Checked before hours of evaluation; an earlier file is replaced only at the end.
@@ -88,12 +89,14 @@ int run_eval(const EvalArgs& a, CLI::App& cmd) {
   Progress progress("eval", a.quiet);
   options.on_episode = [&](int e, const EpisodeResult& r) { progress.episode_done(e, r); };
   for (const auto& [assigner, s] : setups) {
-    for (auto& c : controllers) {
+    for (size_t i = 0; i < controllers.size(); ++i) {
+      Controller* c = controllers[i].get();
       const std::string name = assigner.empty() ? c->name() : c->name() + " (" + assigner + ")";
       spdlog::info("evaluating {} on {} episodes", name, options.episodes);
       progress.begin(name, options.episodes);
       summaries.push_back(evaluate(s, *c, options));
       summaries.back().method = name;
+      summaries.back().policy = policies[i];
       progress.end();
     }
   }

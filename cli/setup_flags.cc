@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
+
 #include "cli/methods.h"
 #include "sim/warehouse_sim.h"
 #include "util/closest_name.h"
@@ -22,7 +24,9 @@ void add_setup_flags(CLI::App& cmd, SetupFlags& f) {
   cmd.add_option("--time-limit", f.time_limit_s,
                  "Planner compute limit per instance, s (default: config, else 300)");
   cmd.add_option("--policy", f.policies,
-                 "Exported policy for a learned method: FILE, or METHOD=FILE (repeatable)");
+                 "Exported policy for a learned method: FILE, or METHOD=FILE (repeatable) "
+                 "(default: the committed " +
+                     default_policy("graphprox") + ", and likewise for mappo)");
   cmd.add_option("--policy-mode", f.policy_mode,
                  "Learned methods: sample from the policy or take its most likely action (argmax) "
                  "(default: what the policy file records, else sample)")
@@ -84,6 +88,10 @@ MethodOptions method_options(const RunSetup& setup, const SetupFlags& /*flags*/,
 
 std::string method_names() { return cli_methods().names(); }
 
+std::string default_policy(const std::string& kind) {
+  return (std::filesystem::path(GRAPHPROX_POLICY_DIR) / kind / "policy.pt").string();
+}
+
 namespace {
 // The one error for a method name nobody knows: every method, classical and learned.
 [[noreturn]] void unknown_method(const std::string& method) {
@@ -101,7 +109,8 @@ namespace {
 }  // namespace
 
 std::unique_ptr<Controller> make_method(const std::string& method, const RunSetup& setup,
-                                        const SetupFlags& flags, const CLI::App& cmd) {
+                                        const SetupFlags& flags, const CLI::App& cmd,
+                                        std::string* policy_used) {
   const MethodInfo* info = cli_methods().find(method);
   if (!info) unknown_method(method);
   MethodRequest request;
@@ -125,14 +134,21 @@ std::unique_ptr<Controller> make_method(const std::string& method, const RunSetu
     }
   }
   if (!exact.empty()) candidates = exact;
-  if (candidates.empty())
-    throw InputError("--policy", 0,
-                     "method " + method + " needs --policy FILE (an exported " + kind + " policy)");
+  if (candidates.empty()) {
+    const std::string committed = default_policy(kind);
+    if (!std::filesystem::exists(committed)) {
+      throw InputError("--policy", 0,
+                       "method " + method + " needs --policy FILE (an exported " + kind +
+                           " policy); the committed default " + committed + " is not there");
+    }
+    candidates.push_back(committed);
+  }
   if (candidates.size() > 1)
     throw InputError("--policy", 0,
                      "several policies for method " + method + "; give one, or name it with " +
                          method + "=FILE");
   request.policy_path = candidates.front();
+  if (policy_used) *policy_used = request.policy_path;
   if (cmd.count("--policy-mode"))
     request.decoding.mode =
         flags.policy_mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample;

@@ -35,10 +35,17 @@ RunSetup make_setup(const SetupFlags& flags, const CLI::App& cmd);
 MethodOptions method_options(const RunSetup& setup, const SetupFlags& flags, const CLI::App& cmd);
 
 // The controller for a method of cli/methods.h; one with a policy kind
-// ("graphprox", "mappo") runs its --policy file. InputError
+// ("graphprox", "mappo") runs its --policy file, else default_policy(kind). InputError
 // naming the flag or file otherwise.
+// `policy_used`, when given, receives the policy file it runs (empty for a
+// method without one).
 std::unique_ptr<Controller> make_method(const std::string& method, const RunSetup& setup,
-                                        const SetupFlags& flags, const CLI::App& cmd);
+                                        const SetupFlags& flags, const CLI::App& cmd,
+                                        std::string* policy_used = nullptr);
+
+// The committed policy of a kind ("graphprox", "mappo") that a learned
+// method runs when no --policy serves it: <GRAPHPROX_POLICY_DIR>/<kind>/policy.pt.
+std::string default_policy(const std::string& kind);
 
 // Every method name make_method accepts, comma separated, for --help.
 std::string method_names();

@@ -442,8 +442,10 @@ TEST_F(CliTest, RenderRejectsBadInputAndWritesNothing) {
       run({"render", "--method", "oracle", "--map", kMap, "--agents", "5", "--out", out});
   EXPECT_EQ(method.status, 2) << method.output;
   const RunResult no_policy =
-      run({"render", "--method", "graphprox", "--map", kMap, "--agents", "5", "--out", out});
+      run({"render", "--method", "graphprox", "--policy", path("missing.pt"), "--map", kMap,
+           "--agents", "5", "--out", out});
   EXPECT_EQ(no_policy.status, 2) << no_policy.output;
+  EXPECT_TRUE(contains(no_policy.output, "missing.pt")) << no_policy.output;
   EXPECT_FALSE(fs::exists(out));
   const RunResult folder = with({"--out", path("missing/x.svg")});
   EXPECT_EQ(folder.status, 2) << folder.output;

@@ -53,10 +53,29 @@ TEST(CommittedPolicies, EachEvaluatesAFewEpisodesOfItsConfig) {
     const test::Json j = test::parse_json(slurp(out));
     fs::remove(out);
     const test::Json& m = j["methods"][method];
+    EXPECT_EQ(m["policy"].string, (dir / "policy.pt").string());
     EXPECT_EQ(m["episodes"].number, 2);
     EXPECT_GE(m["success_rate"]["mean"].number, 0.0);
     EXPECT_LE(m["success_rate"]["mean"].number, 100.0);
   }
+}
+
+// policies/graphprox is the general policy: a learned method given no
+// --policy runs it, and the eval JSON says so.
+TEST(CommittedPolicies, TheGeneralPolicyIsTheDefaultOfGraphProxMethods) {
+  const fs::path general = kPolicies / "graphprox" / "policy.pt";
+  ASSERT_TRUE(fs::exists(general));
+  const fs::path out =
+      fs::temp_directory_path() / ("default-policy-" + std::to_string(getpid()) + ".json");
+  const test::RunResult r = test::run_command(
+      {std::string(GRAPHPROX_BIN_DIR) + "/graphprox", "eval", "--method", "graphprox,pibt",
+       "--config", (fs::path(GRAPHPROX_SOURCE_DIR) / "configs" / "quickstart.textproto").string(),
+       "--episodes", "1", "--max-steps", "50", "--json", out.string()});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const test::Json j = test::parse_json(slurp(out));
+  fs::remove(out);
+  EXPECT_EQ(fs::path(j["methods"]["graphprox"]["policy"].string), general);
+  EXPECT_FALSE(j["methods"]["pibt"].has("policy"));
 }
 
 TEST(CommittedPolicies, EachRendersAnEpisodeOfItsConfig) {

@@ -263,6 +263,7 @@ std::string eval_json(const RunSetup& setup, const EvalOptions& options,
   w.key("methods").begin_object();
   for (const MethodSummary& s : summaries) {
     w.key(s.method).begin_object();
+    if (!s.policy.empty()) w.key("policy").value(s.policy);
     w.key("episodes").value(s.episodes);
     write_mean_std(w, "success_rate", s.success_rate);
     write_mean_std(w, "all_success_rate", s.all_success_rate);

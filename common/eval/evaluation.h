@@ -29,6 +29,7 @@ struct EpisodeResult {
 
 struct MethodSummary {
   std::string method;
+  std::string policy;  // the policy file a learned method ran; empty otherwise
   int episodes = 0;
   MeanStd success_rate;      // percent of robots on goal at the end
   MeanStd all_success_rate;  // percent of episodes where every robot arrived
