@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -337,12 +338,26 @@ void write_policy(std::ostream& out, const std::string& name, const std::string&
       << "; ended: " << s["end"].string << "\n";
   if (s.has("init_policy")) {
     const Json& init = s["init_policy"];
-    const double steps = init["env_steps"].number, wall = init["wall_s"].number;
     out << "- started from `" << init["path"].string << "` (version "
-        << fmt(init["version"].number, 0) << ", itself trained " << fmt(steps, 0)
-        << " environment steps in " << fmt(wall / 60.0, 1) << " min); in all "
-        << fmt(steps + s["env_steps"].number, 0) << " environment steps, "
-        << fmt((wall + s["wall_s"].number) / 60.0, 1) << " min\n";
+        << fmt(init["version"].number, 0) << ", itself trained " << fmt(init["env_steps"].number, 0)
+        << " environment steps in " << fmt(init["wall_s"].number / 60.0, 1) << " min)";
+    // Earlier stages: a packaged policy's folder holds its own summary.json
+    // (read once: a stage packaged over the one it started from names itself).
+    double steps = s["env_steps"].number, wall = s["wall_s"].number;
+    int stages = 1;
+    std::set<fs::path> read{fs::path(dir) / "summary.json"};
+    for (Json at = init;;) {
+      steps += at["env_steps"].number;
+      wall += at["wall_s"].number;
+      ++stages;
+      const fs::path before = fs::path(at["path"].string).parent_path() / "summary.json";
+      if (!fs::exists(before) || !read.insert(before).second) break;
+      const Json earlier = read_json_file(before.string());
+      if (!earlier.has("init_policy")) break;
+      at = earlier["init_policy"];
+    }
+    out << "; in all, over " << stages << " stages, " << fmt(steps, 0) << " environment steps, "
+        << fmt(wall / 60.0, 1) << " min\n";
   }
   out << "- rolling training success at the end: " << fmt(s["rolling_success_rate"].number, 1)
       << "% (all arrived: " << fmt(s["rolling_all_success_rate"].number, 1) << "%)\n\n";

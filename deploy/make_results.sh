@@ -9,6 +9,8 @@
 #   bash deploy/make_results.sh report          # only the page
 #   bash deploy/make_results.sh search          # LaCAM, LaCAM* and PIBT over the policy (issue 19)
 #   bash deploy/make_results.sh generalisation-ppo  # the general policy after PPO, on the unseen floors
+#   bash deploy/make_results.sh general         # the committed general policy (policies/graphprox),
+#                                               # alone and under PIBT, on the unseen floors and the paper's
 #   bash deploy/make_results.sh lifelong        # lifelong throughput (issue 21)
 # Sections: paper (40x40, 30 robots), scale100 (40x40, 100 robots), cbs100
 # (CBS with the paper's 5-minute limit, 20 episodes), movingai100 and
@@ -41,6 +43,10 @@ general="graphprox=$pol/floors-graphprox-imitation/policy.pt"
 # Its second stage, PPO from it (issue 18), shown beside it as
 # "graphprox (imitation then PPO)".
 general_ppo="graphprox=$pol/floors-graphprox-ppo/policy.pt"
+# The committed general policy, what eval runs without --policy (issue 18):
+# its rows are the plain "graphprox" ones of the "Unseen" sections, and the
+# earlier stages are labelled by stage.
+general_default="graphprox=$pol/graphprox/policy.pt"
 gen_sections=(gen-warehouse40-aisle1-100 gen-rooms32-60 gen-random32-100 gen-warehouse1300-195
   gen-movingai-warehouse-300-random-2 gen-movingai-warehouse-300-random-3
   gen-movingai-warehouse-300-random-4 gen-movingai-warehouse-300-random-5)
@@ -127,6 +133,14 @@ learned_ppo() {
       --policy "$general_ppo" --json "results/$1-ppo.json" --quiet ;;
   esac
 }
+learned_general() {
+  case "$1" in
+    paper) $bin eval --method graphprox,graphprox+pibt --config configs/warehouse40-30.textproto \
+      --episodes 100 --seed 1 --policy "$general_default" --json results/paper-general.json --quiet ;;
+    gen-*) $bin eval --method graphprox,graphprox+pibt --config "configs/generalisation/${1#gen-}.textproto" \
+      --policy "$general_default" --json "results/$1-general.json" --quiet ;;
+  esac
+}
 all_sections=(paper scale100 cbs100 movingai100 movingai300 "${gen_sections[@]}" "${search_sections[@]}"
   "${lifelong_sections[@]}")
 run_section() {
@@ -134,14 +148,16 @@ run_section() {
     learned) for s in paper scale100 movingai100 movingai300 "${gen_sections[@]}"; do
         echo "== $s (learned)"; learned "$s"; done ;;
     generalisation) for s in "${gen_sections[@]}"; do echo "== $s"; planners "$s"; learned "$s"
-        learned_ppo "$s"; done ;;
+        learned_ppo "$s"; learned_general "$s"; done ;;
     generalisation-ppo) for s in "${gen_sections[@]}"; do echo "== $s (PPO)"; learned_ppo "$s"; done ;;
+    general) for s in paper "${gen_sections[@]}"; do echo "== $s (general)"; learned_general "$s"; done ;;
     search) for s in "${search_sections[@]}" gen-movingai-warehouse-300-random-{2,3,4,5}; do
         echo "== $s (search)"; search "$s"; done ;;
     search-*) search "$1" ;;
     lifelong) for s in "${lifelong_sections[@]}"; do echo "== $s (lifelong)"; lifelong "$s"; done ;;
     lifelong-*) lifelong "$1" ;;
-    paper|scale100|cbs100|movingai100|movingai300|gen-*) planners "$1"; learned "$1"; search "$1" ;;
+    paper|scale100|cbs100|movingai100|movingai300|gen-*) planners "$1"; learned "$1"; search "$1"
+      learned_general "$1" ;;
     *) echo "unknown section '$1'" >&2; exit 2 ;;
   esac
 }
@@ -181,11 +197,19 @@ for s in "${all_sections[@]}"; do
   # The smaller lifelong counts are rows of the sweep below, not tables.
   [[ $s == lifelong-warehouse1300-* && $s != lifelong-warehouse1300-192 ]] && continue
   files=()
+  # On the unseen floors the plain "graphprox" rows are the general policy's;
+  # the stages before it are labelled.
+  stage=
+  [[ $s == gen-* ]] && stage="#imitation"
   for f in results/$s.json results/$s-planners.json results/$s-learned.json results/$s-lacam.json \
     results/$s-search.json; do
-    [[ -f $f ]] && files+=("$f")
+    [[ -f $f ]] || continue
+    case "$f" in *-learned.json|*-search.json) files+=("$f$stage") ;; *) files+=("$f") ;; esac
   done
   [[ -f results/$s-ppo.json ]] && files+=("results/$s-ppo.json#imitation then PPO")
+  if [[ -f results/$s-general.json ]]; then
+    if [[ $s == gen-* ]]; then files+=("results/$s-general.json"); else files+=("results/$s-general.json#general policy"); fi
+  fi
   [[ ${#files[@]} -gt 0 ]] && args+=(--section "$(title $s)=$(IFS=,; echo "${files[*]}")")
 done
 # Throughput against robots: one row per robot count.

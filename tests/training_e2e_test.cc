@@ -240,6 +240,13 @@ TEST_F(TrainingTest, InitPolicyStartsANewRunFromAPolicysWeights) {
                          std::to_string(static_cast<long long>(base["policy_version"].number))),
             std::string::npos)
       << results;
+  // The base policy is a first stage: its folder's summary names no earlier one.
+  const long long all_steps =
+      static_cast<long long>(summary["env_steps"].number + base["env_steps"].number);
+  EXPECT_NE(
+      results.find("in all, over 2 stages, " + std::to_string(all_steps) + " environment steps"),
+      std::string::npos)
+      << results;
 
   // A network the config does not describe, and --resume with it, are refused.
   const std::string other =
