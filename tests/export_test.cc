@@ -94,9 +94,19 @@ TEST_F(ExportTest, EvalRunsTheExportedPolicy) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(contains(slurp(json), "\"graphprox\"")) << slurp(json);
 
-  r = graphprox({"eval", "--method", "graphprox", "--config", kConfig, "--episodes", "1"});
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "--policy")) << r.output;
+  // Without --policy a learned method runs the committed policies/<kind>/policy.pt
+  // (tests/committed_policies_test.cc); with none committed it says what it needs.
+  const bool mappo_committed =
+      std::filesystem::exists(std::string(GRAPHPROX_SOURCE_DIR) + "/policies/mappo/policy.pt");
+  r = graphprox(
+      {"eval", "--method", "mappo", "--config", kConfig, "--episodes", "1", "--max-steps", "20"});
+  if (mappo_committed) {
+    EXPECT_EQ(r.status, 0) << r.output;
+  } else {
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_TRUE(contains(r.output, "--policy")) << r.output;
+    EXPECT_TRUE(contains(r.output, "policies/mappo/policy.pt")) << r.output;
+  }
 
   r = graphprox({"eval", "--method", "mappo", "--policy", "mappo=" + policy, "--config", kConfig,
                  "--episodes", "1"});
