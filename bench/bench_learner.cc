@@ -283,7 +283,7 @@ IngestFigures ingest_phase(const BenchLearnerArgs& a, const RunSetup& setup,
     publishers.poll();
     f.sent = publishers.sent();
   }
-  publishers.wait(std::chrono::milliseconds(10000));
+  publishers.stop(std::chrono::milliseconds(10000));
   f.seconds = std::chrono::duration<double>(last - first).count();
   if (full) {
     f.dropped = ingest.dropped();

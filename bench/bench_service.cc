@@ -148,7 +148,8 @@ int flood(BenchFloodArgs a) {
   }
   f.sent = publishers.sent();
   f.publish_s = seconds_since(start);
-  // Every sample was acknowledged; wait until the learner has taken them all.
+  // Every sample was acknowledged and its writer is still there; wait until
+  // the learner has taken them all.
   const auto settle = Clock::now();
   while (f.last.chunks_received() + transport_refusals(f.last) < f.sent &&
          seconds_since(settle) < kTimeout) {
@@ -157,6 +158,7 @@ int flood(BenchFloodArgs a) {
   }
   last_sample = start - std::chrono::hours(1);
   sample();
+  publishers.stop(milliseconds(static_cast<int64_t>(kTimeout * 1000)));
   learner.signal(SIGTERM);
   const auto e = learner.wait_for(milliseconds(static_cast<int64_t>(kTimeout * 1000)));
   f.learner_exit = e ? *e : learner.stop(milliseconds(2000));

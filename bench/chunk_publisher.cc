@@ -8,6 +8,7 @@
 #include <iostream>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include "bench/bench_config.h"
 #include "transport/dds_node.h"
@@ -76,6 +77,11 @@ int publish_chunks(const PublisherArgs& a) {
   }
   if (!writer.wait_for_acks(kTimeout)) return 1;
   std::cout << "sent " << sent << std::endl;
+  // An acknowledgement is not delivery: a sample acknowledged while the
+  // reader's history is full still waits in the reader's queue, and is lost
+  // if its writer leaves first. The writer stays until the bench has seen
+  // every chunk arrive and stops it.
+  while (!tp::stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   node.shutdown();
   return 0;
 }

@@ -3,7 +3,7 @@
 // RolloutWorker) saved to a file, and the publisher process that writes them
 // over DDS as fast as the reader takes them, under its own actor id, for a
 // fixed time. It prints "ready" once a reader matches and "sent N" once every
-// chunk is acknowledged.
+// chunk is acknowledged, then keeps its writer until SIGTERM.
 
 #include <cstdint>
 #include <string>

@@ -1,5 +1,7 @@
 #include "bench/synthetic_actors.h"
 
+#include <signal.h>
+
 #include <stdexcept>
 
 namespace gp::bench {
@@ -35,7 +37,9 @@ void SyntheticActors::poll() {
   }
 }
 
-void SyntheticActors::wait(std::chrono::milliseconds timeout) {
+void SyntheticActors::stop(std::chrono::milliseconds timeout) {
+  for (Publisher& p : publishers_)
+    if (p.process.running()) p.process.signal(SIGTERM);
   for (Publisher& p : publishers_) p.process.wait_for(timeout);
 }
 

@@ -24,7 +24,9 @@ class SyntheticActors {
   void poll();
   bool all_reported() const { return reports_ == publishers_.size(); }
   uint64_t sent() const { return sent_; }
-  void wait(std::chrono::milliseconds timeout);
+  // Stops every publisher (SIGTERM) and waits up to `timeout` for each; call
+  // it once the reader has taken what they sent.
+  void stop(std::chrono::milliseconds timeout);
 
  private:
   struct Publisher {

@@ -60,7 +60,7 @@ graphprox_test(plan_refiner_test DEPS graphprox_planners graphprox_sim)
 
 graphprox_test(plan_test DEPS graphprox_planners)
 graphprox_test(plan_validator_test DEPS graphprox_planners)
-graphprox_test(pibt_test DEPS graphprox_eval)
+graphprox_test(pibt_test DEPS graphprox_eval graphprox_features)
 # Every method of cli/methods.h through the same checks.
 graphprox_test(controller_conformance_test DEPS graphprox_cli)
 graphprox_test(greedy_test DEPS graphprox_eval)

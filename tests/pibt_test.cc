@@ -9,11 +9,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <iostream>
 #include <string>
 
 #include "eval/pibt_controller.h"
+#include "features/featuriser.h"
 #include "planners/plan_validator.h"
 #include "sim/warehouse_sim.h"
 #include "test_maps.h"
@@ -429,6 +431,39 @@ TEST(PibtController, ReusedAcrossEpisodesAndMaps) {
       EXPECT_EQ(m.collisions(), 0);
     }
   }
+}
+
+// The +pibt methods lend PIBT's repaired tables to the featuriser instead of
+// letting it compute distances around parked robots again: every step of a
+// dense episode, the features are the same either way.
+TEST(PibtController, LentTablesGiveTheSameFeaturesAsTheFeaturisersOwn) {
+  const auto map = warehouse(20);
+  const int n = 60;
+  SimConfig cfg;
+  cfg.max_steps = 200;
+  WarehouseSim sim(map, cfg, n, 4);
+  sim.reset(random_task(map, n, 4));
+  PibtController controller(PibtController::Ties::kSimulator);
+  controller.begin_episode(sim, 4);
+  FeatureSpec spec;
+  spec.direction_channels = spec.route_around_parked = spec.scale_free = spec.priority = true;
+  Featuriser own(map, spec), lent(map, spec);
+  FeatureBatch a, b;
+  std::vector<uint8_t> actions(n);
+  int parked_steps = 0;
+  while (!sim.over()) {
+    own.featurise(sim, a);
+    lent.featurise(sim, b, controller.distances_around_done(sim));
+    ASSERT_EQ(a.robot, b.robot) << "step " << sim.t();
+    ASSERT_EQ(a.node, b.node) << "step " << sim.t();
+    ASSERT_EQ(a.action_mask, b.action_mask) << "step " << sim.t();
+    parked_steps += std::count(sim.done(), sim.done() + n, 1) > 0;
+    controller.act(sim, actions.data());
+    sim.step(actions.data());
+  }
+  EXPECT_GT(parked_steps, 10);
+  // Lending does not change PIBT's moves: the same run as without.
+  EXPECT_TRUE(sim.metrics().all_arrived());
 }
 
 TEST(PibtController, LifelongGoalsRunWithoutCollisions) {

@@ -21,6 +21,13 @@ void PibtController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
   pibt_->reset(sim.goals(), seed, ties.data());
 }
 
+const int32_t* const* PibtController::distances_around_done(const WarehouseSim& sim) {
+  if (!pibt_) throw std::logic_error("PibtController::distances_around_done before begin_episode");
+  if (sim.config().goal_rule == GoalRule::kStandard && !sim.config().lifelong_goals) return nullptr;
+  pibt_->update_tables(sim.positions(), sim.goals(), sim.done());
+  return pibt_->distance_tables();
+}
+
 void PibtController::act(const WarehouseSim& sim, const float* preferences, uint8_t* actions) {
   if (!pibt_) throw std::logic_error("PibtController::act before begin_episode");
   const int32_t* pos = sim.positions();

@@ -32,6 +32,11 @@ class PibtController final : public Controller {
   // One step in which robots break ties among equally short moves by
   // `preferences` (N x 5, PibtStepper::set_preferences); null for none.
   void act(const WarehouseSim& sim, const float* preferences, uint8_t* actions);
+  // For a caller that featurises this step before act(): PIBT's tables
+  // brought up to the robots done now (PibtStepper::update_tables), robot i's
+  // distances to its goal around them, valid until act(). Null under the
+  // standard goal rule, where PIBT parks robots the simulator does not.
+  const int32_t* const* distances_around_done(const WarehouseSim& sim);
 
  private:
   Ties ties_;

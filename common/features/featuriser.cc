@@ -79,9 +79,11 @@ void Featuriser::featurise(const VecSim& sims, FeatureBatch& out) {
   featurise(scenes_.data(), sims.num_envs(), out);
 }
 
-void Featuriser::featurise(const WarehouseSim& sim, FeatureBatch& out) {
+void Featuriser::featurise(const WarehouseSim& sim, FeatureBatch& out,
+                           const int32_t* const* around_parked) {
   check_map(sim.map());
-  const SceneView scene{sim.positions(), sim.goals(), sim.done(), sim.num_robots(), sim.priority()};
+  const SceneView scene{sim.positions(),  sim.goals(),    sim.done(),
+                        sim.num_robots(), sim.priority(), around_parked};
   featurise(&scene, 1, out);
 }
 
@@ -101,8 +103,12 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
       if (scene.done[i] && pos >= 0 && pos < num_nodes) parked_nodes_.push_back(pos);
     }
     any_parked = !parked_nodes_.empty();
-    if (any_parked)
+    if (any_parked && scene.around_parked) {
+      parked_mask_.resize(static_cast<size_t>(num_nodes));
+      for (const int u : parked_nodes_) parked_mask_[u] = 1;
+    } else if (any_parked) {
       parked_.set_parked(parked_nodes_.data(), static_cast<int>(parked_nodes_.size()));
+    }
   }
   for (int i = 0; i < scene.num_robots; ++i) {
     const int pos = scene.positions[i], goal = scene.goals[i];
@@ -122,28 +128,36 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
     out.robot_node[row] = pos;
     const float priority = priority_plane && scene.priority ? scene.priority[i] : 0.0f;
     float* feat = &out.robot[row * static_cast<size_t>(robot_features_)];
-    write_robot(pos, robot_distances(scene, i, any_parked), goal, done, priority, feat,
+    bool lent = false;
+    const int32_t* dist = robot_distances(scene, i, any_parked, &lent);
+    write_robot(pos, dist, lent ? parked_mask_.data() : nullptr, goal, done, priority, feat,
                 &out.action_mask[row * kNumActions], direction ? direction + cell : nullptr);
     if (priority_plane && !done) {
       priority_plane[cell] = feat[kRobotElapsed];
       priority_plane[hw + cell] = feat[kRobotTie];
     }
   }
+  if (any_parked && scene.around_parked)
+    for (const int u : parked_nodes_) parked_mask_[u] = 0;
 }
 
-const int32_t* Featuriser::robot_distances(const SceneView& scene, int i, bool any_parked) {
+const int32_t* Featuriser::robot_distances(const SceneView& scene, int i, bool any_parked,
+                                           bool* lent) {
   const int pos = scene.positions[i], goal = scene.goals[i];
   const int32_t* plain = distances_to(goal);
   if (!any_parked || scene.done[i]) return plain;
-  const int32_t* around = parked_.to(goal);
-  return around[pos] != kUnreachable ? around : plain;  // walled off: the map distance
+  const int32_t* around = scene.around_parked ? scene.around_parked[i] : parked_.to(goal);
+  if (around[pos] == kUnreachable) return plain;  // walled off: the map distance
+  *lent = scene.around_parked != nullptr;
+  return around;
 }
 
 // `direction` points at the robot's cell in the first direction channel. A
 // move onto a node `dist` does not reach (a parked robot's) counts as a step
 // away, +1.
-void Featuriser::write_robot(int pos, const int32_t* dist, int goal, bool done, float priority,
-                             float* feat, uint8_t* mask, float* direction) {
+void Featuriser::write_robot(int pos, const int32_t* dist, const uint8_t* closed, int goal,
+                             bool done, float priority, float* feat, uint8_t* mask,
+                             float* direction) {
   const GridMap& m = *map_;
   const float w = static_cast<float>(m.width()), h = static_cast<float>(m.height());
   const int x = m.x_of(pos), y = m.y_of(pos);
@@ -176,7 +190,8 @@ void Featuriser::write_robot(int pos, const int32_t* dist, int goal, bool done, 
   for (int a = 1; a < kNumActions; ++a) {
     const int u = next[a];
     const bool legal = !done && u >= 0;
-    const int32_t delta = legal && reachable ? (dist[u] == kUnreachable ? 1 : dist[u] - d) : 0;
+    const bool open = legal && dist[u] != kUnreachable && !(closed && closed[u]);
+    const int32_t delta = legal && reachable ? (open ? dist[u] - d : 1) : 0;
     mask[a] = legal ? 1 : 0;
     feat[kRobotDistanceDelta + a] = static_cast<float>(delta);
     if (direction && delta < 0) direction[(a - 1) * hw] = 1.0f;

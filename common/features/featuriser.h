@@ -73,13 +73,18 @@ inline int num_node_channels(const FeatureSpec& spec) {
 // follow GridMap; done may be null (no robot is done). priority, read only
 // with FeatureSpec::priority, holds each robot's PIBT priority
 // (WarehouseSim::priority: steps since its last goal + a tie-breaker in
-// [0, 1)); null means 0 for every robot.
+// [0, 1)); null means 0 for every robot. around_parked, read only with
+// FeatureSpec::route_around_parked, lends each robot's distances to its goal
+// around the robots done now, from a caller that keeps them anyway (PIBT's
+// repaired tables, PibtStepper::distance_tables); values on the done robots'
+// nodes are not read. Null: the featuriser computes its own.
 struct SceneView {
   const int32_t* positions = nullptr;
   const int32_t* goals = nullptr;
   const uint8_t* done = nullptr;
   int num_robots = 0;
   const float* priority = nullptr;
+  const int32_t* const* around_parked = nullptr;
 };
 
 class Featuriser {
@@ -108,8 +113,9 @@ class Featuriser {
   // std::invalid_argument when the simulator's map has another size or node
   // count than the featuriser's (maps are compared by shape, not cell by cell).
   void featurise(const VecSim& sims, FeatureBatch& out);
-  // One environment (B = 1).
-  void featurise(const WarehouseSim& sim, FeatureBatch& out);
+  // One environment (B = 1); around_parked as in SceneView.
+  void featurise(const WarehouseSim& sim, FeatureBatch& out,
+                 const int32_t* const* around_parked = nullptr);
 
   // Computes the distance table of every node: num_nodes BFS runs and
   // num_nodes^2 int32 of memory (4 MB for 1,000 nodes).
@@ -119,10 +125,13 @@ class Featuriser {
   void check_map(const GridMap& other) const;
   const int32_t* distances_to(int goal);
   void featurise_scene(const SceneView& scene, int b, FeatureBatch& out);
-  // The distance table robot `i` of `scene` is featurised with.
-  const int32_t* robot_distances(const SceneView& scene, int i, bool any_parked);
-  void write_robot(int pos, const int32_t* dist, int goal, bool done, float priority, float* feat,
-                   uint8_t* mask, float* direction);
+  // The distance table robot `i` of `scene` is featurised with; *lent when
+  // it is the caller's (SceneView::around_parked), whose parked nodes
+  // write_robot must treat as unreachable.
+  const int32_t* robot_distances(const SceneView& scene, int i, bool any_parked, bool* lent);
+  // `closed`, when set, marks nodes to read as unreachable in `dist`.
+  void write_robot(int pos, const int32_t* dist, const uint8_t* closed, int goal, bool done,
+                   float priority, float* feat, uint8_t* mask, float* direction);
 
   std::shared_ptr<const GridMap> map_;
   FeatureSpec spec_;
@@ -136,6 +145,7 @@ class Featuriser {
   std::vector<SceneView> scenes_;              // scratch for the simulator overloads
   ParkedDistances parked_;                     // route_around_parked only
   std::vector<int32_t> parked_nodes_;          // scratch: a scene's parked nodes
+  std::vector<uint8_t> parked_mask_;           // by node: parked in the scene being written
 };
 
 }  // namespace gp

@@ -53,6 +53,7 @@ void PibtStepper::reset(const int32_t* goals, uint64_t seed) {
   rng_.reseed(seed);
   repairs_ = holds_ = 0;
   step_ = 0;
+  tables_updated_ = false;
   for (int i = 0; i < n_; ++i) {
     if (goal_[i] >= 0 && goal_owner_[goal_[i]] == i) goal_owner_[goal_[i]] = -1;
   }
@@ -231,21 +232,13 @@ void PibtStepper::pull(int k, int p) {
   next_[k] = p;
 }
 
-void PibtStepper::step(const int32_t* positions, const int32_t* goals, const uint8_t* done,
-                       int32_t* next) {
-  pos_ = positions;
-  next_ = next;
-  ++step_;
+void PibtStepper::update_tables(const int32_t* positions, const int32_t* goals,
+                                const uint8_t* done) {
   order_.clear();
   newly_done_.clear();
-  arrivals_.clear();
   for (int i = 0; i < n_; ++i) {
     const int p = positions[i];
-    occ_now_[p] = i;
-    next[i] = -1;
     if (done[i]) {
-      next[i] = p;
-      occ_next_[p] = i;
       if (!was_done_[i]) newly_done_.push_back(i);
       was_done_[i] = 1;
       continue;
@@ -265,6 +258,26 @@ void PibtStepper::step(const int32_t* positions, const int32_t* goals, const uin
     order_.push_back(i);
   }
   for (const int j : newly_done_) add_obstacle(positions[j]);
+  tables_updated_ = true;
+}
+
+void PibtStepper::step(const int32_t* positions, const int32_t* goals, const uint8_t* done,
+                       int32_t* next) {
+  if (!tables_updated_) update_tables(positions, goals, done);
+  tables_updated_ = false;
+  pos_ = positions;
+  next_ = next;
+  ++step_;
+  arrivals_.clear();
+  for (int i = 0; i < n_; ++i) {
+    const int p = positions[i];
+    occ_now_[p] = i;
+    next[i] = -1;
+    if (done[i]) {
+      next[i] = p;
+      occ_next_[p] = i;
+    }
+  }
   for (const int i : order_) {
     const int p = positions[i];
     if (new_goal_[i] || p == goal_[i]) {

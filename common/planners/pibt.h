@@ -81,6 +81,11 @@ class PibtStepper {
   // a done robot must stay done. Goals may differ from the last call
   // (lifelong goals).
   void step(const int32_t* positions, const int32_t* goals, const uint8_t* done, int32_t* next);
+  // The first part of step(), on its own: the tables follow new goals, and
+  // robots newly done become obstacles. A caller that reads distances() for
+  // the step about to be planned calls it first; the next step(), which must
+  // get the same positions, goals and done, then skips it.
+  void update_tables(const int32_t* positions, const int32_t* goals, const uint8_t* done);
   // For the following step() calls: robot i still tries its moves in
   // increasing distance to its goal, but among moves of equal distance in
   // decreasing preference[i * kNumActions + a] (a the action leading there;
@@ -101,10 +106,12 @@ class PibtStepper {
   // while held back).
   double tie(int robot) const { return tie_[robot]; }
   double priority(int robot) const { return priority_[robot]; }
-  // Robot i's distances to its goal around the done robots of the last step
-  // (kUnreachable where they wall it off; values on done robots' nodes are
-  // meaningless).
+  // Robot i's distances to its goal around the done robots of the last step,
+  // or of the last update_tables() (kUnreachable where they wall it off;
+  // values on done robots' nodes are meaningless).
   const int32_t* distances(int robot) const { return dist_[robot]; }
+  // All of them: distance_tables()[i] == distances(i).
+  const int32_t* const* distance_tables() const { return dist_.data(); }
   // True while robot i is held back from its goal (see above).
   bool yielding(int robot) const { return yielding_[robot] != 0; }
   // This episode: table repairs around new done robots, and robot-steps in
@@ -131,6 +138,7 @@ class PibtStepper {
   Rng rng_;
   int64_t repairs_ = 0, holds_ = 0;
   int step_ = 0;
+  bool tables_updated_ = false;  // update_tables() ran for the coming step()
 
   // Per robot.
   std::vector<int32_t> goal_;                 // goal of the current table

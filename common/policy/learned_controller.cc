@@ -49,7 +49,10 @@ void LearnedController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
 
 void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
   if (!featuriser_) throw std::logic_error("LearnedController::act before begin_episode");
-  featuriser_->featurise(sim, batch_);
+  // Under PIBT, the features read PIBT's own tables around parked robots
+  // instead of computing the same distances a second time.
+  const bool lend = sampling_.pibt && policy_.features.route_around_parked;
+  featuriser_->featurise(sim, batch_, lend ? pibt_.distances_around_done(sim) : nullptr);
   torch::NoGradGuard no_grad;
   const ModelOutput out = policy_.model->forward(wrap_inputs(batch_, featuriser_->map_tensors()));
   const torch::Tensor logits =

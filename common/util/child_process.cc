@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <filesystem>
 #include <stdexcept>
@@ -117,9 +118,10 @@ std::optional<std::string> ChildProcess::read_line(std::chrono::milliseconds tim
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
                           deadline - std::chrono::steady_clock::now())
                           .count();
-    if (out_ < 0 || eof_ || left <= 0) return std::nullopt;
+    if (out_ < 0 || eof_) return std::nullopt;
+    // A timeout of 0 (or one that has run out) still reads what is there.
     pollfd p{out_, POLLIN, 0};
-    const int r = ::poll(&p, 1, static_cast<int>(left));
+    const int r = ::poll(&p, 1, static_cast<int>(std::max<int64_t>(0, left)));
     if (r < 0 && errno == EINTR) continue;
     if (r <= 0) return std::nullopt;
     char chunk[4096];
