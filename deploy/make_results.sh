@@ -11,6 +11,8 @@
 #   bash deploy/make_results.sh generalisation-ppo  # the general policy after PPO, on the unseen floors
 #   bash deploy/make_results.sh general         # the committed general policy (policies/graphprox),
 #                                               # alone and under PIBT, on the unseen floors and the paper's
+#   bash deploy/make_results.sh mappo           # the committed MAPPO baseline (policies/mappo),
+#                                               # alone and under PIBT, on the same floors
 #   bash deploy/make_results.sh lifelong        # lifelong throughput (issue 21)
 # Sections: paper (40x40, 30 robots), scale100 (40x40, 100 robots), cbs100
 # (CBS with the paper's 5-minute limit, 20 episodes), movingai100 and
@@ -47,6 +49,10 @@ general_ppo="graphprox=$pol/floors-graphprox-ppo/policy.pt"
 # its rows are the plain "graphprox" ones of the "Unseen" sections, and the
 # earlier stages are labelled by stage.
 general_default="graphprox=$pol/graphprox/policy.pt"
+# The MAPPO CNN baseline trained on the same floors (issue 18), what eval
+# runs for mappo without --policy: rows "mappo" and "mappo+pibt" beside the
+# general policy's.
+mappo_default="mappo=$pol/mappo/policy.pt"
 gen_sections=(gen-warehouse40-aisle1-100 gen-rooms32-60 gen-random32-100 gen-warehouse1300-195
   gen-movingai-warehouse-300-random-2 gen-movingai-warehouse-300-random-3
   gen-movingai-warehouse-300-random-4 gen-movingai-warehouse-300-random-5)
@@ -111,7 +117,7 @@ search() {
       --json "results/$1-search.json" --quiet ;;
   esac
 }
-# Lifelong operation (issue 21): PIBT, greedy, the general policy after PPO
+# Lifelong operation (issue 21): PIBT, greedy, the committed general policy
 # and PIBT over it, on the same seeded goals.
 lifelong_robots=(32 64 96 128 160 192)
 lifelong_sections=()
@@ -121,10 +127,10 @@ lifelong() {
   case "$1" in
     lifelong-warehouse1300-*) $bin eval --method pibt,greedy,graphprox,graphprox+pibt \
       --config configs/lifelong/warehouse1300-shelves-192.textproto --agents "${1##*-}" \
-      --policy "$general_ppo" --json "results/$1.json" --quiet ;;
+      --policy "$general_default" --json "results/$1.json" --quiet ;;
     lifelong-robot-runners-*) $bin eval --method pibt,greedy,graphprox,graphprox+pibt \
       --config "configs/lifelong/${1#lifelong-}.textproto" --assigner first_come,nearest \
-      --policy "$general_ppo" --json "results/$1.json" --quiet ;;
+      --policy "$general_default" --json "results/$1.json" --quiet ;;
   esac
 }
 learned_ppo() {
@@ -141,6 +147,15 @@ learned_general() {
       --policy "$general_default" --json "results/$1-general.json" --quiet ;;
   esac
 }
+mappo_general() {
+  [[ -f $pol/mappo/policy.pt ]] || return 0
+  case "$1" in
+    paper) $bin eval --method mappo,mappo+pibt --config configs/warehouse40-30.textproto \
+      --episodes 100 --seed 1 --policy "$mappo_default" --json results/paper-mappo.json --quiet ;;
+    gen-*) $bin eval --method mappo,mappo+pibt --config "configs/generalisation/${1#gen-}.textproto" \
+      --policy "$mappo_default" --json "results/$1-mappo.json" --quiet ;;
+  esac
+}
 all_sections=(paper scale100 cbs100 movingai100 movingai300 "${gen_sections[@]}" "${search_sections[@]}"
   "${lifelong_sections[@]}")
 run_section() {
@@ -148,16 +163,17 @@ run_section() {
     learned) for s in paper scale100 movingai100 movingai300 "${gen_sections[@]}"; do
         echo "== $s (learned)"; learned "$s"; done ;;
     generalisation) for s in "${gen_sections[@]}"; do echo "== $s"; planners "$s"; learned "$s"
-        learned_ppo "$s"; learned_general "$s"; done ;;
+        learned_ppo "$s"; learned_general "$s"; mappo_general "$s"; done ;;
     generalisation-ppo) for s in "${gen_sections[@]}"; do echo "== $s (PPO)"; learned_ppo "$s"; done ;;
     general) for s in paper "${gen_sections[@]}"; do echo "== $s (general)"; learned_general "$s"; done ;;
+    mappo) for s in paper "${gen_sections[@]}"; do echo "== $s (mappo)"; mappo_general "$s"; done ;;
     search) for s in "${search_sections[@]}" gen-movingai-warehouse-300-random-{2,3,4,5}; do
         echo "== $s (search)"; search "$s"; done ;;
     search-*) search "$1" ;;
     lifelong) for s in "${lifelong_sections[@]}"; do echo "== $s (lifelong)"; lifelong "$s"; done ;;
     lifelong-*) lifelong "$1" ;;
     paper|scale100|cbs100|movingai100|movingai300|gen-*) planners "$1"; learned "$1"; search "$1"
-      learned_general "$1" ;;
+      learned_general "$1"; mappo_general "$1" ;;
     *) echo "unknown section '$1'" >&2; exit 2 ;;
   esac
 }
@@ -209,6 +225,9 @@ for s in "${all_sections[@]}"; do
   [[ -f results/$s-ppo.json ]] && files+=("results/$s-ppo.json#imitation then PPO")
   if [[ -f results/$s-general.json ]]; then
     if [[ $s == gen-* ]]; then files+=("results/$s-general.json"); else files+=("results/$s-general.json#general policy"); fi
+  fi
+  if [[ -f results/$s-mappo.json ]]; then
+    if [[ $s == gen-* ]]; then files+=("results/$s-mappo.json"); else files+=("results/$s-mappo.json#general policy"); fi
   fi
   [[ ${#files[@]} -gt 0 ]] && args+=(--section "$(title $s)=$(IFS=,; echo "${files[*]}")")
 done
