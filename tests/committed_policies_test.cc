@@ -62,19 +62,26 @@ TEST(CommittedPolicies, EachEvaluatesAFewEpisodesOfItsConfig) {
 
 // policies/graphprox is the general policy: a learned method given no
 // --policy runs it, and the eval JSON says so.
-TEST(CommittedPolicies, TheGeneralPolicyIsTheDefaultOfGraphProxMethods) {
+// policies/graphprox, and policies/mappo once the baseline is committed.
+TEST(CommittedPolicies, TheGeneralPoliciesAreTheDefaultsOfTheirMethods) {
   const fs::path general = kPolicies / "graphprox" / "policy.pt";
+  const fs::path mappo = kPolicies / "mappo" / "policy.pt";
   ASSERT_TRUE(fs::exists(general));
+  const bool with_mappo = fs::exists(mappo);
   const fs::path out =
       fs::temp_directory_path() / ("default-policy-" + std::to_string(getpid()) + ".json");
   const test::RunResult r = test::run_command(
-      {std::string(GRAPHPROX_BIN_DIR) + "/graphprox", "eval", "--method", "graphprox,pibt",
-       "--config", (fs::path(GRAPHPROX_SOURCE_DIR) / "configs" / "quickstart.textproto").string(),
-       "--episodes", "1", "--max-steps", "50", "--json", out.string()});
+      {std::string(GRAPHPROX_BIN_DIR) + "/graphprox", "eval", "--method",
+       with_mappo ? "graphprox,mappo+pibt,pibt" : "graphprox,pibt", "--config",
+       (fs::path(GRAPHPROX_SOURCE_DIR) / "configs" / "quickstart.textproto").string(), "--episodes",
+       "1", "--max-steps", "50", "--json", out.string()});
   ASSERT_EQ(r.status, 0) << r.output;
   const test::Json j = test::parse_json(slurp(out));
   fs::remove(out);
   EXPECT_EQ(fs::path(j["methods"]["graphprox"]["policy"].string), general);
+  if (with_mappo) {
+    EXPECT_EQ(fs::path(j["methods"]["mappo+pibt"]["policy"].string), mappo);
+  }
   EXPECT_FALSE(j["methods"]["pibt"].has("policy"));
 }
 
