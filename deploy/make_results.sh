@@ -139,22 +139,21 @@ learned_ppo() {
       --policy "$general_ppo" --json "results/$1-ppo.json" --quiet ;;
   esac
 }
-learned_general() {
-  case "$1" in
-    paper) $bin eval --method graphprox,graphprox+pibt --config configs/warehouse40-30.textproto \
-      --episodes 100 --seed 1 --policy "$general_default" --json results/paper-general.json --quiet ;;
-    gen-*) $bin eval --method graphprox,graphprox+pibt --config "configs/generalisation/${1#gen-}.textproto" \
-      --policy "$general_default" --json "results/$1-general.json" --quiet ;;
+# The paper's floor and the unseen ones for a committed general policy:
+# `methods` on `policy`, into results/<section>-<suffix>.json.
+general_rows() {
+  local section=$1 methods=$2 policy=$3 suffix=$4
+  case "$section" in
+    paper) $bin eval --method "$methods" --config configs/warehouse40-30.textproto \
+      --episodes 100 --seed 1 --policy "$policy" --json "results/paper-$suffix.json" --quiet ;;
+    gen-*) $bin eval --method "$methods" --config "configs/generalisation/${section#gen-}.textproto" \
+      --policy "$policy" --json "results/$section-$suffix.json" --quiet ;;
   esac
 }
+learned_general() { general_rows "$1" graphprox,graphprox+pibt "$general_default" general; }
 mappo_general() {
   [[ -f $pol/mappo/policy.pt ]] || return 0
-  case "$1" in
-    paper) $bin eval --method mappo,mappo+pibt --config configs/warehouse40-30.textproto \
-      --episodes 100 --seed 1 --policy "$mappo_default" --json results/paper-mappo.json --quiet ;;
-    gen-*) $bin eval --method mappo,mappo+pibt --config "configs/generalisation/${1#gen-}.textproto" \
-      --policy "$mappo_default" --json "results/$1-mappo.json" --quiet ;;
-  esac
+  general_rows "$1" mappo,mappo+pibt "$mappo_default" mappo
 }
 all_sections=(paper scale100 cbs100 movingai100 movingai300 "${gen_sections[@]}" "${search_sections[@]}"
   "${lifelong_sections[@]}")
