@@ -97,6 +97,9 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
   const int num_nodes = map_->num_nodes();
   bool any_parked = false;
   if (spec_.route_around_parked && scene.done) {
+    // The last scene's marks go first, also when that scene threw midway.
+    if (!parked_mask_.empty())
+      for (const int u : parked_nodes_) parked_mask_[u] = 0;
     parked_nodes_.clear();
     for (int i = 0; i < scene.num_robots; ++i) {
       const int pos = scene.positions[i];
@@ -137,8 +140,6 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
       priority_plane[hw + cell] = feat[kRobotTie];
     }
   }
-  if (any_parked && scene.around_parked)
-    for (const int u : parked_nodes_) parked_mask_[u] = 0;
 }
 
 const int32_t* Featuriser::robot_distances(const SceneView& scene, int i, bool any_parked,

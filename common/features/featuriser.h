@@ -145,7 +145,7 @@ class Featuriser {
   std::vector<SceneView> scenes_;              // scratch for the simulator overloads
   ParkedDistances parked_;                     // route_around_parked only
   std::vector<int32_t> parked_nodes_;          // scratch: a scene's parked nodes
-  std::vector<uint8_t> parked_mask_;           // by node: parked in the scene being written
+  std::vector<uint8_t> parked_mask_;           // by node: parked_nodes_ of a scene with lent tables
 };
 
 }  // namespace gp
