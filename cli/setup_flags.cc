@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "cli/methods.h"
@@ -89,7 +90,9 @@ MethodOptions method_options(const RunSetup& setup, const SetupFlags& /*flags*/,
 std::string method_names() { return cli_methods().names(); }
 
 std::string default_policy(const std::string& kind) {
-  return (std::filesystem::path(GRAPHPROX_POLICY_DIR) / kind / "policy.pt").string();
+  const char* dir = std::getenv("GRAPHPROX_POLICY_DIR");
+  const std::filesystem::path root = dir && *dir ? dir : GRAPHPROX_POLICY_DIR;
+  return (root / kind / "policy.pt").string();
 }
 
 namespace {

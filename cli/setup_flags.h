@@ -44,7 +44,9 @@ std::unique_ptr<Controller> make_method(const std::string& method, const RunSetu
                                         std::string* policy_used = nullptr);
 
 // The committed policy of a kind ("graphprox", "mappo") that a learned
-// method runs when no --policy serves it: <GRAPHPROX_POLICY_DIR>/<kind>/policy.pt.
+// method runs when no --policy serves it: <GRAPHPROX_POLICY_DIR>/<kind>/policy.pt,
+// the folder taken from the environment variable of that name when it is set,
+// else from the CMake cache variable.
 std::string default_policy(const std::string& kind);
 
 // Every method name make_method accepts, comma separated, for --help.

@@ -95,18 +95,14 @@ TEST_F(ExportTest, EvalRunsTheExportedPolicy) {
   EXPECT_TRUE(contains(slurp(json), "\"graphprox\"")) << slurp(json);
 
   // Without --policy a learned method runs the committed policies/<kind>/policy.pt
-  // (tests/committed_policies_test.cc); with none committed it says what it needs.
-  const bool mappo_committed =
-      std::filesystem::exists(std::string(GRAPHPROX_SOURCE_DIR) + "/policies/mappo/policy.pt");
-  r = graphprox(
-      {"eval", "--method", "mappo", "--config", kConfig, "--episodes", "1", "--max-steps", "20"});
-  if (mappo_committed) {
-    EXPECT_EQ(r.status, 0) << r.output;
-  } else {
-    EXPECT_EQ(r.status, 2) << r.output;
-    EXPECT_TRUE(contains(r.output, "--policy")) << r.output;
-    EXPECT_TRUE(contains(r.output, "policies/mappo/policy.pt")) << r.output;
-  }
+  // (tests/committed_policies_test.cc); where the folder holds none (here an
+  // empty one named by GRAPHPROX_POLICY_DIR) it says what it needs.
+  r = test::run_command({"env", "GRAPHPROX_POLICY_DIR=" + path("no-policies"), kBinary, "eval",
+                         "--method", "mappo", "--config", kConfig, "--episodes", "1", "--max-steps",
+                         "20"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--policy")) << r.output;
+  EXPECT_TRUE(contains(r.output, path("no-policies") + "/mappo/policy.pt")) << r.output;
 
   r = graphprox({"eval", "--method", "mappo", "--policy", "mappo=" + policy, "--config", kConfig,
                  "--episodes", "1"});
