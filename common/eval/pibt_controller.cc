@@ -5,6 +5,15 @@
 #include "planners/plan.h"
 
 namespace gp {
+namespace {
+
+// Under the standard rule the simulator does not keep arrived robots on their
+// goals, but PIBT does (see the header): it parks them itself.
+bool parks_arrivals(const WarehouseSim& sim) {
+  return sim.config().goal_rule == GoalRule::kStandard && !sim.config().lifelong_goals;
+}
+
+}  // namespace
 
 void PibtController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
   if (!pibt_ || &pibt_->map() != &sim.map() || pibt_->num_robots() != sim.num_robots()) {
@@ -23,7 +32,7 @@ void PibtController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
 
 const int32_t* const* PibtController::distances_around_done(const WarehouseSim& sim) {
   if (!pibt_) throw std::logic_error("PibtController::distances_around_done before begin_episode");
-  if (sim.config().goal_rule == GoalRule::kStandard && !sim.config().lifelong_goals) return nullptr;
+  if (parks_arrivals(sim)) return nullptr;
   pibt_->update_tables(sim.positions(), sim.goals(), sim.done());
   return pibt_->distance_tables();
 }
@@ -32,7 +41,7 @@ void PibtController::act(const WarehouseSim& sim, const float* preferences, uint
   if (!pibt_) throw std::logic_error("PibtController::act before begin_episode");
   const int32_t* pos = sim.positions();
   const uint8_t* done = sim.done();
-  if (sim.config().goal_rule == GoalRule::kStandard && !sim.config().lifelong_goals) {
+  if (parks_arrivals(sim)) {
     for (int i = 0, n = sim.num_robots(); i < n; ++i) arrived_[i] |= pos[i] == sim.goals()[i];
     done = arrived_.data();
   }
