@@ -168,6 +168,71 @@ TEST(Pibt, ARobotWaitsOffItsGoalUntilTheRobotBehindHasPassed) {
   }
 }
 
+TEST(Pibt, TrainsHeadingBothWaysThroughACorridorGetPast) {
+  // Ten robots fill the middle aisle's corridor between two junctions: six
+  // head east, four west, face to face. With fixed tie-breakers the highest
+  // robot pushes the whole train one way and a lower one pushes it back, for
+  // good. Stalled robots redraw their ties, which gets most seeds out (6 of
+  // these 60 failed before; the rest are robots held back from unsafe goals
+  // with elapsed times too far apart for the ties to reorder them).
+  std::vector<std::string> rows;
+  for (int y = 0; y < 7; ++y) {
+    std::string row(34, '.');
+    if (y % 3 != 0)
+      for (int x = 0; x < 34; ++x) row[x] = x % 11 == 0 ? '.' : '@';
+    rows.push_back(row);
+  }
+  const auto map = test::map_from_rows(rows);
+  const Task task = task_of(*map, {{12, 3, 30, 3},
+                                   {13, 3, 31, 3},
+                                   {14, 3, 32, 0},
+                                   {15, 3, 33, 6},
+                                   {16, 3, 29, 0},
+                                   {17, 3, 28, 6},
+                                   {18, 3, 1, 3},
+                                   {19, 3, 2, 0},
+                                   {20, 3, 3, 6},
+                                   {21, 3, 4, 3}});
+  int solved = 0;
+  for (uint64_t seed = 0; seed < 60; ++seed) {
+    PibtPlanner planner(seed, /*attempts=*/1);
+    const PlanResult r = planner.solve(map, task, limits(1000));
+    if (!r.solved) continue;
+    ++solved;
+    EXPECT_TRUE(validate_plan(*map, task, r.plan).ok) << "seed " << seed;
+  }
+  EXPECT_GE(solved, 57);
+}
+
+TEST(Pibt, ARobotThatStallsDrawsANewTieEverySixteenSteps) {
+  // Robot 0 is boxed in between two done robots, so it never gets closer to
+  // its goal: from its 17th step (16 without progress after the first) it
+  // has a new tie. Robot 2, alone on the bottom row, walks to its goal and
+  // keeps its tie.
+  const auto map = test::map_from_rows({".....", "@@@@@", "....."});
+  const Task task = task_of(*map, {{1, 0, 4, 0}, {0, 0, 0, 0}, {0, 2, 4, 2}, {2, 0, 2, 0}});
+  PibtStepper pibt(map, task.num_robots());
+  pibt.reset(task.goals.data(), 3);
+  const double tie0 = pibt.tie(0), tie2 = pibt.tie(2);
+  std::vector<int32_t> pos = task.starts, next(task.num_robots());
+  std::vector<uint8_t> done = {0, 1, 0, 1};
+  for (int step = 1; step <= 40; ++step) {
+    pibt.step(pos.data(), task.goals.data(), done.data(), next.data());
+    ASSERT_EQ(next[0], pos[0]);
+    pos = next;
+    done[2] = pos[2] == task.goals[2];
+    EXPECT_EQ(pibt.tie_redrawn(0), step >= 17) << "step " << step;
+    if (step == 16) {
+      EXPECT_EQ(pibt.tie(0), tie0);
+    } else if (step == 17) {
+      EXPECT_NE(pibt.tie(0), tie0);
+    }
+  }
+  EXPECT_TRUE(done[2]);
+  EXPECT_FALSE(pibt.tie_redrawn(2));
+  EXPECT_EQ(pibt.tie(2), tie2);
+}
+
 TEST(Pibt, RobotsStartingOnTheirGoalsStayAndAreWalkedAround) {
   // Robot 1 is done at t=0 in the middle of the top row; robot 0 must use the
   // bottom row of the ring.
@@ -531,12 +596,13 @@ TEST(Pibt, WithTheSimulatorsTiesItsPriorityOrderIsTheSimulators) {
     std::vector<int32_t> next(n);
     std::vector<uint8_t> actions(n);
     int compared = 0;
-    // A robot PIBT held back restarted its elapsed time there: left out.
+    // A robot PIBT held back restarted its elapsed time there, and one that
+    // stalled has a new tie-breaker: both left out.
     std::vector<uint8_t> held(n, 0);
     while (!sim.over()) {
       pibt.step(sim.positions(), sim.goals(), sim.done(), next.data());
       const float* p = sim.priority();
-      for (int i = 0; i < n; ++i) held[i] |= pibt.yielding(i) ? 1 : 0;
+      for (int i = 0; i < n; ++i) held[i] |= pibt.yielding(i) || pibt.tie_redrawn(i) ? 1 : 0;
       for (int i = 0; i < n; ++i) {
         if (sim.done()[i] || held[i]) continue;
         EXPECT_EQ(pibt.tie(i), static_cast<double>(sim.tie(i)));

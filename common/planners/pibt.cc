@@ -1,6 +1,7 @@
 #include "planners/pibt.h"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -13,6 +14,9 @@ namespace gp {
 // steps of warning let a robot let others overtake it before it is deep in
 // its goal's corridor.
 constexpr int kYieldRadius = 3;
+// A robot that has not come closer to its goal for this many steps draws a new
+// tie-breaker, and again after each as many more (see pibt.h).
+constexpr int kStallSteps = 16;
 
 PibtStepper::PibtStepper(std::shared_ptr<const GridMap> map, int num_robots)
     : map_(std::move(map)), n_(num_robots), cache_(map_) {
@@ -28,6 +32,9 @@ PibtStepper::PibtStepper(std::shared_ptr<const GridMap> map, int num_robots)
   yielding_.assign(n_, 0);
   elapsed_.assign(n_, 0);
   tie_.assign(n_, 0.0);
+  best_.assign(n_, 0);
+  stall_.assign(n_, 0);
+  redrawn_.assign(n_, 0);
   priority_.assign(n_, 0.0);
   order_.reserve(n_);
   safe_step_.assign(n_, -1);
@@ -65,6 +72,9 @@ void PibtStepper::reset(const int32_t* goals, uint64_t seed) {
     was_done_[i] = 0;
     yielding_[i] = 0;
     elapsed_[i] = 0;
+    best_[i] = std::numeric_limits<int32_t>::max();
+    stall_[i] = 0;
+    redrawn_[i] = 0;
     tie_[i] = rng_.uniform();
     priority_[i] = tie_[i];
     safe_step_[i] = -1;
@@ -193,7 +203,7 @@ bool PibtStepper::plan_robot(int i, int parent) {
     // Priority inheritance: k must leave u; if it cannot, it stays on u
     // (reserving it) and we backtrack to our next candidate.
     if (k >= 0 && k != i && next_[k] < 0 && !plan_robot(k, i)) {
-      if (yielding_[k] && stuck < 0) stuck = k;
+      if ((yielding_[k] || failed_on_yield_) && stuck < 0) stuck = k;
       continue;
     }
     if (arrives) {
@@ -205,8 +215,8 @@ bool PibtStepper::plan_robot(int i, int parent) {
       arrivals_.push_back(u);
     }
     if (partner >= 0 && u != p && next_[partner] < 0 && occ_next_[p] < 0) pull(partner, p);
-    if (partner < 0 && stuck >= 0 && u != p && occ_next_[p] < 0 && p != goal_[stuck] &&
-        next_[stuck] == pos_[stuck]) {
+    if (partner < 0 && stuck >= 0 && yielding_[stuck] && u != p && occ_next_[p] < 0 &&
+        p != goal_[stuck] && next_[stuck] == pos_[stuck]) {
       // We backed off: the yielding robot we could not push follows into our
       // node. Its own node becomes free (nobody has moved into it: that would
       // have made its push succeed).
@@ -218,6 +228,7 @@ bool PibtStepper::plan_robot(int i, int parent) {
   }
   occ_next_[p] = i;
   next_[i] = p;
+  failed_on_yield_ = stuck >= 0;
   return false;
 }
 
@@ -290,6 +301,14 @@ void PibtStepper::step(const int32_t* positions, const int32_t* goals, const uin
     } else {
       yielding_[i] = 0;
       ++elapsed_[i];
+    }
+    const int32_t d = dist_[i][p];
+    if (new_goal_[i] || d < best_[i]) {
+      best_[i] = d;
+      stall_[i] = 0;
+    } else if (++stall_[i] % kStallSteps == 0) {
+      tie_[i] = rng_.uniform();
+      redrawn_[i] = 1;
     }
     priority_[i] = elapsed_[i] + tie_[i];
   }

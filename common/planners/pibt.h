@@ -29,8 +29,20 @@
 //    steps of such a goal yields until the goal is safe: it counts as having
 //    reached a goal, so its priority drops (as textbook PIBT does with robots
 //    resting on their goals), and when pushed it only moves away from its
-//    goal. A robot whose push of a yielding robot failed backs off instead of
-//    waiting and pulls the yielding robot into its old node.
+//    goal. A robot whose push failed because a yielding robot could not
+//    make way (directly or further down the chain) backs off instead of
+//    waiting, and pulls a yielding robot it pushed directly into its old node.
+//  * Ties are redrawn for robots that stall. In a one-shot episode every
+//    robot off its goal has the same elapsed time, so the tie-breakers alone
+//    order them, for the whole episode; in a 1-wide corridor, trains of
+//    robots heading both ways then shuttle back and forth for good (the
+//    highest one pushes the train, a lower one pushes it back). A robot that
+//    has not come closer to its goal (by its current table) for 16 steps
+//    draws a new tie-breaker, and again every 16 steps while it stays stuck.
+//    The number was chosen on the validation floors. On the MovingAI
+//    warehouse with 300 robots (200 episodes on seeds no result uses), the
+//    redraws took the episodes with every robot home from 86% to 98.5%, and
+//    the chained back-off before them from 81.5% to 86%.
 //  * Swap emulation, after the PIBT of LaCAM3 (K. Okumura, "Engineering
 //    LaCAM*: Towards Real-Time, Large-Scale, and Near-Optimal Multi-Agent
 //    Pathfinding", AAMAS 2024): when pushing the robot on our best node would
@@ -105,6 +117,9 @@ class PibtStepper {
   // first step for a robot off its goal; 0 on a new goal, on the goal, or
   // while held back).
   double tie(int robot) const { return tie_[robot]; }
+  // True once robot i's tie-breaker was redrawn because it stalled (above):
+  // from then on its order is no longer the one reset() was given.
+  bool tie_redrawn(int robot) const { return redrawn_[robot] != 0; }
   double priority(int robot) const { return priority_[robot]; }
   // Robot i's distances to its goal around the done robots of the last step,
   // or of the last update_tables() (kUnreachable where they wall it off;
@@ -138,7 +153,8 @@ class PibtStepper {
   Rng rng_;
   int64_t repairs_ = 0, holds_ = 0;
   int step_ = 0;
-  bool tables_updated_ = false;  // update_tables() ran for the coming step()
+  bool tables_updated_ = false;   // update_tables() ran for the coming step()
+  bool failed_on_yield_ = false;  // the last failed plan_robot() was stopped by a yielding robot
 
   // Per robot.
   std::vector<int32_t> goal_;                 // goal of the current table
@@ -151,6 +167,8 @@ class PibtStepper {
   std::vector<uint8_t> yielding_;             // held back: its goal is not safe yet
   std::vector<int32_t> elapsed_;              // steps since the last goal
   std::vector<double> tie_;                   // tie-breaker in [0, 1)
+  std::vector<int32_t> best_, stall_;         // closest to the goal yet; steps since
+  std::vector<uint8_t> redrawn_;              // the tie was redrawn this episode
   std::vector<double> priority_;              // elapsed + tie-breaker
   std::vector<int32_t> order_;                // robots not done, by priority
   std::vector<int32_t> safe_step_, safe_at_;  // goal_is_safe cache: step, arrivals

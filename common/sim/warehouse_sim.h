@@ -89,7 +89,8 @@ class WarehouseSim {
   // (exact in float, in [0, 1)). PibtStepper::reset(goals, seed, ties) runs
   // PIBT with them; its elapsed counts the step it plans, so it reads one
   // more than ours for a robot that has not reached a goal yet, which keeps
-  // the order the same (a robot PIBT holds back from an unsafe goal differs).
+  // the order the same (a robot PIBT holds back from an unsafe goal, or whose
+  // tie it redrew when the robot stalled, differs).
   const float* priority() const { return priority_.data(); }
   int32_t elapsed(int robot) const { return elapsed_[robot]; }
   float tie(int robot) const { return tie_[robot]; }
