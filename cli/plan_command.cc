@@ -1,4 +1,4 @@
-// graphprox plan: one instance (task 0 of the seeded tasks), rolled out by a
+// graphprox plan: one instance (an episode of `eval`, the first unless --episode), rolled out by a
 // method's Controller in the simulator, written as the plan JSON of
 // planners/plan.h.
 
@@ -28,6 +28,7 @@ struct PlanArgs {
   std::string method, out;
   SetupFlags setup;
   long long seed = -1;
+  int episode = 1;
   bool quiet = false;
 };
 
@@ -75,10 +76,10 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   // Checked before the search; an earlier file is replaced only at the end.
   check_output(a.out);
 
-  // Episode 0 of `graphprox eval --seed S`.
+  // Episode a.episode of `graphprox eval --seed S`.
   Progress progress("plan", a.quiet);
   progress.begin(controller->name(), 1);
-  const EpisodeZero run = record_episode_zero(setup, *controller, seed);
+  const RecordedTask run = record_eval_episode(setup, *controller, seed, a.episode);
   const Task& task = run.task;
   const RecordedEpisode& episode = run.recorded;
   const EpisodeTrace& trace = episode.trace;
@@ -88,6 +89,7 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
 
   PlanOutcome outcome;
   outcome.seed = seed;
+  outcome.episode = a.episode;
   outcome.max_steps = m.max_steps;
   outcome.goal_rule = setup.sim.goal_rule;
   outcome.steps = trace.frames() - 1;
@@ -138,6 +140,7 @@ Action add_plan_command(CLI::App& app) {
   cmd->add_option("--method", args->method, "Method (" + method_names() + ")")->required();
   add_setup_flags(*cmd, args->setup);
   cmd->add_option("--seed", args->seed, "Task and method seed (default: config, else 1)");
+  add_episode_flag(*cmd, &args->episode);
   cmd->add_option("--out", args->out, "Where to write the plan JSON")->required();
   add_quiet_flag(*cmd, args->quiet);
   return [args, cmd] { return run_plan(*args, *cmd); };

@@ -1,5 +1,5 @@
-// graphprox render: one episode (task 0 of the seeded tasks, as `plan` and
-// episode 0 of `eval` run it) drawn as an animated SVG (viz/episode_svg.h).
+// graphprox render: one episode (an episode of `eval`, the first unless --episode, as `plan`
+// runs it) drawn as an animated SVG (viz/episode_svg.h).
 
 #include <spdlog/spdlog.h>
 
@@ -22,6 +22,7 @@ struct RenderArgs {
   std::string method, out, title;
   SetupFlags setup;
   long long seed = -1;
+  int episode = 1;
   EpisodeSvgOptions svg;
 };
 
@@ -37,7 +38,8 @@ int run_render(RenderArgs a, CLI::App& cmd) {
   std::unique_ptr<Controller> controller = make_method(a.method, setup, a.setup, cmd);
   check_output(a.out);
 
-  const EpisodeTrace trace = record_episode_zero(setup, *controller, seed).recorded.trace;
+  const EpisodeTrace trace =
+      record_eval_episode(setup, *controller, seed, a.episode).recorded.trace;
   if (a.svg.still_frame >= trace.frames()) {
     throw InputError("--frame", 0,
                      std::to_string(a.svg.still_frame) + " is past the episode's last step " +
@@ -72,6 +74,7 @@ Action add_render_command(CLI::App& app) {
   cmd->add_option("--method", args->method, "Method (" + method_names() + ")")->required();
   add_setup_flags(*cmd, args->setup);
   cmd->add_option("--seed", args->seed, "Task and method seed (default: config, else 1)");
+  add_episode_flag(*cmd, &args->episode);
   cmd->add_option("--out", args->out, "Where to write the SVG")->required();
   cmd->add_option("--title", args->title, "First header line (default: method, map, robots, seed)");
   cmd->add_option("--step-seconds", args->svg.step_seconds,

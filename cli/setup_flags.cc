@@ -165,13 +165,34 @@ uint64_t seed_flag(long long seed, const RunSetup& setup, const CLI::App& cmd) {
   return static_cast<uint64_t>(seed);
 }
 
-EpisodeZero record_episode_zero(const RunSetup& setup, Controller& controller, uint64_t seed) {
-  EpisodeZero e;
-  setup.make_tasks(seed)->make(0, e.task);
+RecordedTask record_eval_episode(const RunSetup& setup, Controller& controller, uint64_t seed,
+                                 int episode) {
+  if (episode < 1) throw InputError("--episode", 0, "must be >= 1, got " + std::to_string(episode));
+  if (episode > 1 && setup.sim.lifelong_goals) {
+    throw InputError("--episode", 0,
+                     "must be 1 with lifelong goals (their draws depend on the steps of the "
+                     "episodes before), got " +
+                         std::to_string(episode));
+  }
+  RecordedTask e;
+  auto tasks = setup.make_tasks(seed);
   WarehouseSim sim(setup.map, setup.sim, setup.robots, seed);
-  spdlog::info("{}: {} robots on {}", controller.name(), setup.robots, setup.map_source);
-  e.recorded = record_episode(sim, controller, e.task, 0, method_seed(seed, 0));
+  const auto index = static_cast<uint64_t>(episode - 1);
+  // Each reset draws the next tie-breakers, as eval's one simulator does.
+  for (uint64_t k = 0; k < index; ++k) {
+    tasks->make(k, e.task);
+    sim.reset(e.task, k);
+  }
+  tasks->make(index, e.task);
+  spdlog::info("{}: {} robots on {}, episode {}", controller.name(), setup.robots, setup.map_source,
+               episode);
+  e.recorded = record_episode(sim, controller, e.task, index, method_seed(seed, index));
   return e;
+}
+
+void add_episode_flag(CLI::App& cmd, int* episode) {
+  cmd.add_option("--episode", *episode,
+                 "Which episode of `graphprox eval` with the same flags, from 1 (default 1)");
 }
 
 }  // namespace gp::cli

@@ -56,12 +56,19 @@ std::string method_names();
 // the config's evaluation seed.
 uint64_t seed_flag(long long seed, const RunSetup& setup, const CLI::App& cmd);
 
-// Episode 0 of `graphprox eval --seed S`, recorded frame by frame: task 0 of
-// the seed's tasks with episode 0's method seed. What plan and render show.
-struct EpisodeZero {
+// Episode `episode` (from 1, as eval's progress lines count) of
+// `graphprox eval --seed S`, recorded frame by frame: the same task, the same
+// simulator tie-breakers (the simulator is reset for each episode before it,
+// as eval's is) and the same method seed. What plan and render show.
+// InputError for an episode below 1, or above 1 with lifelong goals (their
+// draws depend on the steps of the episodes before).
+struct RecordedTask {
   Task task;
   RecordedEpisode recorded;
 };
-EpisodeZero record_episode_zero(const RunSetup& setup, Controller& controller, uint64_t seed);
+RecordedTask record_eval_episode(const RunSetup& setup, Controller& controller, uint64_t seed,
+                                 int episode);
+// The --episode option of plan and render.
+void add_episode_flag(CLI::App& cmd, int* episode);
 
 }  // namespace gp::cli

@@ -385,6 +385,43 @@ TEST_F(CliTest, PlanWritesAValidJointPlanForCbsPibtAndLacam) {
   }
 }
 
+// `plan --episode K` is episode K of `eval` with the same flags: the same
+// task, simulator tie-breakers and method seed, so the same outcome.
+TEST_F(CliTest, PlanOfAnEpisodeIsThatEpisodeOfEval) {
+  const std::vector<std::string> flags{"--method", "pibt", "--map",  kMap, "--scen", kScen,
+                                       "--agents", "60",   "--seed", "4"};
+  std::vector<std::string> eval{"eval", "--episodes", "3"};
+  eval.insert(eval.end(), flags.begin(), flags.end());
+  const RunResult e = run(eval);
+  ASSERT_EQ(e.status, 0) << e.output;
+  std::set<std::string> outcomes;
+  for (int k = 1; k <= 3; ++k) {
+    SCOPED_TRACE(k);
+    std::smatch m;
+    const std::regex line("pibt episode " + std::to_string(k) +
+                          "/3: success [0-9.]+% \\((\\d+)/60\\), makespan (\\d+)");
+    ASSERT_TRUE(std::regex_search(e.output, m, line)) << e.output;
+    const std::string out = path("episode" + std::to_string(k) + ".json");
+    std::vector<std::string> plan{"plan", "--episode", std::to_string(k), "--out", out};
+    plan.insert(plan.end(), flags.begin(), flags.end());
+    const RunResult p = run(plan);
+    ASSERT_EQ(p.status, 0) << p.output;
+    const gp::test::Json j = parse_json(slurp(out));
+    EXPECT_EQ(j["episode"].number, k);
+    EXPECT_EQ(j["metrics"]["arrived"].number, std::stoi(m[1]));
+    EXPECT_EQ(j["metrics"]["makespan"].number, std::stoi(m[2]));
+    outcomes.insert(m[2].str() + "/" + std::to_string(j["metrics"]["sum_of_costs"].number));
+  }
+  EXPECT_GT(outcomes.size(), 1u) << "the episodes should differ";
+
+  std::vector<std::string> zero{"plan", "--episode", "0", "--out", path("zero.json")};
+  zero.insert(zero.end(), flags.begin(), flags.end());
+  const RunResult z = run(zero);
+  EXPECT_EQ(z.status, 2) << z.output;
+  EXPECT_TRUE(contains(z.output, "--episode")) << z.output;
+  EXPECT_FALSE(fs::exists(path("zero.json")));
+}
+
 TEST_F(CliTest, RenderDrawsAnEpisodeAsAWellFormedAnimatedSvg) {
   const std::string out = path("episode.svg");
   const RunResult r = run({"render", "--method", "pibt", "--map", kMap, "--scen", kScen, "--agents",

@@ -74,6 +74,7 @@ std::string plan_json(const GridMap& map, const std::string& map_path, const std
   }
   head.key("method").value(method);
   head.key("seed").value(static_cast<unsigned long long>(outcome.seed));
+  head.key("episode").value(outcome.episode);
   head.key("max_steps").value(outcome.max_steps);
   head.key("goal_rule").value(to_string(outcome.goal_rule));
   head.key("steps").value(outcome.steps);

@@ -42,6 +42,7 @@ int action_between(const GridMap& map, int from, int to);
 // plan`): what the plan JSON records beside the paths.
 struct PlanOutcome {
   uint64_t seed = 0;
+  int episode = 1;    // which episode of `graphprox eval --seed S`, from 1
   int max_steps = 0;  // the episode's step limit
   int steps = 0;      // steps simulated (the episode ends when all arrived or at max_steps)
   GoalRule goal_rule = GoalRule::kStay;
@@ -68,7 +69,8 @@ struct PlanOutcome {
 //   "map"           the map's path (or the generator's description)
 //   "map_size"      [width, height]
 //   "grid"          only for generated floors: the rows, '.' free, '@' obstacle
-//   "method", "seed"  what ran: episode 0 of `graphprox eval --seed S` is this plan
+//   "method", "seed"  what ran, with "episode": this plan is episode K (from 1)
+//   "episode"       of `graphprox eval --seed S` with the same flags
 //   "max_steps"     the step limit of the episode
 //   "goal_rule"     "stay": a robot that stands on its goal is done there and
 //                   never moves again (reaching it at t = 0 counts);
