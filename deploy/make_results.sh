@@ -14,6 +14,8 @@
 #   bash deploy/make_results.sh mappo           # the committed MAPPO baseline (policies/mappo),
 #                                               # alone and under PIBT, on the same floors
 #   bash deploy/make_results.sh lifelong        # lifelong throughput (issue 21)
+#   bash deploy/make_results.sh pibt            # the planner files with a PIBT row, but CBS at 100
+#                                               # robots (scale100-pibt holds that section's PIBT)
 # Sections: paper (40x40, 30 robots), scale100 (40x40, 100 robots), cbs100
 # (CBS with the paper's 5-minute limit, 20 episodes), movingai100 and
 # movingai300 (zero-shot on the MovingAI warehouse map against PIBT), and the
@@ -67,8 +69,12 @@ planners() {
   case "$1" in
     paper) $bin eval --method random,cbs,pibt --config configs/warehouse40-30.textproto \
       --episodes 100 --seed 1 --json results/paper-planners.json ;;
-    scale100) $bin eval --method random,cbs,pibt --config configs/warehouse40-100.textproto \
-      --episodes 100 --seed 1 --time-limit 30 --json results/scale100-planners.json ;;
+    # CBS takes about 50 min here, so PIBT has a file of its own.
+    scale100) $bin eval --method random,cbs --config configs/warehouse40-100.textproto \
+      --episodes 100 --seed 1 --time-limit 30 --json results/scale100-planners.json
+      planners scale100-pibt ;;
+    scale100-pibt) $bin eval --method pibt --config configs/warehouse40-100.textproto \
+      --episodes 100 --seed 1 --json results/scale100-pibt.json ;;
     cbs100) $bin eval --method cbs --config configs/warehouse40-100.textproto --episodes 20 --seed 1 \
       --time-limit 300 --json results/cbs100.json ;;
     movingai100|movingai300) $bin eval --method random,pibt --config configs/movingai-warehouse-300.textproto \
@@ -171,6 +177,9 @@ run_section() {
     search-*) search "$1" ;;
     lifelong) for s in "${lifelong_sections[@]}"; do echo "== $s (lifelong)"; lifelong "$s"; done ;;
     lifelong-*) lifelong "$1" ;;
+    pibt) for s in paper scale100-pibt movingai100 movingai300 "${gen_sections[@]}"; do
+        echo "== $s (planners)"; planners "$s"; done ;;
+    scale100-pibt) planners "$1" ;;
     paper|scale100|cbs100|movingai100|movingai300|gen-*) planners "$1"; learned "$1"; search "$1"
       learned_general "$1"; mappo_general "$1" ;;
     *) echo "unknown section '$1'" >&2; exit 2 ;;
@@ -216,7 +225,8 @@ for s in "${all_sections[@]}"; do
   # the stages before it are labelled.
   stage=
   [[ $s == gen-* ]] && stage="#imitation"
-  for f in results/$s.json results/$s-planners.json results/$s-learned.json results/$s-lacam.json \
+  for f in results/$s.json results/$s-planners.json results/$s-pibt.json results/$s-learned.json \
+    results/$s-lacam.json \
     results/$s-search.json; do
     [[ -f $f ]] || continue
     case "$f" in *-learned.json|*-search.json) files+=("$f$stage") ;; *) files+=("$f") ;; esac
