@@ -388,8 +388,8 @@ TEST_F(CliTest, PlanWritesAValidJointPlanForCbsPibtAndLacam) {
 // `plan --episode K` is episode K of `eval` with the same flags: the same
 // task, simulator tie-breakers and method seed, so the same outcome.
 TEST_F(CliTest, PlanOfAnEpisodeIsThatEpisodeOfEval) {
-  const std::vector<std::string> flags{"--method", "pibt", "--map",  kMap, "--scen", kScen,
-                                       "--agents", "60",   "--seed", "4"};
+  const std::vector<std::string> flags{"--method", "pibt",     "--map", kMap,     "--scen",
+                                       kScen,      "--agents", "60",    "--seed", "4"};
   std::vector<std::string> eval{"eval", "--episodes", "3"};
   eval.insert(eval.end(), flags.begin(), flags.end());
   const RunResult e = run(eval);
@@ -420,6 +420,18 @@ TEST_F(CliTest, PlanOfAnEpisodeIsThatEpisodeOfEval) {
   EXPECT_EQ(z.status, 2) << z.output;
   EXPECT_TRUE(contains(z.output, "--episode")) << z.output;
   EXPECT_FALSE(fs::exists(path("zero.json")));
+
+  // Lifelong goals: a later episode's draws depend on the steps before it.
+  const std::string lifelong = (kSourceDir / "configs/lifelong/robot-runners-maze40.textproto");
+  const RunResult later = run({"render", "--method", "pibt", "--config", lifelong, "--episode", "2",
+                               "--max-steps", "5", "--out", path("later.svg")});
+  EXPECT_EQ(later.status, 2) << later.output;
+  EXPECT_TRUE(contains(later.output, "--episode") && contains(later.output, "lifelong"))
+      << later.output;
+  EXPECT_FALSE(fs::exists(path("later.svg")));
+  const RunResult first = run({"render", "--method", "pibt", "--config", lifelong, "--max-steps",
+                               "5", "--out", path("first.svg")});
+  EXPECT_EQ(first.status, 0) << first.output;
 }
 
 TEST_F(CliTest, RenderDrawsAnEpisodeAsAWellFormedAnimatedSvg) {
