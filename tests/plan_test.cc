@@ -43,6 +43,7 @@ TEST(Plan, JsonUsesMovingAiCoordinatesAndRecordsTheOutcome) {
   plan.paths = {{map->node_at(0, 0), map->node_at(1, 0), map->node_at(1, 1)}, {map->node_at(2, 1)}};
   PlanOutcome o;
   o.seed = 7;
+  o.episode = 3;
   o.max_steps = 20;
   o.steps = 2;
   o.arrival = {2, 0};
@@ -52,7 +53,7 @@ TEST(Plan, JsonUsesMovingAiCoordinatesAndRecordsTheOutcome) {
   o.moves_of_arrived = 2;
   EXPECT_EQ(plan_json(*map, "maps/a \"b\".map", "pibt", task, plan, o),
             "{\"format\":\"graphprox-plan\",\"version\":2,\"map\":\"maps/a \\\"b\\\".map\","
-            "\"map_size\":[3,2],\"method\":\"pibt\",\"seed\":7,\"max_steps\":20,"
+            "\"map_size\":[3,2],\"method\":\"pibt\",\"seed\":7,\"episode\":3,\"max_steps\":20,"
             "\"goal_rule\":\"stay\",\"steps\":2,\"finished\":true,\"planner_solved\":null,"
             "\"timed_out\":false,\"metrics\":{\"robots\":2,\"arrived\":2,\"makespan\":2,"
             "\"sum_of_costs\":2,\"moves_of_arrived\":2,\"vertex_collisions\":0,"
