@@ -39,10 +39,9 @@
 //    highest one pushes the train, a lower one pushes it back). A robot that
 //    has not come closer to its goal (by its current table) for 16 steps
 //    draws a new tie-breaker, and again every 16 steps while it stays stuck.
-//    The number was chosen on the validation floors. On the MovingAI
-//    warehouse with 300 robots (200 episodes on seeds no result uses), the
-//    redraws took the episodes with every robot home from 86% to 98.5%, and
-//    the chained back-off before them from 81.5% to 86%.
+//    The number was chosen on the validation floors; what both rules gain is
+//    measured in RESULTS.md's notes ("PIBT in 1-wide corridors",
+//    deploy/seed_sweep.sh).
 //  * Swap emulation, after the PIBT of LaCAM3 (K. Okumura, "Engineering
 //    LaCAM*: Towards Real-Time, Large-Scale, and Near-Optimal Multi-Agent
 //    Pathfinding", AAMAS 2024): when pushing the robot on our best node would
