@@ -181,7 +181,7 @@ void RolloutWorker::reset_env(int k) {
     e.actions.assign(n, 0);
     e.log_probs.assign(n, 0.0f);
     e.values.assign(n, 0.0f);
-    if (options_.imitation.enabled()) {
+    if (expert_runs()) {
       if (!e.expert) e.expert = std::make_unique<PibtStepper>(e.map, e.n);
       // The simulator's tie-breakers, so the priorities the policy reads are the expert's.
       e.ties.resize(n);
@@ -190,6 +190,8 @@ void RolloutWorker::reset_env(int k) {
                       e.ties.data());
       e.expert_actions.assign(n, 0);
       e.expert_next.assign(n, 0);
+    }
+    if (options_.imitation.enabled()) {
       Rng coin(derive_seed(options_.seed, (1ull << 41) + episode));
       e.expert_drives = coin.uniform() < options_.imitation.expert_episodes;
     }
@@ -229,6 +231,13 @@ void RolloutWorker::open_chunk(int k, int t) {
   if (options_.features.priority) c.mutable_priority()->Resize(states, 0.0f);
 }
 
+const float* RolloutWorker::priorities(int k) {
+  Env& e = *envs_[static_cast<size_t>(k)];
+  if (!options_.features.pibt_priority) return e.sim->priority();
+  e.expert->update_priorities(e.sim->positions(), e.sim->goals(), e.sim->done());
+  return e.expert->priorities();
+}
+
 void RolloutWorker::record_state(int k, int t) {
   const Env& e = *envs_[static_cast<size_t>(k)];
   pb::TrajectoryChunk& c = chunks_[static_cast<size_t>(e.chunk)];
@@ -236,7 +245,7 @@ void RolloutWorker::record_state(int k, int t) {
   copy_into(c.mutable_positions(), row, e.sim->positions(), e.n);
   copy_into(c.mutable_goals(), row, e.sim->goals(), e.n);
   std::copy(e.sim->done(), e.sim->done() + e.n, c.mutable_done()->begin() + row);
-  if (options_.features.priority) copy_into(c.mutable_priority(), row, e.sim->priority(), e.n);
+  if (options_.features.priority) copy_into(c.mutable_priority(), row, priorities(k), e.n);
 }
 
 // Truncates the open chunk of environment k to `steps` steps; its state
@@ -295,9 +304,13 @@ void RolloutWorker::infer() {
   for (Group& g : groups_) {
     const int count = static_cast<int>(g.envs.size());
     for (int b = 0; b < count; ++b) {
-      const WarehouseSim& sim = *envs_[static_cast<size_t>(g.envs[b])]->sim;
+      const Env& e = *envs_[static_cast<size_t>(g.envs[b])];
+      const WarehouseSim& sim = *e.sim;
       g.views[b] = SceneView{sim.positions(), sim.goals(), sim.done(), g.n};
-      g.views[b].priority = sim.priority();
+      // The expert has planned this state already (label_expert): its
+      // priorities are still the ones record_state wrote.
+      g.views[b].priority =
+          options_.features.pibt_priority ? e.expert->priorities() : sim.priority();
     }
     g.featuriser->featurise(g.views.data(), count, g.batch);
     const ModelOutput out = model_->forward(wrap_inputs(g.batch, g.featuriser->map_tensors()));
@@ -349,7 +362,8 @@ void RolloutWorker::record_step(int k, int t) {
   end->mutable_final_done()->assign(reinterpret_cast<const char*>(sim.done()),
                                     static_cast<size_t>(e.n));
   if (options_.features.priority) {
-    end->mutable_final_priority()->Add(sim.priority(), sim.priority() + e.n);
+    const float* p = priorities(k);
+    end->mutable_final_priority()->Add(p, p + e.n);
   }
   const EpisodeMetrics& m = sim.metrics();
   fill_summary(m, e.ret, end->mutable_metrics());
@@ -377,7 +391,7 @@ const std::vector<pb::TrajectoryChunk>& RolloutWorker::collect() {
   for (int t = 0; t < options_.chunk_steps; ++t) {
     for (int k = 0; k < num_envs(); ++k) {
       record_state(k, t);
-      if (options_.imitation.enabled()) label_expert(k);
+      if (expert_runs()) label_expert(k);
     }
     infer();
     for (int k = 0; k < num_envs(); ++k) {

@@ -102,6 +102,16 @@ class RolloutWorker {
   void open_chunk(int k, int t);
   void close_chunk(int k, int steps);
   void record_state(int k, int t);
+  // The PIBT expert runs with imitation labels or with features.pibt_priority.
+  bool expert_runs() const {
+    return options_.imitation.enabled() || options_.features.pibt_priority;
+  }
+  // Environment k's priorities for its current state: the simulator's, or
+  // with features.pibt_priority its expert's, brought up to this state (once:
+  // until label_expert plans it, calling again changes nothing).
+  const float* priorities(int k);
+  // Plans the expert's step for the current state; its actions are the
+  // labels with imitation.
   void label_expert(int k);
   void infer();
   void record_step(int k, int t);

@@ -170,6 +170,61 @@ TEST_F(LearnedControllerTest, ThePibtGuidedPolicyNeverCollidesAndEveryRobotArriv
   }
 }
 
+TEST_F(LearnedControllerTest, APolicyReadingPibtsPrioritiesGetsThemUnderEveryDecoding) {
+  // One network saved twice, reading the simulator's priorities and PIBT's
+  // (FeatureSpec::pibt_priority). The inputs differ (PIBT counts the step
+  // being planned, and holds robots at 0), so the argmax runs differ; each
+  // replays, and under PIBT it still never collides.
+  FeatureSpec features;
+  features.priority = true;
+  Featuriser featuriser(map_, features);
+  GraphProxConfig config;
+  config.node_channels = featuriser.num_node_channels();
+  config.robot_features = featuriser.num_robot_features();
+  config.layers = 2;
+  config.width = 8;
+  torch::manual_seed(5);
+  GraphProxNet net(config);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : net->named_parameters())
+      if (p.key().rfind("actor.4", 0) == 0) p.value().normal_(0.0, 3.0);
+  }
+  const std::vector<int32_t> pos = {0, 7}, goal = {10, 20};
+  const std::vector<float> priority = {1.5f, 2.25f};
+  SceneView scene{pos.data(), goal.data(), nullptr, 2, priority.data()};
+  FeatureBatch batch;
+  featuriser.featurise(&scene, 1, batch);
+  const PolicyProbe probe = make_probe(*net, wrap_inputs(batch, featuriser.map_tensors()));
+  ModelSpec spec;
+  spec.graphprox = config;
+  spec.features = features;
+  save_policy_file(path("sim.pt"), to_weights(*net, spec, 5), probe);
+  spec.features.pibt_priority = true;
+  save_policy_file(path("pibt.pt"), to_weights(*net, spec, 5), probe);
+
+  LearnedController sim_order("graphprox", path("sim.pt"), {PolicyMode::kArgmax});
+  LearnedController pibt_order("graphprox", path("pibt.pt"), {PolicyMode::kArgmax});
+  int differ = 0;
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    std::vector<uint8_t> a, b, again;
+    episode(sim_order, seed, &a);
+    episode(pibt_order, seed, &b);
+    episode(pibt_order, seed, &again);
+    EXPECT_EQ(b, again) << "seed " << seed;
+    differ += a != b;
+  }
+  EXPECT_GT(differ, 0);
+  PolicySampling guided{PolicyMode::kSample};
+  guided.pibt = true;
+  LearnedController pibt_guided("graphprox+pibt", path("pibt.pt"), guided);
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    const EpisodeMetrics m = episode(pibt_guided, seed);
+    EXPECT_EQ(m.collisions(), 0) << "seed " << seed;
+    EXPECT_TRUE(m.all_arrived()) << "seed " << seed;
+  }
+}
+
 TEST_F(LearnedControllerTest, LacamOverThePolicyPlansEveryEpisodeUnderBothRules) {
   for (const GoalRule rule : {GoalRule::kStay, GoalRule::kStandard}) {
     for (uint64_t seed = 0; seed < 4; ++seed) {

@@ -11,9 +11,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <iostream>
 #include <string>
 
+#include "eval/greedy_controller.h"
 #include "eval/pibt_controller.h"
 #include "features/featuriser.h"
 #include "planners/plan_validator.h"
@@ -529,6 +531,77 @@ TEST(PibtController, LentTablesGiveTheSameFeaturesAsTheFeaturisersOwn) {
   EXPECT_GT(parked_steps, 10);
   // Lending does not change PIBT's moves: the same run as without.
   EXPECT_TRUE(sim.metrics().all_arrived());
+}
+
+TEST(Pibt, PrioritiesReadBeforeTheStepAreTheStepsOwn) {
+  // One stepper reads its tables and priorities before each step (twice, as
+  // a caller may), the other only steps: the same moves and priorities, and
+  // the priorities show PIBT's own order (holds at elapsed 0, redrawn ties).
+  const auto map = warehouse(20);
+  const int n = 120;
+  const Task task = random_task(map, n, 9);
+  PibtStepper plain(map, n), reading(map, n);
+  plain.reset(task.goals.data(), 9);
+  reading.reset(task.goals.data(), 9);
+  std::vector<int32_t> pos = task.starts, next_plain(n), next_reading(n);
+  std::vector<uint8_t> done(n, 0);
+  int held = 0, redrawn = 0;
+  for (int step = 0; step < 150; ++step) {
+    reading.update_tables(pos.data(), task.goals.data(), done.data());
+    reading.update_priorities(pos.data(), task.goals.data(), done.data());
+    const std::vector<float> before(reading.priorities(), reading.priorities() + n);
+    reading.update_priorities(pos.data(), task.goals.data(), done.data());
+    reading.step(pos.data(), task.goals.data(), done.data(), next_reading.data());
+    plain.step(pos.data(), task.goals.data(), done.data(), next_plain.data());
+    ASSERT_EQ(next_reading, next_plain) << "step " << step;
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(before[i], reading.priorities()[i]) << "step " << step << " robot " << i;
+      ASSERT_EQ(before[i], static_cast<float>(plain.priority(i))) << "step " << step;
+      held += !done[i] && reading.yielding(i) && before[i] < 1.0f;
+      redrawn += reading.tie_redrawn(i);
+    }
+    pos = next_plain;
+    for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+  }
+  EXPECT_GT(held, 0) << "no robot was held back: the case is not covered";
+  EXPECT_GT(redrawn, 0) << "no tie was redrawn: the case is not covered";
+}
+
+TEST(PibtController, PrioritiesFollowTheRobotsWhenTheCallerMovesThem) {
+  // A caller that reads PIBT's priorities but moves the robots itself (a
+  // policy with FeatureSpec::pibt_priority): act() keeps them current, and
+  // a robot off its goal gains one whole step per step unless PIBT holds it
+  // (elapsed 0) or it arrives.
+  const auto map = warehouse(20);
+  const int n = 40;
+  SimConfig cfg;
+  cfg.max_steps = 60;
+  WarehouseSim sim(map, cfg, n, 5);
+  sim.reset(random_task(map, n, 5));
+  PibtController controller(PibtController::Ties::kSimulator);
+  controller.begin_episode(sim, 5);
+  GreedyController greedy;
+  greedy.begin_episode(sim, 5);
+  std::vector<uint8_t> moves(n), ignored(n);
+  std::vector<float> last(n, 0.0f);
+  int grew = 0;
+  while (!sim.over()) {
+    const float* p = controller.priorities(sim);
+    for (int i = 0; i < n; ++i) {
+      ASSERT_GE(p[i], 0.0f);
+      if (sim.t() > 0 && !sim.done()[i] && p[i] >= 1.0f) {
+        // The whole steps only: a robot that stalls gets a new tie.
+        EXPECT_EQ(std::floor(p[i]), std::floor(last[i]) + 1.0f)
+            << "step " << sim.t() << " robot " << i;
+        ++grew;
+      }
+    }
+    std::copy(p, p + n, last.begin());
+    controller.act(sim, ignored.data());
+    greedy.act(sim, moves.data());
+    sim.step(moves.data());
+  }
+  EXPECT_GT(grew, 100);
 }
 
 TEST(PibtController, LifelongGoalsRunWithoutCollisions) {

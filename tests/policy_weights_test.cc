@@ -143,6 +143,14 @@ TEST(PolicyWeights, FeatureOptionsOffLeaveTheSpecAsItWas) {
   auto stripped = w;
   stripped.mutable_features()->clear_priority();
   EXPECT_THROW(model_from_weights(stripped), WeightsError);
+  // Where the priorities come from round-trips, and changes the spec.
+  EXPECT_FALSE(f.has_pibt_priority());
+  ModelSpec pibt = both;
+  pibt.features.pibt_priority = true;
+  const auto pw = to_weights(*make_net(1, pibt), pibt, 1);
+  EXPECT_TRUE(pw.features().pibt_priority());
+  EXPECT_EQ(weights_spec(pw), pibt);
+  EXPECT_NE(model_fingerprint(pibt), model_fingerprint(both));
   // A spec whose robot width disagrees with its features is invalid, and
   // mappo_cnn refuses scale_free features.
   ModelSpec wrong = both;

@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <thread>
@@ -445,6 +446,53 @@ TEST_F(RolloutWorkerTest, PrioritiesTravelWithTheChunks) {
     }
   }
   EXPECT_GT(checked, 50);
+}
+
+TEST_F(RolloutWorkerTest, PibtPrioritiesAreTheExpertsOrderWithoutImitation) {
+  // features.pibt_priority without imitation labels: the expert still runs
+  // beside the robots, and the chunks carry its order. Each robot off its
+  // goal gains one whole step per step, except where PIBT holds it back
+  // (elapsed 0), which the simulator's priorities never show.
+  ModelSpec spec;
+  spec.graphprox.layers = 1;
+  spec.graphprox.width = 8;
+  spec.graphprox.hidden = 16;
+  spec.features.priority = spec.features.pibt_priority = true;
+  spec.features.scale_free = true;
+  spec.derive_widths();
+  RolloutOptions o = floors_options(13, 0.0);
+  o.imitation.expert = Expert::kNone;
+  o.floors = test::small_floors(8, 12, 0.2, 0.35, 6);
+  o.features = spec.features;
+  SimConfig sim;
+  sim.max_steps = 40;
+  RolloutWorker worker(small_map(), sim, nullptr, o);
+  torch::manual_seed(4);
+  worker.set_policy(make_model(spec), 1);
+  int grew = 0, held = 0;
+  for (int round = 0; round < 4; ++round) {
+    for (const TrajectoryChunk& c : worker.collect()) {
+      const int n = static_cast<int>(c.num_robots());
+      ASSERT_EQ(c.priority_size(), static_cast<int>(c.steps() + 1) * n);
+      EXPECT_TRUE(c.expert_actions().empty());
+      const auto* done = reinterpret_cast<const uint8_t*>(c.done().data());
+      for (uint32_t t = 0; t < c.steps(); ++t) {
+        for (int i = 0; i < n; ++i) {
+          const float p0 = c.priority(static_cast<int>(t) * n + i);
+          const float p1 = c.priority(static_cast<int>(t + 1) * n + i);
+          if (done[(t + 1) * n + i]) continue;
+          if (p1 < 1.0f) {
+            ++held;  // lifelong episodes are off: no new goals
+            continue;
+          }
+          ASSERT_EQ(std::floor(p1), std::floor(p0) + 1.0f) << "step " << t << " robot " << i;
+          ++grew;
+        }
+      }
+    }
+  }
+  EXPECT_GT(grew, 50);
+  EXPECT_GT(held, 0) << "no robot was held back: the expert's order is not covered";
 }
 
 TEST_F(RolloutWorkerTest, DISABLED_Bench) {

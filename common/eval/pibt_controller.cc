@@ -37,16 +37,24 @@ const int32_t* const* PibtController::distances_around_done(const WarehouseSim& 
   return pibt_->distance_tables();
 }
 
+const float* PibtController::priorities(const WarehouseSim& sim) {
+  if (!pibt_) throw std::logic_error("PibtController::priorities before begin_episode");
+  pibt_->update_priorities(sim.positions(), sim.goals(), done_for_pibt(sim));
+  return pibt_->priorities();
+}
+
+const uint8_t* PibtController::done_for_pibt(const WarehouseSim& sim) {
+  if (!parks_arrivals(sim)) return sim.done();
+  for (int i = 0, n = sim.num_robots(); i < n; ++i)
+    arrived_[i] |= sim.positions()[i] == sim.goals()[i];
+  return arrived_.data();
+}
+
 void PibtController::act(const WarehouseSim& sim, const float* preferences, uint8_t* actions) {
   if (!pibt_) throw std::logic_error("PibtController::act before begin_episode");
   const int32_t* pos = sim.positions();
-  const uint8_t* done = sim.done();
-  if (parks_arrivals(sim)) {
-    for (int i = 0, n = sim.num_robots(); i < n; ++i) arrived_[i] |= pos[i] == sim.goals()[i];
-    done = arrived_.data();
-  }
   pibt_->set_preferences(preferences);
-  pibt_->step(pos, sim.goals(), done, next_.data());
+  pibt_->step(pos, sim.goals(), done_for_pibt(sim), next_.data());
   pibt_->set_preferences(nullptr);
   for (int i = 0, n = sim.num_robots(); i < n; ++i) {
     actions[i] = static_cast<uint8_t>(action_between(sim.map(), pos[i], next_[i]));

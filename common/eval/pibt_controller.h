@@ -37,8 +37,18 @@ class PibtController final : public Controller {
   // distances to its goal around them, valid until act(). Null under the
   // standard goal rule, where PIBT parks robots the simulator does not.
   const int32_t* const* distances_around_done(const WarehouseSim& sim);
+  // For a caller that featurises this step before act(): every robot's PIBT
+  // priority for this step (PibtStepper::update_priorities), valid until
+  // act(). A policy that reads PIBT's priorities (FeatureSpec::pibt_priority)
+  // gets them here, and still calls act() every step, even where it moves
+  // the robots itself, so that PIBT's priorities follow the robots.
+  const float* priorities(const WarehouseSim& sim);
 
  private:
+  // The done flags PIBT plans with: the simulator's, or under the standard
+  // rule the robots that reached their goals this episode.
+  const uint8_t* done_for_pibt(const WarehouseSim& sim);
+
   Ties ties_;
   std::unique_ptr<PibtStepper> pibt_;
   std::vector<int32_t> next_;

@@ -80,10 +80,14 @@ void Featuriser::featurise(const VecSim& sims, FeatureBatch& out) {
 }
 
 void Featuriser::featurise(const WarehouseSim& sim, FeatureBatch& out,
-                           const int32_t* const* around_parked) {
+                           const int32_t* const* around_parked, const float* priority) {
   check_map(sim.map());
-  const SceneView scene{sim.positions(),  sim.goals(),    sim.done(),
-                        sim.num_robots(), sim.priority(), around_parked};
+  const SceneView scene{sim.positions(),
+                        sim.goals(),
+                        sim.done(),
+                        sim.num_robots(),
+                        priority ? priority : sim.priority(),
+                        around_parked};
   featurise(&scene, 1, out);
 }
 

@@ -56,6 +56,14 @@ struct FeatureSpec {
   // more node channels, the last, at the cell of each robot that is not
   // done. Off by default.
   bool priority = false;
+  // With priority: the priorities are those of a PIBT expert run alongside
+  // the robots (PibtStepper::priorities after update_priorities, for the
+  // step about to be decided) instead of the simulator's: a robot held back
+  // from an unsafe goal reads elapsed 0, and a robot that stalls gets a new
+  // tie-breaker, as PIBT orders them. Whoever builds the scenes supplies them
+  // (SceneView::priority); the actors and LearnedController do. Off by
+  // default.
+  bool pibt_priority = false;
 };
 
 // R of the FeatureBatch with `spec`: kNumRobotFeatures, + 2 with priority.
@@ -112,10 +120,13 @@ class Featuriser {
   // simulators' priorities (WarehouseSim::priority). These two also throw
   // std::invalid_argument when the simulator's map has another size or node
   // count than the featuriser's (maps are compared by shape, not cell by cell).
+  // They read the simulators' priorities even with FeatureSpec::pibt_priority
+  // unless given others (export's probe needs only some valid input).
   void featurise(const VecSim& sims, FeatureBatch& out);
-  // One environment (B = 1); around_parked as in SceneView.
+  // One environment (B = 1); around_parked as in SceneView; priority, when
+  // set, replaces the simulator's.
   void featurise(const WarehouseSim& sim, FeatureBatch& out,
-                 const int32_t* const* around_parked = nullptr);
+                 const int32_t* const* around_parked = nullptr, const float* priority = nullptr);
 
   // Computes the distance table of every node: num_nodes BFS runs and
   // num_nodes^2 int32 of memory (4 MB for 1,000 nodes).

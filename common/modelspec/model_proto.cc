@@ -70,6 +70,7 @@ FeatureSpec read_features(const pb::FeatureConfig& m, const FieldReader& r) {
   if (m.has_route_around_parked()) f.route_around_parked = m.route_around_parked();
   if (m.has_scale_free()) f.scale_free = m.scale_free();
   if (m.has_priority()) f.priority = m.priority();
+  if (m.has_pibt_priority()) f.pibt_priority = m.pibt_priority();
   return f;
 }
 
@@ -146,6 +147,7 @@ pb::FeatureConfig to_proto(const FeatureSpec& f) {
   // from before these options stay byte for byte what they were.
   if (f.scale_free) m.set_scale_free(true);
   if (f.priority) m.set_priority(true);
+  if (f.pibt_priority) m.set_pibt_priority(true);
   return m;
 }
 

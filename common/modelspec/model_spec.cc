@@ -31,6 +31,11 @@ void validate(const ModelSpec& spec) {
                                 std::to_string(robot) + " (the featuriser's), got " +
                                 std::to_string(spec.robot_features()));
   }
+  if (spec.features.pibt_priority && !spec.features.priority) {
+    throw std::invalid_argument(
+        "features.pibt_priority needs features.priority: it says where the priority inputs come "
+        "from");
+  }
   if (spec.kind == ModelKind::kMappoCnn && spec.features.scale_free) {
     throw std::invalid_argument(
         "mappo_cnn cannot read scale_free features: its own-goal plane needs the goal offset in "
@@ -43,7 +48,9 @@ bool operator==(const ModelSpec& a, const ModelSpec& b) {
   if (a.features.direction_channels != b.features.direction_channels ||
       a.features.max_distance != b.features.max_distance ||
       a.features.route_around_parked != b.features.route_around_parked ||
-      a.features.scale_free != b.features.scale_free || a.features.priority != b.features.priority)
+      a.features.scale_free != b.features.scale_free ||
+      a.features.priority != b.features.priority ||
+      a.features.pibt_priority != b.features.pibt_priority)
     return false;
   return a.kind == ModelKind::kGraphProx ? a.graphprox == b.graphprox : a.mappo_cnn == b.mappo_cnn;
 }

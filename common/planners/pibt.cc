@@ -36,6 +36,7 @@ PibtStepper::PibtStepper(std::shared_ptr<const GridMap> map, int num_robots)
   stall_.assign(n_, 0);
   redrawn_.assign(n_, 0);
   priority_.assign(n_, 0.0);
+  float_priority_.assign(n_, 0.0f);
   order_.reserve(n_);
   safe_step_.assign(n_, -1);
   safe_at_.assign(n_, -1);
@@ -61,6 +62,7 @@ void PibtStepper::reset(const int32_t* goals, uint64_t seed) {
   repairs_ = holds_ = 0;
   step_ = 0;
   tables_updated_ = false;
+  priorities_updated_ = false;
   for (int i = 0; i < n_; ++i) {
     if (goal_[i] >= 0 && goal_owner_[goal_[i]] == i) goal_owner_[goal_[i]] = -1;
   }
@@ -77,6 +79,7 @@ void PibtStepper::reset(const int32_t* goals, uint64_t seed) {
     redrawn_[i] = 0;
     tie_[i] = rng_.uniform();
     priority_[i] = tie_[i];
+    float_priority_[i] = static_cast<float>(tie_[i]);
     safe_step_[i] = -1;
   }
   std::fill(blocked_.begin(), blocked_.end(), 0);
@@ -90,6 +93,7 @@ void PibtStepper::reset(const int32_t* goals, uint64_t seed, const float* ties) 
                                   " is not in [0, 1)");
     }
     tie_[i] = priority_[i] = static_cast<double>(ties[i]);
+    float_priority_[i] = ties[i];
   }
 }
 
@@ -245,6 +249,7 @@ void PibtStepper::pull(int k, int p) {
 
 void PibtStepper::update_tables(const int32_t* positions, const int32_t* goals,
                                 const uint8_t* done) {
+  if (tables_updated_) return;
   order_.clear();
   newly_done_.clear();
   for (int i = 0; i < n_; ++i) {
@@ -272,23 +277,14 @@ void PibtStepper::update_tables(const int32_t* positions, const int32_t* goals,
   tables_updated_ = true;
 }
 
-void PibtStepper::step(const int32_t* positions, const int32_t* goals, const uint8_t* done,
-                       int32_t* next) {
+void PibtStepper::update_priorities(const int32_t* positions, const int32_t* goals,
+                                    const uint8_t* done) {
+  if (priorities_updated_) return;
   if (!tables_updated_) update_tables(positions, goals, done);
-  tables_updated_ = false;
   pos_ = positions;
-  next_ = next;
   ++step_;
   arrivals_.clear();
-  for (int i = 0; i < n_; ++i) {
-    const int p = positions[i];
-    occ_now_[p] = i;
-    next[i] = -1;
-    if (done[i]) {
-      next[i] = p;
-      occ_next_[p] = i;
-    }
-  }
+  for (int i = 0; i < n_; ++i) occ_now_[positions[i]] = i;  // goal_is_safe reads them
   for (const int i : order_) {
     const int p = positions[i];
     if (new_goal_[i] || p == goal_[i]) {
@@ -311,10 +307,32 @@ void PibtStepper::step(const int32_t* positions, const int32_t* goals, const uin
       redrawn_[i] = 1;
     }
     priority_[i] = elapsed_[i] + tie_[i];
+    float_priority_[i] = static_cast<float>(priority_[i]);
   }
   std::sort(order_.begin(), order_.end(), [this](int a, int b) {
     return priority_[a] != priority_[b] ? priority_[a] > priority_[b] : a < b;
   });
+  for (int i = 0; i < n_; ++i) occ_now_[positions[i]] = -1;
+  pos_ = nullptr;
+  priorities_updated_ = true;
+}
+
+void PibtStepper::step(const int32_t* positions, const int32_t* goals, const uint8_t* done,
+                       int32_t* next) {
+  if (!priorities_updated_) update_priorities(positions, goals, done);
+  tables_updated_ = false;
+  priorities_updated_ = false;
+  pos_ = positions;
+  next_ = next;
+  for (int i = 0; i < n_; ++i) {
+    const int p = positions[i];
+    occ_now_[p] = i;
+    next[i] = -1;
+    if (done[i]) {
+      next[i] = p;
+      occ_next_[p] = i;
+    }
+  }
   for (const int i : order_) {
     if (next[i] < 0) plan_robot(i, -1);
   }

@@ -97,6 +97,15 @@ class PibtStepper {
   // the step about to be planned calls it first; the next step(), which must
   // get the same positions, goals and done, then skips it.
   void update_tables(const int32_t* positions, const int32_t* goals, const uint8_t* done);
+  // The second part: update_tables() when it has not run, then every robot's
+  // priority for the step about to be planned (elapsed, holds, redrawn ties,
+  // the order), for a caller that reads priorities() before the step is
+  // planned (a policy that reads PIBT's priorities as inputs). Both parts
+  // run once per step: calling them again before step(), which must get the
+  // same positions, goals and done, does nothing, and step() skips them. A
+  // caller that only wants the priorities still calls step() for every
+  // state, so that they follow the robots as PIBT's own would.
+  void update_priorities(const int32_t* positions, const int32_t* goals, const uint8_t* done);
   // For the following step() calls: robot i still tries its moves in
   // increasing distance to its goal, but among moves of equal distance in
   // decreasing preference[i * kNumActions + a] (a the action leading there;
@@ -112,14 +121,17 @@ class PibtStepper {
   int num_robots() const { return n_; }
   const GridMap& map() const { return *map_; }
   // Robot i's tie-breaker this episode, and its priority (elapsed + tie) as
-  // of the last step(): elapsed counts the step being planned (1 in the
-  // first step for a robot off its goal; 0 on a new goal, on the goal, or
-  // while held back).
+  // of the last step() or update_priorities(): elapsed counts the step being
+  // planned (1 in the first step for a robot off its goal; 0 on a new goal,
+  // on the goal, or while held back).
   double tie(int robot) const { return tie_[robot]; }
   // True once robot i's tie-breaker was redrawn because it stalled (above):
   // from then on its order is no longer the one reset() was given.
   bool tie_redrawn(int robot) const { return redrawn_[robot] != 0; }
   double priority(int robot) const { return priority_[robot]; }
+  // Every robot's priority as float (WarehouseSim::priority's type); the
+  // array lives as long as the stepper.
+  const float* priorities() const { return float_priority_.data(); }
   // Robot i's distances to its goal around the done robots of the last step,
   // or of the last update_tables() (kUnreachable where they wall it off;
   // values on done robots' nodes are meaningless).
@@ -152,8 +164,9 @@ class PibtStepper {
   Rng rng_;
   int64_t repairs_ = 0, holds_ = 0;
   int step_ = 0;
-  bool tables_updated_ = false;   // update_tables() ran for the coming step()
-  bool failed_on_yield_ = false;  // the last failed plan_robot() was stopped by a yielding robot
+  bool tables_updated_ = false;      // update_tables() ran for the coming step()
+  bool priorities_updated_ = false;  // update_priorities() ran for the coming step()
+  bool failed_on_yield_ = false;     // the last failed plan_robot() was stopped by a yielding robot
 
   // Per robot.
   std::vector<int32_t> goal_;                 // goal of the current table
@@ -169,6 +182,7 @@ class PibtStepper {
   std::vector<int32_t> best_, stall_;         // closest to the goal yet; steps since
   std::vector<uint8_t> redrawn_;              // the tie was redrawn this episode
   std::vector<double> priority_;              // elapsed + tie-breaker
+  std::vector<float> float_priority_;         // the same as float
   std::vector<int32_t> order_;                // robots not done, by priority
   std::vector<int32_t> safe_step_, safe_at_;  // goal_is_safe cache: step, arrivals
   std::vector<uint8_t> safe_;

@@ -44,15 +44,18 @@ void LearnedController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
     featuriser_ = std::make_unique<Featuriser>(sim.map_ptr(), policy_.features);
     featurised_map_ = &sim.map();
   }
-  if (sampling_.pibt) pibt_.begin_episode(sim, seed);
+  if (sampling_.pibt || policy_.features.pibt_priority) pibt_.begin_episode(sim, seed);
 }
 
 void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
   if (!featuriser_) throw std::logic_error("LearnedController::act before begin_episode");
-  // Under PIBT, the features read PIBT's own tables around parked robots
-  // instead of computing the same distances a second time.
-  const bool lend = sampling_.pibt && policy_.features.route_around_parked;
-  featuriser_->featurise(sim, batch_, lend ? pibt_.distances_around_done(sim) : nullptr);
+  // Where PIBT runs alongside, the features read its own tables around
+  // parked robots instead of computing the same distances a second time.
+  const bool pibt_runs = sampling_.pibt || policy_.features.pibt_priority;
+  const bool lend = pibt_runs && policy_.features.route_around_parked;
+  const int32_t* const* tables = lend ? pibt_.distances_around_done(sim) : nullptr;
+  featuriser_->featurise(sim, batch_, tables,
+                         policy_.features.pibt_priority ? pibt_.priorities(sim) : nullptr);
   torch::NoGradGuard no_grad;
   const ModelOutput out = policy_.model->forward(wrap_inputs(batch_, featuriser_->map_tensors()));
   const torch::Tensor logits =
@@ -62,6 +65,10 @@ void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
   if (sampling_.pibt) {
     pibt_.act(sim, p, actions);
     return;
+  }
+  if (policy_.features.pibt_priority) {  // PIBT's own step, only to keep its priorities
+    pibt_moves_.resize(static_cast<size_t>(sim.num_robots()));
+    pibt_.act(sim, nullptr, pibt_moves_.data());
   }
   const uint8_t* mask = batch_.action_mask.data();
   for (int i = 0, n = sim.num_robots(); i < n; ++i) {

@@ -57,7 +57,9 @@ class LearnedController final : public Controller {
   const GridMap* featurised_map_ = nullptr;
   FeatureBatch batch_;
   Rng rng_;
-  PibtController pibt_{PibtController::Ties::kSimulator};  // sampling_.pibt
+  // sampling_.pibt, or the priorities of FeatureSpec::pibt_priority
+  PibtController pibt_{PibtController::Ties::kSimulator};
+  std::vector<uint8_t> pibt_moves_;  // pibt_priority without sampling_.pibt: not taken
 };
 
 }  // namespace gp
