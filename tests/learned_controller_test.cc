@@ -28,28 +28,10 @@ class LearnedControllerTest : public test::TempDirTest {
     torch::set_num_threads(1);
     map_ = test::map_from_rows({"........", ".@@.@@..", "........", ".@@.@@..", "........"});
     Featuriser featuriser(map_);
-    GraphProxConfig config;
-    config.node_channels = featuriser.num_node_channels();
-    config.layers = 2;
-    config.width = 8;
-    torch::manual_seed(3);
-    GraphProxNet net(config);
-    // A policy head with large weights, so argmax and sampling differ and
-    // illegal moves would be attractive if the mask did not hold.
-    {
-      torch::NoGradGuard no_grad;
-      for (auto& p : net->named_parameters())
-        if (p.key().rfind("actor.4", 0) == 0) p.value().normal_(0.0, 3.0);
-    }
-    const std::vector<int32_t> pos = {0, 7}, goal = {10, 20};
-    SceneView scene{pos.data(), goal.data(), nullptr, 2};
-    FeatureBatch batch;
-    featuriser.featurise(&scene, 1, batch);
-    const ModelInputs inputs = wrap_inputs(batch, featuriser.map_tensors());
     policy_ = path("policy.pt");
-    ModelSpec spec;
-    spec.graphprox = config;
-    save_policy_file(policy_, to_weights(*net, spec, 5), make_probe(*net, inputs));
+    save_graphprox(featuriser, 3, {policy_});
+    FeatureBatch batch;
+    const ModelInputs inputs = probe_inputs(featuriser, batch);
 
     // A small MAPPO CNN with the same large-weight policy head.
     MappoCnnConfig mappo_config;
@@ -69,6 +51,45 @@ class LearnedControllerTest : public test::TempDirTest {
     mappo_spec.kind = ModelKind::kMappoCnn;
     mappo_spec.mappo_cnn = mappo_config;
     save_policy_file(mappo_policy_, to_weights(*mappo, mappo_spec, 6), make_probe(*mappo, inputs));
+  }
+
+  // Inputs of a 2-robot scene for the probes.
+  static ModelInputs probe_inputs(Featuriser& featuriser, FeatureBatch& batch) {
+    const std::vector<int32_t> pos = {0, 7}, goal = {10, 20};
+    const std::vector<float> priority = {1.5f, 2.25f};
+    const SceneView scene{pos.data(), goal.data(), nullptr, 2, priority.data()};
+    featuriser.featurise(&scene, 1, batch);
+    return wrap_inputs(batch, featuriser.map_tensors());
+  }
+
+  // A small GraphProx net reading `featuriser`'s features, saved to each of
+  // `paths`; with FeatureSpec::priority, the second path reads PIBT's
+  // priorities (pibt_priority). Its policy head has large weights, so argmax
+  // and sampling differ and illegal moves would be attractive if the mask
+  // did not hold.
+  static void save_graphprox(Featuriser& featuriser, uint64_t seed,
+                             const std::vector<std::string>& paths) {
+    GraphProxConfig config;
+    config.node_channels = featuriser.num_node_channels();
+    config.robot_features = featuriser.num_robot_features();
+    config.layers = 2;
+    config.width = 8;
+    torch::manual_seed(seed);
+    GraphProxNet net(config);
+    {
+      torch::NoGradGuard no_grad;
+      for (auto& p : net->named_parameters())
+        if (p.key().rfind("actor.4", 0) == 0) p.value().normal_(0.0, 3.0);
+    }
+    FeatureBatch batch;
+    const PolicyProbe probe = make_probe(*net, probe_inputs(featuriser, batch));
+    ModelSpec spec;
+    spec.graphprox = config;
+    spec.features = featuriser.spec();
+    for (size_t k = 0; k < paths.size(); ++k) {
+      spec.features.pibt_priority = k > 0;
+      save_policy_file(paths[k], to_weights(*net, spec, 5), probe);
+    }
   }
 
   // Runs one episode of `robots` robots and returns its metrics and actions.
@@ -178,30 +199,7 @@ TEST_F(LearnedControllerTest, APolicyReadingPibtsPrioritiesGetsThemUnderEveryDec
   FeatureSpec features;
   features.priority = true;
   Featuriser featuriser(map_, features);
-  GraphProxConfig config;
-  config.node_channels = featuriser.num_node_channels();
-  config.robot_features = featuriser.num_robot_features();
-  config.layers = 2;
-  config.width = 8;
-  torch::manual_seed(5);
-  GraphProxNet net(config);
-  {
-    torch::NoGradGuard no_grad;
-    for (auto& p : net->named_parameters())
-      if (p.key().rfind("actor.4", 0) == 0) p.value().normal_(0.0, 3.0);
-  }
-  const std::vector<int32_t> pos = {0, 7}, goal = {10, 20};
-  const std::vector<float> priority = {1.5f, 2.25f};
-  SceneView scene{pos.data(), goal.data(), nullptr, 2, priority.data()};
-  FeatureBatch batch;
-  featuriser.featurise(&scene, 1, batch);
-  const PolicyProbe probe = make_probe(*net, wrap_inputs(batch, featuriser.map_tensors()));
-  ModelSpec spec;
-  spec.graphprox = config;
-  spec.features = features;
-  save_policy_file(path("sim.pt"), to_weights(*net, spec, 5), probe);
-  spec.features.pibt_priority = true;
-  save_policy_file(path("pibt.pt"), to_weights(*net, spec, 5), probe);
+  save_graphprox(featuriser, 5, {path("sim.pt"), path("pibt.pt")});
 
   LearnedController sim_order("graphprox", path("sim.pt"), {PolicyMode::kArgmax});
   LearnedController pibt_order("graphprox", path("pibt.pt"), {PolicyMode::kArgmax});

@@ -503,15 +503,29 @@ TEST(PibtController, ReusedAcrossEpisodesAndMaps) {
 // The +pibt methods lend PIBT's repaired tables to the featuriser instead of
 // letting it compute distances around parked robots again: every step of a
 // dense episode, the features are the same either way.
+// A simulator with n robots on the random task of `seed`, started, and a
+// PibtController with its ties begun on it.
+struct PibtBeside {
+  PibtBeside(std::shared_ptr<const GridMap> map, int n, int max_steps, uint64_t seed)
+      : sim(map, config(max_steps), n, seed) {
+    sim.reset(random_task(map, n, seed));
+    controller.begin_episode(sim, seed);
+  }
+  static SimConfig config(int max_steps) {
+    SimConfig cfg;
+    cfg.max_steps = max_steps;
+    return cfg;
+  }
+  WarehouseSim sim;
+  PibtController controller{PibtController::Ties::kSimulator};
+};
+
 TEST(PibtController, LentTablesGiveTheSameFeaturesAsTheFeaturisersOwn) {
   const auto map = warehouse(20);
   const int n = 60;
-  SimConfig cfg;
-  cfg.max_steps = 200;
-  WarehouseSim sim(map, cfg, n, 4);
-  sim.reset(random_task(map, n, 4));
-  PibtController controller(PibtController::Ties::kSimulator);
-  controller.begin_episode(sim, 4);
+  PibtBeside run(map, n, 200, 4);
+  WarehouseSim& sim = run.sim;
+  PibtController& controller = run.controller;
   FeatureSpec spec;
   spec.direction_channels = spec.route_around_parked = spec.scale_free = spec.priority = true;
   Featuriser own(map, spec), lent(map, spec);
@@ -574,12 +588,9 @@ TEST(PibtController, PrioritiesFollowTheRobotsWhenTheCallerMovesThem) {
   // (elapsed 0) or it arrives.
   const auto map = warehouse(20);
   const int n = 40;
-  SimConfig cfg;
-  cfg.max_steps = 60;
-  WarehouseSim sim(map, cfg, n, 5);
-  sim.reset(random_task(map, n, 5));
-  PibtController controller(PibtController::Ties::kSimulator);
-  controller.begin_episode(sim, 5);
+  PibtBeside run(map, n, 60, 5);
+  WarehouseSim& sim = run.sim;
+  PibtController& controller = run.controller;
   GreedyController greedy;
   greedy.begin_episode(sim, 5);
   std::vector<uint8_t> moves(n), ignored(n);
