@@ -13,6 +13,8 @@
 #                                               # alone and under PIBT, on the unseen floors and the paper's
 #   bash deploy/make_results.sh mappo           # the committed MAPPO baseline (policies/mappo),
 #                                               # alone and under PIBT, on the same floors
+#   bash deploy/make_results.sh pibt-order      # the sixth stage alone (not the default) on the same
+#                                               # floors, into results/stage-pibt-order/, not on the page
 #   bash deploy/make_results.sh lifelong        # lifelong throughput (issue 21)
 #   bash deploy/make_results.sh pibt            # the planner files with a PIBT row, but CBS at 100
 #                                               # robots (scale100-pibt holds that section's PIBT)
@@ -157,6 +159,18 @@ general_rows() {
   esac
 }
 learned_general() { general_rows "$1" graphprox,graphprox+pibt "$general_default" general; }
+# The sixth stage, not the default (PIBT's own priorities as inputs; RESULTS.md's
+# notes): the policy alone, in a folder of its own, not on the page.
+pibt_order="graphprox=$pol/floors-graphprox-pibt-order/policy.pt"
+pibt_order_rows() {
+  mkdir -p results/stage-pibt-order
+  case "$1" in
+    paper) $bin eval --method graphprox --config configs/warehouse40-30.textproto --episodes 100 \
+      --seed 1 --policy "$pibt_order" --json results/stage-pibt-order/paper.json --quiet ;;
+    gen-*) $bin eval --method graphprox --config "configs/generalisation/${1#gen-}.textproto" \
+      --policy "$pibt_order" --json "results/stage-pibt-order/$1.json" --quiet ;;
+  esac
+}
 mappo_general() {
   [[ -f $pol/mappo/policy.pt ]] || return 0
   general_rows "$1" mappo,mappo+pibt "$mappo_default" mappo
@@ -172,6 +186,7 @@ run_section() {
     generalisation-ppo) for s in "${gen_sections[@]}"; do echo "== $s (PPO)"; learned_ppo "$s"; done ;;
     general) for s in paper "${gen_sections[@]}"; do echo "== $s (general)"; learned_general "$s"; done ;;
     mappo) for s in paper "${gen_sections[@]}"; do echo "== $s (mappo)"; mappo_general "$s"; done ;;
+    pibt-order) for s in paper "${gen_sections[@]}"; do echo "== $s (pibt-order)"; pibt_order_rows "$s"; done ;;
     search) for s in "${search_sections[@]}" gen-movingai-warehouse-300-random-{2,3,4,5}; do
         echo "== $s (search)"; search "$s"; done ;;
     search-*) search "$1" ;;
