@@ -148,32 +148,25 @@ learned_ppo() {
   esac
 }
 # The paper's floor and the unseen ones for a committed general policy:
-# `methods` on `policy`, into results/<section>-<suffix>.json.
+# `methods` on `policy`, into `out` with {} replaced by the section name.
 general_rows() {
-  local section=$1 methods=$2 policy=$3 suffix=$4
+  local section=$1 methods=$2 policy=$3 out=${4//\{\}/$1}
+  mkdir -p "$(dirname "$out")"
   case "$section" in
     paper) $bin eval --method "$methods" --config configs/warehouse40-30.textproto \
-      --episodes 100 --seed 1 --policy "$policy" --json "results/paper-$suffix.json" --quiet ;;
+      --episodes 100 --seed 1 --policy "$policy" --json "$out" --quiet ;;
     gen-*) $bin eval --method "$methods" --config "configs/generalisation/${section#gen-}.textproto" \
-      --policy "$policy" --json "results/$section-$suffix.json" --quiet ;;
+      --policy "$policy" --json "$out" --quiet ;;
   esac
 }
-learned_general() { general_rows "$1" graphprox,graphprox+pibt "$general_default" general; }
+learned_general() { general_rows "$1" graphprox,graphprox+pibt "$general_default" "results/{}-general.json"; }
 # The sixth stage, not the default (PIBT's own priorities as inputs; RESULTS.md's
 # notes): the policy alone, in a folder of its own, not on the page.
 pibt_order="graphprox=$pol/floors-graphprox-pibt-order/policy.pt"
-pibt_order_rows() {
-  mkdir -p results/stage-pibt-order
-  case "$1" in
-    paper) $bin eval --method graphprox --config configs/warehouse40-30.textproto --episodes 100 \
-      --seed 1 --policy "$pibt_order" --json results/stage-pibt-order/paper.json --quiet ;;
-    gen-*) $bin eval --method graphprox --config "configs/generalisation/${1#gen-}.textproto" \
-      --policy "$pibt_order" --json "results/stage-pibt-order/$1.json" --quiet ;;
-  esac
-}
+pibt_order_rows() { general_rows "$1" graphprox "$pibt_order" "results/stage-pibt-order/{}.json"; }
 mappo_general() {
   [[ -f $pol/mappo/policy.pt ]] || return 0
-  general_rows "$1" mappo,mappo+pibt "$mappo_default" mappo
+  general_rows "$1" mappo,mappo+pibt "$mappo_default" "results/{}-mappo.json"
 }
 all_sections=(paper scale100 cbs100 movingai100 movingai300 "${gen_sections[@]}" "${search_sections[@]}"
   "${lifelong_sections[@]}")
