@@ -22,7 +22,8 @@ std::string describe_model(const ModelSpec& m) {
     return kind + " (" + std::to_string(g.layers) + " layers, width " + std::to_string(g.width) +
            ", actor radius " + std::to_string(g.actor_radius) + ", hidden " +
            std::to_string(g.hidden) + ", " + to_string(g.update) + " update, " +
-           to_string(g.critic) + " critic)";
+           to_string(g.critic) + " critic" +
+           (g.intent_rounds > 0 ? ", intent rounds " + std::to_string(g.intent_rounds) : "") + ")";
   }
   const MappoCnnConfig& c = m.mappo_cnn;
   return kind + " (window radius " + std::to_string(c.window_radius) + ", " +

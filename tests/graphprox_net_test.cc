@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "model/intent_windows.h"
+#include "model/policy_weights.h"
 #include "model_test_inputs.h"
 
 namespace gp {
@@ -354,6 +356,129 @@ TEST_F(GraphProxNetTest, EveryPathComputesTheDocumentedNetworkWithItsParameterNa
       expect_close(out.values, ref.values, "values");
     }
   }
+}
+
+// ------------------------------------------------------------ intent exchange
+
+GraphProxConfig intent_config(const Inputs& in, int rounds) {
+  GraphProxConfig c;
+  c.node_channels = in.featuriser.num_node_channels();
+  c.robot_features = in.featuriser.num_robot_features();
+  c.intent_rounds = rounds;
+  return c;
+}
+
+FeatureSpec priority_features() {
+  FeatureSpec spec;
+  spec.direction_channels = true;
+  spec.priority = true;
+  return spec;
+}
+
+// A 5x5 open grid, window radius 1 around robot 0 at (2, 2). Robot 1 (east of
+// it, lower rank) moves west into robot 0's cell with 0.6 and waits with 0.4;
+// robot 2 (two rows up, higher rank) steps south, into the window's top
+// centre; robot 3, in the corner, puts all its mass on a move off the grid.
+TEST(IntentWindows, CountsTheExpectedArrivalsOfTheOthersByRank) {
+  const int64_t h = 5, w = 5, r = 1, s = 9, n = 4, rf = kRobotTie + 1;
+  const std::vector<int64_t> cells = {2 * w + 2, 2 * w + 3, 0 * w + 2, 0};
+  std::vector<float> p(n * kNumActions, 0.0f), robot(n * rf, 0.0f), out(n * 2 * s, -1.0f);
+  p[0 * kNumActions + kWait] = 1.0f;
+  p[1 * kNumActions + kWest] = 0.6f;
+  p[1 * kNumActions + kWait] = 0.4f;
+  p[2 * kNumActions + kSouth] = 1.0f;
+  p[3 * kNumActions + kNorth] = 1.0f;
+  robot[0 * rf + kRobotElapsed] = 0.5f;
+  robot[1 * rf + kRobotElapsed] = 0.5f;  // ties with robot 0 on elapsed, loses on tie
+  robot[1 * rf + kRobotTie] = -0.1f;
+  robot[2 * rf + kRobotElapsed] = 0.9f;
+  model_detail::IntentScratch scratch;
+  model_detail::intent_windows(p.data(), cells.data(), robot.data(), 1, n, rf, h, w, r, out.data(),
+                               scratch);
+  std::vector<float> expected0(2 * s, 0.0f);
+  expected0[1] = 1.0f;      // robot 2, above: outranks robot 0
+  expected0[s + 4] = 0.6f;  // robot 1 into the centre: below robot 0
+  expected0[s + 5] = 0.4f;  // robot 1 waiting east of it
+  EXPECT_EQ(std::vector<float>(out.begin(), out.begin() + 2 * s), expected0);
+  // Robot 1 sees robot 0's wait west of it and robot 2's step north-west of
+  // it, both from above; its own wait is not counted.
+  std::vector<float> expected1(2 * s, 0.0f);
+  expected1[0] = 1.0f;
+  expected1[3] = 1.0f;
+  EXPECT_EQ(std::vector<float>(out.begin() + 2 * s, out.begin() + 4 * s), expected1);
+  float total = 0.0f;
+  for (float v : out) total += v;
+  // Nothing else: robot 3's move leaves the grid, and robots 2 and 3 have
+  // no one else's move in their windows.
+  EXPECT_FLOAT_EQ(total, 4.0f);
+  // Ties on both features go to the lower index, in a second scene run
+  // with the same scratch.
+  std::vector<float> tied(n * rf, 0.0f), out2(n * 2 * s, -1.0f);
+  model_detail::intent_windows(p.data(), cells.data(), tied.data(), 1, n, rf, h, w, r, out2.data(),
+                               scratch);
+  EXPECT_EQ(out2[s + 4], 0.6f);      // robot 1 is below robot 0
+  EXPECT_EQ(out2[2 * s + 3], 1.0f);  // and robot 0 above robot 1
+}
+
+// The correction's last layer starts at 0: a network with intent rounds
+// starts as the one without them that it is loaded from, and state_size
+// counts its layers.
+TEST_F(GraphProxNetTest, IntentRoundsStartAsTheNetworkWithoutThem) {
+  Inputs in(warehouse(20, 20), 3, 24, 41, priority_features());
+  ModelSpec plain;
+  plain.features = priority_features();
+  plain.graphprox = intent_config(in, 0);
+  ModelSpec with = plain;
+  with.graphprox.intent_rounds = 2;
+  GraphProxNet a = make_net(plain.graphprox, 41), b = make_net(with.graphprox, 42);
+  EXPECT_GT(parameter_count(*b), parameter_count(*a));
+  EXPECT_EQ(state_size(with), parameter_count(*b));
+  load_network_weights(to_weights(*a, plain, 1), with, *b);
+  const ModelOutput oa = a->forward(in.tensors), ob = b->forward(in.tensors);
+  EXPECT_TRUE(torch::equal(oa.logits, ob.logits));
+  EXPECT_TRUE(torch::equal(oa.values, ob.values));
+  // The other way round is not a start: a message with intents does not
+  // load into a network without them.
+  EXPECT_THROW(load_network_weights(to_weights(*b, with, 1), plain, *a), WeightsError);
+}
+
+// Once the correction is trained, every path computes the same logits and
+// gradients, the gradients reach the intent layers, and the rounds matter:
+// the second round reads the first round's moves.
+TEST_F(GraphProxNetTest, IntentRoundsAgreeOnEveryPathAndReachTheirLayers) {
+  Inputs in(warehouse(20, 20), 3, 40, 43, priority_features());
+  GraphProxNet one = make_net(intent_config(in, 1), 43), two = make_net(intent_config(in, 2), 43);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : one->named_parameters())
+      if (p.key().rfind("intent.4.", 0) == 0) p.value().normal_(0.0, 0.5);
+    for (size_t k = 0; k < one->parameters().size(); ++k)
+      two->parameters()[k].copy_(one->parameters()[k]);
+  }
+  expect_paths_agree(one, in.tensors,
+                     {MessagePassing::kDense, MessagePassing::kSparse, MessagePassing::kLocal});
+  one->zero_grad();
+  some_loss(one->forward(in.tensors), in.tensors.action_mask).backward();
+  for (const auto& p : one->named_parameters()) {
+    if (p.key().rfind("intent.", 0) == 0) {
+      EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0) << p.key();
+    }
+  }
+  const torch::Tensor l1 = one->forward(in.tensors).logits, l2 = two->forward(in.tensors).logits;
+  EXPECT_GT((l1 - l2).abs().max().item<double>(), 1e-4);
+  EXPECT_TRUE(torch::isfinite(l2).all().item<bool>());
+}
+
+// Intent rounds need the priority features, which say who outranks whom.
+TEST_F(GraphProxNetTest, IntentConfigNeedsThePriorityFeatures) {
+  GraphProxConfig c;
+  c.intent_rounds = 1;
+  EXPECT_THROW(GraphProxNet{c}, std::invalid_argument);
+  c.robot_features = kNumRobotFeatures + kNumPriorityFeatures;
+  c.node_channels = kNumBaseNodeChannels + kNumPriorityFeatures;
+  EXPECT_NO_THROW(GraphProxNet{c});
+  c.intent_rounds = kMaxIntentRounds + 1;
+  EXPECT_THROW(GraphProxNet{c}, std::invalid_argument);
 }
 
 // ------------------------------------------------------------------ figures

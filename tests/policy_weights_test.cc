@@ -151,6 +151,15 @@ TEST(PolicyWeights, FeatureOptionsOffLeaveTheSpecAsItWas) {
   EXPECT_TRUE(pw.features().pibt_priority());
   EXPECT_EQ(weights_spec(pw), pibt);
   EXPECT_NE(model_fingerprint(pibt), model_fingerprint(both));
+  // So do intent rounds, written only when there are some.
+  EXPECT_FALSE(to_proto(both.graphprox).has_intent_rounds());
+  ModelSpec intents = pibt;
+  intents.graphprox.intent_rounds = 1;
+  const auto iw = to_weights(*make_net(1, intents), intents, 1);
+  EXPECT_EQ(iw.model().intent_rounds(), 1u);
+  EXPECT_EQ(weights_spec(iw), intents);
+  EXPECT_NE(model_fingerprint(intents), model_fingerprint(pibt));
+  EXPECT_EQ(model_from_weights(iw).spec, intents);
   // A spec whose robot width disagrees with its features is invalid, and
   // mappo_cnn refuses scale_free features.
   ModelSpec wrong = both;
@@ -285,6 +294,9 @@ TEST(PolicyWeights, StateSizeIsTheBuiltNetworksWithoutBuildingIt) {
   ModelSpec mappo = mappo_spec();
   mappo.mappo_cnn.conv_layers = 3;
   mappo.mappo_cnn.critic_conv_layers = 1;
+  ModelSpec intents = graphprox_priority_spec();
+  intents.graphprox.intent_rounds = 3;
+  specs.push_back(intents);
   ModelSpec none;
   none.graphprox.layers = 0;
   specs.insert(specs.end(), {gru, mappo, none, [] {

@@ -7,6 +7,7 @@ of a real episode of each committed policy:
     controller's actions (robots that have arrived included);
   * what `graphprox export` writes beside the policy file loads with
     torch.load(weights_only=True) and rebuilds the same network;
+  * a network this script does not implement (intent exchange) is refused;
   * load_policy.py --torchscript gives a module torch.jit.load runs, with the
     same outputs on scenes of another batch size than the one it was traced on.
 
@@ -23,7 +24,7 @@ import torch
 
 dump_scenes, graphprox, source = sys.argv[1:4]
 sys.path.insert(0, os.path.join(source, "deploy", "python"))
-from load_policy import Policy, load_policy  # noqa: E402
+from load_policy import GraphProxNet, Policy, PolicyFileError, load_policy  # noqa: E402
 
 STEPS = "0,12,25,40,55"
 POLICIES = ["warehouse40-30-graphprox-parked", "warehouse40-30-mappo-parked",
@@ -129,7 +130,17 @@ def check_exports(dump):
               "network (max |diff| %.3g)" % d)
 
 
+def check_refusals():
+    try:
+        GraphProxNet({"intent_rounds": 1}, 15)
+        refused = ""
+    except PolicyFileError as e:
+        refused = str(e)
+    check("intent_rounds 1" in refused, "a network with intent exchange is refused by name")
+
+
 torch.set_num_threads(1)
+check_refusals()
 dumps = {name: compare_scenes(name) for name in POLICIES}
 check_exports(dumps["warehouse40-30-graphprox-parked"])
 print("%d failure(s)" % len(failures))

@@ -268,6 +268,12 @@ TEST_F(RunConfigTest, GraphProxModelSection) {
   EXPECT_EQ(s.model.graphprox.node_channels, kNumBaseNodeChannels + kNumDirectionChannels);
   EXPECT_TRUE(s.model.features.direction_channels);
   EXPECT_EQ(s.model.features.max_distance, 80);
+  EXPECT_EQ(s.model.graphprox.intent_rounds, 0);
+  const RunSetup intents =
+      parse_run_config(warehouse_config("robots: 5") +
+                           "model { graphprox { intent_rounds: 2 } features { priority: true } }\n",
+                       "inline.textproto");
+  EXPECT_EQ(intents.model.graphprox.intent_rounds, 2);
 }
 
 TEST_F(RunConfigTest, MappoCnnModelSection) {
@@ -381,6 +387,10 @@ TEST_F(RunConfigTest, BadModelSettings) {
                     {"model.graphprox.update", "lstm", "linear, gru"});
   expect_bad_config(base + "model {\n  graphprox { aggregation: \"max\" }\n}\n", 6,
                     {"model.graphprox.aggregation", "mean"});
+  expect_bad_config(base + "model {\n  graphprox {\n    intent_rounds: 5\n  }\n}\n", 7,
+                    {"model.graphprox.intent_rounds: must be in 0..4, got 5"});
+  expect_bad_config(base + "model {\n  graphprox { intent_rounds: 1 }\n}\n", 6,
+                    {"model.graphprox.intent_rounds", "needs features.priority"});
   expect_bad_config(base + "model {\n  mappo_cnn {\n    channels: 0\n  }\n}\n", 7,
                     {"model.mappo_cnn.channels: must be in 1..1024, got 0"});
   expect_bad_config(base + "model {\n  mappo_cnn { window_radius: 2 conv_layers: 3 }\n}\n", 6,

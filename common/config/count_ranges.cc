@@ -32,6 +32,7 @@ const std::map<std::string, CountRange>& ranges() {
       {"model.graphprox.width", {1, 4096}},
       {"model.graphprox.actor_radius", {0, 32}},
       {"model.graphprox.hidden", {1, 4096}},
+      {"model.graphprox.intent_rounds", {0, 4}},
       {"model.mappo_cnn.window_radius", {1, 32}},
       {"model.mappo_cnn.channels", {1, 1024}},
       {"model.mappo_cnn.conv_layers", {1, 16}},

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model/graph_ops.h"
+#include "model/intent_windows.h"
 #include "model/layers.h"
 
 namespace gp {
@@ -82,6 +83,11 @@ GraphProxNetImpl::GraphProxNetImpl(const GraphProxConfig& config) : config_(conf
   const int64_t side = 2 * config_.actor_radius + 1;
   actor_ = register_module("actor", make_mlp(side * side * f + config_.robot_features,
                                              config_.hidden, kNumActions, 0.01));
+  if (config_.intent_rounds > 0) {
+    intent_ = register_module("intent",
+                              make_mlp(2 * side * side + kNumActions + f + config_.robot_features,
+                                       config_.hidden, kNumActions, 0.0));
+  }
   const int64_t critic_in =
       config_.critic == CriticKind::kPerRobot ? 3 * f + config_.robot_features : 2 * f;
   critic_ = register_module("critic", make_mlp(critic_in, config_.hidden, 1, 1.0));
@@ -339,12 +345,24 @@ ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& 
   // window's centre.
   const torch::Tensor actor_in = gather_windows(a, b, index, in.robot);
 
+  const torch::Tensor own = actor_in.narrow(2, (r * side + r) * f, f);
+  const torch::Tensor illegal = in.action_mask == 0;
+  const torch::Tensor first =
+      actor_->forward(actor_in.view({scenes * n, -1})).view({scenes, n, kNumActions});
   ModelOutput out;
-  out.logits = actor_->forward(actor_in.view({scenes * n, -1}))
-                   .view({scenes, n, kNumActions})
-                   .masked_fill(in.action_mask == 0, kMaskedLogit);
+  out.logits = first.masked_fill(illegal, kMaskedLogit);
+  for (int round = 0; round < config_.intent_rounds; ++round) {
+    const torch::Tensor p = torch::softmax(out.logits.detach(), -1).contiguous();
+    const torch::Tensor robot = in.robot.contiguous();
+    torch::Tensor intents = torch::empty({scenes, n, 2 * side * side}, p.options());
+    model_detail::IntentScratch scratch;
+    model_detail::intent_windows(p.data_ptr<float>(), cell, robot.data_ptr<float>(), scenes, n,
+                                 robot.size(2), h, w, r, intents.data_ptr<float>(), scratch);
+    const torch::Tensor x = torch::cat({intents, p, own, in.robot}, -1);
+    out.logits = (first + intent_->forward(x.view({scenes * n, -1})).view({scenes, n, kNumActions}))
+                     .masked_fill(illegal, kMaskedLogit);
+  }
   if (config_.critic == CriticKind::kPerRobot) {
-    const torch::Tensor own = actor_in.narrow(2, (r * side + r) * f, f);
     const torch::Tensor state =
         torch::cat({readout.unsqueeze(1).expand({-1, n, -1}), own, in.robot}, -1);
     out.values = critic_->forward(state.view({scenes * n, -1})).view({scenes, n});

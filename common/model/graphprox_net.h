@@ -25,10 +25,25 @@
 //        |  (0 outside the map and on obstacles) (+) robot[i] (R = 11), built
 //        |  by one gather kernel
 //        |    -> Linear->H->relu->Linear->H->relu->Linear->5 -> logits, illegal = -1e9
+//        |  intent exchange (intent_rounds T > 0), T times:
+//        |    p = softmax(logits) of every robot, no gradient
+//        |    intents_i = for each cell of robot i's window, the expected
+//        |      number of other robots ending the step there under p, split
+//        |      into those that outrank i and the rest (model/intent_windows.h)
+//        |    logits = first logits + MLP(intents_i (+) p_i (+) h^K at robot i
+//        |             (+) robot[i]) -> 5, illegal = -1e9
 //        +- critic: readout = mean (+) max over all free nodes of h^K
 //             per_robot: readout (+) h^K at robot i (the window's centre) (+) robot[i]
 //                        -> MLP -> value_i
 //             team:      readout -> MLP -> one value, broadcast to every robot
+//
+// Why intent exchange: robots that decide at once collide over a cell or
+// both back off from it. PIBT decides in priority order, each robot seeing
+// the moves of those above it; SCRIMP (Wang et al. 2023) lets its agents
+// exchange messages before they act. One round shows each robot what the
+// others intend, and which of them go first. The correction MLP's last
+// layer starts at 0, so a network with intents starts as the same network
+// without them (load_network_weights starts one from the other).
 //
 // Why a per-robot value: MAPPO (Yu et al. 2022, "The Surprising Effectiveness
 // of PPO in Cooperative Multi-Agent Games") found an agent-specific global
@@ -51,8 +66,9 @@
 // grid (cell_of_node), so a non-grid graph needs another actor neighbourhood.
 //
 // Initialisation: orthogonal, gain sqrt(2) for hidden layers (encoder, W_self,
-// W_nbr, MLP hidden layers), 0.01 for the policy head, 1 for the value head
-// and for the GRU's matrices; every bias 0.
+// W_nbr, MLP hidden layers), 0.01 for the policy head, 0 for the intent
+// correction's last layer, 1 for the value head and for the GRU's matrices;
+// every bias 0.
 
 #include <torch/torch.h>
 
@@ -130,6 +146,7 @@ class GraphProxNetImpl : public ActorCriticImpl {
   std::vector<torch::nn::Linear> self_, nbr_;  // linear update, one per layer
   std::vector<torch::nn::GRUCell> gru_;        // gru update, one per layer
   torch::nn::Sequential actor_{nullptr};
+  torch::nn::Sequential intent_{nullptr};  // with intent_rounds > 0
   torch::nn::Sequential critic_{nullptr};
 };
 TORCH_MODULE(GraphProxNet);

@@ -102,6 +102,24 @@ ModelSpec weights_spec(const PolicyWeights& w) {
 void load_network_weights(const PolicyWeights& w, const ModelSpec& spec, ActorCriticImpl& net) {
   PolicyWeights with_features = w;
   *with_features.mutable_features() = to_proto(spec.features);
+  const ModelSpec theirs = weights_spec(w);
+  const bool adds_intents = spec.kind == ModelKind::kGraphProx &&
+                            theirs.kind == ModelKind::kGraphProx &&
+                            theirs.graphprox.intent_rounds == 0 && spec.graphprox.intent_rounds > 0;
+  if (adds_intents) {
+    // The intent layers keep `net`'s initial values; their last layer is 0,
+    // so the network starts as the one the message holds.
+    with_features.mutable_model()->set_intent_rounds(
+        static_cast<uint32_t>(spec.graphprox.intent_rounds));
+    for (const auto& [name, value] : named_state(net)) {
+      if (name.rfind("intent.", 0) != 0) continue;
+      NamedTensor* t = with_features.add_tensors();
+      t->set_name(name);
+      for (const int64_t d : value.sizes()) t->add_shape(d);
+      const torch::Tensor v = value.detach().contiguous();
+      t->set_data(v.data_ptr(), static_cast<size_t>(v.numel()) * sizeof(float));
+    }
+  }
   load_weights(with_features, spec, net);
 }
 
@@ -175,7 +193,10 @@ int64_t state_size(const ModelSpec& spec) {
   const int64_t critic_in = g.critic == CriticKind::kPerRobot ? 3 * f + g.robot_features : 2 * f;
   return linear(g.node_channels, f) + g.layers * layer +
          mlp(side * side * f + g.robot_features, g.hidden, kNumActions) +
-         mlp(critic_in, g.hidden, 1);
+         mlp(critic_in, g.hidden, 1) +
+         (g.intent_rounds > 0
+              ? mlp(2 * side * side + kNumActions + f + g.robot_features, g.hidden, kNumActions)
+              : 0);
 }
 
 LoadedModel model_from_weights(const PolicyWeights& w) {

@@ -1,6 +1,7 @@
 #include "modelspec/graphprox_config.h"
 
 #include <stdexcept>
+#include <string>
 
 namespace gp {
 
@@ -14,6 +15,13 @@ void validate(const GraphProxConfig& config) {
   if (config.actor_radius < 0)
     throw std::invalid_argument("GraphProxConfig.actor_radius must be >= 0");
   if (config.hidden < 1) throw std::invalid_argument("GraphProxConfig.hidden must be >= 1");
+  if (config.intent_rounds < 0 || config.intent_rounds > kMaxIntentRounds)
+    throw std::invalid_argument("GraphProxConfig.intent_rounds must be in 0.." +
+                                std::to_string(kMaxIntentRounds));
+  if (config.intent_rounds > 0 && config.robot_features < kRobotTie + 1)
+    throw std::invalid_argument(
+        "GraphProxConfig.intent_rounds needs the priority robot features (features.priority): "
+        "they say which robots outrank which");
   if (config.aggregation != "mean")
     throw std::invalid_argument("GraphProxConfig.aggregation must be \"mean\", got \"" +
                                 config.aggregation + "\"");
@@ -23,7 +31,7 @@ bool operator==(const GraphProxConfig& a, const GraphProxConfig& b) {
   return a.node_channels == b.node_channels && a.robot_features == b.robot_features &&
          a.layers == b.layers && a.width == b.width && a.actor_radius == b.actor_radius &&
          a.hidden == b.hidden && a.update == b.update && a.critic == b.critic &&
-         a.aggregation == b.aggregation;
+         a.aggregation == b.aggregation && a.intent_rounds == b.intent_rounds;
 }
 
 const char* to_string(MessageUpdate update) {

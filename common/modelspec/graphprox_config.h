@@ -9,6 +9,8 @@
 
 namespace gp {
 
+inline constexpr int kMaxIntentRounds = 4;
+
 // How a message-passing layer combines a node's embedding with the mean of its
 // neighbours' (m_i = mean_{j in N(i)} h_j):
 //   kLinear  h'_i = relu(W_self h_i + W_nbr m_i)
@@ -35,6 +37,11 @@ struct GraphProxConfig {
   CriticKind critic = CriticKind::kPerRobot;
   // Aggregation is the neighbour mean; no other is implemented.
   std::string aggregation = "mean";
+  // Rounds of intent exchange after the actor's first decision (0..4): each
+  // round reads the move distributions of the robots around it and adds a
+  // correction to its logits (model/graphprox_net.h). Needs the priority
+  // robot features, which say who outranks whom.
+  int intent_rounds = 0;
 };
 
 // Throws std::invalid_argument naming the offending field.

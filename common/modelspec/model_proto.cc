@@ -90,6 +90,14 @@ GraphProxConfig read_graphprox(const pb::GraphProxModel& m, int channels, int ro
       r.fail("aggregation", "must be \"mean\" (the only one), got \"" + m.aggregation() + "\"");
     c.aggregation = m.aggregation();
   }
+  // Added after policies were published: absent means 0, even in a weights
+  // message.
+  if (m.has_intent_rounds()) {
+    r.number(true, m.intent_rounds(), "intent_rounds", 0, kMaxIntentRounds, c.intent_rounds);
+    if (c.intent_rounds > 0 && robot < kRobotTie + 1)
+      r.fail("intent_rounds",
+             "needs features.priority: the priority inputs say which robots outrank which");
+  }
   return c;
 }
 
@@ -124,6 +132,7 @@ pb::GraphProxModel to_proto(const GraphProxConfig& c) {
   m.set_update(to_string(c.update));
   m.set_critic(to_string(c.critic));
   m.set_aggregation(c.aggregation);
+  if (c.intent_rounds > 0) m.set_intent_rounds(static_cast<uint32_t>(c.intent_rounds));
   return m;
 }
 

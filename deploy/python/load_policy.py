@@ -85,6 +85,10 @@ class GraphProxNet(nn.Module):
             raise PolicyFileError("unknown message update %r" % self.update)
         if self.critic_kind not in ("per_robot", "team"):
             raise PolicyFileError("unknown critic %r" % self.critic_kind)
+        if setting(cfg, "intent_rounds", 0, 0, 4):
+            raise PolicyFileError("this policy exchanges intents (intent_rounds %d), which this "
+                                  "script does not implement; run it with graphprox eval" %
+                                  cfg["intent_rounds"])
         f, hidden = self.width, int(setting(cfg, "hidden", 64, 1, 4096))
         self.encoder = nn.Linear(node_channels, f)
         for k in range(self.layers):
