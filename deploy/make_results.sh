@@ -13,8 +13,10 @@
 #                                               # alone and under PIBT, on the unseen floors and the paper's
 #   bash deploy/make_results.sh mappo           # the committed MAPPO baseline (policies/mappo),
 #                                               # alone and under PIBT, on the same floors
-#   bash deploy/make_results.sh pibt-order      # the sixth stage alone (not the default) on the same
-#                                               # floors, into results/stage-pibt-order/, not on the page
+#   bash deploy/make_results.sh stage-NAME      # a stage that is not the default,
+#                                               # policies/floors-graphprox-NAME, alone on the same floors,
+#                                               # into results/stage-NAME/, not on the page
+#   bash deploy/make_results.sh pibt-order      # stage-pibt-order, the sixth stage
 #   bash deploy/make_results.sh lifelong        # lifelong throughput (issue 21)
 #   bash deploy/make_results.sh pibt            # the planner files with a PIBT row, but CBS at 100
 #                                               # robots (scale100-pibt holds that section's PIBT)
@@ -160,10 +162,16 @@ general_rows() {
   esac
 }
 learned_general() { general_rows "$1" graphprox,graphprox+pibt "$general_default" "results/{}-general.json"; }
-# The sixth stage, not the default (PIBT's own priorities as inputs; RESULTS.md's
-# notes): the policy alone, in a folder of its own, not on the page.
-pibt_order="graphprox=$pol/floors-graphprox-pibt-order/policy.pt"
-pibt_order_rows() { general_rows "$1" graphprox "$pibt_order" "results/stage-pibt-order/{}.json"; }
+# A stage that is not the default (RESULTS.md's notes): the policy alone, in a
+# folder of its own, not on the page.
+stage_rows() {
+  local name=$1
+  [[ -f $pol/floors-graphprox-$name/policy.pt ]] || { echo "no policy $pol/floors-graphprox-$name" >&2; exit 2; }
+  for s in paper "${gen_sections[@]}"; do
+    echo "== $s (stage $name)"
+    general_rows "$s" graphprox "graphprox=$pol/floors-graphprox-$name/policy.pt" "results/stage-$name/{}.json"
+  done
+}
 mappo_general() {
   [[ -f $pol/mappo/policy.pt ]] || return 0
   general_rows "$1" mappo,mappo+pibt "$mappo_default" "results/{}-mappo.json"
@@ -179,7 +187,8 @@ run_section() {
     generalisation-ppo) for s in "${gen_sections[@]}"; do echo "== $s (PPO)"; learned_ppo "$s"; done ;;
     general) for s in paper "${gen_sections[@]}"; do echo "== $s (general)"; learned_general "$s"; done ;;
     mappo) for s in paper "${gen_sections[@]}"; do echo "== $s (mappo)"; mappo_general "$s"; done ;;
-    pibt-order) for s in paper "${gen_sections[@]}"; do echo "== $s (pibt-order)"; pibt_order_rows "$s"; done ;;
+    pibt-order) stage_rows pibt-order ;;
+    stage-*) stage_rows "${1#stage-}" ;;
     search) for s in "${search_sections[@]}" gen-movingai-warehouse-300-random-{2,3,4,5}; do
         echo "== $s (search)"; search "$s"; done ;;
     search-*) search "$1" ;;
