@@ -351,11 +351,11 @@ ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& 
       actor_->forward(actor_in.view({scenes * n, -1})).view({scenes, n, kNumActions});
   ModelOutput out;
   out.logits = first.masked_fill(illegal, kMaskedLogit);
+  const torch::Tensor robot = in.robot.contiguous();
+  model_detail::IntentScratch scratch;
   for (int round = 0; round < config_.intent_rounds; ++round) {
     const torch::Tensor p = torch::softmax(out.logits.detach(), -1).contiguous();
-    const torch::Tensor robot = in.robot.contiguous();
     torch::Tensor intents = torch::empty({scenes, n, 2 * side * side}, p.options());
-    model_detail::IntentScratch scratch;
     model_detail::intent_windows(p.data_ptr<float>(), cell, robot.data_ptr<float>(), scenes, n,
                                  robot.size(2), h, w, r, intents.data_ptr<float>(), scratch);
     const torch::Tensor x = torch::cat({intents, p, own, in.robot}, -1);

@@ -26,6 +26,15 @@ std::vector<std::pair<std::string, torch::Tensor>> named_state(torch::nn::Module
   return out;
 }
 
+// Appends `value` to the message as a float32 tensor named `name`.
+void add_tensor(PolicyWeights& w, const std::string& name, const torch::Tensor& value) {
+  const torch::Tensor t = value.detach().to(torch::kFloat32).contiguous().cpu();
+  NamedTensor* out = w.add_tensors();
+  out->set_name(name);
+  for (int64_t d : t.sizes()) out->add_shape(d);
+  out->set_data(t.data_ptr(), static_cast<size_t>(t.numel()) * sizeof(float));
+}
+
 std::string shape_string(const std::vector<int64_t>& shape) {
   std::string s = "[";
   for (size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
@@ -78,13 +87,7 @@ PolicyWeights to_weights(ActorCriticImpl& net, const ModelSpec& spec, uint64_t v
     *w.mutable_mappo_cnn() = to_proto(spec.mappo_cnn);
   }
   *w.mutable_features() = to_proto(spec.features);
-  for (const auto& [name, value] : named_state(net)) {
-    const torch::Tensor t = value.detach().to(torch::kFloat32).contiguous().cpu();
-    NamedTensor* out = w.add_tensors();
-    out->set_name(name);
-    for (int64_t d : t.sizes()) out->add_shape(d);
-    out->set_data(t.data_ptr(), static_cast<size_t>(t.numel()) * sizeof(float));
-  }
+  for (const auto& [name, value] : named_state(net)) add_tensor(w, name, value);
   return w;
 }
 
@@ -111,14 +114,8 @@ void load_network_weights(const PolicyWeights& w, const ModelSpec& spec, ActorCr
     // so the network starts as the one the message holds.
     with_features.mutable_model()->set_intent_rounds(
         static_cast<uint32_t>(spec.graphprox.intent_rounds));
-    for (const auto& [name, value] : named_state(net)) {
-      if (name.rfind("intent.", 0) != 0) continue;
-      NamedTensor* t = with_features.add_tensors();
-      t->set_name(name);
-      for (const int64_t d : value.sizes()) t->add_shape(d);
-      const torch::Tensor v = value.detach().contiguous();
-      t->set_data(v.data_ptr(), static_cast<size_t>(v.numel()) * sizeof(float));
-    }
+    for (const auto& [name, value] : named_state(net))
+      if (name.rfind("intent.", 0) == 0) add_tensor(with_features, name, value);
   }
   load_weights(with_features, spec, net);
 }
