@@ -442,6 +442,35 @@ TEST_F(GraphProxNetTest, IntentRoundsStartAsTheNetworkWithoutThem) {
   EXPECT_THROW(load_network_weights(to_weights(*b, with, 1), plain, *a), WeightsError);
 }
 
+// The rounds share one set of intent layers, so a network with one round
+// loads into one with two: the layers are copied, and the second round
+// changes the logits once the correction is trained.
+TEST_F(GraphProxNetTest, IntentRoundsLoadIntoANetworkWithMoreRounds) {
+  Inputs in(warehouse(20, 20), 3, 24, 41, priority_features());
+  ModelSpec one;
+  one.features = priority_features();
+  one.graphprox = intent_config(in, 1);
+  ModelSpec two = one;
+  two.graphprox.intent_rounds = 2;
+  GraphProxNet a = make_net(one.graphprox, 41), b = make_net(two.graphprox, 42);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : a->named_parameters())
+      if (p.key().rfind("intent.4.", 0) == 0) p.value().normal_(0.0, 0.5);
+  }
+  load_network_weights(to_weights(*a, one, 1), two, *b);
+  const auto sa = a->named_parameters(), sb = b->named_parameters();
+  ASSERT_EQ(sa.size(), sb.size());
+  for (const auto& p : sa) EXPECT_TRUE(torch::equal(p.value(), sb[p.key()])) << p.key();
+  const ModelOutput oa = a->forward(in.tensors), ob = b->forward(in.tensors);
+  EXPECT_TRUE(torch::equal(oa.values, ob.values));
+  EXPECT_FALSE(torch::allclose(oa.logits, ob.logits));
+  // And back: two rounds load into one.
+  GraphProxNet c = make_net(one.graphprox, 43);
+  load_network_weights(to_weights(*b, two, 1), one, *c);
+  EXPECT_TRUE(torch::equal(c->forward(in.tensors).logits, oa.logits));
+}
+
 // Once the correction is trained, every path computes the same logits and
 // gradients, the gradients reach the intent layers, and the rounds matter:
 // the second round reads the first round's moves.

@@ -106,16 +106,18 @@ void load_network_weights(const PolicyWeights& w, const ModelSpec& spec, ActorCr
   PolicyWeights with_features = w;
   *with_features.mutable_features() = to_proto(spec.features);
   const ModelSpec theirs = weights_spec(w);
-  const bool adds_intents = spec.kind == ModelKind::kGraphProx &&
-                            theirs.kind == ModelKind::kGraphProx &&
-                            theirs.graphprox.intent_rounds == 0 && spec.graphprox.intent_rounds > 0;
-  if (adds_intents) {
+  const bool both_graphprox =
+      spec.kind == ModelKind::kGraphProx && theirs.kind == ModelKind::kGraphProx;
+  const int their_rounds = theirs.graphprox.intent_rounds, rounds = spec.graphprox.intent_rounds;
+  if (both_graphprox && rounds > 0 && their_rounds != rounds) {
+    with_features.mutable_model()->set_intent_rounds(static_cast<uint32_t>(rounds));
     // The intent layers keep `net`'s initial values; their last layer is 0,
-    // so the network starts as the one the message holds.
-    with_features.mutable_model()->set_intent_rounds(
-        static_cast<uint32_t>(spec.graphprox.intent_rounds));
-    for (const auto& [name, value] : named_state(net))
-      if (name.rfind("intent.", 0) == 0) add_tensor(with_features, name, value);
+    // so the network starts as the one the message holds. With rounds on
+    // both sides the rounds share one set of layers, which loads as it is.
+    if (their_rounds == 0) {
+      for (const auto& [name, value] : named_state(net))
+        if (name.rfind("intent.", 0) == 0) add_tensor(with_features, name, value);
+    }
   }
   load_weights(with_features, spec, net);
 }

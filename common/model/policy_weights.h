@@ -33,7 +33,10 @@ ModelSpec weights_spec(const graphprox::proto::PolicyWeights& weights);
 // The weights of a network trained with other features (FeatureSpec) into
 // `net`, to start a new run from a policy: the network and its settings must
 // be `spec`'s, the features may differ as long as the shapes agree (node
-// channels are part of the network's settings).
+// channels are part of the network's settings). The number of intent
+// rounds may differ too, except that a network without rounds does not take
+// a message with them: a message without them starts the intent layers at
+// their initial values, which leave the logits as they were.
 void load_network_weights(const graphprox::proto::PolicyWeights& weights, const ModelSpec& spec,
                           ActorCriticImpl& net);
 
