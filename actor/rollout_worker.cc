@@ -229,6 +229,8 @@ void RolloutWorker::open_chunk(int k, int t) {
   if (options_.imitation.enabled())
     c.mutable_expert_actions()->assign(static_cast<size_t>(steps), '\0');
   if (options_.features.priority) c.mutable_priority()->Resize(states, 0.0f);
+  if (options_.features.hold_unsafe_goals)
+    c.mutable_held()->assign(static_cast<size_t>(states), '\0');
 }
 
 const float* RolloutWorker::priorities(int k) {
@@ -246,6 +248,10 @@ void RolloutWorker::record_state(int k, int t) {
   copy_into(c.mutable_goals(), row, e.sim->goals(), e.n);
   std::copy(e.sim->done(), e.sim->done() + e.n, c.mutable_done()->begin() + row);
   if (options_.features.priority) copy_into(c.mutable_priority(), row, priorities(k), e.n);
+  if (options_.features.hold_unsafe_goals) {  // priorities(k) brought the flags up to this state
+    const uint8_t* held = e.expert->held();
+    std::copy(held, held + e.n, c.mutable_held()->begin() + row);
+  }
 }
 
 // Truncates the open chunk of environment k to `steps` steps; its state
@@ -264,6 +270,7 @@ void RolloutWorker::close_chunk(int k, int steps) {
   c.mutable_rewards()->Truncate(acts);
   if (options_.imitation.enabled()) c.mutable_expert_actions()->resize(static_cast<size_t>(acts));
   if (options_.features.priority) c.mutable_priority()->Truncate(states);
+  if (options_.features.hold_unsafe_goals) c.mutable_held()->resize(static_cast<size_t>(states));
   e.chunk = -1;
 }
 
@@ -271,11 +278,18 @@ void RolloutWorker::label_expert(int k) {
   Env& e = *envs_[static_cast<size_t>(k)];
   const WarehouseSim& sim = *e.sim;
   e.expert->step(sim.positions(), sim.goals(), sim.done(), e.expert_next.data());
+  // The flags of the state the policy sees (step() leaves them as they were).
+  const uint8_t* held = options_.features.hold_unsafe_goals ? e.expert->held() : nullptr;
   for (int i = 0; i < e.n; ++i) {
-    e.expert_actions[static_cast<size_t>(i)] =
+    uint8_t a =
         sim.done()[i]
             ? static_cast<uint8_t>(kWait)
             : static_cast<uint8_t>(action_between(*e.map, sim.positions()[i], e.expert_next[i]));
+    // PIBT may still let a held robot arrive when robots arriving in the same
+    // step make its goal safe; the policy's mask forbids that move, so the
+    // label is to wait, as PIBT does while the goal stays unsafe.
+    if (held && held[i] && a != kWait && e.expert_next[i] == sim.goals()[i]) a = kWait;
+    e.expert_actions[static_cast<size_t>(i)] = a;
   }
 }
 
@@ -311,6 +325,7 @@ void RolloutWorker::infer() {
       // priorities are still the ones record_state wrote.
       g.views[b].priority =
           options_.features.pibt_priority ? e.expert->priorities() : sim.priority();
+      if (options_.features.hold_unsafe_goals) g.views[b].held = e.expert->held();
     }
     g.featuriser->featurise(g.views.data(), count, g.batch);
     const ModelOutput out = model_->forward(wrap_inputs(g.batch, g.featuriser->map_tensors()));

@@ -73,6 +73,7 @@ ChunkValidator run_chunk_validator(const RunSetup& setup, FloorCache* floors) {
   if (setup.floors) v.expect_floors(floors, setup.floors->max_robots);
   if (setup.imitation.enabled()) v.expect_expert_actions();
   if (setup.model.features.priority) v.expect_priorities();
+  if (setup.model.features.hold_unsafe_goals) v.expect_held();
   return v;
 }
 
@@ -130,6 +131,7 @@ std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) co
         check_size("rewards", c.rewards_size(), steps),
         check_size("expert_actions", c.expert_actions().size(), expert_actions_ ? steps : 0),
         check_size("priority", c.priority_size(), priorities_ ? states : 0),
+        check_size("held", c.held().size(), held_ ? states : 0), check_flags("held", c.held()),
         check_finite("priority", c.priority()), check_nodes("positions", c.positions(), num_nodes),
         check_nodes("goals", c.goals(), num_nodes), check_flags("done", c.done()),
         check_finite("log_probs", c.log_probs()), check_finite("values", c.values()),

@@ -41,6 +41,9 @@ class ChunkValidator {
   void expect_expert_actions() { expert_actions_ = true; }
   // The model reads PIBT priorities: every state carries them, finite.
   void expect_priorities() { priorities_ = true; }
+  // The model holds robots back from unsafe goals: every state carries a
+  // held flag per robot.
+  void expect_held() { held_ = true; }
 
   // Nothing when the chunk is well formed.
   std::optional<ChunkRejection> check(const graphprox::proto::TrajectoryChunk& chunk) const;
@@ -54,6 +57,7 @@ class ChunkValidator {
   int max_floor_robots_ = 0;
   bool expert_actions_ = false;
   bool priorities_ = false;
+  bool held_ = false;
   uint64_t model_hash_;
   int num_nodes_;
   int num_robots_;

@@ -6,7 +6,7 @@
 namespace gp {
 
 int RolloutBatch::add_scene(const int32_t* positions, const int32_t* goals, const uint8_t* done,
-                            const float* priority, int n, int floor) {
+                            const float* priority, const uint8_t* held, int n, int floor) {
   const int s = num_scenes();
   scene_begin_.push_back(static_cast<int64_t>(scene_positions_.size()));
   scene_n_.push_back(n);
@@ -19,6 +19,11 @@ int RolloutBatch::add_scene(const int32_t* positions, const int32_t* goals, cons
   } else {
     scene_priority_.resize(scene_priority_.size() + static_cast<size_t>(n), 0.0f);
   }
+  if (held) {
+    scene_held_.insert(scene_held_.end(), held, held + n);
+  } else {
+    scene_held_.resize(scene_held_.size() + static_cast<size_t>(n), 0);
+  }
   return s;
 }
 
@@ -27,6 +32,7 @@ SceneView RolloutBatch::scene(int s) const {
   SceneView view{scene_positions_.data() + at, scene_goals_.data() + at, scene_done_.data() + at,
                  scene_n_[static_cast<size_t>(s)]};
   view.priority = scene_priority_.data() + at;
+  view.held = scene_held_.data() + at;
   return view;
 }
 
@@ -42,6 +48,7 @@ void RolloutBatch::clear() {
   scene_goals_.clear();
   scene_done_.clear();
   scene_priority_.clear();
+  scene_held_.clear();
   for (auto* v : {&state_scene, &next_scene}) v->clear();
   for (auto* v : {&breaks, &actions, &active, &terminal, &expert}) v->clear();
   for (auto* v : {&log_probs, &behaviour_values, &rewards}) v->clear();
@@ -74,9 +81,10 @@ void RolloutBatch::add(const graphprox::proto::TrajectoryChunk& c,
   const size_t un = static_cast<size_t>(n);
   const int first = num_scenes();
   const float* priority = c.priority_size() > 0 ? c.priority().data() : nullptr;
+  const auto* held = c.held().empty() ? nullptr : reinterpret_cast<const uint8_t*>(c.held().data());
   for (int t = 0; t <= t_steps; ++t) {
     add_scene(c.positions().data() + t * un, c.goals().data() + t * un, done + t * un,
-              priority ? priority + t * un : nullptr, n, floor_id);
+              priority ? priority + t * un : nullptr, held ? held + t * un : nullptr, n, floor_id);
   }
   int e = 0;  // next episode end
   for (int t = 0; t < t_steps; ++t) {
@@ -93,8 +101,8 @@ void RolloutBatch::add(const graphprox::proto::TrajectoryChunk& c,
           end.final_goals_size() > 0 ? end.final_goals().data() : c.goals().data() + row;
       next = add_scene(end.final_positions().data(), goals,
                        reinterpret_cast<const uint8_t*>(end.final_done().data()),
-                       end.final_priority_size() > 0 ? end.final_priority().data() : nullptr, n,
-                       floor_id);
+                       end.final_priority_size() > 0 ? end.final_priority().data() : nullptr,
+                       nullptr, n, floor_id);  // values only: they do not read the mask
       all_done = !end.truncated();
     }
     next_scene.push_back(next);

@@ -74,9 +74,9 @@ class RolloutBatch {
   std::vector<float> log_probs, behaviour_values, rewards;
 
  private:
-  // `priority` may be null (every robot 0).
+  // `priority` may be null (every robot 0), `held` too (none held).
   int add_scene(const int32_t* positions, const int32_t* goals, const uint8_t* done,
-                const float* priority, int n, int floor);
+                const float* priority, const uint8_t* held, int n, int floor);
 
   int n_;
   int chunks_ = 0;
@@ -86,7 +86,7 @@ class RolloutBatch {
   std::vector<int64_t> scene_begin_;
   std::vector<int32_t> scene_n_, scene_floor_;
   std::vector<int32_t> scene_positions_, scene_goals_;
-  std::vector<uint8_t> scene_done_;
+  std::vector<uint8_t> scene_done_, scene_held_;
   std::vector<float> scene_priority_;
 };
 

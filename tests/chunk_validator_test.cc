@@ -145,5 +145,19 @@ TEST_F(ChunkValidatorTest, RejectsBadEpisodeEnds) {
       "non_finite");
 }
 
+// A model that holds robots back from unsafe goals: every state carries a
+// flag per robot, 0 or 1, and a chunk without them is refused; a model that
+// does not refuses chunks that carry them.
+TEST_F(ChunkValidatorTest, HeldFlagsComeWithEveryStateWhenTheModelReadsThem) {
+  good.mutable_held()->assign(5 * 2, '\0');  // (T + 1) * N
+  (*good.mutable_held())[3] = 1;
+  expect_rejected([](TrajectoryChunk&) {}, "size");
+  validator.expect_held();
+  EXPECT_FALSE(validator.check(good).has_value());
+  expect_rejected([](TrajectoryChunk& c) { c.mutable_held()->pop_back(); }, "size");
+  expect_rejected([](TrajectoryChunk& c) { c.clear_held(); }, "size");
+  expect_rejected([](TrajectoryChunk& c) { (*c.mutable_held())[4] = 2; }, "flag");
+}
+
 }  // namespace
 }  // namespace gp

@@ -379,6 +379,45 @@ TEST(Featuriser, PriorityFeatureAndChannelFollowThePriorities) {
   }
 }
 
+// hold_unsafe_goals: a held robot may not step onto its goal, every other
+// move and every feature stay as they were; without the option, or for a
+// robot that is not held, the flags change nothing.
+TEST(Featuriser, AHeldRobotMayNotStepOntoItsGoal) {
+  const auto map = test::map_from_rows({".....", "....."});
+  FeatureSpec spec;
+  spec.priority = spec.pibt_priority = true;
+  // Robot 0 one step west of its goal, robot 1 one step north of its goal.
+  Scene s = scene_of(*map, {{1, 0, 2, 0, 0}, {3, 0, 3, 1, 0}});
+  const std::vector<uint8_t> held = {1, 0};
+  SceneView v = s.view();
+  v.held = held.data();
+  FeatureBatch plain, masked;
+  Featuriser off(map, spec);
+  off.featurise(&v, 1, plain);
+  spec.hold_unsafe_goals = true;
+  Featuriser on(map, spec);
+  on.featurise(&v, 1, masked);
+  const auto mask = [](const FeatureBatch& b, int i) {
+    return MaskRow{b.action_mask[i * kNumActions], b.action_mask[i * kNumActions + 1],
+                   b.action_mask[i * kNumActions + 2], b.action_mask[i * kNumActions + 3],
+                   b.action_mask[i * kNumActions + 4]};
+  };
+  EXPECT_EQ(mask(plain, 0), (MaskRow{1, 0, 1, 1, 1}));
+  EXPECT_EQ(mask(masked, 0), (MaskRow{1, 0, 0, 1, 1}));  // east, onto its goal, is masked
+  EXPECT_EQ(mask(masked, 1), mask(plain, 1));
+  EXPECT_EQ(masked.robot, plain.robot);
+  EXPECT_EQ(masked.node, plain.node);
+  EXPECT_EQ(masked.robot[kRobotDistanceDelta + kEast], -1.0f);
+  // The same robot not held, or no flags at all: nothing masked.
+  const std::vector<uint8_t> none_held = {0, 0};
+  v.held = none_held.data();
+  on.featurise(&v, 1, masked);
+  EXPECT_EQ(masked.action_mask, plain.action_mask);
+  v.held = nullptr;
+  on.featurise(&v, 1, masked);
+  EXPECT_EQ(masked.action_mask, plain.action_mask);
+}
+
 TEST(Featuriser, ThePriorityOfASimulatorIsRead) {
   const auto map = test::map_from_rows({".....", ".....", "....."});
   FeatureSpec spec;

@@ -64,7 +64,8 @@ class LearnedControllerTest : public test::TempDirTest {
 
   // A small GraphProx net reading `featuriser`'s features, saved to each of
   // `paths`; with FeatureSpec::priority, the second path reads PIBT's
-  // priorities (pibt_priority). Its policy head has large weights, so argmax
+  // priorities (pibt_priority), and the third also holds robots back from
+  // unsafe goals (hold_unsafe_goals). Its policy head has large weights, so argmax
   // and sampling differ and illegal moves would be attractive if the mask
   // did not hold.
   static void save_graphprox(Featuriser& featuriser, uint64_t seed,
@@ -88,6 +89,7 @@ class LearnedControllerTest : public test::TempDirTest {
     spec.features = featuriser.spec();
     for (size_t k = 0; k < paths.size(); ++k) {
       spec.features.pibt_priority = k > 0;
+      spec.features.hold_unsafe_goals = k > 1;
       save_policy_file(paths[k], to_weights(*net, spec, 5), probe);
     }
   }
@@ -221,6 +223,47 @@ TEST_F(LearnedControllerTest, APolicyReadingPibtsPrioritiesGetsThemUnderEveryDec
     EXPECT_EQ(m.collisions(), 0) << "seed " << seed;
     EXPECT_TRUE(m.all_arrived()) << "seed " << seed;
   }
+}
+
+TEST_F(LearnedControllerTest, AHeldRobotDoesNotParkWhereItWouldWallAnotherOff) {
+  // "...@..."  Robot 0 starts at (2, 2), beside its goal (3, 2), the only
+  // "...@..."  way between the two halves; robot 1 starts at (5, 0) and must
+  // "......."  get past it to its goal (0, 0). Parking there would wall it off,
+  // so PIBT's goal rule holds robot 0 back. Sampling nearly uniformly, the
+  // policy without the hold steps onto the goal in some episodes; with it,
+  // never while robot 1 is still on the far side.
+  const auto map = test::map_from_rows({"...@...", "...@...", "......."});
+  FeatureSpec features;
+  features.priority = true;
+  Featuriser featuriser(map_, features);  // the probe's floor; the network reads any
+  save_graphprox(featuriser, 7, {path("sim.pt"), path("pibt.pt"), path("hold.pt")});
+  const Task task{{map->node_at(2, 2), map->node_at(5, 0)},
+                  {map->node_at(3, 2), map->node_at(0, 0)}};
+  PolicySampling flat{PolicyMode::kSample};
+  flat.temperature = 100.0;
+  const auto parks_too_early = [&](const std::string& file, uint64_t seed) {
+    LearnedController c("graphprox", file, flat);
+    SimConfig config;
+    config.max_steps = 40;
+    WarehouseSim sim(map, config, 2, seed);
+    sim.reset(task);
+    c.begin_episode(sim, seed);
+    std::vector<uint8_t> actions(2);
+    while (!sim.over()) {
+      c.act(sim, actions.data());
+      const bool arrives =
+          !sim.done()[0] && map->next(sim.positions()[0], actions[0]) == task.goals[0];
+      if (arrives && map->x_of(sim.positions()[1]) > 3) return true;
+      sim.step(actions.data());
+    }
+    return false;
+  };
+  int plain = 0;
+  for (uint64_t seed = 0; seed < 30; ++seed) {
+    plain += parks_too_early(path("pibt.pt"), seed);
+    EXPECT_FALSE(parks_too_early(path("hold.pt"), seed)) << "seed " << seed;
+  }
+  EXPECT_GT(plain, 0);
 }
 
 TEST_F(LearnedControllerTest, LacamOverThePolicyPlansEveryEpisodeUnderBothRules) {

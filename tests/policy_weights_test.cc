@@ -160,6 +160,17 @@ TEST(PolicyWeights, FeatureOptionsOffLeaveTheSpecAsItWas) {
   EXPECT_EQ(weights_spec(iw), intents);
   EXPECT_NE(model_fingerprint(intents), model_fingerprint(pibt));
   EXPECT_EQ(model_from_weights(iw).spec, intents);
+  // And the hold on unsafe goals, also written only when on.
+  EXPECT_FALSE(pw.features().has_hold_unsafe_goals());
+  ModelSpec hold = intents;
+  hold.features.hold_unsafe_goals = true;
+  const auto hw = to_weights(*make_net(1, hold), hold, 1);
+  EXPECT_TRUE(hw.features().hold_unsafe_goals());
+  EXPECT_EQ(weights_spec(hw), hold);
+  EXPECT_NE(model_fingerprint(hold), model_fingerprint(intents));
+  // A network without the hold starts one with it: the features may differ.
+  auto held_net = make_net(2, hold);
+  load_network_weights(iw, hold, *held_net);
   // A spec whose robot width disagrees with its features is invalid, and
   // mappo_cnn refuses scale_free features.
   ModelSpec wrong = both;

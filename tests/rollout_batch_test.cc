@@ -78,6 +78,32 @@ TEST(RolloutBatch, EpisodeEndsPointAtTheirFinalState) {
   EXPECT_EQ(b.num_scenes(), 0);
 }
 
+// The held flags of each state reach its scene; a chunk without them, and
+// an episode's final state, hold no robot back.
+TEST(RolloutBatch, HeldFlagsReachTheirScenes) {
+  const auto map = test::open_6x3();
+  TrajectoryChunk c = test::east_walk_chunk(*map, 3, 2);
+  c.mutable_held()->assign(4 * 2, '\0');
+  (*c.mutable_held())[2 * 2 + 1] = 1;  // robot 1 in state 2
+  auto* end = c.add_episode_ends();
+  end->set_step(1);
+  end->set_truncated(true);
+  end->add_final_positions(4);
+  end->add_final_positions(10);
+  end->mutable_final_done()->assign(2, '\0');
+  RolloutBatch b(2);
+  b.add(c);
+  b.add(test::east_walk_chunk(*map, 3, 2));
+  ASSERT_EQ(b.num_scenes(), 4 + 1 + 4);
+  for (int s = 0; s < b.num_scenes(); ++s) {
+    for (int i = 0; i < 2; ++i) {
+      const bool expected = s == 2 && i == 1;
+      EXPECT_EQ(b.scene(s).held[i], expected ? 1 : 0) << "scene " << s << " robot " << i;
+    }
+  }
+  EXPECT_EQ(b.next_scene[1], 4);  // the final state, held flags 0
+}
+
 TEST(RolloutBatch, RejectsAnotherRobotCount) {
   const auto map = test::open_6x3();
   RolloutBatch b(3);

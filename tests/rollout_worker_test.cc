@@ -495,6 +495,63 @@ TEST_F(RolloutWorkerTest, PibtPrioritiesAreTheExpertsOrderWithoutImitation) {
   EXPECT_GT(held, 0) << "no robot was held back: the expert's order is not covered";
 }
 
+// features.hold_unsafe_goals: the chunks carry the expert's held flags, and
+// neither the policy's actions nor the expert's labels (half the episodes
+// follow the expert) ever move a held robot onto its goal, though held robots
+// stand next to their goals often enough for that to be tested.
+TEST_F(RolloutWorkerTest, HeldRobotsNeverStepOntoTheirGoals) {
+  ModelSpec spec;
+  spec.graphprox.layers = 1;
+  spec.graphprox.width = 8;
+  spec.graphprox.hidden = 16;
+  spec.features.priority = spec.features.pibt_priority = spec.features.hold_unsafe_goals = true;
+  spec.features.scale_free = true;
+  spec.derive_widths();
+  RolloutOptions o = floors_options(17, 0.5);
+  o.floors = test::small_floors(8, 12, 0.2, 0.35, 6);
+  o.features = spec.features;
+  SimConfig sim;
+  sim.max_steps = 40;
+  RolloutWorker worker(small_map(), sim, nullptr, o);
+  torch::manual_seed(5);
+  worker.set_policy(make_model(spec), 1);
+  FloorCache cache;
+  ChunkValidator validator(*small_map(), kModelHash, kRobots, kSteps);
+  validator.expect_floors(&cache, 6);
+  validator.expect_expert_actions();
+  validator.expect_priorities();
+  validator.expect_held();
+  int held_beside_goal = 0;
+  for (int round = 0; round < 6; ++round) {
+    for (const TrajectoryChunk& c : worker.collect()) {
+      const auto rejection = validator.check(c);
+      ASSERT_FALSE(rejection) << rejection->detail;
+      const GridMap map = read_floor(c.floor());
+      const int n = static_cast<int>(c.num_robots());
+      ASSERT_EQ(c.held().size(), static_cast<size_t>(c.steps() + 1) * n);
+      const auto* done = reinterpret_cast<const uint8_t*>(c.done().data());
+      const auto* held = reinterpret_cast<const uint8_t*>(c.held().data());
+      for (uint32_t t = 0; t < c.steps(); ++t) {
+        for (int i = 0; i < n; ++i) {
+          const size_t k = static_cast<size_t>(t) * n + i;
+          if (done[k] || !held[k]) continue;
+          EXPECT_LT(c.priority(static_cast<int>(k)), 1.0f) << "a held robot reads 0 steps";
+          const int pos = c.positions(static_cast<int>(k)), goal = c.goals(static_cast<int>(k));
+          bool beside = false;
+          for (int a = 1; a < kNumActions; ++a) beside = beside || map.next(pos, a) == goal;
+          held_beside_goal += beside;
+          const auto act = static_cast<uint8_t>(c.actions()[k]);
+          const auto label = static_cast<uint8_t>(c.expert_actions()[k]);
+          EXPECT_NE(map.next(pos, act), goal) << "step " << t << " robot " << i;
+          EXPECT_NE(map.next(pos, label), goal) << "step " << t << " robot " << i;
+        }
+      }
+      for (const float lp : c.log_probs()) ASSERT_GT(lp, -50.0f) << "a masked action was taken";
+    }
+  }
+  EXPECT_GT(held_beside_goal, 10);
+}
+
 TEST_F(RolloutWorkerTest, DISABLED_Bench) {
   configure_torch_runtime(1);
   const RunSetup setup =

@@ -391,6 +391,10 @@ TEST_F(RunConfigTest, BadModelSettings) {
                     {"model.graphprox.intent_rounds: must be in 0..4, got 5"});
   expect_bad_config(base + "model {\n  graphprox { intent_rounds: 1 }\n}\n", 6,
                     {"model.graphprox.intent_rounds", "needs features.priority"});
+  expect_bad_config(base + "model {\n  features { pibt_priority: true }\n}\n", 6,
+                    {"model.features.pibt_priority", "needs features.priority"});
+  expect_bad_config(base + "model {\n  features { priority: true hold_unsafe_goals: true }\n}\n", 6,
+                    {"model.features.hold_unsafe_goals", "needs features.pibt_priority"});
   expect_bad_config(base + "model {\n  mappo_cnn {\n    channels: 0\n  }\n}\n", 7,
                     {"model.mappo_cnn.channels: must be in 1..1024, got 0"});
   expect_bad_config(base + "model {\n  mappo_cnn { window_radius: 2 conv_layers: 3 }\n}\n", 6,

@@ -43,6 +43,11 @@ const float* PibtController::priorities(const WarehouseSim& sim) {
   return pibt_->priorities();
 }
 
+const uint8_t* PibtController::held() const {
+  if (!pibt_) throw std::logic_error("PibtController::held before begin_episode");
+  return pibt_->held();
+}
+
 const uint8_t* PibtController::done_for_pibt(const WarehouseSim& sim) {
   if (!parks_arrivals(sim)) return sim.done();
   for (int i = 0, n = sim.num_robots(); i < n; ++i)

@@ -43,6 +43,9 @@ class PibtController final : public Controller {
   // gets them here, and still calls act() every step, even where it moves
   // the robots itself, so that PIBT's priorities follow the robots.
   const float* priorities(const WarehouseSim& sim);
+  // After priorities(), for the same step: the robots PIBT's goal rule holds
+  // back from their goals (PibtStepper::held), valid until act().
+  const uint8_t* held() const;
 
  private:
   // The done flags PIBT plans with: the simulator's, or under the standard

@@ -58,7 +58,8 @@
 //
 // The action mask follows WarehouseSim::action_mask: wait is always legal, a
 // move is legal when it stays on the map and off obstacles, and a done robot
-// may only wait.
+// may only wait. With FeatureSpec::hold_unsafe_goals a robot held back from
+// its goal may not step onto it either (its distance deltas do not change).
 
 #include <array>
 #include <cmath>

@@ -80,14 +80,16 @@ void Featuriser::featurise(const VecSim& sims, FeatureBatch& out) {
 }
 
 void Featuriser::featurise(const WarehouseSim& sim, FeatureBatch& out,
-                           const int32_t* const* around_parked, const float* priority) {
+                           const int32_t* const* around_parked, const float* priority,
+                           const uint8_t* held) {
   check_map(sim.map());
   const SceneView scene{sim.positions(),
                         sim.goals(),
                         sim.done(),
                         sim.num_robots(),
                         priority ? priority : sim.priority(),
-                        around_parked};
+                        around_parked,
+                        held};
   featurise(&scene, 1, out);
 }
 
@@ -137,7 +139,8 @@ void Featuriser::featurise_scene(const SceneView& scene, int b, FeatureBatch& ou
     float* feat = &out.robot[row * static_cast<size_t>(robot_features_)];
     bool lent = false;
     const int32_t* dist = robot_distances(scene, i, any_parked, &lent);
-    write_robot(pos, dist, lent ? parked_mask_.data() : nullptr, goal, done, priority, feat,
+    const bool held = spec_.hold_unsafe_goals && scene.held && scene.held[i];
+    write_robot(pos, dist, lent ? parked_mask_.data() : nullptr, goal, done, held, priority, feat,
                 &out.action_mask[row * kNumActions], direction ? direction + cell : nullptr);
     if (priority_plane && !done) {
       priority_plane[cell] = feat[kRobotElapsed];
@@ -161,7 +164,7 @@ const int32_t* Featuriser::robot_distances(const SceneView& scene, int i, bool a
 // move onto a node `dist` does not reach (a parked robot's) counts as a step
 // away, +1.
 void Featuriser::write_robot(int pos, const int32_t* dist, const uint8_t* closed, int goal,
-                             bool done, float priority, float* feat, uint8_t* mask,
+                             bool done, bool held, float priority, float* feat, uint8_t* mask,
                              float* direction) {
   const GridMap& m = *map_;
   const float w = static_cast<float>(m.width()), h = static_cast<float>(m.height());
@@ -197,7 +200,7 @@ void Featuriser::write_robot(int pos, const int32_t* dist, const uint8_t* closed
     const bool legal = !done && u >= 0;
     const bool open = legal && dist[u] != kUnreachable && !(closed && closed[u]);
     const int32_t delta = legal && reachable ? (open ? dist[u] - d : 1) : 0;
-    mask[a] = legal ? 1 : 0;
+    mask[a] = legal && !(held && u == goal) ? 1 : 0;
     feat[kRobotDistanceDelta + a] = static_cast<float>(delta);
     if (direction && delta < 0) direction[(a - 1) * hw] = 1.0f;
   }

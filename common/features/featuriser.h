@@ -64,6 +64,12 @@ struct FeatureSpec {
   // (SceneView::priority); the actors and LearnedController do. Off by
   // default.
   bool pibt_priority = false;
+  // With pibt_priority: a robot that expert's goal rule holds back
+  // (SceneView::held, PibtStepper::held) may not step onto its goal; the
+  // action mask forbids that move. Its features stay as they are (the move
+  // still reads as one step closer), so only the mask depends on the flags.
+  // Off by default.
+  bool hold_unsafe_goals = false;
 };
 
 // R of the FeatureBatch with `spec`: kNumRobotFeatures, + 2 with priority.
@@ -85,7 +91,9 @@ inline int num_node_channels(const FeatureSpec& spec) {
 // FeatureSpec::route_around_parked, lends each robot's distances to its goal
 // around the robots done now, from a caller that keeps them anyway (PIBT's
 // repaired tables, PibtStepper::distance_tables); values on the done robots'
-// nodes are not read. Null: the featuriser computes its own.
+// nodes are not read. Null: the featuriser computes its own. held, read
+// only with FeatureSpec::hold_unsafe_goals, flags the robots held back from
+// their goals (PibtStepper::held); null means none.
 struct SceneView {
   const int32_t* positions = nullptr;
   const int32_t* goals = nullptr;
@@ -93,6 +101,7 @@ struct SceneView {
   int num_robots = 0;
   const float* priority = nullptr;
   const int32_t* const* around_parked = nullptr;
+  const uint8_t* held = nullptr;
 };
 
 class Featuriser {
@@ -123,10 +132,11 @@ class Featuriser {
   // They read the simulators' priorities even with FeatureSpec::pibt_priority
   // unless given others (export's probe needs only some valid input).
   void featurise(const VecSim& sims, FeatureBatch& out);
-  // One environment (B = 1); around_parked as in SceneView; priority, when
-  // set, replaces the simulator's.
+  // One environment (B = 1); around_parked and held as in SceneView;
+  // priority, when set, replaces the simulator's.
   void featurise(const WarehouseSim& sim, FeatureBatch& out,
-                 const int32_t* const* around_parked = nullptr, const float* priority = nullptr);
+                 const int32_t* const* around_parked = nullptr, const float* priority = nullptr,
+                 const uint8_t* held = nullptr);
 
   // Computes the distance table of every node: num_nodes BFS runs and
   // num_nodes^2 int32 of memory (4 MB for 1,000 nodes).
@@ -141,8 +151,9 @@ class Featuriser {
   // write_robot must treat as unreachable.
   const int32_t* robot_distances(const SceneView& scene, int i, bool any_parked, bool* lent);
   // `closed`, when set, marks nodes to read as unreachable in `dist`.
+  // `held`: the move onto `goal` is masked (FeatureSpec::hold_unsafe_goals).
   void write_robot(int pos, const int32_t* dist, const uint8_t* closed, int goal, bool done,
-                   float priority, float* feat, uint8_t* mask, float* direction);
+                   bool held, float priority, float* feat, uint8_t* mask, float* direction);
 
   std::shared_ptr<const GridMap> map_;
   FeatureSpec spec_;

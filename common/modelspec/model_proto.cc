@@ -71,6 +71,13 @@ FeatureSpec read_features(const pb::FeatureConfig& m, const FieldReader& r) {
   if (m.has_scale_free()) f.scale_free = m.scale_free();
   if (m.has_priority()) f.priority = m.priority();
   if (m.has_pibt_priority()) f.pibt_priority = m.pibt_priority();
+  if (m.has_hold_unsafe_goals()) f.hold_unsafe_goals = m.hold_unsafe_goals();
+  if (f.pibt_priority && !f.priority)
+    r.fail("pibt_priority", "needs features.priority: it says where the priority inputs come from");
+  if (f.hold_unsafe_goals && !f.pibt_priority)
+    r.fail("hold_unsafe_goals",
+           "needs features.pibt_priority: the PIBT expert run alongside the robots says which "
+           "are held back");
   return f;
 }
 
@@ -157,6 +164,7 @@ pb::FeatureConfig to_proto(const FeatureSpec& f) {
   if (f.scale_free) m.set_scale_free(true);
   if (f.priority) m.set_priority(true);
   if (f.pibt_priority) m.set_pibt_priority(true);
+  if (f.hold_unsafe_goals) m.set_hold_unsafe_goals(true);
   return m;
 }
 

@@ -140,6 +140,10 @@ class PibtStepper {
   const int32_t* const* distance_tables() const { return dist_.data(); }
   // True while robot i is held back from its goal (see above).
   bool yielding(int robot) const { return yielding_[robot] != 0; }
+  // Every robot's yielding flag as of the last step() or
+  // update_priorities() (FeatureSpec::hold_unsafe_goals reads them); the
+  // array lives as long as the stepper. Done robots' flags are not meaningful.
+  const uint8_t* held() const { return yielding_.data(); }
   // This episode: table repairs around new done robots, and robot-steps in
   // which a robot was held back from its goal.
   int64_t repairs() const { return repairs_; }

@@ -54,8 +54,9 @@ void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
   const bool pibt_runs = sampling_.pibt || policy_.features.pibt_priority;
   const bool lend = pibt_runs && policy_.features.route_around_parked;
   const int32_t* const* tables = lend ? pibt_.distances_around_done(sim) : nullptr;
-  featuriser_->featurise(sim, batch_, tables,
-                         policy_.features.pibt_priority ? pibt_.priorities(sim) : nullptr);
+  const float* priorities = policy_.features.pibt_priority ? pibt_.priorities(sim) : nullptr;
+  featuriser_->featurise(sim, batch_, tables, priorities,
+                         policy_.features.hold_unsafe_goals ? pibt_.held() : nullptr);
   torch::NoGradGuard no_grad;
   const ModelOutput out = policy_.model->forward(wrap_inputs(batch_, featuriser_->map_tensors()));
   const torch::Tensor logits =
