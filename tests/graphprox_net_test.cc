@@ -420,16 +420,20 @@ TEST(IntentWindows, CountsTheExpectedArrivalsOfTheOthersByRank) {
   EXPECT_EQ(out2[2 * s + 3], 1.0f);  // and robot 0 above robot 1
 }
 
+// A spec with the priority features and `rounds` intent rounds.
+ModelSpec intent_spec(const Inputs& in, int rounds) {
+  ModelSpec spec;
+  spec.features = priority_features();
+  spec.graphprox = intent_config(in, rounds);
+  return spec;
+}
+
 // The correction's last layer starts at 0: a network with intent rounds
 // starts as the one without them that it is loaded from, and state_size
 // counts its layers.
 TEST_F(GraphProxNetTest, IntentRoundsStartAsTheNetworkWithoutThem) {
   Inputs in(warehouse(20, 20), 3, 24, 41, priority_features());
-  ModelSpec plain;
-  plain.features = priority_features();
-  plain.graphprox = intent_config(in, 0);
-  ModelSpec with = plain;
-  with.graphprox.intent_rounds = 2;
+  const ModelSpec plain = intent_spec(in, 0), with = intent_spec(in, 2);
   GraphProxNet a = make_net(plain.graphprox, 41), b = make_net(with.graphprox, 42);
   EXPECT_GT(parameter_count(*b), parameter_count(*a));
   EXPECT_EQ(state_size(with), parameter_count(*b));
@@ -447,11 +451,7 @@ TEST_F(GraphProxNetTest, IntentRoundsStartAsTheNetworkWithoutThem) {
 // changes the logits once the correction is trained.
 TEST_F(GraphProxNetTest, IntentRoundsLoadIntoANetworkWithMoreRounds) {
   Inputs in(warehouse(20, 20), 3, 24, 41, priority_features());
-  ModelSpec one;
-  one.features = priority_features();
-  one.graphprox = intent_config(in, 1);
-  ModelSpec two = one;
-  two.graphprox.intent_rounds = 2;
+  const ModelSpec one = intent_spec(in, 1), two = intent_spec(in, 2);
   GraphProxNet a = make_net(one.graphprox, 41), b = make_net(two.graphprox, 42);
   {
     torch::NoGradGuard no_grad;

@@ -401,14 +401,31 @@ TEST_F(RolloutWorkerTest, TrainingFloorsReplayFromTheSeed) {
   }
 }
 
-TEST_F(RolloutWorkerTest, PrioritiesTravelWithTheChunks) {
+// A one-layer GraphProx spec reading scale-free features with priorities,
+// taken from PIBT with `pibt`, which also holds robots back with `hold`.
+ModelSpec priority_spec(bool pibt, bool hold) {
   ModelSpec spec;
   spec.graphprox.layers = 1;
   spec.graphprox.width = 8;
   spec.graphprox.hidden = 16;
-  spec.features.priority = true;
-  spec.features.scale_free = true;
+  spec.features.priority = spec.features.scale_free = true;
+  spec.features.pibt_priority = pibt;
+  spec.features.hold_unsafe_goals = hold;
   spec.derive_widths();
+  return spec;
+}
+
+// Dense training floors and 40-step episodes, where PIBT holds robots back.
+RolloutWorker dense_floors_worker(const ModelSpec& spec, RolloutOptions o) {
+  o.floors = test::small_floors(8, 12, 0.2, 0.35, 6);
+  o.features = spec.features;
+  SimConfig sim;
+  sim.max_steps = 40;
+  return RolloutWorker(small_map(), sim, nullptr, o);
+}
+
+TEST_F(RolloutWorkerTest, PrioritiesTravelWithTheChunks) {
+  const ModelSpec spec = priority_spec(false, false);
   RolloutOptions o = floors_options(12, 0.0);
   o.features = spec.features;
   RolloutWorker worker(small_map(), short_episodes(), nullptr, o);
@@ -453,20 +470,10 @@ TEST_F(RolloutWorkerTest, PibtPrioritiesAreTheExpertsOrderWithoutImitation) {
   // beside the robots, and the chunks carry its order. Each robot off its
   // goal gains one whole step per step, except where PIBT holds it back
   // (elapsed 0), which the simulator's priorities never show.
-  ModelSpec spec;
-  spec.graphprox.layers = 1;
-  spec.graphprox.width = 8;
-  spec.graphprox.hidden = 16;
-  spec.features.priority = spec.features.pibt_priority = true;
-  spec.features.scale_free = true;
-  spec.derive_widths();
+  const ModelSpec spec = priority_spec(true, false);
   RolloutOptions o = floors_options(13, 0.0);
   o.imitation.expert = Expert::kNone;
-  o.floors = test::small_floors(8, 12, 0.2, 0.35, 6);
-  o.features = spec.features;
-  SimConfig sim;
-  sim.max_steps = 40;
-  RolloutWorker worker(small_map(), sim, nullptr, o);
+  RolloutWorker worker = dense_floors_worker(spec, o);
   torch::manual_seed(4);
   worker.set_policy(make_model(spec), 1);
   int grew = 0, held = 0;
@@ -500,19 +507,8 @@ TEST_F(RolloutWorkerTest, PibtPrioritiesAreTheExpertsOrderWithoutImitation) {
 // follow the expert) ever move a held robot onto its goal, though held robots
 // stand next to their goals often enough for that to be tested.
 TEST_F(RolloutWorkerTest, HeldRobotsNeverStepOntoTheirGoals) {
-  ModelSpec spec;
-  spec.graphprox.layers = 1;
-  spec.graphprox.width = 8;
-  spec.graphprox.hidden = 16;
-  spec.features.priority = spec.features.pibt_priority = spec.features.hold_unsafe_goals = true;
-  spec.features.scale_free = true;
-  spec.derive_widths();
-  RolloutOptions o = floors_options(17, 0.5);
-  o.floors = test::small_floors(8, 12, 0.2, 0.35, 6);
-  o.features = spec.features;
-  SimConfig sim;
-  sim.max_steps = 40;
-  RolloutWorker worker(small_map(), sim, nullptr, o);
+  const ModelSpec spec = priority_spec(true, true);
+  RolloutWorker worker = dense_floors_worker(spec, floors_options(17, 0.5));
   torch::manual_seed(5);
   worker.set_policy(make_model(spec), 1);
   FloorCache cache;
