@@ -182,7 +182,10 @@ void RolloutWorker::reset_env(int k) {
     e.log_probs.assign(n, 0.0f);
     e.values.assign(n, 0.0f);
     if (expert_runs()) {
-      if (!e.expert) e.expert = std::make_unique<PibtStepper>(e.map, e.n);
+      if (!e.expert) {
+        e.expert = std::make_unique<PibtStepper>(e.map, e.n);
+        e.expert->set_hold_patience(options_.features.hold_patience);
+      }
       // The simulator's tie-breakers, so the priorities the policy reads are the expert's.
       e.ties.resize(n);
       for (int i = 0; i < e.n; ++i) e.ties[static_cast<size_t>(i)] = e.sim->tie(i);

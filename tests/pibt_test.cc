@@ -21,6 +21,7 @@
 #include "planners/plan_validator.h"
 #include "sim/warehouse_sim.h"
 #include "test_maps.h"
+#include "warehouse/floor_families.h"
 #include "warehouse/movingai.h"
 #include "warehouse/tasks.h"
 #include "warehouse/warehouse_generator.h"
@@ -579,6 +580,48 @@ TEST(Pibt, PrioritiesReadBeforeTheStepAreTheStepsOwn) {
   }
   EXPECT_GT(held, 0) << "no robot was held back: the case is not covered";
   EXPECT_GT(redrawn, 0) << "no tie was redrawn: the case is not covered";
+}
+
+TEST(Pibt, HoldPatienceLetsGoOfARobotHeldTooLongAndLeavesTheMovesAlone) {
+  // A maze of 1-wide corridors, where nearly every cell cuts the floor and
+  // PIBT holds robots back for long stretches. With a patience of 5 the flags
+  // the policy reads stay up for 5 steps in a row at most; PIBT's own moves
+  // and yielding are those without a patience.
+  const auto map = std::make_shared<const GridMap>(generate_floor(FloorFamily::kMaze, 24, 24, 5));
+  const int n = 30;
+  const Task task = random_task(map, n, 4);
+  PibtStepper patient(map, n), plain(map, n);
+  patient.set_hold_patience(5);
+  EXPECT_THROW(patient.set_hold_patience(-1), std::invalid_argument);
+  std::vector<int32_t> pos, next_patient(n), next_plain(n);
+  int released = 0;
+  for (int round = 0; round < 2; ++round) {  // the patience outlives reset()
+    patient.reset(task.goals.data(), 3);
+    plain.reset(task.goals.data(), 3);
+    pos = task.starts;
+    std::vector<uint8_t> done(n, 0);
+    std::vector<int> run(n, 0);
+    for (int step = 0; step < 150; ++step) {
+      patient.update_priorities(pos.data(), task.goals.data(), done.data());
+      plain.update_priorities(pos.data(), task.goals.data(), done.data());
+      for (int i = 0; i < n; ++i) {
+        if (done[i]) continue;
+        SCOPED_TRACE("round " + std::to_string(round) + " step " + std::to_string(step) +
+                     " robot " + std::to_string(i));
+        ASSERT_EQ(patient.yielding(i), plain.yielding(i));
+        EXPECT_EQ(plain.held()[i] != 0, plain.yielding(i));
+        run[i] = plain.yielding(i) ? run[i] + 1 : 0;
+        EXPECT_EQ(patient.held()[i] != 0, run[i] > 0 && run[i] <= 5);
+        released += run[i] > 5;
+      }
+      patient.step(pos.data(), task.goals.data(), done.data(), next_patient.data());
+      plain.step(pos.data(), task.goals.data(), done.data(), next_plain.data());
+      ASSERT_EQ(next_patient, next_plain) << "step " << step;
+      pos = next_plain;
+      for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+    }
+  }
+  EXPECT_GT(released, 20) << "no robot was held for longer than the patience";
 }
 
 TEST(PibtController, PrioritiesFollowTheRobotsWhenTheCallerMovesThem) {

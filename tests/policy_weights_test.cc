@@ -168,6 +168,17 @@ TEST(PolicyWeights, FeatureOptionsOffLeaveTheSpecAsItWas) {
   EXPECT_TRUE(hw.features().hold_unsafe_goals());
   EXPECT_EQ(weights_spec(hw), hold);
   EXPECT_NE(model_fingerprint(hold), model_fingerprint(intents));
+  // Its patience likewise, written only when set.
+  EXPECT_FALSE(hw.features().has_hold_patience());
+  ModelSpec patient = hold;
+  patient.features.hold_patience = 12;
+  const auto tw = to_weights(*make_net(1, patient), patient, 1);
+  EXPECT_EQ(tw.features().hold_patience(), 12u);
+  EXPECT_EQ(weights_spec(tw), patient);
+  EXPECT_NE(model_fingerprint(patient), model_fingerprint(hold));
+  ModelSpec impatient = patient;
+  impatient.features.hold_unsafe_goals = false;
+  EXPECT_THROW(validate(impatient), std::invalid_argument);
   // A network without the hold starts one with it: the features may differ.
   auto held_net = make_net(2, hold);
   load_network_weights(iw, hold, *held_net);

@@ -548,6 +548,35 @@ TEST_F(RolloutWorkerTest, HeldRobotsNeverStepOntoTheirGoals) {
   EXPECT_GT(held_beside_goal, 10);
 }
 
+// features.hold_patience: a robot's held flag stays up for at most that many
+// states in a row, after which the robot the expert still holds back (it
+// reads 0 steps) may step onto its goal.
+TEST_F(RolloutWorkerTest, HoldPatienceLetsGoOfRobotsHeldTooLong) {
+  ModelSpec spec = priority_spec(true, true);
+  spec.features.hold_patience = 2;
+  RolloutWorker worker = dense_floors_worker(spec, floors_options(17, 0.5));
+  torch::manual_seed(5);
+  worker.set_policy(make_model(spec), 1);
+  int released = 0;
+  for (int round = 0; round < 6; ++round) {
+    for (const TrajectoryChunk& c : worker.collect()) {
+      const int n = static_cast<int>(c.num_robots());
+      const auto* done = reinterpret_cast<const uint8_t*>(c.done().data());
+      const auto* held = reinterpret_cast<const uint8_t*>(c.held().data());
+      std::vector<int> run(static_cast<size_t>(n), 0);
+      for (uint32_t t = 0; t <= c.steps(); ++t) {
+        for (int i = 0; i < n; ++i) {
+          const size_t k = static_cast<size_t>(t) * n + i;
+          run[i] = held[k] ? run[i] + 1 : 0;
+          EXPECT_LE(run[i], 2) << "state " << t << " robot " << i;
+          released += !done[k] && !held[k] && c.priority(static_cast<int>(k)) < 1.0f;
+        }
+      }
+    }
+  }
+  EXPECT_GT(released, 10) << "no robot was held for longer than the patience";
+}
+
 TEST_F(RolloutWorkerTest, DISABLED_Bench) {
   configure_torch_runtime(1);
   const RunSetup setup =

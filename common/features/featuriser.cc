@@ -7,6 +7,23 @@
 
 namespace gp {
 
+std::optional<FeatureConflict> feature_conflict(const FeatureSpec& spec) {
+  if (spec.pibt_priority && !spec.priority)
+    return FeatureConflict{"pibt_priority",
+                           "needs features.priority: it says where the priority inputs come from"};
+  if (spec.hold_unsafe_goals && !spec.pibt_priority)
+    return FeatureConflict{"hold_unsafe_goals",
+                           "needs features.pibt_priority: the PIBT expert run alongside the robots "
+                           "says which are held back"};
+  if (spec.hold_patience < 0)
+    return FeatureConflict{"hold_patience",
+                           "must be 0 or more, got " + std::to_string(spec.hold_patience)};
+  if (spec.hold_patience > 0 && !spec.hold_unsafe_goals)
+    return FeatureConflict{"hold_patience",
+                           "needs features.hold_unsafe_goals: it limits how long robots are held"};
+  return std::nullopt;
+}
+
 Featuriser::Featuriser(std::shared_ptr<const GridMap> map, FeatureSpec spec)
     : map_(std::move(map)),
       spec_(spec),

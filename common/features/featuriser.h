@@ -18,6 +18,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "features/feature_batch.h"
@@ -70,7 +72,19 @@ struct FeatureSpec {
   // still reads as one step closer), so only the mask depends on the flags.
   // Off by default.
   bool hold_unsafe_goals = false;
+  // With hold_unsafe_goals: a robot held back for more than this many steps
+  // in a row is let go (PibtStepper::set_hold_patience), so that two robots
+  // holding each other back cannot block a corridor for good. 0, the
+  // default: held as long as the expert holds it.
+  int hold_patience = 0;
 };
+
+// The first option of `spec` that lacks one it needs, as the field's name
+// under features and why; nullopt when they fit together.
+struct FeatureConflict {
+  std::string field, reason;
+};
+std::optional<FeatureConflict> feature_conflict(const FeatureSpec& spec);
 
 // R of the FeatureBatch with `spec`: kNumRobotFeatures, + 2 with priority.
 inline int num_robot_features(const FeatureSpec& spec) {

@@ -60,6 +60,8 @@ class FieldReader {
   MissingFields missing_;
 };
 
+constexpr uint32_t kMaxHoldPatience = 1u << 20;
+
 FeatureSpec read_features(const pb::FeatureConfig& m, const FieldReader& r) {
   FeatureSpec f;
   if (r.present(m.has_direction_channels(), "direction_channels"))
@@ -72,12 +74,13 @@ FeatureSpec read_features(const pb::FeatureConfig& m, const FieldReader& r) {
   if (m.has_priority()) f.priority = m.priority();
   if (m.has_pibt_priority()) f.pibt_priority = m.pibt_priority();
   if (m.has_hold_unsafe_goals()) f.hold_unsafe_goals = m.hold_unsafe_goals();
-  if (f.pibt_priority && !f.priority)
-    r.fail("pibt_priority", "needs features.priority: it says where the priority inputs come from");
-  if (f.hold_unsafe_goals && !f.pibt_priority)
-    r.fail("hold_unsafe_goals",
-           "needs features.pibt_priority: the PIBT expert run alongside the robots says which "
-           "are held back");
+  if (m.has_hold_patience()) {
+    if (m.hold_patience() > kMaxHoldPatience)
+      r.fail("hold_patience", "must be <= " + std::to_string(kMaxHoldPatience) + ", got " +
+                                  std::to_string(m.hold_patience()));
+    f.hold_patience = static_cast<int>(m.hold_patience());
+  }
+  if (const auto conflict = feature_conflict(f)) r.fail(conflict->field, conflict->reason);
   return f;
 }
 
@@ -165,6 +168,7 @@ pb::FeatureConfig to_proto(const FeatureSpec& f) {
   if (f.priority) m.set_priority(true);
   if (f.pibt_priority) m.set_pibt_priority(true);
   if (f.hold_unsafe_goals) m.set_hold_unsafe_goals(true);
+  if (f.hold_patience > 0) m.set_hold_patience(static_cast<uint32_t>(f.hold_patience));
   return m;
 }
 

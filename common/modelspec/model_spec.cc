@@ -31,16 +31,8 @@ void validate(const ModelSpec& spec) {
                                 std::to_string(robot) + " (the featuriser's), got " +
                                 std::to_string(spec.robot_features()));
   }
-  if (spec.features.pibt_priority && !spec.features.priority) {
-    throw std::invalid_argument(
-        "features.pibt_priority needs features.priority: it says where the priority inputs come "
-        "from");
-  }
-  if (spec.features.hold_unsafe_goals && !spec.features.pibt_priority) {
-    throw std::invalid_argument(
-        "features.hold_unsafe_goals needs features.pibt_priority: the PIBT expert run alongside "
-        "the robots says which are held back");
-  }
+  if (const auto conflict = feature_conflict(spec.features))
+    throw std::invalid_argument("features." + conflict->field + " " + conflict->reason);
   if (spec.kind == ModelKind::kMappoCnn && spec.features.scale_free) {
     throw std::invalid_argument(
         "mappo_cnn cannot read scale_free features: its own-goal plane needs the goal offset in "
@@ -56,7 +48,8 @@ bool operator==(const ModelSpec& a, const ModelSpec& b) {
       a.features.scale_free != b.features.scale_free ||
       a.features.priority != b.features.priority ||
       a.features.pibt_priority != b.features.pibt_priority ||
-      a.features.hold_unsafe_goals != b.features.hold_unsafe_goals)
+      a.features.hold_unsafe_goals != b.features.hold_unsafe_goals ||
+      a.features.hold_patience != b.features.hold_patience)
     return false;
   return a.kind == ModelKind::kGraphProx ? a.graphprox == b.graphprox : a.mappo_cnn == b.mappo_cnn;
 }

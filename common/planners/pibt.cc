@@ -30,6 +30,8 @@ PibtStepper::PibtStepper(std::shared_ptr<const GridMap> map, int num_robots)
   newly_done_.reserve(n_);
   new_goal_.assign(n_, 0);
   yielding_.assign(n_, 0);
+  held_for_.assign(n_, 0);
+  held_.assign(n_, 0);
   elapsed_.assign(n_, 0);
   tie_.assign(n_, 0.0);
   best_.assign(n_, 0);
@@ -57,6 +59,11 @@ PibtStepper::PibtStepper(std::shared_ptr<const GridMap> map, int num_robots)
   fifo_.reserve(nodes);
 }
 
+void PibtStepper::set_hold_patience(int steps) {
+  if (steps < 0) throw std::invalid_argument("PibtStepper: negative hold patience");
+  hold_patience_ = steps;
+}
+
 void PibtStepper::reset(const int32_t* goals, uint64_t seed) {
   rng_.reseed(seed);
   repairs_ = holds_ = 0;
@@ -73,6 +80,8 @@ void PibtStepper::reset(const int32_t* goals, uint64_t seed) {
     owns_[i] = 0;
     was_done_[i] = 0;
     yielding_[i] = 0;
+    held_for_[i] = 0;
+    held_[i] = 0;
     elapsed_[i] = 0;
     best_[i] = std::numeric_limits<int32_t>::max();
     stall_[i] = 0;
@@ -298,6 +307,8 @@ void PibtStepper::update_priorities(const int32_t* positions, const int32_t* goa
       yielding_[i] = 0;
       ++elapsed_[i];
     }
+    held_for_[i] = yielding_[i] ? held_for_[i] + 1 : 0;
+    held_[i] = yielding_[i] && (hold_patience_ == 0 || held_for_[i] <= hold_patience_);
     const int32_t d = dist_[i][p];
     if (new_goal_[i] || d < best_[i]) {
       best_[i] = d;

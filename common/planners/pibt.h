@@ -140,10 +140,16 @@ class PibtStepper {
   const int32_t* const* distance_tables() const { return dist_.data(); }
   // True while robot i is held back from its goal (see above).
   bool yielding(int robot) const { return yielding_[robot] != 0; }
-  // Every robot's yielding flag as of the last step() or
-  // update_priorities() (FeatureSpec::hold_unsafe_goals reads them); the
-  // array lives as long as the stepper. Done robots' flags are not meaningful.
-  const uint8_t* held() const { return yielding_.data(); }
+  // For held(), kept across reset(): a robot held back for more than `steps`
+  // steps in a row no longer counts as held there, until PIBT lets it go
+  // (0, the default: held as long as PIBT holds it). PIBT's own moves do not
+  // change.
+  void set_hold_patience(int steps);
+  // Every robot's flag as of the last step() or update_priorities(): held
+  // back from its goal, within the patience (FeatureSpec::hold_unsafe_goals
+  // reads them); the array lives as long as the stepper. Done robots' flags
+  // are not meaningful.
+  const uint8_t* held() const { return held_.data(); }
   // This episode: table repairs around new done robots, and robot-steps in
   // which a robot was held back from its goal.
   int64_t repairs() const { return repairs_; }
@@ -167,6 +173,7 @@ class PibtStepper {
   DistanceCache cache_;
   Rng rng_;
   int64_t repairs_ = 0, holds_ = 0;
+  int hold_patience_ = 0;
   int step_ = 0;
   bool tables_updated_ = false;      // update_tables() ran for the coming step()
   bool priorities_updated_ = false;  // update_priorities() ran for the coming step()
@@ -181,6 +188,8 @@ class PibtStepper {
   std::vector<int32_t> newly_done_;           // done since the previous step
   std::vector<uint8_t> new_goal_;             // the goal changed this step
   std::vector<uint8_t> yielding_;             // held back: its goal is not safe yet
+  std::vector<int32_t> held_for_;             // steps in a row held back
+  std::vector<uint8_t> held_;                 // held back within the patience
   std::vector<int32_t> elapsed_;              // steps since the last goal
   std::vector<double> tie_;                   // tie-breaker in [0, 1)
   std::vector<int32_t> best_, stall_;         // closest to the goal yet; steps since

@@ -44,7 +44,10 @@ void LearnedController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
     featuriser_ = std::make_unique<Featuriser>(sim.map_ptr(), policy_.features);
     featurised_map_ = &sim.map();
   }
-  if (sampling_.pibt || policy_.features.pibt_priority) pibt_.begin_episode(sim, seed);
+  if (sampling_.pibt || policy_.features.pibt_priority) {
+    pibt_.set_hold_patience(policy_.features.hold_patience);
+    pibt_.begin_episode(sim, seed);
+  }
 }
 
 void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
