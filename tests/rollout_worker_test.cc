@@ -270,14 +270,23 @@ RolloutWorker floors_worker(uint64_t seed, double expert_episodes, int max_steps
   return RolloutWorker(small_map(), sim, nullptr, floors_options(seed, expert_episodes));
 }
 
+// The learner's checks for the chunks of a worker with floors_options(), whose
+// model reads `features`.
+ChunkValidator floors_validator(FloorCache* cache, const FeatureSpec& features = {}) {
+  ChunkValidator v(*small_map(), kModelHash, kRobots, kSteps);
+  v.expect_floors(cache, 6);
+  v.expect_expert_actions();
+  if (features.priority) v.expect_priorities();
+  if (features.hold_unsafe_goals) v.expect_held();
+  return v;
+}
+
 TEST_F(RolloutWorkerTest, TrainingFloorChunksCarryTheirFloorAndEndWithTheirEpisode) {
   RolloutWorker worker = floors_worker(5, 0.0);
   const ActorCritic model = small_model(3);
   worker.set_policy(model, 1);
   FloorCache cache;
-  ChunkValidator validator(*small_map(), kModelHash, kRobots, kSteps);
-  validator.expect_floors(&cache, 6);
-  validator.expect_expert_actions();
+  const ChunkValidator validator = floors_validator(&cache);
   std::set<uint64_t> floors;
   int ended = 0;
   for (int round = 0; round < 4; ++round) {
@@ -354,9 +363,7 @@ TEST_F(RolloutWorkerTest, LifelongTrainingEpisodesRunToTheLimitAndCountGoals) {
   RolloutWorker worker(small_map(), sim, nullptr, o);
   worker.set_policy(small_model(5), 1);
   FloorCache cache;
-  ChunkValidator validator(*small_map(), kModelHash, kRobots, kSteps);
-  validator.expect_floors(&cache, 6);
-  validator.expect_expert_actions();
+  const ChunkValidator validator = floors_validator(&cache);
   int64_t goals = 0;
   int ended = 0, goal_changes = 0;
   for (int round = 0; round < 10; ++round) {
@@ -432,10 +439,7 @@ TEST_F(RolloutWorkerTest, PrioritiesTravelWithTheChunks) {
   torch::manual_seed(3);
   worker.set_policy(make_model(spec), 1);
   FloorCache cache;
-  ChunkValidator validator(*small_map(), kModelHash, kRobots, kSteps);
-  validator.expect_floors(&cache, 6);
-  validator.expect_expert_actions();
-  validator.expect_priorities();
+  const ChunkValidator validator = floors_validator(&cache, spec.features);
   int checked = 0;
   for (int round = 0; round < 3; ++round) {
     for (const TrajectoryChunk& c : worker.collect()) {
@@ -512,11 +516,7 @@ TEST_F(RolloutWorkerTest, HeldRobotsNeverStepOntoTheirGoals) {
   torch::manual_seed(5);
   worker.set_policy(make_model(spec), 1);
   FloorCache cache;
-  ChunkValidator validator(*small_map(), kModelHash, kRobots, kSteps);
-  validator.expect_floors(&cache, 6);
-  validator.expect_expert_actions();
-  validator.expect_priorities();
-  validator.expect_held();
+  const ChunkValidator validator = floors_validator(&cache, spec.features);
   int held_beside_goal = 0;
   for (int round = 0; round < 6; ++round) {
     for (const TrajectoryChunk& c : worker.collect()) {
@@ -557,9 +557,13 @@ TEST_F(RolloutWorkerTest, HoldPatienceLetsGoOfRobotsHeldTooLong) {
   RolloutWorker worker = dense_floors_worker(spec, floors_options(17, 0.5));
   torch::manual_seed(5);
   worker.set_policy(make_model(spec), 1);
+  FloorCache cache;
+  const ChunkValidator validator = floors_validator(&cache, spec.features);
   int released = 0;
   for (int round = 0; round < 6; ++round) {
     for (const TrajectoryChunk& c : worker.collect()) {
+      const auto rejection = validator.check(c);
+      ASSERT_FALSE(rejection) << rejection->detail;
       const int n = static_cast<int>(c.num_robots());
       const auto* done = reinterpret_cast<const uint8_t*>(c.done().data());
       const auto* held = reinterpret_cast<const uint8_t*>(c.held().data());
