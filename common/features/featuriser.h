@@ -73,9 +73,10 @@ struct FeatureSpec {
   // Off by default.
   bool hold_unsafe_goals = false;
   // With hold_unsafe_goals: a robot held back for more than this many steps
-  // in a row is let go (PibtStepper::set_hold_patience), so that two robots
-  // holding each other back cannot block a corridor for good. 0, the
-  // default: held as long as the expert holds it.
+  // in a row is let go (PibtStepper::set_hold_patience), so that a hold the
+  // floor cannot resolve (a held robot waiting in a 1-wide corridor the
+  // others must pass) does not block it for good. 0, the default: held as
+  // long as the expert holds it.
   int hold_patience = 0;
 };
 
