@@ -165,6 +165,11 @@ add_test(NAME config_reference_self_test
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/config_reference.py --self-test)
 set_tests_properties(config_reference_test config_reference_self_test PROPERTIES
   TIMEOUT 30 LABELS "docs")
+# The validation rule's arithmetic (tools/validate_stage.py; the runs
+# themselves are minutes of evaluation and stay out of the suite).
+add_test(NAME validate_stage_self_test
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/validate_stage.py --self-test)
+set_tests_properties(validate_stage_self_test PROPERTIES TIMEOUT 30 LABELS "docs")
 
 # Several hosts as network namespaces joined by a bridge (needs root; exits 77,
 # skipped, where namespaces cannot be made). A bash script against the built

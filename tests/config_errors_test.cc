@@ -126,7 +126,7 @@ TEST(ConfigErrors, ModelRangesAgreeWithTheModelReader) {
       m.mutable_mappo_cnn()->set_window_radius(32);
       m.mutable_mappo_cnn()->set_conv_layers(1);
     }
-    if (field == "hold_patience") {  // with the options it needs
+    if (field == "hold_patience" || field == "hold_protected_stall") {  // with what they need
       m.mutable_features()->set_priority(true);
       m.mutable_features()->set_pibt_priority(true);
       m.mutable_features()->set_hold_unsafe_goals(true);
@@ -147,7 +147,8 @@ TEST(ConfigErrors, ModelRangesAgreeWithTheModelReader) {
        {"model.graphprox.layers", "model.graphprox.width", "model.graphprox.actor_radius",
         "model.graphprox.hidden", "model.mappo_cnn.window_radius", "model.mappo_cnn.channels",
         "model.mappo_cnn.conv_layers", "model.mappo_cnn.critic_conv_layers",
-        "model.mappo_cnn.hidden", "model.features.max_distance", "model.features.hold_patience"}) {
+        "model.mappo_cnn.hidden", "model.features.max_distance", "model.features.hold_patience",
+        "model.features.hold_protected_stall"}) {
     SCOPED_TRACE(path);
     const auto range = count_range(path);
     ASSERT_TRUE(range.has_value());
@@ -159,7 +160,7 @@ TEST(ConfigErrors, ModelRangesAgreeWithTheModelReader) {
     EXPECT_FALSE(accepts(path, range->hi + 1));
     ++checked;
   }
-  EXPECT_EQ(checked, 11);
+  EXPECT_EQ(checked, 12);
 }
 
 // ---------------------------------------------------------------- braces

@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <string>
 
 #include "eval/greedy_controller.h"
@@ -591,8 +592,8 @@ TEST(Pibt, HoldPatienceLetsGoOfARobotHeldTooLongAndLeavesTheMovesAlone) {
   const int n = 30;
   const Task task = random_task(map, n, 4);
   PibtStepper patient(map, n), plain(map, n);
-  patient.set_hold_patience(5);
-  EXPECT_THROW(patient.set_hold_patience(-1), std::invalid_argument);
+  patient.set_hold_limits({5, 0});
+  EXPECT_THROW(patient.set_hold_limits({-1, 0}), std::invalid_argument);
   std::vector<int32_t> pos, next_patient(n), next_plain(n);
   int released = 0;
   for (int round = 0; round < 2; ++round) {  // the patience outlives reset()
@@ -622,6 +623,67 @@ TEST(Pibt, HoldPatienceLetsGoOfARobotHeldTooLongAndLeavesTheMovesAlone) {
     }
   }
   EXPECT_GT(released, 20) << "no robot was held for longer than the patience";
+}
+
+TEST(Pibt, ProtectedStallLetsGoOfAHoldOnceTheRobotItProtectsStopsComingCloser) {
+  // The same maze. With a protected stall of 5 a held robot's flag stays up
+  // while the robot it protects has come closer to its goal than ever since
+  // its table last changed (counted here from distances()) within the last
+  // 5 steps, however long the hold; PIBT's own moves do not change.
+  const auto map = std::make_shared<const GridMap>(generate_floor(FloorFamily::kMaze, 24, 24, 5));
+  const int n = 30;
+  const Task task = random_task(map, n, 4);
+  PibtStepper limited(map, n), plain(map, n);
+  limited.set_hold_limits({0, 5});
+  EXPECT_THROW(limited.set_hold_limits({0, -1}), std::invalid_argument);
+  limited.reset(task.goals.data(), 3);
+  plain.reset(task.goals.data(), 3);
+  std::vector<int32_t> pos = task.starts, next_limited(n), next_plain(n);
+  std::vector<uint8_t> done(n, 0);
+  std::vector<int32_t> closest(n, std::numeric_limits<int32_t>::max()), stall(n, 0), run(n, 0);
+  std::vector<std::vector<int32_t>> tables(n);
+  int retabled = 0;
+  int released = 0, kept_long = 0;
+  for (int step = 0; step < 200; ++step) {
+    limited.update_priorities(pos.data(), task.goals.data(), done.data());
+    plain.update_priorities(pos.data(), task.goals.data(), done.data());
+    for (int i = 0; i < n; ++i) {
+      if (done[i]) continue;
+      const int32_t* table = limited.distances(i);
+      const bool changed =
+          !tables[i].empty() && !std::equal(tables[i].begin(), tables[i].end(), table);
+      tables[i].assign(table, table + map->num_nodes());
+      retabled += changed;
+      const int32_t d = table[pos[i]];
+      stall[i] = changed || d < closest[i] ? 0 : stall[i] + 1;
+      closest[i] = changed ? d : std::min(closest[i], d);
+    }
+    for (int i = 0; i < n; ++i) {
+      if (done[i]) continue;
+      SCOPED_TRACE("step " + std::to_string(step) + " robot " + std::to_string(i));
+      ASSERT_EQ(limited.yielding(i), plain.yielding(i));
+      run[i] = plain.yielding(i) ? run[i] + 1 : 0;
+      if (!plain.yielding(i)) {
+        EXPECT_FALSE(limited.held()[i]);
+        continue;
+      }
+      const int k = limited.protects(i);
+      ASSERT_GE(k, 0) << "a held robot protects no one";
+      ASSERT_NE(k, i);
+      ASSERT_FALSE(done[k]);
+      EXPECT_EQ(limited.held()[i] != 0, stall[k] <= 5);
+      released += stall[k] > 5;
+      kept_long += run[i] > 5 && stall[k] <= 5;
+    }
+    limited.step(pos.data(), task.goals.data(), done.data(), next_limited.data());
+    plain.step(pos.data(), task.goals.data(), done.data(), next_plain.data());
+    ASSERT_EQ(next_limited, next_plain) << "step " << step;
+    pos = next_plain;
+    for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+  }
+  EXPECT_GT(retabled, 0) << "no table was repaired: the case is not covered";
+  EXPECT_GT(released, 20) << "no hold outlasted the protected robot's progress";
+  EXPECT_GT(kept_long, 0) << "no hold lasted longer than the stall limit: the case is not covered";
 }
 
 TEST(PibtController, PrioritiesFollowTheRobotsWhenTheCallerMovesThem) {

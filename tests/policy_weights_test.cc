@@ -179,6 +179,19 @@ TEST(PolicyWeights, FeatureOptionsOffLeaveTheSpecAsItWas) {
   ModelSpec impatient = patient;
   impatient.features.hold_unsafe_goals = false;
   EXPECT_THROW(validate(impatient), std::invalid_argument);
+  // And the protected robot's stall limit.
+  EXPECT_FALSE(tw.features().has_hold_protected_stall());
+  ModelSpec watching = hold;
+  watching.features.hold_protected_stall = 24;
+  const auto sw = to_weights(*make_net(1, watching), watching, 1);
+  EXPECT_EQ(sw.features().hold_protected_stall(), 24u);
+  EXPECT_EQ(weights_spec(sw), watching);
+  EXPECT_NE(model_fingerprint(watching), model_fingerprint(hold));
+  watching.features.hold_unsafe_goals = false;
+  EXPECT_THROW(validate(watching), std::invalid_argument);
+  watching.features.hold_unsafe_goals = true;
+  watching.features.hold_protected_stall = -1;
+  EXPECT_THROW(validate(watching), std::invalid_argument);
   // A network without the hold starts one with it: the features may differ.
   auto held_net = make_net(2, hold);
   load_network_weights(iw, hold, *held_net);

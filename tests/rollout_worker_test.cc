@@ -581,6 +581,44 @@ TEST_F(RolloutWorkerTest, HoldPatienceLetsGoOfRobotsHeldTooLong) {
   EXPECT_GT(released, 10) << "no robot was held for longer than the patience";
 }
 
+// features.hold_protected_stall reaches the actor's expert: with a limit of 1
+// a robot stays held only while the robot it protects keeps coming closer,
+// so fewer robot-states are held than without it, and a robot the expert
+// still holds back (it reads 0 steps) is let go.
+TEST_F(RolloutWorkerTest, ProtectedStallLetsGoOfHoldsThatNoLongerHelp) {
+  const auto held_states = [&](int stall, int* released) {
+    ModelSpec spec = priority_spec(true, true);
+    spec.features.hold_protected_stall = stall;
+    RolloutWorker worker = dense_floors_worker(spec, floors_options(17, 0.5));
+    torch::manual_seed(5);
+    worker.set_policy(make_model(spec), 1);
+    FloorCache cache;
+    const ChunkValidator validator = floors_validator(&cache, spec.features);
+    int held_count = 0;
+    *released = 0;
+    for (int round = 0; round < 6; ++round) {
+      for (const TrajectoryChunk& c : worker.collect()) {
+        const auto rejection = validator.check(c);
+        EXPECT_FALSE(rejection) << rejection->detail;
+        const auto* done = reinterpret_cast<const uint8_t*>(c.done().data());
+        const auto* held = reinterpret_cast<const uint8_t*>(c.held().data());
+        const int states = static_cast<int>(c.held().size());
+        for (int k = 0; k < states; ++k) {
+          held_count += held[k];
+          *released += !done[k] && !held[k] && c.priority(k) < 1.0f;
+        }
+      }
+    }
+    return held_count;
+  };
+  int released_plain = 0, released_limited = 0;
+  const int plain = held_states(0, &released_plain);
+  const int limited = held_states(1, &released_limited);
+  EXPECT_GT(plain, 0);
+  EXPECT_LT(limited, plain);
+  EXPECT_GT(released_limited, released_plain);
+}
+
 TEST_F(RolloutWorkerTest, DISABLED_Bench) {
   configure_torch_runtime(1);
   const RunSetup setup =

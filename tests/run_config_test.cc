@@ -401,6 +401,12 @@ TEST_F(RunConfigTest, BadModelSettings) {
                     8, {"model.features.hold_patience", "needs features.hold_unsafe_goals"});
   expect_bad_config(base + "model { features { hold_patience: 2000000 } }\n", 5,
                     {"model.features.hold_patience: must be in 0..1048576, got 2000000"});
+  expect_bad_config(base +
+                        "model {\n  features {\n    priority: true pibt_priority: true\n"
+                        "    hold_protected_stall: 16\n  }\n}\n",
+                    8, {"model.features.hold_protected_stall", "needs features.hold_unsafe_goals"});
+  expect_bad_config(base + "model { features { hold_protected_stall: 2000000 } }\n", 5,
+                    {"model.features.hold_protected_stall: must be in 0..1048576, got 2000000"});
   expect_bad_config(base + "model {\n  mappo_cnn {\n    channels: 0\n  }\n}\n", 7,
                     {"model.mappo_cnn.channels: must be in 1..1024, got 0"});
   expect_bad_config(base + "model {\n  mappo_cnn { window_radius: 2 conv_layers: 3 }\n}\n", 6,

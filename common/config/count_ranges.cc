@@ -40,6 +40,7 @@ const std::map<std::string, CountRange>& ranges() {
       {"model.mappo_cnn.hidden", {1, 4096}},
       {"model.features.max_distance", {0, 1u << 30}},
       {"model.features.hold_patience", {0, 1u << 20}},
+      {"model.features.hold_protected_stall", {0, 1u << 20}},
       {"ppo.epochs", {1, 1000}},
       {"ppo.minibatches", {1, 4096}},
       {"ppo.batch_chunks", {1, 1000000}},

@@ -20,7 +20,7 @@ void PibtController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
     pibt_ = std::make_unique<PibtStepper>(sim.map_ptr(), sim.num_robots());
     next_.assign(sim.num_robots(), -1);
   }
-  pibt_->set_hold_patience(hold_patience_);
+  pibt_->set_hold_limits(hold_limits_);
   arrived_.assign(sim.num_robots(), 0);
   if (ties_ == Ties::kSeeded) {
     pibt_->reset(sim.goals(), seed);

@@ -46,9 +46,9 @@ class PibtController final : public Controller {
   // After priorities(), for the same step: the robots PIBT's goal rule holds
   // back from their goals (PibtStepper::held), valid until act().
   const uint8_t* held() const;
-  // PibtStepper::set_hold_patience, for every episode from the next
+  // PibtStepper::set_hold_limits, for every episode from the next
   // begin_episode().
-  void set_hold_patience(int steps) { hold_patience_ = steps; }
+  void set_hold_limits(HoldLimits limits) { hold_limits_ = limits; }
 
  private:
   // The done flags PIBT plans with: the simulator's, or under the standard
@@ -56,7 +56,7 @@ class PibtController final : public Controller {
   const uint8_t* done_for_pibt(const WarehouseSim& sim);
 
   Ties ties_;
-  int hold_patience_ = 0;
+  HoldLimits hold_limits_;
   std::unique_ptr<PibtStepper> pibt_;
   std::vector<int32_t> next_;
   std::vector<uint8_t> arrived_;  // standard rule: reached its goal this episode

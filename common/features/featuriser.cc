@@ -21,6 +21,12 @@ std::optional<FeatureConflict> feature_conflict(const FeatureSpec& spec) {
   if (spec.hold_patience > 0 && !spec.hold_unsafe_goals)
     return FeatureConflict{"hold_patience",
                            "needs features.hold_unsafe_goals: it limits how long robots are held"};
+  if (spec.hold_protected_stall < 0)
+    return FeatureConflict{"hold_protected_stall",
+                           "must be 0 or more, got " + std::to_string(spec.hold_protected_stall)};
+  if (spec.hold_protected_stall > 0 && !spec.hold_unsafe_goals)
+    return FeatureConflict{"hold_protected_stall",
+                           "needs features.hold_unsafe_goals: it limits how long robots are held"};
   return std::nullopt;
 }
 

@@ -73,11 +73,16 @@ struct FeatureSpec {
   // Off by default.
   bool hold_unsafe_goals = false;
   // With hold_unsafe_goals: a robot held back for more than this many steps
-  // in a row is let go (PibtStepper::set_hold_patience), so that a hold the
-  // floor cannot resolve (a held robot waiting in a 1-wide corridor the
-  // others must pass) does not block it for good. 0, the default: held as
-  // long as the expert holds it.
+  // in a row is let go (HoldLimits::patience), so that a hold the floor
+  // cannot resolve (a held robot waiting in a 1-wide corridor the others must
+  // pass) does not block it for good. 0, the default: held as long as the
+  // expert holds it.
   int hold_patience = 0;
+  // With hold_unsafe_goals: a held robot is let go once the robot it protects
+  // has not come closer to its goal for more than this many steps
+  // (HoldLimits::protected_stall): the hold lasts as long as it lets that
+  // robot through, on a floor of any size. 0, the default: no such limit.
+  int hold_protected_stall = 0;
 };
 
 // The first option of `spec` that lacks one it needs, as the field's name

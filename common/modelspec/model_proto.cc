@@ -60,7 +60,7 @@ class FieldReader {
   MissingFields missing_;
 };
 
-constexpr uint32_t kMaxHoldPatience = 1u << 20;
+constexpr uint32_t kMaxHoldLimit = 1u << 20;
 
 FeatureSpec read_features(const pb::FeatureConfig& m, const FieldReader& r) {
   FeatureSpec f;
@@ -74,12 +74,16 @@ FeatureSpec read_features(const pb::FeatureConfig& m, const FieldReader& r) {
   if (m.has_priority()) f.priority = m.priority();
   if (m.has_pibt_priority()) f.pibt_priority = m.pibt_priority();
   if (m.has_hold_unsafe_goals()) f.hold_unsafe_goals = m.hold_unsafe_goals();
-  if (m.has_hold_patience()) {
-    if (m.hold_patience() > kMaxHoldPatience)
-      r.fail("hold_patience", "must be <= " + std::to_string(kMaxHoldPatience) + ", got " +
-                                  std::to_string(m.hold_patience()));
-    f.hold_patience = static_cast<int>(m.hold_patience());
-  }
+  const auto hold_limit = [&](bool has, uint32_t value, const char* field, int& out) {
+    if (!has) return;
+    if (value > kMaxHoldLimit)
+      r.fail(field,
+             "must be <= " + std::to_string(kMaxHoldLimit) + ", got " + std::to_string(value));
+    out = static_cast<int>(value);
+  };
+  hold_limit(m.has_hold_patience(), m.hold_patience(), "hold_patience", f.hold_patience);
+  hold_limit(m.has_hold_protected_stall(), m.hold_protected_stall(), "hold_protected_stall",
+             f.hold_protected_stall);
   if (const auto conflict = feature_conflict(f)) r.fail(conflict->field, conflict->reason);
   return f;
 }
@@ -169,6 +173,8 @@ pb::FeatureConfig to_proto(const FeatureSpec& f) {
   if (f.pibt_priority) m.set_pibt_priority(true);
   if (f.hold_unsafe_goals) m.set_hold_unsafe_goals(true);
   if (f.hold_patience > 0) m.set_hold_patience(static_cast<uint32_t>(f.hold_patience));
+  if (f.hold_protected_stall > 0)
+    m.set_hold_protected_stall(static_cast<uint32_t>(f.hold_protected_stall));
   return m;
 }
 

@@ -36,6 +36,9 @@ PibtStepper::PibtStepper(std::shared_ptr<const GridMap> map, int num_robots)
   tie_.assign(n_, 0.0);
   best_.assign(n_, 0);
   stall_.assign(n_, 0);
+  closest_.assign(n_, 0);
+  waiting_.assign(n_, 0);
+  retabled_.assign(n_, 0);
   redrawn_.assign(n_, 0);
   priority_.assign(n_, 0.0);
   float_priority_.assign(n_, 0.0f);
@@ -43,6 +46,7 @@ PibtStepper::PibtStepper(std::shared_ptr<const GridMap> map, int num_robots)
   safe_step_.assign(n_, -1);
   safe_at_.assign(n_, -1);
   safe_.assign(n_, 0);
+  protects_.assign(n_, -1);
   occ_now_.assign(nodes, -1);
   occ_next_.assign(nodes, -1);
   blocked_.assign(nodes, 0);
@@ -59,9 +63,10 @@ PibtStepper::PibtStepper(std::shared_ptr<const GridMap> map, int num_robots)
   fifo_.reserve(nodes);
 }
 
-void PibtStepper::set_hold_patience(int steps) {
-  if (steps < 0) throw std::invalid_argument("PibtStepper: negative hold patience");
-  hold_patience_ = steps;
+void PibtStepper::set_hold_limits(HoldLimits limits) {
+  if (limits.patience < 0 || limits.protected_stall < 0)
+    throw std::invalid_argument("PibtStepper: negative hold limit");
+  hold_limits_ = limits;
 }
 
 void PibtStepper::reset(const int32_t* goals, uint64_t seed) {
@@ -85,6 +90,9 @@ void PibtStepper::reset(const int32_t* goals, uint64_t seed) {
     elapsed_[i] = 0;
     best_[i] = std::numeric_limits<int32_t>::max();
     stall_[i] = 0;
+    closest_[i] = std::numeric_limits<int32_t>::max();
+    waiting_[i] = 0;
+    retabled_[i] = 0;
     redrawn_[i] = 0;
     tie_[i] = rng_.uniform();
     priority_[i] = tie_[i];
@@ -294,6 +302,16 @@ void PibtStepper::update_priorities(const int32_t* positions, const int32_t* goa
   ++step_;
   arrivals_.clear();
   for (int i = 0; i < n_; ++i) occ_now_[positions[i]] = i;  // goal_is_safe reads them
+  for (const int i : order_) {  // before the goal rule, which reads them
+    const int32_t d = dist_[i][positions[i]];
+    if (new_goal_[i] || retabled_[i] || d < closest_[i]) {
+      closest_[i] = d;
+      waiting_[i] = 0;
+    } else {
+      ++waiting_[i];
+    }
+    retabled_[i] = 0;
+  }
   for (const int i : order_) {
     const int p = positions[i];
     if (new_goal_[i] || p == goal_[i]) {
@@ -308,7 +326,6 @@ void PibtStepper::update_priorities(const int32_t* positions, const int32_t* goa
       ++elapsed_[i];
     }
     held_for_[i] = yielding_[i] ? held_for_[i] + 1 : 0;
-    held_[i] = yielding_[i] && (hold_patience_ == 0 || held_for_[i] <= hold_patience_);
     const int32_t d = dist_[i][p];
     if (new_goal_[i] || d < best_[i]) {
       best_[i] = d;
@@ -319,6 +336,12 @@ void PibtStepper::update_priorities(const int32_t* positions, const int32_t* goa
     }
     priority_[i] = elapsed_[i] + tie_[i];
     float_priority_[i] = static_cast<float>(priority_[i]);
+  }
+  for (const int i : order_) {
+    const int k = protects_[i];
+    held_[i] =
+        yielding_[i] && (hold_limits_.patience == 0 || held_for_[i] <= hold_limits_.patience) &&
+        (hold_limits_.protected_stall == 0 || k < 0 || waiting_[k] <= hold_limits_.protected_stall);
   }
   std::sort(order_.begin(), order_.end(), [this](int a, int b) {
     return priority_[a] != priority_[b] ? priority_[a] > priority_[b] : a < b;

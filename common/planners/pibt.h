@@ -68,6 +68,19 @@
 
 namespace gp {
 
+// When PibtStepper::held() lets go of a robot PIBT still holds back from its
+// goal; 0 turns a limit off.
+struct HoldLimits {
+  // Steps in a row the robot has been held back.
+  int patience = 0;
+  // Steps since the robot it protects last came closer to its own goal than
+  // it had been since its table last changed (of the robots its goal would
+  // wall off, the one that did so most recently; shuffling back and forth
+  // is no progress): a hold that no longer lets a robot through is let go,
+  // however long the floor makes the wait for one that does.
+  int protected_stall = 0;
+};
+
 // Computes the next node of every robot for one step. Allocates in the
 // constructor, in reset() (tables of goals not seen before), once per robot
 // the first time its table needs a repair, and for a lifelong goal not seen
@@ -140,13 +153,16 @@ class PibtStepper {
   const int32_t* const* distance_tables() const { return dist_.data(); }
   // True while robot i is held back from its goal (see above).
   bool yielding(int robot) const { return yielding_[robot] != 0; }
-  // For held(), kept across reset(): a robot held back for more than `steps`
-  // steps in a row no longer counts as held there, until PIBT lets it go
-  // (0, the default: held as long as PIBT holds it). PIBT's own moves do not
-  // change.
-  void set_hold_patience(int steps);
+  // While robot i is held back: the robot its goal would wall off that
+  // HoldLimits::protected_stall watches (-1 otherwise). Valid after
+  // update_priorities(), until step().
+  int protects(int robot) const { return yielding_[robot] ? protects_[robot] : -1; }
+  // For held(), kept across reset(): when a robot PIBT holds back no longer
+  // counts as held there (until PIBT lets it go and holds it anew). PIBT's
+  // own moves do not change.
+  void set_hold_limits(HoldLimits limits);
   // Every robot's flag as of the last step() or update_priorities(): held
-  // back from its goal, within the patience (FeatureSpec::hold_unsafe_goals
+  // back from its goal, within the hold limits (FeatureSpec::hold_unsafe_goals
   // reads them); the array lives as long as the stepper. Done robots' flags
   // are not meaningful.
   const uint8_t* held() const { return held_.data(); }
@@ -164,7 +180,7 @@ class PibtStepper {
   void add_obstacle(int node);
   void repair(int i, int node);
   bool goal_is_safe(int i);
-  bool stub_blocks(int i, int from);
+  int stub_blocks(int i, int from);
   int split_at(int cut, const int* nb, int m);
   int piece_of(int u) const;
 
@@ -173,7 +189,7 @@ class PibtStepper {
   DistanceCache cache_;
   Rng rng_;
   int64_t repairs_ = 0, holds_ = 0;
-  int hold_patience_ = 0;
+  HoldLimits hold_limits_;
   int step_ = 0;
   bool tables_updated_ = false;      // update_tables() ran for the coming step()
   bool priorities_updated_ = false;  // update_priorities() ran for the coming step()
@@ -189,16 +205,19 @@ class PibtStepper {
   std::vector<uint8_t> new_goal_;             // the goal changed this step
   std::vector<uint8_t> yielding_;             // held back: its goal is not safe yet
   std::vector<int32_t> held_for_;             // steps in a row held back
-  std::vector<uint8_t> held_;                 // held back within the patience
+  std::vector<uint8_t> held_;                 // held back within the hold limits
   std::vector<int32_t> elapsed_;              // steps since the last goal
   std::vector<double> tie_;                   // tie-breaker in [0, 1)
   std::vector<int32_t> best_, stall_;         // closest to the goal yet; steps since
+  std::vector<int32_t> closest_, waiting_;    // closest since the table changed; steps since
+  std::vector<uint8_t> retabled_;             // the table was repaired since the last step
   std::vector<uint8_t> redrawn_;              // the tie was redrawn this episode
   std::vector<double> priority_;              // elapsed + tie-breaker
   std::vector<float> float_priority_;         // the same as float
   std::vector<int32_t> order_;                // robots not done, by priority
   std::vector<int32_t> safe_step_, safe_at_;  // goal_is_safe cache: step, arrivals
   std::vector<uint8_t> safe_;
+  std::vector<int32_t> protects_;      // when not safe: a robot the goal would wall off, or -1
   const float* preference_ = nullptr;  // see set_preferences
   const int32_t* pos_ = nullptr;       // the current step's positions
   int32_t* next_ = nullptr;            // the current step's output

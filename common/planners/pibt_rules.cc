@@ -41,6 +41,7 @@ void PibtStepper::repair(int i, int node) {
   }
   if (!changes) return;
   ++repairs_;
+  retabled_[i] = 1;
   if (!owns_[i]) {
     own_[i].assign(d, d + map_->num_nodes());  // allocates once per robot
     dist_[i] = own_[i].data();
@@ -183,8 +184,9 @@ int PibtStepper::piece_of(int u) const {
 // finish? In a corridor robots keep their order, and a robot can never pass
 // its own goal (it would be done there). So a robot whose goal lies towards
 // the mouth is confined to the corridor, and so is everyone behind it: they
-// must then have goals in the corridor, in the order they stand.
-bool PibtStepper::stub_blocks(int i, int from) {
+// must then have goals in the corridor, in the order they stand. Returns a
+// robot that could no longer finish, or -1.
+int PibtStepper::stub_blocks(int i, int from) {
   const int32_t* next = map_->next_table();
   const int g = goal_[i];
   const auto open = [&](int u) { return u >= 0 && u != g && !blocked_[u] && !arriving_[u]; };
@@ -213,10 +215,10 @@ bool PibtStepper::stub_blocks(int i, int from) {
   constexpr int32_t kBeyond = std::numeric_limits<int32_t>::max();
   int32_t last = -1;
   bool ordered = true;  // targets so far strictly increase and stay in the corridor
-  bool blocks = false;
+  int blocks = -1;      // a robot it walls off
   // A robot standing on the goal now will be pushed off, maybe to the very
   // end of this corridor: count it there (position -1).
-  for (int32_t at = -1; at < length && !blocks; ++at) {
+  for (int32_t at = -1; at < length && blocks < 0; ++at) {
     const int v = at < 0 ? g : stub_[at];
     const int j = occ_now_[v];
     if (j < 0 || j == i || blocked_[v] || arriving_[goal_[j]]) continue;
@@ -225,13 +227,14 @@ bool PibtStepper::stub_blocks(int i, int from) {
     ordered = ordered && target != kBeyond && target > last;
     last = target;
     const bool confined = mouth < 0 || (target != kBeyond && target > at);
-    if (confined && !ordered) blocks = true;
+    if (confined && !ordered) blocks = j;
     // Robots still outside that must come in to a goal before j's can never
     // get past j.
-    for (int32_t b = 0; confined && b <= target && b < length && !blocks; ++b) {
+    for (int32_t b = 0; confined && b <= target && b < length && blocks < 0; ++b) {
       const int k = goal_owner_[stub_[b]];
-      blocks = k >= 0 && k != i && k != j && !blocked_[pos_[k]] && stub_index_[pos_[k]] < 0 &&
-               pos_[k] != g;
+      if (k >= 0 && k != i && k != j && !blocked_[pos_[k]] && stub_index_[pos_[k]] < 0 &&
+          pos_[k] != g)
+        blocks = k;
     }
   }
   for (const int v : stub_) stub_index_[v] = -1;
@@ -239,13 +242,15 @@ bool PibtStepper::stub_blocks(int i, int from) {
 }
 
 // True unless robot i stepping onto its goal now would cut another robot
-// (not done, not arriving, not already walled off) off from its goal.
+// (not done, not arriving, not already walled off) off from its goal; that
+// robot, when false, is protects_[i].
 bool PibtStepper::goal_is_safe(int i) {
   const int arrivals = static_cast<int>(arrivals_.size());
   if (safe_step_[i] == step_ && safe_at_[i] == arrivals) return safe_[i];
   safe_step_[i] = step_;
   safe_at_[i] = arrivals;
   safe_[i] = 1;
+  protects_[i] = -1;
   const int g = goal_[i];
   const int32_t* next = map_->next_table() + g * kNumActions;
   int nb[kNumActions];
@@ -256,13 +261,17 @@ bool PibtStepper::goal_is_safe(int i) {
   }
   if (m <= 1) return true;  // a dead end cuts nothing off
   for (int k = 0; k < m; ++k) {
-    if (stub_blocks(i, nb[k])) {
+    protects_[i] = stub_blocks(i, nb[k]);
+    if (protects_[i] >= 0) {
       safe_[i] = 0;
       return false;
     }
   }
   if (split_at(g, nb, m) == 1) return true;  // not a cut vertex
   const auto comp = [&](int u) { return piece_of(u); };
+  // With a protected-stall limit every robot cut off is looked at, and the
+  // one that came closer to its goal most recently is the one protected.
+  const bool all = hold_limits_.protected_stall > 0;
   for (int j = 0; j < n_; ++j) {
     const int pj = pos_[j], gj = goal_[j];
     if (j == i || blocked_[pj] || arriving_[gj] || dist_[j][pj] >= kUnreachable) continue;
@@ -271,12 +280,12 @@ bool PibtStepper::goal_is_safe(int i) {
       ok = true;
       for (int k = 0; k < m; ++k) ok = ok && comp(nb[k]) == comp(gj);
     }
-    if (!ok) {
-      safe_[i] = 0;
-      return false;
-    }
+    if (ok) continue;
+    safe_[i] = 0;
+    if (protects_[i] < 0 || waiting_[j] < waiting_[protects_[i]]) protects_[i] = j;
+    if (!all) return false;
   }
-  return true;
+  return safe_[i] != 0;
 }
 
 }  // namespace gp
