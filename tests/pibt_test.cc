@@ -629,23 +629,28 @@ TEST(Pibt, ProtectedStallLetsGoOfAHoldOnceTheRobotItProtectsStopsComingCloser) {
   // The same maze. With a protected stall of 5 a held robot's flag stays up
   // while the robot it protects has come closer to its goal than ever since
   // its table last changed (counted here from distances()) within the last
-  // 5 steps, however long the hold; PIBT's own moves do not change.
+  // 5 steps, however long the hold; PIBT's own moves do not change. With a
+  // patience of 8 as well, the flag stays up for 8 steps, and beyond them
+  // while the protected robot keeps coming closer.
   const auto map = std::make_shared<const GridMap>(generate_floor(FloorFamily::kMaze, 24, 24, 5));
   const int n = 30;
   const Task task = random_task(map, n, 4);
-  PibtStepper limited(map, n), plain(map, n);
+  PibtStepper limited(map, n), both(map, n), plain(map, n);
   limited.set_hold_limits({0, 5});
+  both.set_hold_limits({8, 5});
   EXPECT_THROW(limited.set_hold_limits({0, -1}), std::invalid_argument);
   limited.reset(task.goals.data(), 3);
+  both.reset(task.goals.data(), 3);
   plain.reset(task.goals.data(), 3);
-  std::vector<int32_t> pos = task.starts, next_limited(n), next_plain(n);
+  std::vector<int32_t> pos = task.starts, next_limited(n), next_both(n), next_plain(n);
   std::vector<uint8_t> done(n, 0);
   std::vector<int32_t> closest(n, std::numeric_limits<int32_t>::max()), stall(n, 0), run(n, 0);
   std::vector<std::vector<int32_t>> tables(n);
   int retabled = 0;
-  int released = 0, kept_long = 0;
+  int released = 0, kept_long = 0, extended = 0;
   for (int step = 0; step < 200; ++step) {
     limited.update_priorities(pos.data(), task.goals.data(), done.data());
+    both.update_priorities(pos.data(), task.goals.data(), done.data());
     plain.update_priorities(pos.data(), task.goals.data(), done.data());
     for (int i = 0; i < n; ++i) {
       if (done[i]) continue;
@@ -665,25 +670,32 @@ TEST(Pibt, ProtectedStallLetsGoOfAHoldOnceTheRobotItProtectsStopsComingCloser) {
       run[i] = plain.yielding(i) ? run[i] + 1 : 0;
       if (!plain.yielding(i)) {
         EXPECT_FALSE(limited.held()[i]);
+        EXPECT_FALSE(both.held()[i]);
         continue;
       }
       const int k = limited.protects(i);
       ASSERT_GE(k, 0) << "a held robot protects no one";
       ASSERT_NE(k, i);
       ASSERT_FALSE(done[k]);
+      ASSERT_EQ(both.protects(i), k);
       EXPECT_EQ(limited.held()[i] != 0, stall[k] <= 5);
+      EXPECT_EQ(both.held()[i] != 0, run[i] <= 8 || stall[k] <= 5);
       released += stall[k] > 5;
       kept_long += run[i] > 5 && stall[k] <= 5;
+      extended += run[i] > 8 && stall[k] <= 5;
     }
+    both.step(pos.data(), task.goals.data(), done.data(), next_both.data());
     limited.step(pos.data(), task.goals.data(), done.data(), next_limited.data());
     plain.step(pos.data(), task.goals.data(), done.data(), next_plain.data());
     ASSERT_EQ(next_limited, next_plain) << "step " << step;
+    ASSERT_EQ(next_both, next_plain) << "step " << step;
     pos = next_plain;
     for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
   }
   EXPECT_GT(retabled, 0) << "no table was repaired: the case is not covered";
   EXPECT_GT(released, 20) << "no hold outlasted the protected robot's progress";
   EXPECT_GT(kept_long, 0) << "no hold lasted longer than the stall limit: the case is not covered";
+  EXPECT_GT(extended, 0) << "no hold outlasted the patience: the case is not covered";
 }
 
 TEST(PibtController, PrioritiesFollowTheRobotsWhenTheCallerMovesThem) {

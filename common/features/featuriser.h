@@ -81,7 +81,8 @@ struct FeatureSpec {
   // With hold_unsafe_goals: a held robot is let go once the robot it protects
   // has not come closer to its goal for more than this many steps
   // (HoldLimits::protected_stall): the hold lasts as long as it lets that
-  // robot through, on a floor of any size. 0, the default: no such limit.
+  // robot through, on a floor of any size. With hold_patience as well, the
+  // robot is let go once past both. 0, the default: no such limit.
   int hold_protected_stall = 0;
 };
 

@@ -339,9 +339,8 @@ void PibtStepper::update_priorities(const int32_t* positions, const int32_t* goa
   }
   for (const int i : order_) {
     const int k = protects_[i];
-    held_[i] =
-        yielding_[i] && (hold_limits_.patience == 0 || held_for_[i] <= hold_limits_.patience) &&
-        (hold_limits_.protected_stall == 0 || k < 0 || waiting_[k] <= hold_limits_.protected_stall);
+    held_[i] = yielding_[i] && !(hold_limits_.past_patience(held_for_[i]) &&
+                                 hold_limits_.past_stall(k < 0 ? 0 : waiting_[k]));
   }
   std::sort(order_.begin(), order_.end(), [this](int a, int b) {
     return priority_[a] != priority_[b] ? priority_[a] > priority_[b] : a < b;

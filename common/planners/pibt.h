@@ -69,7 +69,9 @@
 namespace gp {
 
 // When PibtStepper::held() lets go of a robot PIBT still holds back from its
-// goal; 0 turns a limit off.
+// goal: once past every limit set (0 turns one off; with none set, never).
+// With both, a hold lasts for the patience, and beyond it as long as the
+// robot it protects keeps coming closer.
 struct HoldLimits {
   // Steps in a row the robot has been held back.
   int patience = 0;
@@ -79,6 +81,13 @@ struct HoldLimits {
   // is no progress): a hold that no longer lets a robot through is let go,
   // however long the floor makes the wait for one that does.
   int protected_stall = 0;
+
+  bool past_patience(int held_for) const {
+    return patience > 0 ? held_for > patience : protected_stall > 0;
+  }
+  bool past_stall(int waited) const {
+    return protected_stall > 0 ? waited > protected_stall : patience > 0;
+  }
 };
 
 // Computes the next node of every robot for one step. Allocates in the
