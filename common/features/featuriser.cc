@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace gp {
 
@@ -15,18 +16,14 @@ std::optional<FeatureConflict> feature_conflict(const FeatureSpec& spec) {
     return FeatureConflict{"hold_unsafe_goals",
                            "needs features.pibt_priority: the PIBT expert run alongside the robots "
                            "says which are held back"};
-  if (spec.hold_patience < 0)
-    return FeatureConflict{"hold_patience",
-                           "must be 0 or more, got " + std::to_string(spec.hold_patience)};
-  if (spec.hold_patience > 0 && !spec.hold_unsafe_goals)
-    return FeatureConflict{"hold_patience",
-                           "needs features.hold_unsafe_goals: it limits how long robots are held"};
-  if (spec.hold_protected_stall < 0)
-    return FeatureConflict{"hold_protected_stall",
-                           "must be 0 or more, got " + std::to_string(spec.hold_protected_stall)};
-  if (spec.hold_protected_stall > 0 && !spec.hold_unsafe_goals)
-    return FeatureConflict{"hold_protected_stall",
-                           "needs features.hold_unsafe_goals: it limits how long robots are held"};
+  const std::pair<const char*, int> hold_limits[] = {
+      {"hold_patience", spec.hold_patience}, {"hold_protected_stall", spec.hold_protected_stall}};
+  for (const auto& [field, value] : hold_limits) {
+    if (value < 0) return FeatureConflict{field, "must be 0 or more, got " + std::to_string(value)};
+    if (value > 0 && !spec.hold_unsafe_goals)
+      return FeatureConflict{
+          field, "needs features.hold_unsafe_goals: it limits how long robots are held"};
+  }
   return std::nullopt;
 }
 
