@@ -302,7 +302,11 @@ void PibtStepper::update_priorities(const int32_t* positions, const int32_t* goa
   ++step_;
   arrivals_.clear();
   for (int i = 0; i < n_; ++i) occ_now_[positions[i]] = i;  // goal_is_safe reads them
-  for (const int i : order_) {  // before the goal rule, which reads them
+  // Progress records for HoldLimits::protected_stall, before the goal rule
+  // reads them; only kept where that limit is set.
+  choosing_protected_ = hold_limits_.protected_stall > 0;
+  for (int k = 0; choosing_protected_ && k < static_cast<int>(order_.size()); ++k) {
+    const int i = order_[k];
     const int32_t d = dist_[i][positions[i]];
     if (new_goal_[i] || retabled_[i] || d < closest_[i]) {
       closest_[i] = d;
@@ -337,6 +341,7 @@ void PibtStepper::update_priorities(const int32_t* positions, const int32_t* goa
     priority_[i] = elapsed_[i] + tie_[i];
     float_priority_[i] = static_cast<float>(priority_[i]);
   }
+  choosing_protected_ = false;
   for (const int i : order_) {
     const int k = protects_[i];
     held_[i] = yielding_[i] && !(hold_limits_.past_patience(held_for_[i]) &&

@@ -202,6 +202,7 @@ class PibtStepper {
   int step_ = 0;
   bool tables_updated_ = false;      // update_tables() ran for the coming step()
   bool priorities_updated_ = false;  // update_priorities() ran for the coming step()
+  bool choosing_protected_ = false;  // goal_is_safe picks protects_ among all cut off
   bool failed_on_yield_ = false;     // the last failed plan_robot() was stopped by a yielding robot
 
   // Per robot.

@@ -269,9 +269,11 @@ bool PibtStepper::goal_is_safe(int i) {
   }
   if (split_at(g, nb, m) == 1) return true;  // not a cut vertex
   const auto comp = [&](int u) { return piece_of(u); };
-  // With a protected-stall limit every robot cut off is looked at, and the
-  // one that came closer to its goal most recently is the one protected.
-  const bool all = hold_limits_.protected_stall > 0;
+  // Choosing the protected robot (update_priorities under a protected-stall
+  // limit), every robot cut off is looked at, and the one that came closer
+  // to its goal most recently is the one protected; planning needs only the
+  // answer.
+  const bool all = choosing_protected_;
   for (int j = 0; j < n_; ++j) {
     const int pj = pos_[j], gj = goal_[j];
     if (j == i || blocked_[pj] || arriving_[gj] || dist_[j][pj] >= kUnreachable) continue;
