@@ -332,18 +332,42 @@ void RolloutWorker::infer() {
       if (options_.features.hold_unsafe_goals) g.views[b].held = e.expert->held();
     }
     g.featuriser->featurise(g.views.data(), count, g.batch);
-    const ModelOutput out = model_->forward(wrap_inputs(g.batch, g.featuriser->map_tensors()));
-    const torch::Tensor log_p =
-        torch::log_softmax(out.logits.reshape({count * g.n, kNumActions}), 1);
-    torch::multinomial_out(g.sampled, log_p.exp(), 1, /*replacement=*/false, generator_);
+    const ModelInputs in = wrap_inputs(g.batch, g.featuriser->map_tensors());
+    torch::Tensor values;
+    // Where the expert drives, its moves are the ones taken (and, ranked,
+    // the ones the robots below read).
+    const auto expert_move = [&](int64_t row) -> int64_t {
+      const Env& e = *envs_[static_cast<size_t>(g.envs[row / g.n])];
+      return e.expert_drives ? e.expert_actions[static_cast<size_t>(row % g.n)] : -1;
+    };
+    torch::Tensor log_p;
+    if (model_->ranked()) {
+      const ActionChooser choose = [&](const torch::Tensor& logits, const int64_t* rows, int64_t k,
+                                       int64_t* out) {
+        const torch::Tensor drawn =
+            torch::multinomial(torch::softmax(logits, -1), 1, /*replacement=*/false, generator_);
+        const int64_t* d = drawn.data_ptr<int64_t>();
+        for (int64_t t = 0; t < k; ++t) {
+          const int64_t expert = expert_move(rows[t]);
+          out[rows[t]] = expert >= 0 ? expert : d[t];
+        }
+      };
+      const ModelOutput out = decide(*model_, in, choose);
+      g.sampled.copy_(out.actions.reshape({count * g.n, 1}));
+      log_p = torch::log_softmax(out.logits.reshape({count * g.n, kNumActions}), 1);
+      values = out.values.contiguous();
+    } else {
+      const ModelOutput out = model_->forward(in);
+      log_p = torch::log_softmax(out.logits.reshape({count * g.n, kNumActions}), 1);
+      torch::multinomial_out(g.sampled, log_p.exp(), 1, /*replacement=*/false, generator_);
+      values = out.values.contiguous();
+    }
     int64_t* a = g.sampled.data_ptr<int64_t>();
-    for (int b = 0; b < count; ++b) {
-      const Env& e = *envs_[static_cast<size_t>(g.envs[b])];
-      if (!e.expert_drives) continue;
-      for (int i = 0; i < g.n; ++i) a[b * g.n + i] = e.expert_actions[static_cast<size_t>(i)];
+    for (int64_t row = 0; row < int64_t{count} * g.n; ++row) {
+      const int64_t expert = expert_move(row);
+      if (expert >= 0) a[row] = expert;
     }
     const torch::Tensor chosen = log_p.gather(1, g.sampled).contiguous();
-    const torch::Tensor values = out.values.contiguous();
     const float* lp = chosen.data_ptr<float>();
     const float* v = values.data_ptr<float>();
     for (int b = 0; b < count; ++b) {

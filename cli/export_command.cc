@@ -27,6 +27,7 @@ struct ExportArgs {
   int probe_envs = 2;
   std::string policy_mode;
   double policy_temperature = 1.0;
+  std::string policy_order;
 };
 
 // Where the weights come from: a policy file (re-export) or checkpoint, or,
@@ -57,6 +58,7 @@ int run_export(const ExportArgs& a, const CLI::App& cmd) {
   PolicyDecoding decoding = source.decoding.value_or(PolicyDecoding{});
   if (cmd.count("--policy-mode")) decoding.mode = a.policy_mode;
   if (cmd.count("--policy-temperature")) decoding.temperature = a.policy_temperature;
+  if (cmd.count("--policy-order")) decoding.order = a.policy_order;
   const std::string state_dict = beside(a.out, ".state_dict.pt"), metadata = beside(a.out, ".json");
   try {
     export_policy(setup, source.model.spec, *source.model.net, source.weights.version(), a.out,
@@ -103,6 +105,10 @@ Action add_export_command(CLI::App& app) {
   cmd->add_option("--policy-temperature", args->policy_temperature,
                   "Sampling temperature to record (default: --from's, else 1)")
       ->check(CLI::Range(0.01, 100.0));
+  cmd->add_option("--policy-order", args->policy_order,
+                  "Order to record: simultaneous or ranked (default: --from's, else "
+                  "simultaneous)")
+      ->check(CLI::IsMember({"simultaneous", "ranked"}));
   return [args, cmd] { return run_export(*args, *cmd); };
 }
 

@@ -17,6 +17,7 @@
 
 #ifdef GRAPHPROX_WITH_TORCH
 #include "model/policy_file.h"
+#include "model/policy_weights.h"
 #endif
 
 namespace gp::cli {
@@ -29,15 +30,25 @@ struct PackageArgs {
   int curve_points = 200;
   std::string policy_mode = "sample";
   double policy_temperature = 1.0;
+  std::string policy_order;  // empty: ranked for a network trained so, else simultaneous
 };
+
+#ifdef GRAPHPROX_WITH_TORCH
+PolicyDecoding recorded_decoding(const PackageArgs& a, const graphprox::proto::PolicyWeights& w) {
+  PolicyDecoding d{a.policy_mode, a.policy_temperature};
+  d.order = !a.policy_order.empty()                    ? a.policy_order
+            : weights_spec(w).graphprox.ranked_intents ? "ranked"
+                                                       : "simultaneous";
+  return d;
+}
+#endif
 
 // The run's policy file, loaded (and so checked) and written again recording
 // the decoding.
 void package_policy(const PackageArgs& a, const fs::path& from, const fs::path& to) {
 #ifdef GRAPHPROX_WITH_TORCH
   const PolicyFile file = load_policy_file(from.string());
-  save_policy_file(to.string(), file.weights, file.probe,
-                   PolicyDecoding{a.policy_mode, a.policy_temperature});
+  save_policy_file(to.string(), file.weights, file.probe, recorded_decoding(a, file.weights));
 #else
   (void)a;
   (void)to;
@@ -112,7 +123,7 @@ int run_package(const PackageArgs& a) {
   write_file_atomically((out / "summary.json").string(), summary);
   write_file_atomically((out / "curve.jsonl").string(), curve);
   std::cout << "packaged " << a.run_dir << " into " << a.out << " (policy decoding "
-            << a.policy_mode;
+            << (a.policy_order.empty() ? "" : a.policy_order + " ") << a.policy_mode;
   if (a.policy_mode == "sample") std::cout << " at temperature " << a.policy_temperature;
   std::cout << ")\n";
   return 0;
@@ -135,6 +146,10 @@ Action add_package_command(CLI::App& app) {
   cmd->add_option("--policy-temperature", args->policy_temperature,
                   "Sampling temperature it records (default 1)")
       ->check(CLI::Range(0.01, 100.0));
+  cmd->add_option("--policy-order", args->policy_order,
+                  "Order it records: simultaneous or ranked (default: ranked for a network "
+                  "trained with model.graphprox.ranked_intents, else simultaneous)")
+      ->check(CLI::IsMember({"simultaneous", "ranked"}));
   return [args] { return run_package(*args); };
 }
 

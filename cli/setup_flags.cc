@@ -36,6 +36,11 @@ void add_setup_flags(CLI::App& cmd, SetupFlags& f) {
          "--policy-temperature", f.policy_temperature,
          "When sampling: draw from softmax(logits / T) (default: the policy file's, else 1)")
       ->check(CLI::Range(0.01, 100.0));
+  cmd.add_option("--policy-order", f.policy_order,
+                 "Learned methods: robots choose at once (simultaneous), or in PIBT's order, "
+                 "each reading the moves of those above it (ranked; policies with intent "
+                 "exchange) (default: what the policy file records, else simultaneous)")
+      ->check(CLI::IsMember({"simultaneous", "ranked"}));
 }
 
 RunSetup make_setup(const SetupFlags& f, const CLI::App& cmd) {
@@ -156,6 +161,7 @@ std::unique_ptr<Controller> make_method(const std::string& method, const RunSetu
     request.decoding.mode =
         flags.policy_mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample;
   if (cmd.count("--policy-temperature")) request.decoding.temperature = flags.policy_temperature;
+  if (cmd.count("--policy-order")) request.decoding.ranked = flags.policy_order == "ranked";
   return info->make(request);
 }
 

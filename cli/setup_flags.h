@@ -22,7 +22,8 @@ struct SetupFlags {
   double time_limit_s = 0.0;
   // Learned methods: --policy [METHOD=]FILE (repeatable), --policy-mode.
   std::vector<std::string> policies;
-  std::string policy_mode;  // empty: what the policy file records, else sample
+  std::string policy_mode;   // empty: what the policy file records, else sample
+  std::string policy_order;  // empty: what the policy file records, else simultaneous
   double policy_temperature = 1.0;
 };
 

@@ -82,7 +82,7 @@ void PpoTrainer::forget_other_floors(const RolloutBatch& b) {
 }
 
 ModelOutput PpoTrainer::forward_scenes(const RolloutBatch& b, const int32_t* scenes, int count,
-                                       FeatureBatch& features) {
+                                       FeatureBatch& features, int64_t* moves) {
   Featuriser& featuriser = featuriser_for(b, b.scene_floor(scenes[0]));
   auto t0 = std::chrono::steady_clock::now();
   views_.resize(static_cast<size_t>(count));
@@ -90,7 +90,10 @@ ModelOutput PpoTrainer::forward_scenes(const RolloutBatch& b, const int32_t* sce
   featuriser.featurise(views_.data(), count, features);
   timing_.featurise_s += seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
-  ModelOutput out = model_->forward(wrap_inputs(features, featuriser.map_tensors()));
+  ModelInputs in = wrap_inputs(features, featuriser.map_tensors());
+  if (moves && model_->ranked())
+    in.committed = torch::from_blob(moves, {count, b.scene_robots(scenes[0])}, torch::kInt64);
+  ModelOutput out = model_->forward(in);
   (torch::GradMode::is_enabled() ? timing_.forward_s : timing_.prepare_forward_s) +=
       seconds_since(t0);
   return out;
@@ -220,11 +223,14 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
   if (group_features_.size() < groups.size()) group_features_.resize(groups.size());
   size_t g = 0;
   std::vector<int32_t> scenes;
+  size_t first_move = 0;  // the group's moves in `actions`
   for (const auto& [key, js] : groups) {
     const int n = key.second, m = static_cast<int>(js.size());
     scenes.clear();
     for (const int32_t j : js) scenes.push_back(b.state_scene[j]);
-    const ModelOutput out = forward_scenes(b, scenes.data(), m, group_features_[g++]);
+    const ModelOutput out =
+        forward_scenes(b, scenes.data(), m, group_features_[g++], actions.data() + first_move);
+    first_move += static_cast<size_t>(m) * n;
     logits_parts.push_back(out.logits.reshape({static_cast<int64_t>(m) * n, kNumActions}));
     value_parts.push_back(out.values.reshape({static_cast<int64_t>(m) * n}));
   }

@@ -142,8 +142,10 @@ class PpoTrainer {
   Losses losses(const PreparedBatch& p, const std::vector<int32_t>& transitions);
   // Scenes that share one floor and robot count, featurised into `features`
   // (which must outlive the backward pass of the result).
+  // `moves` ([count, N], the transitions' actions) is what a ranked network
+  // reads as the robots' chosen moves; value-only passes leave it out.
   ModelOutput forward_scenes(const RolloutBatch& b, const int32_t* scenes, int count,
-                             FeatureBatch& features);
+                             FeatureBatch& features, int64_t* moves = nullptr);
   Featuriser& featuriser_for(const RolloutBatch& b, int floor);
   void forget_other_floors(const RolloutBatch& b);
   float to_model_units(float v) const;

@@ -420,6 +420,73 @@ TEST(IntentWindows, CountsTheExpectedArrivalsOfTheOthersByRank) {
   EXPECT_EQ(out2[2 * s + 3], 1.0f);  // and robot 0 above robot 1
 }
 
+// Committed moves (ranked decoding): a robot that outranks robot 0 counts 1
+// on the cell its chosen move ends on, whatever its distribution said; the
+// others still count by expectation. With rows, only those robots' rows are
+// written, in order; an outranking robot in reach without a move is refused.
+TEST(IntentWindows, CommittedMovesOfTheRobotsAboveCountWhereTheyEnd) {
+  const int64_t h = 5, w = 5, r = 1, s = 9, n = 4, rf = kRobotTie + 1;
+  const std::vector<int64_t> cells = {2 * w + 2, 2 * w + 3, 0 * w + 2, 0};
+  std::vector<float> p(n * kNumActions, 0.0f), robot(n * rf, 0.0f);
+  p[0 * kNumActions + kWait] = 1.0f;
+  p[1 * kNumActions + kWest] = 0.6f;
+  p[1 * kNumActions + kWait] = 0.4f;
+  p[2 * kNumActions + kSouth] = 1.0f;
+  p[3 * kNumActions + kNorth] = 1.0f;
+  robot[0 * rf + kRobotElapsed] = 0.5f;
+  robot[1 * rf + kRobotElapsed] = 0.5f;
+  robot[1 * rf + kRobotTie] = -0.1f;
+  robot[2 * rf + kRobotElapsed] = 0.9f;
+  // Robot 2 chose to wait (it had put no mass there), two rows above robot
+  // 0: outside its window. Robot 1, below robot 0, has chosen too, but
+  // robot 0 reads its expectation.
+  const std::vector<int64_t> committed = {-1, kWait, kWait, -1};
+  const std::vector<int64_t> rows = {0};
+  std::vector<float> out(2 * s, -1.0f);
+  model_detail::IntentScratch scratch;
+  model_detail::intent_windows(p.data(), cells.data(), robot.data(), 1, n, rf, h, w, r, out.data(),
+                               scratch, {committed.data(), rows.data(), 1});
+  std::vector<float> expected0(2 * s, 0.0f);
+  expected0[s + 4] = 0.6f;
+  expected0[s + 5] = 0.4f;
+  EXPECT_EQ(std::vector<float>(out.begin(), out.begin() + 2 * s), expected0);
+  // Robot 1 is outranked by robot 0, which has no move yet and would end
+  // in robot 1's window: refused.
+  const std::vector<int64_t> row1 = {1};
+  EXPECT_THROW(
+      model_detail::intent_windows(p.data(), cells.data(), robot.data(), 1, n, rf, h, w, r,
+                                   out.data(), scratch, {committed.data(), row1.data(), 1}),
+      std::logic_error);
+  // Once robot 0 has chosen to go north, robot 1 reads it on the cell
+  // north-west of it (robot 2's wait is outside its window).
+  const std::vector<int64_t> both = {kNorth, kWait, kWait, -1};
+  model_detail::intent_windows(p.data(), cells.data(), robot.data(), 1, n, rf, h, w, r, out.data(),
+                               scratch, {both.data(), row1.data(), 1});
+  std::vector<float> expected1(2 * s, 0.0f);
+  expected1[0] = 1.0f;
+  EXPECT_EQ(std::vector<float>(out.begin(), out.begin() + 2 * s), expected1);
+}
+
+// Waves: a robot waits for the robots above it within reach, and no longer.
+TEST(IntentWindows, RankWavesFollowTheOrderOfRobotsWithinReach) {
+  const int64_t h = 1, w = 12, n = 4, rf = kRobotTie + 1;
+  // Robots at x = 0, 2, 4 and 11; ranks 3, 2, 1, 0 from the west.
+  const std::vector<int64_t> cells = {0, 2, 4, 11};
+  std::vector<float> robot(n * rf, 0.0f);
+  for (int i = 0; i < n; ++i) robot[i * rf + kRobotElapsed] = static_cast<float>(n - i);
+  std::vector<int32_t> wave(n, -1);
+  model_detail::IntentScratch scratch;
+  EXPECT_EQ(
+      model_detail::rank_waves(cells.data(), robot.data(), 1, n, rf, h, w, 2, wave.data(), scratch),
+      3);
+  EXPECT_EQ(wave, (std::vector<int32_t>{0, 1, 2, 0}));
+  // Reach 1: nobody is that close to a robot above it.
+  EXPECT_EQ(
+      model_detail::rank_waves(cells.data(), robot.data(), 1, n, rf, h, w, 1, wave.data(), scratch),
+      1);
+  EXPECT_EQ(wave, (std::vector<int32_t>{0, 0, 0, 0}));
+}
+
 // A spec with the priority features and `rounds` intent rounds.
 ModelSpec intent_spec(const Inputs& in, int rounds) {
   ModelSpec spec;
@@ -498,6 +565,59 @@ TEST_F(GraphProxNetTest, IntentRoundsAgreeOnEveryPathAndReachTheirLayers) {
   EXPECT_TRUE(torch::isfinite(l2).all().item<bool>());
 }
 
+// Ranked decoding: the moves a chooser picks wave by wave are the ones the
+// network reads back as committed (what the learner does with a chunk), so
+// the logits agree; they differ from the simultaneous ones; a network
+// without intent exchange hands every robot to the chooser at once.
+TEST_F(GraphProxNetTest, RankedDecodingIsWhatCommittedMovesReadBack) {
+  Inputs in(warehouse(20, 20), 3, 40, 47, priority_features());
+  GraphProxConfig c = intent_config(in, 1);
+  c.ranked_intents = true;
+  GraphProxNet net = make_net(c, 47);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : net->named_parameters())
+      if (p.key().rfind("intent.4.", 0) == 0) p.value().normal_(0.0, 0.5);
+  }
+  EXPECT_TRUE(net->ranked());
+  torch::NoGradGuard no_grad;
+  int calls = 0;
+  at::Generator gen = at::detail::createCPUGenerator(5);
+  const ActionChooser choose = [&](const torch::Tensor& logits, const int64_t* rows, int64_t count,
+                                   int64_t* out) {
+    ++calls;
+    const torch::Tensor d = torch::multinomial(torch::softmax(logits, -1), 1, false, gen);
+    for (int64_t k = 0; k < count; ++k) out[rows[k]] = d.data_ptr<int64_t>()[k];
+  };
+  const ModelOutput ranked = decide(*net, in.tensors, choose);
+  EXPECT_GT(calls, 1);
+  ASSERT_TRUE(ranked.actions.defined());
+  EXPECT_GE(ranked.actions.min().item<int64_t>(), 0);
+  // Chosen moves are legal.
+  const torch::Tensor legal =
+      in.tensors.action_mask.to(torch::kInt64).gather(2, ranked.actions.unsqueeze(2));
+  EXPECT_TRUE(legal.eq(1).all().item<bool>());
+  ModelInputs replay = in.tensors;
+  replay.committed = ranked.actions;
+  for (const MessagePassing mode :
+       {MessagePassing::kDense, MessagePassing::kSparse, MessagePassing::kLocal}) {
+    net->set_message_passing(mode);
+    const ModelOutput back = net->forward(replay);
+    EXPECT_LT((back.logits - ranked.logits).abs().max().item<double>(), 1e-4) << to_string(mode);
+    EXPECT_TRUE(torch::equal(back.values, net->forward(in.tensors).values));
+  }
+  EXPECT_GT((net->forward(in.tensors).logits - ranked.logits).abs().max().item<double>(), 1e-4);
+  replay.choose = &choose;
+  EXPECT_THROW(net->forward(replay), c10::Error);
+
+  GraphProxNet plain = make_net(intent_config(in, 0), 47);
+  calls = 0;
+  const ModelOutput once = decide(*plain, in.tensors, choose);
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(once.actions.sizes(), torch::IntArrayRef({3, 40}));
+  EXPECT_FALSE(plain->ranked());
+}
+
 // Intent rounds need the priority features, which say who outranks whom.
 TEST_F(GraphProxNetTest, IntentConfigNeedsThePriorityFeatures) {
   GraphProxConfig c;
@@ -507,6 +627,9 @@ TEST_F(GraphProxNetTest, IntentConfigNeedsThePriorityFeatures) {
   c.node_channels = kNumBaseNodeChannels + kNumPriorityFeatures;
   EXPECT_NO_THROW(GraphProxNet{c});
   c.intent_rounds = kMaxIntentRounds + 1;
+  EXPECT_THROW(GraphProxNet{c}, std::invalid_argument);
+  c.intent_rounds = 0;
+  c.ranked_intents = true;  // ranked needs a round to rank
   EXPECT_THROW(GraphProxNet{c}, std::invalid_argument);
 }
 

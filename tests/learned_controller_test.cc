@@ -285,6 +285,57 @@ TEST_F(LearnedControllerTest, LacamOverThePolicyPlansEveryEpisodeUnderBothRules)
   }
 }
 
+// Ranked decoding: robots choose in PIBT's order through the network's
+// intent round. It replays from the seed, never takes an illegal move,
+// differs from choosing at once, and needs a network with intent exchange.
+TEST_F(LearnedControllerTest, RankedDecodingReplaysAndNeedsIntentExchange) {
+  FeatureSpec features;
+  features.priority = true;
+  Featuriser featuriser(map_, features);
+  GraphProxConfig config;
+  config.node_channels = featuriser.num_node_channels();
+  config.robot_features = featuriser.num_robot_features();
+  config.layers = 2;
+  config.width = 8;
+  config.intent_rounds = 1;
+  torch::manual_seed(9);
+  GraphProxNet net(config);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : net->named_parameters())
+      if (p.key().rfind("actor.4", 0) == 0 || p.key().rfind("intent.4", 0) == 0)
+        p.value().normal_(0.0, 3.0);
+  }
+  FeatureBatch batch;
+  ModelSpec spec;
+  spec.graphprox = config;
+  spec.features = features;
+  save_policy_file(path("intents.pt"), to_weights(*net, spec, 5),
+                   make_probe(*net, probe_inputs(featuriser, batch)));
+  for (const PolicyMode mode : {PolicyMode::kSample, PolicyMode::kArgmax}) {
+    PolicySampling ranked{mode};
+    ranked.ranked = true;
+    LearnedController r("graphprox", path("intents.pt"), ranked);
+    LearnedController at_once("graphprox", path("intents.pt"), {mode});
+    int differ = 0;
+    for (uint64_t seed = 0; seed < 5; ++seed) {
+      std::vector<uint8_t> a, again, b;
+      EXPECT_EQ(episode(r, seed, &a).illegal_actions, 0);
+      episode(r, seed, &again);
+      episode(at_once, seed, &b);
+      EXPECT_EQ(a, again) << "seed " << seed;
+      differ += a != b;
+    }
+    EXPECT_GT(differ, 0);
+  }
+  PolicySampling ranked{PolicyMode::kSample};
+  ranked.ranked = true;
+  const InputError e =
+      test::expect_input_error([&] { LearnedController("graphprox", policy_, ranked); });
+  EXPECT_EQ(e.file(), policy_);
+  EXPECT_NE(e.reason().find("intent exchange"), std::string::npos) << e.what();
+}
+
 TEST_F(LearnedControllerTest, RefusesAPolicyOfAnotherKind) {
   const InputError e =
       test::expect_input_error([&] { LearnedController("mappo", policy_, {PolicyMode::kSample}); });

@@ -116,6 +116,12 @@ TEST_F(PolicyFileTest, TheRecordedDecodingRoundTripsAndOldFilesHaveNone) {
 
   save_policy_file(path("argmax.pt"), back.weights, back.probe, PolicyDecoding{"argmax", 0.5});
   EXPECT_EQ(*load_policy_file(path("argmax.pt")).decoding, (PolicyDecoding{"argmax", 0.5}));
+  PolicyDecoding ranked{"sample", 1.0, "ranked"};
+  save_policy_file(path("ranked.pt"), back.weights, back.probe, ranked);
+  EXPECT_EQ(*load_policy_file(path("ranked.pt")).decoding, ranked);
+  ranked.order = "sideways";
+  EXPECT_THROW(save_policy_file(path("bad.pt"), back.weights, back.probe, ranked),
+               std::invalid_argument);
   save_policy_file(path("old.pt"), back.weights, back.probe, std::nullopt);
   EXPECT_FALSE(load_policy_file(path("old.pt")).decoding.has_value());
   EXPECT_THROW(
@@ -136,6 +142,14 @@ TEST_F(PolicyFileTest, ARecordedDecodingThatMakesNoSenseIsRefused) {
   std::ofstream(path("t0.pt"), std::ios::binary).write(out.data(), out.size());
   const InputError e = test::expect_input_error([&] { load_policy_file(path("t0.pt")); });
   EXPECT_NE(e.reason().find("decoding.temperature"), std::string::npos) << e.what();
+  d.insert_or_assign("temperature", torch::tensor(1.0, torch::kFloat64));
+  d.insert("order", std::string("backwards"));
+  root.insert_or_assign("decoding", d);
+  const std::vector<char> order = torch::pickle_save(root);
+  std::ofstream(path("order.pt"), std::ios::binary).write(order.data(), order.size());
+  const InputError o = test::expect_input_error([&] { load_policy_file(path("order.pt")); });
+  EXPECT_NE(o.reason().find("decoding.order"), std::string::npos) << o.what();
+  EXPECT_NE(o.reason().find("backwards"), std::string::npos) << o.what();
 }
 
 TEST_F(PolicyFileTest, WritingLeavesNoTemporaryFile) {

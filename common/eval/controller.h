@@ -51,6 +51,11 @@ struct PolicySampling {
   // moves by the policy's probabilities (PibtStepper::set_preferences;
   // collision-free by construction; mode and temperature do not matter).
   bool pibt = false;
+  // Ranked decoding: the robots choose in PIBT's order, each one's intent
+  // exchange reading the moves chosen by those that outrank it
+  // (model/actor_critic.h); needs a network with intent exchange; ignored
+  // under pibt.
+  bool ranked = false;
 };
 
 // Settings of the methods, from the config's `planners` section and flags.

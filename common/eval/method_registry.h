@@ -21,6 +21,7 @@ namespace gp {
 struct DecodingRequest {
   std::optional<PolicyMode> mode;
   std::optional<double> temperature;
+  std::optional<bool> ranked;  // --policy-order ranked
 };
 
 // What a method's factory gets.

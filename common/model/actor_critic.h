@@ -7,6 +7,7 @@
 
 #include <torch/torch.h>
 
+#include <functional>
 #include <memory>
 
 #include "features/feature_batch.h"
@@ -29,9 +30,26 @@ inline constexpr float kMaskedLogit = -1e9f;
 //   robot_cell    int64   [B, N]
 //   robot_node    int64   [B, N]
 //   action_mask   uint8   [B, N, 5]       1 = legal; at least one per robot
+//
+// Ranked decoding (a network with intent exchange, GraphProxNet): robots
+// choose in PIBT's order, each reading the chosen moves of the robots that
+// outrank it in its last round instead of their expected moves.
+//   committed     int64   [B, N]          optional: the moves chosen (a chunk's
+//                                         actions), read that way by every robot
+//   choose        optional: the model calls it with the final logits [k, 5]
+//                 of robots rows[0..k) (indices b * N + i, ascending), once
+//                 per wave of robots that may choose together, and it writes
+//                 their moves to actions[rows[t]]; ModelOutput::actions holds
+//                 them all afterwards. Models without intent exchange call it
+//                 once for every robot (decide()).
+// Given neither, every robot reads the others' expected moves (simultaneous).
+using ActionChooser = std::function<void(const torch::Tensor& logits, const int64_t* rows,
+                                         int64_t count, int64_t* actions)>;
 struct ModelInputs {
   torch::Tensor node, free_mask, cell_of_node, edge_index;
   torch::Tensor robot, robot_cell, robot_node, action_mask;
+  torch::Tensor committed;
+  const ActionChooser* choose = nullptr;
 };
 
 // Wraps the buffers without a copy (torch::from_blob). The tensors alias
@@ -40,8 +58,9 @@ struct ModelInputs {
 ModelInputs wrap_inputs(const FeatureBatch& batch, const MapTensors& map);
 
 struct ModelOutput {
-  torch::Tensor logits;  // float32 [B, N, 5], kMaskedLogit on illegal actions
-  torch::Tensor values;  // float32 [B, N]
+  torch::Tensor logits;   // float32 [B, N, 5], kMaskedLogit on illegal actions
+  torch::Tensor values;   // float32 [B, N]
+  torch::Tensor actions;  // int64 [B, N], the moves ModelInputs::choose wrote
 };
 
 class ActorCriticImpl : public torch::nn::Module {
@@ -49,7 +68,15 @@ class ActorCriticImpl : public torch::nn::Module {
   // Throws c10::Error when the inputs' shapes disagree with each other or
   // with the model's settings.
   virtual ModelOutput forward(const ModelInputs& in) = 0;
+  // Trained with ranked decoding: actors sample through decide() and the
+  // learner scores moves with ModelInputs::committed.
+  virtual bool ranked() const { return false; }
 };
 using ActorCritic = std::shared_ptr<ActorCriticImpl>;
+
+// Ranked decoding with any model: forward() with `choose`, which a model
+// without intent exchange leaves to this function to call once for all
+// robots. The output's actions are defined.
+ModelOutput decide(ActorCriticImpl& model, ModelInputs in, const ActionChooser& choose);
 
 }  // namespace gp

@@ -116,6 +116,20 @@ ModelOutput GraphProxNetImpl::forward(const ModelInputs& in) {
   }
 }
 
+ModelOutput decide(ActorCriticImpl& model, ModelInputs in, const ActionChooser& choose) {
+  in.committed = torch::Tensor();
+  in.choose = &choose;
+  ModelOutput out = model.forward(in);
+  if (out.actions.defined()) return out;
+  const int64_t scenes = out.logits.size(0), n = out.logits.size(1);
+  std::vector<int64_t> rows(static_cast<size_t>(scenes * n));
+  for (int64_t k = 0; k < scenes * n; ++k) rows[static_cast<size_t>(k)] = k;
+  out.actions = torch::full({scenes, n}, -1, torch::kInt64);
+  choose(out.logits.reshape({scenes * n, kNumActions}), rows.data(), scenes * n,
+         out.actions.data_ptr<int64_t>());
+  return out;
+}
+
 MessagePassing GraphProxNetImpl::choose_message_passing(const ModelInputs& in) const {
   return plan(in).path;
 }
@@ -355,9 +369,19 @@ ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& 
   model_detail::IntentScratch scratch;
   for (int round = 0; round < config_.intent_rounds; ++round) {
     const torch::Tensor p = torch::softmax(out.logits.detach(), -1).contiguous();
+    const bool last = round + 1 == config_.intent_rounds;
+    if (last && in.choose) {
+      out.logits = ranked_round(in, first, p, own, illegal, scratch, out.actions);
+      break;
+    }
+    model_detail::IntentRows select;
+    const torch::Tensor committed =
+        last && in.committed.defined() ? in.committed.contiguous() : torch::Tensor();
+    if (committed.defined()) select.committed = committed.data_ptr<int64_t>();
     torch::Tensor intents = torch::empty({scenes, n, 2 * side * side}, p.options());
     model_detail::intent_windows(p.data_ptr<float>(), cell, robot.data_ptr<float>(), scenes, n,
-                                 robot.size(2), h, w, r, intents.data_ptr<float>(), scratch);
+                                 robot.size(2), h, w, r, intents.data_ptr<float>(), scratch,
+                                 select);
     const torch::Tensor x = torch::cat({intents, p, own, in.robot}, -1);
     out.logits = (first + intent_->forward(x.view({scenes * n, -1})).view({scenes, n, kNumActions}))
                      .masked_fill(illegal, kMaskedLogit);
@@ -370,6 +394,56 @@ ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& 
     out.values = critic_->forward(readout).expand({scenes, n});
   }
   return out;
+}
+
+torch::Tensor GraphProxNetImpl::ranked_round(const ModelInputs& in, const torch::Tensor& first,
+                                             const torch::Tensor& p, const torch::Tensor& own,
+                                             const torch::Tensor& illegal,
+                                             model_detail::IntentScratch& scratch,
+                                             torch::Tensor& actions) {
+  const int64_t scenes = in.robot.size(0), n = in.robot.size(1);
+  const int64_t h = in.node.size(2), w = in.node.size(3);
+  const int64_t r = config_.actor_radius, s = (2 * r + 1) * (2 * r + 1);
+  const torch::Tensor robot = in.robot.contiguous();
+  const torch::Tensor cells = in.robot_cell.contiguous();
+  const int64_t* cell = cells.data_ptr<int64_t>();
+  // A robot's window reads moves that end within r of it, so of the robots
+  // that outrank it only those within r + 1 must have chosen first.
+  std::vector<int32_t> wave(static_cast<size_t>(scenes * n));
+  const int64_t waves = model_detail::rank_waves(cell, robot.data_ptr<float>(), scenes, n,
+                                                 robot.size(2), h, w, r + 1, wave.data(), scratch);
+  std::vector<std::vector<int64_t>> rows(static_cast<size_t>(waves));
+  for (int64_t k = 0; k < scenes * n; ++k) rows[static_cast<size_t>(wave[k])].push_back(k);
+
+  actions = torch::full({scenes, n}, -1, torch::kInt64);
+  int64_t* chosen = actions.data_ptr<int64_t>();
+  const torch::Tensor first_rows = first.reshape({scenes * n, kNumActions});
+  const torch::Tensor illegal_rows = illegal.reshape({scenes * n, kNumActions});
+  const torch::Tensor own_rows = own.reshape({scenes * n, -1});
+  const torch::Tensor robot_rows = robot.reshape({scenes * n, -1});
+  const torch::Tensor p_rows = p.reshape({scenes * n, kNumActions});
+  torch::Tensor logits = torch::empty({scenes * n, kNumActions}, first.options());
+  for (const std::vector<int64_t>& wave_rows : rows) {
+    const int64_t count = static_cast<int64_t>(wave_rows.size());
+    const torch::Tensor index =
+        torch::from_blob(const_cast<int64_t*>(wave_rows.data()), {count}, torch::kInt64);
+    torch::Tensor intents = torch::empty({count, 2 * s}, p.options());
+    model_detail::intent_windows(p.data_ptr<float>(), cell, robot.data_ptr<float>(), scenes, n,
+                                 robot.size(2), h, w, r, intents.data_ptr<float>(), scratch,
+                                 {chosen, wave_rows.data(), count});
+    const torch::Tensor x =
+        torch::cat({intents, p_rows.index_select(0, index), own_rows.index_select(0, index),
+                    robot_rows.index_select(0, index)},
+                   -1);
+    const torch::Tensor l = (first_rows.index_select(0, index) + intent_->forward(x))
+                                .masked_fill(illegal_rows.index_select(0, index), kMaskedLogit);
+    logits.index_copy_(0, index, l);
+    (*in.choose)(l, wave_rows.data(), count, chosen);
+    for (const int64_t k : wave_rows)
+      TORCH_CHECK(chosen[k] >= 0 && chosen[k] < kNumActions, "the chooser left robot ", k % n,
+                  " of scene ", k / n, " without a move 0..4");
+  }
+  return logits.view({scenes, n, kNumActions});
 }
 
 const char* to_string(MessagePassing mode) {

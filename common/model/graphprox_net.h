@@ -41,7 +41,9 @@
 // both back off from it. PIBT decides in priority order, each robot seeing
 // the moves of those above it; SCRIMP (Wang et al. 2023) lets its agents
 // exchange messages before they act. One round shows each robot what the
-// others intend, and which of them go first. The correction MLP's last
+// others intend, and which of them go first. Ranked, it also shows the
+// moves those above have settled on, as PIBT's robots see them: two robots
+// leaning towards one cell no longer both draw it. The correction MLP's last
 // layer starts at 0, so a network with intents starts as the same network
 // without them (load_network_weights starts one from the other).
 //
@@ -80,6 +82,7 @@
 
 #include "model/actor_critic.h"
 #include "model/graph_ops.h"
+#include "model/intent_windows.h"
 #include "model/local_rows.h"
 #include "modelspec/graphprox_config.h"
 
@@ -100,6 +103,7 @@ class GraphProxNetImpl : public ActorCriticImpl {
   ModelOutput forward(const ModelInputs& in) override;
 
   const GraphProxConfig& config() const { return config_; }
+  bool ranked() const override { return config_.ranked_intents; }
   // Selects the message-passing implementation; parameters are unaffected.
   void set_message_passing(MessagePassing mode) { mode_ = mode; }
   MessagePassing message_passing() const { return mode_; }
@@ -115,6 +119,14 @@ class GraphProxNetImpl : public ActorCriticImpl {
   // `cells` names, and the readout mean (+) max [B, 2F].
   ModelOutput heads(const ModelInputs& in, const torch::Tensor& a, const torch::Tensor& b,
                     const model_detail::CellRows& cells, const torch::Tensor& readout);
+  // The last intent round under ranked decoding (ModelInputs::choose): the
+  // robots choose wave by wave (model_detail::rank_waves), each reading the
+  // moves chosen by the robots that outrank it. Returns the final logits
+  // [B, N, 5] and sets `actions` [B, N].
+  torch::Tensor ranked_round(const ModelInputs& in, const torch::Tensor& first,
+                             const torch::Tensor& p, const torch::Tensor& own,
+                             const torch::Tensor& illegal, model_detail::IntentScratch& scratch,
+                             torch::Tensor& actions);
   // The path for these inputs, with what it has computed on the way.
   struct Plan {
     MessagePassing path = MessagePassing::kDense;

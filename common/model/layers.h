@@ -41,7 +41,7 @@ inline torch::nn::Conv2d make_conv3x3(int64_t in, int64_t out, int64_t stride, i
 
 // Throws c10::Error unless node is [B, C, H, W] with C = node_channels, robot
 // [B, N, R] with R = robot_features, action_mask [B, N, 5] and robot_cell
-// [B, N].
+// [B, N], and committed, if given, int64 [B, N] without choose.
 inline void check_inputs(const ModelInputs& in, int64_t node_channels, int64_t robot_features) {
   TORCH_CHECK(in.node.dim() == 4 && in.node.size(1) == node_channels, "node must be [B, ",
               node_channels, ", H, W], got ", in.node.sizes());
@@ -53,6 +53,10 @@ inline void check_inputs(const ModelInputs& in, int64_t node_channels, int64_t r
               "action_mask must be [B, N, 5], got ", in.action_mask.sizes());
   TORCH_CHECK(in.robot_cell.sizes() == torch::IntArrayRef({b, n}),
               "robot_cell must be [B, N], got ", in.robot_cell.sizes());
+  TORCH_CHECK(!in.committed.defined() || (in.committed.sizes() == torch::IntArrayRef({b, n}) &&
+                                          in.committed.scalar_type() == torch::kInt64),
+              "committed must be int64 [B, N], got ", in.committed.sizes());
+  TORCH_CHECK(!(in.committed.defined() && in.choose), "committed and choose exclude each other");
 }
 
 }  // namespace gp::model_detail

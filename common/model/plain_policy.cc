@@ -37,6 +37,7 @@ void save_policy_metadata(const std::string& path, const graphprox::proto::Polic
   w.key("decoding").begin_object();
   w.key("mode").value(decoding.mode);
   w.key("temperature").value(decoding.temperature);
+  w.key("order").value(decoding.order);
   w.end_object();
   // features/feature_batch.h: the channel and feature order the network reads.
   w.key("feature_layout").begin_object();

@@ -184,6 +184,11 @@ std::optional<PolicyDecoding> read_decoding(const std::string& path, const Dict&
   } else {
     throw InputError(path, 0, "\"decoding\" lacks the number \"temperature\"");
   }
+  if (d.contains("order")) {  // files written before ranked decoding lack it
+    if (!d.at("order").isString())
+      throw InputError(path, 0, "\"decoding\".\"order\" is not a string");
+    out.order = d.at("order").toStringRef();
+  }
   try {
     validate(out);
   } catch (const std::invalid_argument& e) {
@@ -286,12 +291,18 @@ double check_probe(const std::string& path, ActorCriticImpl& net, const PolicyPr
 
 PolicyProbe make_probe(ActorCriticImpl& net, const ModelInputs& in) {
   PolicyProbe probe;
-  probe.inputs = {in.node.clone(),       in.free_mask.clone(),  in.cell_of_node.clone(),
-                  in.edge_index.clone(), in.robot.clone(),      in.robot_cell.clone(),
-                  in.robot_node.clone(), in.action_mask.clone()};
+  probe.inputs.node = in.node.clone();
+  probe.inputs.free_mask = in.free_mask.clone();
+  probe.inputs.cell_of_node = in.cell_of_node.clone();
+  probe.inputs.edge_index = in.edge_index.clone();
+  probe.inputs.robot = in.robot.clone();
+  probe.inputs.robot_cell = in.robot_cell.clone();
+  probe.inputs.robot_node = in.robot_node.clone();
+  probe.inputs.action_mask = in.action_mask.clone();
   torch::NoGradGuard no_grad;
   ModelOutput out = net.forward(probe.inputs);
-  probe.outputs = {out.logits.contiguous(), out.values.contiguous()};
+  probe.outputs.logits = out.logits.contiguous();
+  probe.outputs.values = out.values.contiguous();
   return probe;
 }
 
@@ -324,6 +335,8 @@ void save_policy_file(const std::string& path, const graphprox::proto::PolicyWei
     // A 0-dim float64 tensor, not a float: torch 1.13's weights_only
     // unpickler has no BINFLOAT.
     d.insert("temperature", torch::tensor(decoding->temperature, torch::kFloat64));
+    // Only when ranked, so files that decode as before stay as they were.
+    if (decoding->order != "simultaneous") d.insert("order", decoding->order);
     root.insert("decoding", d);
   }
 
@@ -338,6 +351,9 @@ void validate(const PolicyDecoding& d) {
   if (!(d.temperature >= 0.01 && d.temperature <= 100.0))
     throw std::invalid_argument("decoding.temperature must be in [0.01, 100], got " +
                                 std::to_string(d.temperature));
+  if (d.order != "simultaneous" && d.order != "ranked")
+    throw std::invalid_argument("decoding.order must be \"simultaneous\" or \"ranked\", got \"" +
+                                d.order + "\"");
 }
 
 PolicyFile load_policy_file(const std::string& path) {

@@ -18,8 +18,9 @@
 //                     from which C++ reloads the network bit-exactly
 //   "decoding"        optional: how to turn the logits into actions, as
 //                     {"mode": "sample" or "argmax", "temperature": T (a
-//                     0-dim float64 tensor)}; files written before it
-//                     existed lack it
+//                     0-dim float64 tensor), "order": "ranked" (only when
+//                     ranked; absent means simultaneous)}; files written
+//                     before it existed lack it
 //
 // deploy/python/load_policy.py rebuilds the network in PyTorch from "model"
 // and "state_dict" and checks it against the probe.
@@ -52,8 +53,10 @@ PolicyProbe make_probe(ActorCriticImpl& net, const ModelInputs& inputs);
 struct PolicyDecoding {
   std::string mode = "sample";  // "sample" or "argmax"
   double temperature = 1.0;     // sample: softmax(logits / T), T in [0.01, 100]
+  // "simultaneous" or "ranked" (PolicySampling::ranked)
+  std::string order = "simultaneous";
   bool operator==(const PolicyDecoding& o) const {
-    return mode == o.mode && temperature == o.temperature;
+    return mode == o.mode && temperature == o.temperature && order == o.order;
   }
 };
 

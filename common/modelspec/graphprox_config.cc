@@ -22,6 +22,8 @@ void validate(const GraphProxConfig& config) {
     throw std::invalid_argument(
         "GraphProxConfig.intent_rounds needs the priority robot features (features.priority): "
         "they say which robots outrank which");
+  if (config.ranked_intents && config.intent_rounds == 0)
+    throw std::invalid_argument("GraphProxConfig.ranked_intents needs intent_rounds > 0");
   if (config.aggregation != "mean")
     throw std::invalid_argument("GraphProxConfig.aggregation must be \"mean\", got \"" +
                                 config.aggregation + "\"");
@@ -31,7 +33,8 @@ bool operator==(const GraphProxConfig& a, const GraphProxConfig& b) {
   return a.node_channels == b.node_channels && a.robot_features == b.robot_features &&
          a.layers == b.layers && a.width == b.width && a.actor_radius == b.actor_radius &&
          a.hidden == b.hidden && a.update == b.update && a.critic == b.critic &&
-         a.aggregation == b.aggregation && a.intent_rounds == b.intent_rounds;
+         a.aggregation == b.aggregation && a.intent_rounds == b.intent_rounds &&
+         a.ranked_intents == b.ranked_intents;
 }
 
 const char* to_string(MessageUpdate update) {

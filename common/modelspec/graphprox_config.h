@@ -42,6 +42,10 @@ struct GraphProxConfig {
   // correction to its logits (model/graphprox_net.h). Needs the priority
   // robot features, which say who outranks whom.
   int intent_rounds = 0;
+  // The last round reads the chosen moves of the robots that outrank each
+  // robot (ranked decoding, model/actor_critic.h): how the actors sample and
+  // the learner scores moves. Needs intent_rounds > 0.
+  bool ranked_intents = false;
 };
 
 // Throws std::invalid_argument naming the offending field.

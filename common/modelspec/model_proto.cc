@@ -112,6 +112,11 @@ GraphProxConfig read_graphprox(const pb::GraphProxModel& m, int channels, int ro
       r.fail("intent_rounds",
              "needs features.priority: the priority inputs say which robots outrank which");
   }
+  if (m.has_ranked_intents()) {
+    c.ranked_intents = m.ranked_intents();
+    if (c.ranked_intents && c.intent_rounds == 0)
+      r.fail("ranked_intents", "needs intent_rounds > 0: it changes how the last round reads");
+  }
   return c;
 }
 
@@ -147,6 +152,7 @@ pb::GraphProxModel to_proto(const GraphProxConfig& c) {
   m.set_critic(to_string(c.critic));
   m.set_aggregation(c.aggregation);
   if (c.intent_rounds > 0) m.set_intent_rounds(static_cast<uint32_t>(c.intent_rounds));
+  if (c.ranked_intents) m.set_ranked_intents(true);
   return m;
 }
 

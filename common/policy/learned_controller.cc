@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include "model/graphprox_net.h"
 #include "model/model_registry.h"
 #include "model/policy_source.h"
 #include "util/input_error.h"
@@ -31,6 +32,12 @@ LearnedController::LearnedController(const std::string& method, LoadedPolicy pol
     throw InputError("--policy-temperature", 0,
                      "must be above 0, got " + std::to_string(sampling_.temperature));
   }
+  const auto* net = dynamic_cast<const GraphProxNetImpl*>(policy_.model.get());
+  if (sampling_.ranked && !sampling_.pibt && !(net && net->config().intent_rounds > 0)) {
+    throw InputError(policy_.path, 0,
+                     "ranked decoding (--policy-order ranked, or the order the file records) "
+                     "needs a network with intent exchange (model.graphprox.intent_rounds)");
+  }
   // "graphprox+shield" runs a graphprox policy.
   if (policy_.kind != method.substr(0, method.find('+'))) {
     throw InputError(policy_.path, 0,
@@ -50,6 +57,27 @@ void LearnedController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
   }
 }
 
+torch::Tensor LearnedController::scaled(const torch::Tensor& logits) const {
+  return sampling_.temperature == 1.0 ? logits : logits / sampling_.temperature;
+}
+
+int LearnedController::choose_action(const float* p, const uint8_t* legal) {
+  int choice = kWait;
+  if (sampling_.mode == PolicyMode::kArgmax) {
+    for (int a = 1; a < kNumActions; ++a)
+      if (legal[a] && p[a] > p[choice]) choice = a;
+    return choice;
+  }
+  double u = rng_.uniform(), acc = 0.0;
+  for (int a = 0; a < kNumActions; ++a) {
+    if (!legal[a]) continue;
+    choice = a;
+    acc += p[a];
+    if (u < acc) break;
+  }
+  return choice;
+}
+
 void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
   if (!featuriser_) throw std::logic_error("LearnedController::act before begin_episode");
   // Where PIBT runs alongside, the features read its own tables around
@@ -61,37 +89,35 @@ void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
   featuriser_->featurise(sim, batch_, tables, priorities,
                          policy_.features.hold_unsafe_goals ? pibt_.held() : nullptr);
   torch::NoGradGuard no_grad;
-  const ModelOutput out = policy_.model->forward(wrap_inputs(batch_, featuriser_->map_tensors()));
-  const torch::Tensor logits =
-      sampling_.temperature == 1.0 ? out.logits[0] : out.logits[0] / sampling_.temperature;
-  const torch::Tensor probs = torch::softmax(logits, -1).contiguous();
-  const float* p = probs.data_ptr<float>();
+  const ModelInputs in = wrap_inputs(batch_, featuriser_->map_tensors());
   if (sampling_.pibt) {
-    pibt_.act(sim, p, actions);
+    const torch::Tensor probs = torch::softmax(scaled(policy_.model->forward(in).logits[0]), -1);
+    pibt_.act(sim, probs.contiguous().data_ptr<float>(), actions);
     return;
   }
   if (policy_.features.pibt_priority) {  // PIBT's own step, only to keep its priorities
     pibt_moves_.resize(static_cast<size_t>(sim.num_robots()));
     pibt_.act(sim, nullptr, pibt_moves_.data());
   }
+  // Robots choose in row order, so a seed gives the same moves either way.
   const uint8_t* mask = batch_.action_mask.data();
-  for (int i = 0, n = sim.num_robots(); i < n; ++i) {
-    const float* row = p + i * kNumActions;
-    const uint8_t* legal = mask + i * kNumActions;
-    int choice = kWait;
-    if (sampling_.mode == PolicyMode::kArgmax) {
-      for (int a = 1; a < kNumActions; ++a)
-        if (legal[a] && row[a] > row[choice]) choice = a;
-    } else {
-      double u = rng_.uniform(), acc = 0.0;
-      for (int a = 0; a < kNumActions; ++a) {
-        if (!legal[a]) continue;
-        choice = a;
-        acc += row[a];
-        if (u < acc) break;
-      }
-    }
-    actions[i] = static_cast<uint8_t>(choice);
+  const ActionChooser choose = [&](const torch::Tensor& logits, const int64_t* rows, int64_t count,
+                                   int64_t* out) {
+    const torch::Tensor probs = torch::softmax(scaled(logits), -1).contiguous();
+    for (int64_t k = 0; k < count; ++k)
+      out[rows[k]] =
+          choose_action(probs.data_ptr<float>() + k * kNumActions, mask + rows[k] * kNumActions);
+  };
+  if (sampling_.ranked) {
+    const torch::Tensor chosen = decide(*policy_.model, in, choose).actions.contiguous();
+    for (int i = 0, n = sim.num_robots(); i < n; ++i)
+      actions[i] = static_cast<uint8_t>(chosen.data_ptr<int64_t>()[i]);
+  } else {
+    const torch::Tensor logits = policy_.model->forward(in).logits[0];
+    std::vector<int64_t> rows(static_cast<size_t>(sim.num_robots())), chosen(rows.size());
+    for (size_t i = 0; i < rows.size(); ++i) rows[i] = static_cast<int64_t>(i);
+    choose(logits, rows.data(), static_cast<int64_t>(rows.size()), chosen.data());
+    for (size_t i = 0; i < rows.size(); ++i) actions[i] = static_cast<uint8_t>(chosen[i]);
   }
   if (sampling_.shield) shield_.apply(sim, actions);
 }

@@ -49,6 +49,11 @@ class LearnedController final : public Controller {
   void act(const WarehouseSim& sim, uint8_t* actions) override;
 
  private:
+  // The logits divided by the sampling temperature.
+  torch::Tensor scaled(const torch::Tensor& logits) const;
+  // One robot's move from its probabilities and legal actions.
+  int choose_action(const float* p, const uint8_t* legal);
+
   std::string name_;
   PolicySampling sampling_;
   ConflictShield shield_;

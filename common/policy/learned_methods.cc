@@ -22,13 +22,16 @@ std::unique_ptr<Controller> make_learned(const MethodRequest& q, Guard guard) {
   sampling.mode = q.decoding.mode.value_or(recorded.mode == "argmax" ? PolicyMode::kArgmax
                                                                      : PolicyMode::kSample);
   sampling.temperature = q.decoding.temperature.value_or(recorded.temperature);
+  sampling.ranked = q.decoding.ranked.value_or(recorded.order == "ranked");
+  // Under PIBT the order is PIBT's own, whatever the policy decodes.
+  if (guard == Guard::kPibt) sampling.ranked = false;
   sampling.shield = guard == Guard::kShield;
   sampling.pibt = guard == Guard::kPibt;
   if (sampling.pibt) {
     spdlog::info("{}: PIBT with ties among equally short moves broken by the policy", q.method);
     return std::make_unique<LearnedController>(q.method, std::move(policy), sampling);
   }
-  spdlog::info("{}: {} decoding{} ({})", q.method,
+  spdlog::info("{}: {}{} decoding{} ({})", q.method, sampling.ranked ? "ranked " : "",
                sampling.mode == PolicyMode::kArgmax ? "argmax" : "sample",
                sampling.mode == PolicyMode::kArgmax
                    ? ""
