@@ -54,8 +54,9 @@ std::string beside(const std::string& out, const std::string& suffix) {
 int run_export(const ExportArgs& a, const CLI::App& cmd) {
   const RunSetup setup = load_run_config(a.config);
   const PolicySource source = source_policy(a, setup);
-  // The recorded decoding: the flags', else the source file's, else sample at 1.
-  PolicyDecoding decoding = source.decoding.value_or(PolicyDecoding{});
+  // The recorded decoding: the flags', else the source file's, else the one
+  // the network trains with.
+  PolicyDecoding decoding = source.decoding.value_or(trained_decoding(source.model.spec));
   if (cmd.count("--policy-mode")) decoding.mode = a.policy_mode;
   if (cmd.count("--policy-temperature")) decoding.temperature = a.policy_temperature;
   if (cmd.count("--policy-order")) decoding.order = a.policy_order;
@@ -106,8 +107,8 @@ Action add_export_command(CLI::App& app) {
                   "Sampling temperature to record (default: --from's, else 1)")
       ->check(CLI::Range(0.01, 100.0));
   cmd->add_option("--policy-order", args->policy_order,
-                  "Order to record: simultaneous or ranked (default: --from's, else "
-                  "simultaneous)")
+                  "Order to record: simultaneous or ranked (default: --from's, else ranked "
+                  "for a network trained with model.graphprox.ranked_intents, else simultaneous)")
       ->check(CLI::IsMember({"simultaneous", "ranked"}));
   return [args, cmd] { return run_export(*args, *cmd); };
 }

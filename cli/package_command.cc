@@ -35,10 +35,10 @@ struct PackageArgs {
 
 #ifdef GRAPHPROX_WITH_TORCH
 PolicyDecoding recorded_decoding(const PackageArgs& a, const graphprox::proto::PolicyWeights& w) {
-  PolicyDecoding d{a.policy_mode, a.policy_temperature};
-  d.order = !a.policy_order.empty()                    ? a.policy_order
-            : weights_spec(w).graphprox.ranked_intents ? "ranked"
-                                                       : "simultaneous";
+  PolicyDecoding d = trained_decoding(weights_spec(w));
+  d.mode = a.policy_mode;
+  d.temperature = a.policy_temperature;
+  if (!a.policy_order.empty()) d.order = a.policy_order;
   return d;
 }
 #endif

@@ -220,5 +220,35 @@ TEST_F(ExportTest, EvalTakesTheDecodingThePolicyRecords) {
       << r.output;
 }
 
+TEST_F(ExportTest, ARankedNetworkRecordsRankedDecodingAndOthersRefuseIt) {
+  // A network trained with ranked intents is exported decoding ranked; the
+  // flag overrides it; a network without intent exchange refuses ranked.
+  write("ranked.textproto", slurp(kConfig) +
+                                "model { graphprox { intent_rounds: 1 ranked_intents: true } "
+                                "features { priority: true } }\n");
+  ASSERT_EQ(
+      graphprox({"export", "--config", path("ranked.textproto"), "--out", path("r.pt")}).status, 0);
+  const std::vector<std::string> eval = {"eval",       "--method",    "graphprox", "--policy",
+                                         path("r.pt"), "--config",    kConfig,     "--episodes",
+                                         "1",          "--max-steps", "5"};
+  test::RunResult r = graphprox(eval);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(
+      contains(r.output, "ranked sample decoding at temperature 1 (recorded in the policy file)"))
+      << r.output;
+  std::vector<std::string> flagged = eval;
+  flagged.insert(flagged.end(), {"--policy-order", "simultaneous"});
+  r = graphprox(flagged);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(contains(r.output, "ranked")) << r.output;
+
+  ASSERT_EQ(graphprox({"export", "--config", kConfig, "--out", path("plain.pt")}).status, 0);
+  r = graphprox({"eval", "--method", "graphprox", "--policy", path("plain.pt"), "--config", kConfig,
+                 "--episodes", "1", "--max-steps", "5", "--policy-order", "ranked"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "needs a network with intent exchange")) << r.output;
+  EXPECT_TRUE(contains(r.output, path("plain.pt"))) << r.output;
+}
+
 }  // namespace
 }  // namespace gp

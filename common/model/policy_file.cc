@@ -344,6 +344,12 @@ void save_policy_file(const std::string& path, const graphprox::proto::PolicyWei
   write_file_atomically(path, std::string_view(data.data(), data.size()));
 }
 
+PolicyDecoding trained_decoding(const ModelSpec& spec) {
+  PolicyDecoding d;
+  if (spec.kind == ModelKind::kGraphProx && spec.graphprox.ranked_intents) d.order = "ranked";
+  return d;
+}
+
 void validate(const PolicyDecoding& d) {
   if (d.mode != "sample" && d.mode != "argmax")
     throw std::invalid_argument("decoding.mode must be \"sample\" or \"argmax\", got \"" + d.mode +

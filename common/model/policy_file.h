@@ -60,6 +60,10 @@ struct PolicyDecoding {
   }
 };
 
+// The decoding a network trains with: sample at temperature 1, ranked when
+// it was trained with ranked intents.
+PolicyDecoding trained_decoding(const ModelSpec& spec);
+
 // Throws std::invalid_argument naming the field for an unknown mode or a
 // temperature out of range.
 void validate(const PolicyDecoding& decoding);

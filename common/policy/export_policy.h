@@ -3,6 +3,7 @@
 // probe of the first scenes of the run's tasks: what `graphprox export` and
 // the learner's final export both do.
 
+#include <optional>
 #include <string>
 
 #include "config/run_config.h"
@@ -12,11 +13,11 @@
 
 namespace gp {
 
-// The file records `decoding` (by default sample at temperature 1, the
-// decoding PPO trains with). Throws std::runtime_error naming `path` when it
-// cannot be written.
+// The file records `decoding` (by default the one the network trains with,
+// trained_decoding). Throws std::runtime_error naming `path` when it cannot
+// be written.
 void export_policy(const RunSetup& setup, const ModelSpec& spec, ActorCriticImpl& net,
                    uint64_t version, const std::string& path, int probe_envs = 2,
-                   const PolicyDecoding& decoding = PolicyDecoding{});
+                   const std::optional<PolicyDecoding>& decoding = std::nullopt);
 
 }  // namespace gp
