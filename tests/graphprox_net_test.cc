@@ -379,19 +379,31 @@ FeatureSpec priority_features() {
 // it, lower rank) moves west into robot 0's cell with 0.6 and waits with 0.4;
 // robot 2 (two rows up, higher rank) steps south, into the window's top
 // centre; robot 3, in the corner, puts all its mass on a move off the grid.
-TEST(IntentWindows, CountsTheExpectedArrivalsOfTheOthersByRank) {
-  const int64_t h = 5, w = 5, r = 1, s = 9, n = 4, rf = kRobotTie + 1;
+struct FourRobots {
+  static constexpr int64_t h = 5, w = 5, r = 1, s = 9, n = 4, rf = kRobotTie + 1;
   const std::vector<int64_t> cells = {2 * w + 2, 2 * w + 3, 0 * w + 2, 0};
-  std::vector<float> p(n * kNumActions, 0.0f), robot(n * rf, 0.0f), out(n * 2 * s, -1.0f);
-  p[0 * kNumActions + kWait] = 1.0f;
-  p[1 * kNumActions + kWest] = 0.6f;
-  p[1 * kNumActions + kWait] = 0.4f;
-  p[2 * kNumActions + kSouth] = 1.0f;
-  p[3 * kNumActions + kNorth] = 1.0f;
-  robot[0 * rf + kRobotElapsed] = 0.5f;
-  robot[1 * rf + kRobotElapsed] = 0.5f;  // ties with robot 0 on elapsed, loses on tie
-  robot[1 * rf + kRobotTie] = -0.1f;
-  robot[2 * rf + kRobotElapsed] = 0.9f;
+  std::vector<float> p, robot;
+  FourRobots() : p(n * kNumActions, 0.0f), robot(n * rf, 0.0f) {
+    p[0 * kNumActions + kWait] = 1.0f;
+    p[1 * kNumActions + kWest] = 0.6f;
+    p[1 * kNumActions + kWait] = 0.4f;
+    p[2 * kNumActions + kSouth] = 1.0f;
+    p[3 * kNumActions + kNorth] = 1.0f;
+    robot[0 * rf + kRobotElapsed] = 0.5f;
+    robot[1 * rf + kRobotElapsed] = 0.5f;  // ties with robot 0 on elapsed, loses on tie
+    robot[1 * rf + kRobotTie] = -0.1f;
+    robot[2 * rf + kRobotElapsed] = 0.9f;
+  }
+};
+
+TEST(IntentWindows, CountsTheExpectedArrivalsOfTheOthersByRank) {
+  const FourRobots f;
+  constexpr int64_t h = FourRobots::h, w = FourRobots::w, r = FourRobots::r, s = FourRobots::s,
+                    n = FourRobots::n, rf = FourRobots::rf;
+  const std::vector<int64_t>& cells = f.cells;
+  const std::vector<float>& p = f.p;
+  const std::vector<float>& robot = f.robot;
+  std::vector<float> out(n * 2 * s, -1.0f);
   model_detail::IntentScratch scratch;
   model_detail::intent_windows(p.data(), cells.data(), robot.data(), 1, n, rf, h, w, r, out.data(),
                                scratch);
@@ -425,18 +437,12 @@ TEST(IntentWindows, CountsTheExpectedArrivalsOfTheOthersByRank) {
 // others still count by expectation. With rows, only those robots' rows are
 // written, in order; an outranking robot in reach without a move is refused.
 TEST(IntentWindows, CommittedMovesOfTheRobotsAboveCountWhereTheyEnd) {
-  const int64_t h = 5, w = 5, r = 1, s = 9, n = 4, rf = kRobotTie + 1;
-  const std::vector<int64_t> cells = {2 * w + 2, 2 * w + 3, 0 * w + 2, 0};
-  std::vector<float> p(n * kNumActions, 0.0f), robot(n * rf, 0.0f);
-  p[0 * kNumActions + kWait] = 1.0f;
-  p[1 * kNumActions + kWest] = 0.6f;
-  p[1 * kNumActions + kWait] = 0.4f;
-  p[2 * kNumActions + kSouth] = 1.0f;
-  p[3 * kNumActions + kNorth] = 1.0f;
-  robot[0 * rf + kRobotElapsed] = 0.5f;
-  robot[1 * rf + kRobotElapsed] = 0.5f;
-  robot[1 * rf + kRobotTie] = -0.1f;
-  robot[2 * rf + kRobotElapsed] = 0.9f;
+  const FourRobots f;
+  constexpr int64_t h = FourRobots::h, w = FourRobots::w, r = FourRobots::r, s = FourRobots::s,
+                    n = FourRobots::n, rf = FourRobots::rf;
+  const std::vector<int64_t>& cells = f.cells;
+  const std::vector<float>& p = f.p;
+  const std::vector<float>& robot = f.robot;
   // Robot 2 chose to wait (it had put no mass there), two rows above robot
   // 0: outside its window. Robot 1, below robot 0, has chosen too, but
   // robot 0 reads its expectation.

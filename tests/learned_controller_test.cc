@@ -113,6 +113,21 @@ class LearnedControllerTest : public test::TempDirTest {
     return sim.metrics();
   }
 
+  // Episodes of seeds 0..4 under `c`, each run twice (it must replay them
+  // and never take an illegal move), and how many differ from `other`'s.
+  int replays_unlike(Controller& c, Controller& other) {
+    int differ = 0;
+    for (uint64_t seed = 0; seed < 5; ++seed) {
+      std::vector<uint8_t> a, again, b;
+      EXPECT_EQ(episode(c, seed, &a).illegal_actions, 0) << "seed " << seed;
+      episode(c, seed, &again);
+      episode(other, seed, &b);
+      EXPECT_EQ(a, again) << "seed " << seed;
+      differ += a != b;
+    }
+    return differ;
+  }
+
   std::shared_ptr<const GridMap> map_;
   std::string policy_;
   std::string mappo_policy_;
@@ -205,16 +220,7 @@ TEST_F(LearnedControllerTest, APolicyReadingPibtsPrioritiesGetsThemUnderEveryDec
 
   LearnedController sim_order("graphprox", path("sim.pt"), {PolicyMode::kArgmax});
   LearnedController pibt_order("graphprox", path("pibt.pt"), {PolicyMode::kArgmax});
-  int differ = 0;
-  for (uint64_t seed = 0; seed < 5; ++seed) {
-    std::vector<uint8_t> a, b, again;
-    episode(sim_order, seed, &a);
-    episode(pibt_order, seed, &b);
-    episode(pibt_order, seed, &again);
-    EXPECT_EQ(b, again) << "seed " << seed;
-    differ += a != b;
-  }
-  EXPECT_GT(differ, 0);
+  EXPECT_GT(replays_unlike(pibt_order, sim_order), 0);
   PolicySampling guided{PolicyMode::kSample};
   guided.pibt = true;
   LearnedController pibt_guided("graphprox+pibt", path("pibt.pt"), guided);
@@ -317,16 +323,7 @@ TEST_F(LearnedControllerTest, RankedDecodingReplaysAndNeedsIntentExchange) {
     ranked.ranked = true;
     LearnedController r("graphprox", path("intents.pt"), ranked);
     LearnedController at_once("graphprox", path("intents.pt"), {mode});
-    int differ = 0;
-    for (uint64_t seed = 0; seed < 5; ++seed) {
-      std::vector<uint8_t> a, again, b;
-      EXPECT_EQ(episode(r, seed, &a).illegal_actions, 0);
-      episode(r, seed, &again);
-      episode(at_once, seed, &b);
-      EXPECT_EQ(a, again) << "seed " << seed;
-      differ += a != b;
-    }
-    EXPECT_GT(differ, 0);
+    EXPECT_GT(replays_unlike(r, at_once), 0);
   }
   PolicySampling ranked{PolicyMode::kSample};
   ranked.ranked = true;
