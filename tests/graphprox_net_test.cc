@@ -379,11 +379,12 @@ FeatureSpec priority_features() {
 // it, lower rank) moves west into robot 0's cell with 0.6 and waits with 0.4;
 // robot 2 (two rows up, higher rank) steps south, into the window's top
 // centre; robot 3, in the corner, puts all its mass on a move off the grid.
-struct FourRobots {
+class IntentWindows : public ::testing::Test {
+ protected:
   static constexpr int64_t h = 5, w = 5, r = 1, s = 9, n = 4, rf = kRobotTie + 1;
   const std::vector<int64_t> cells = {2 * w + 2, 2 * w + 3, 0 * w + 2, 0};
   std::vector<float> p, robot;
-  FourRobots() : p(n * kNumActions, 0.0f), robot(n * rf, 0.0f) {
+  IntentWindows() : p(n * kNumActions, 0.0f), robot(n * rf, 0.0f) {
     p[0 * kNumActions + kWait] = 1.0f;
     p[1 * kNumActions + kWest] = 0.6f;
     p[1 * kNumActions + kWait] = 0.4f;
@@ -396,13 +397,7 @@ struct FourRobots {
   }
 };
 
-TEST(IntentWindows, CountsTheExpectedArrivalsOfTheOthersByRank) {
-  const FourRobots f;
-  constexpr int64_t h = FourRobots::h, w = FourRobots::w, r = FourRobots::r, s = FourRobots::s,
-                    n = FourRobots::n, rf = FourRobots::rf;
-  const std::vector<int64_t>& cells = f.cells;
-  const std::vector<float>& p = f.p;
-  const std::vector<float>& robot = f.robot;
+TEST_F(IntentWindows, CountsTheExpectedArrivalsOfTheOthersByRank) {
   std::vector<float> out(n * 2 * s, -1.0f);
   model_detail::IntentScratch scratch;
   model_detail::intent_windows(p.data(), cells.data(), robot.data(), 1, n, rf, h, w, r, out.data(),
@@ -436,13 +431,7 @@ TEST(IntentWindows, CountsTheExpectedArrivalsOfTheOthersByRank) {
 // on the cell its chosen move ends on, whatever its distribution said; the
 // others still count by expectation. With rows, only those robots' rows are
 // written, in order; an outranking robot in reach without a move is refused.
-TEST(IntentWindows, CommittedMovesOfTheRobotsAboveCountWhereTheyEnd) {
-  const FourRobots f;
-  constexpr int64_t h = FourRobots::h, w = FourRobots::w, r = FourRobots::r, s = FourRobots::s,
-                    n = FourRobots::n, rf = FourRobots::rf;
-  const std::vector<int64_t>& cells = f.cells;
-  const std::vector<float>& p = f.p;
-  const std::vector<float>& robot = f.robot;
+TEST_F(IntentWindows, CommittedMovesOfTheRobotsAboveCountWhereTheyEnd) {
   // Robot 2 chose to wait (it had put no mass there), two rows above robot
   // 0: outside its window. Robot 1, below robot 0, has chosen too, but
   // robot 0 reads its expectation.
@@ -474,7 +463,7 @@ TEST(IntentWindows, CommittedMovesOfTheRobotsAboveCountWhereTheyEnd) {
 }
 
 // Waves: a robot waits for the robots above it within reach, and no longer.
-TEST(IntentWindows, RankWavesFollowTheOrderOfRobotsWithinReach) {
+TEST(RankWaves, FollowTheOrderOfRobotsWithinReach) {
   const int64_t h = 1, w = 12, n = 4, rf = kRobotTie + 1;
   // Robots at x = 0, 2, 4 and 11; ranks 3, 2, 1, 0 from the west.
   const std::vector<int64_t> cells = {0, 2, 4, 11};
