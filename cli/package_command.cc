@@ -44,11 +44,13 @@ PolicyDecoding recorded_decoding(const PackageArgs& a, const graphprox::proto::P
 #endif
 
 // The run's policy file, loaded (and so checked) and written again recording
-// the decoding.
-void package_policy(const PackageArgs& a, const fs::path& from, const fs::path& to) {
+// the decoding; returns the order it records.
+std::string package_policy(const PackageArgs& a, const fs::path& from, const fs::path& to) {
 #ifdef GRAPHPROX_WITH_TORCH
   const PolicyFile file = load_policy_file(from.string());
-  save_policy_file(to.string(), file.weights, file.probe, recorded_decoding(a, file.weights));
+  const PolicyDecoding decoding = recorded_decoding(a, file.weights);
+  save_policy_file(to.string(), file.weights, file.probe, decoding);
+  return decoding.order;
 #else
   (void)a;
   (void)to;
@@ -117,13 +119,13 @@ int run_package(const PackageArgs& a) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw InputError(a.out, 0, "cannot create: " + ec.message());
-  package_policy(a, run / "policy.pt", out / "policy.pt");
+  const std::string order = package_policy(a, run / "policy.pt", out / "policy.pt");
   write_file_atomically((out / "config.textproto").string(),
                         read_file((run / "config.textproto").string()));
   write_file_atomically((out / "summary.json").string(), summary);
   write_file_atomically((out / "curve.jsonl").string(), curve);
   std::cout << "packaged " << a.run_dir << " into " << a.out << " (policy decoding "
-            << (a.policy_order.empty() ? "" : a.policy_order + " ") << a.policy_mode;
+            << order << " " << a.policy_mode;
   if (a.policy_mode == "sample") std::cout << " at temperature " << a.policy_temperature;
   std::cout << ")\n";
   return 0;
