@@ -124,8 +124,8 @@ int run_package(const PackageArgs& a) {
                         read_file((run / "config.textproto").string()));
   write_file_atomically((out / "summary.json").string(), summary);
   write_file_atomically((out / "curve.jsonl").string(), curve);
-  std::cout << "packaged " << a.run_dir << " into " << a.out << " (policy decoding "
-            << order << " " << a.policy_mode;
+  std::cout << "packaged " << a.run_dir << " into " << a.out << " (policy decoding " << order << " "
+            << a.policy_mode;
   if (a.policy_mode == "sample") std::cout << " at temperature " << a.policy_temperature;
   std::cout << ")\n";
   return 0;
