@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 
 #include "cli/commands.h"
 #include "config/run_config.h"
@@ -60,6 +61,11 @@ int run_export(const ExportArgs& a, const CLI::App& cmd) {
   if (cmd.count("--policy-mode")) decoding.mode = a.policy_mode;
   if (cmd.count("--policy-temperature")) decoding.temperature = a.policy_temperature;
   if (cmd.count("--policy-order")) decoding.order = a.policy_order;
+  try {
+    validate(decoding, source.model.spec);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--policy-order", 0, e.what());
+  }
   const std::string state_dict = beside(a.out, ".state_dict.pt"), metadata = beside(a.out, ".json");
   try {
     export_policy(setup, source.model.spec, *source.model.net, source.weights.version(), a.out,

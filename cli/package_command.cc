@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <vector>
 
 #include "cli/commands.h"
@@ -39,6 +40,11 @@ PolicyDecoding recorded_decoding(const PackageArgs& a, const graphprox::proto::P
   d.mode = a.policy_mode;
   d.temperature = a.policy_temperature;
   if (!a.policy_order.empty()) d.order = a.policy_order;
+  try {
+    validate(d, weights_spec(w));
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--policy-order", 0, e.what());
+  }
   return d;
 }
 #endif

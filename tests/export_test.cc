@@ -197,8 +197,13 @@ TEST_F(ExportTest, EvalTakesTheDecodingThePolicyRecords) {
   ASSERT_EQ(graphprox({"export", "--config", kConfig, "--out", run + "/policy.pt"}).status, 0);
   write("run/summary.json", "{}\n");
   write("run/metrics.jsonl", "{\"updates\": 1, \"env_steps\": 10}\n");
+  // Ranked needs intent exchange, which this network lacks.
   test::RunResult r =
-      graphprox({"package", "--run-dir", run, "--out", path("pkg"), "--policy-mode", "argmax"});
+      graphprox({"package", "--run-dir", run, "--out", path("pkg"), "--policy-order", "ranked"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "error: --policy-order")) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(path("pkg/policy.pt")));
+  r = graphprox({"package", "--run-dir", run, "--out", path("pkg"), "--policy-mode", "argmax"});
   ASSERT_EQ(r.status, 0) << r.output;
   const std::vector<std::string> eval = {
       "eval",     "--method", "graphprox",  "--policy", path("pkg/policy.pt"),
@@ -242,6 +247,13 @@ TEST_F(ExportTest, ARankedNetworkRecordsRankedDecodingAndOthersRefuseIt) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_FALSE(contains(r.output, "ranked")) << r.output;
 
+  // Export refuses to record ranked for it, and writes nothing.
+  r = graphprox(
+      {"export", "--config", kConfig, "--out", path("plain.pt"), "--policy-order", "ranked"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--policy-order")) << r.output;
+  EXPECT_TRUE(contains(r.output, "needs a graphprox network with intent exchange")) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(path("plain.pt")));
   ASSERT_EQ(graphprox({"export", "--config", kConfig, "--out", path("plain.pt")}).status, 0);
   r = graphprox({"eval", "--method", "graphprox", "--policy", path("plain.pt"), "--config", kConfig,
                  "--episodes", "1", "--max-steps", "5", "--policy-order", "ranked"});

@@ -329,7 +329,7 @@ void save_policy_file(const std::string& path, const graphprox::proto::PolicyWei
                                    .clone());
 
   if (decoding) {
-    validate(*decoding);
+    validate(*decoding, weights_spec(weights));
     Dict d = make_dict();
     d.insert("mode", decoding->mode);
     // A 0-dim float64 tensor, not a float: torch 1.13's weights_only
@@ -360,6 +360,17 @@ void validate(const PolicyDecoding& d) {
   if (d.order != "simultaneous" && d.order != "ranked")
     throw std::invalid_argument("decoding.order must be \"simultaneous\" or \"ranked\", got \"" +
                                 d.order + "\"");
+}
+
+void validate(const PolicyDecoding& d, const ModelSpec& spec) {
+  validate(d);
+  if (d.order == "ranked" &&
+      !(spec.kind == ModelKind::kGraphProx && spec.graphprox.intent_rounds > 0))
+    throw std::invalid_argument(
+        std::string("decoding.order \"ranked\" needs a graphprox network with intent "
+                    "exchange (model.graphprox.intent_rounds > 0); this one is a ") +
+        to_string(spec.kind) + " network" +
+        (spec.kind == ModelKind::kGraphProx ? " without intent rounds" : ""));
 }
 
 PolicyFile load_policy_file(const std::string& path) {
@@ -410,6 +421,13 @@ PolicyFile parse_policy_file(const std::string& text, const std::string& path) {
   check_state_dict(path, get("state_dict"), out.weights, records);
   out.decoding = read_decoding(path, root, records);
   out.probe = read_probe(path, get("probe"), records);
+  if (out.decoding) {
+    try {
+      validate(*out.decoding, weights_spec(out.weights));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(path, 0, e.what());
+    }
+  }
 
   try {
     out.model = model_from_weights(out.weights);

@@ -68,6 +68,10 @@ PolicyDecoding trained_decoding(const ModelSpec& spec);
 // temperature out of range.
 void validate(const PolicyDecoding& decoding);
 
+// validate(decoding), and ranked only for a network that exchanges intents
+// (the order changes what its last round reads; others have nothing to rank).
+void validate(const PolicyDecoding& decoding, const ModelSpec& spec);
+
 // Largest |recomputed - recorded| the probe check allows, on top of a relative
 // 1e-4: the same build reproduces the probe exactly; other BLAS builds or
 // thread counts differ in the last bits.
