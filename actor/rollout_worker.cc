@@ -361,12 +361,13 @@ void RolloutWorker::infer() {
       log_p = torch::log_softmax(out.logits.reshape({count * g.n, kNumActions}), 1);
       torch::multinomial_out(g.sampled, log_p.exp(), 1, /*replacement=*/false, generator_);
       values = out.values.contiguous();
+      int64_t* drawn = g.sampled.data_ptr<int64_t>();
+      for (int64_t row = 0; row < int64_t{count} * g.n; ++row) {
+        const int64_t expert = expert_move(row);
+        if (expert >= 0) drawn[row] = expert;
+      }
     }
-    int64_t* a = g.sampled.data_ptr<int64_t>();
-    for (int64_t row = 0; row < int64_t{count} * g.n; ++row) {
-      const int64_t expert = expert_move(row);
-      if (expert >= 0) a[row] = expert;
-    }
+    const int64_t* a = g.sampled.data_ptr<int64_t>();
     const torch::Tensor chosen = log_p.gather(1, g.sampled).contiguous();
     const float* lp = chosen.data_ptr<float>();
     const float* v = values.data_ptr<float>();

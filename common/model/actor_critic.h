@@ -79,4 +79,8 @@ using ActorCritic = std::shared_ptr<ActorCriticImpl>;
 // robots. The output's actions are defined.
 ModelOutput decide(ActorCriticImpl& model, ModelInputs in, const ActionChooser& choose);
 
+// Every robot's move chosen at once from logits [B, N, 5]: `choose` is called
+// a single time with all B * N rows. Returns int64 [B, N].
+torch::Tensor choose_all(const torch::Tensor& logits, const ActionChooser& choose);
+
 }  // namespace gp

@@ -120,14 +120,18 @@ ModelOutput decide(ActorCriticImpl& model, ModelInputs in, const ActionChooser& 
   in.committed = torch::Tensor();
   in.choose = &choose;
   ModelOutput out = model.forward(in);
-  if (out.actions.defined()) return out;
-  const int64_t scenes = out.logits.size(0), n = out.logits.size(1);
+  if (!out.actions.defined()) out.actions = choose_all(out.logits, choose);
+  return out;
+}
+
+torch::Tensor choose_all(const torch::Tensor& logits, const ActionChooser& choose) {
+  const int64_t scenes = logits.size(0), n = logits.size(1);
   std::vector<int64_t> rows(static_cast<size_t>(scenes * n));
   for (int64_t k = 0; k < scenes * n; ++k) rows[static_cast<size_t>(k)] = k;
-  out.actions = torch::full({scenes, n}, -1, torch::kInt64);
-  choose(out.logits.reshape({scenes * n, kNumActions}), rows.data(), scenes * n,
-         out.actions.data_ptr<int64_t>());
-  return out;
+  torch::Tensor actions = torch::full({scenes, n}, -1, torch::kInt64);
+  choose(logits.reshape({scenes * n, kNumActions}), rows.data(), scenes * n,
+         actions.data_ptr<int64_t>());
+  return actions;
 }
 
 MessagePassing GraphProxNetImpl::choose_message_passing(const ModelInputs& in) const {

@@ -108,17 +108,12 @@ void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
       out[rows[k]] =
           choose_action(probs.data_ptr<float>() + k * kNumActions, mask + rows[k] * kNumActions);
   };
-  if (sampling_.ranked) {
-    const torch::Tensor chosen = decide(*policy_.model, in, choose).actions.contiguous();
-    for (int i = 0, n = sim.num_robots(); i < n; ++i)
-      actions[i] = static_cast<uint8_t>(chosen.data_ptr<int64_t>()[i]);
-  } else {
-    const torch::Tensor logits = policy_.model->forward(in).logits[0];
-    std::vector<int64_t> rows(static_cast<size_t>(sim.num_robots())), chosen(rows.size());
-    for (size_t i = 0; i < rows.size(); ++i) rows[i] = static_cast<int64_t>(i);
-    choose(logits, rows.data(), static_cast<int64_t>(rows.size()), chosen.data());
-    for (size_t i = 0; i < rows.size(); ++i) actions[i] = static_cast<uint8_t>(chosen[i]);
-  }
+  const torch::Tensor chosen =
+      (sampling_.ranked ? decide(*policy_.model, in, choose).actions
+                        : choose_all(policy_.model->forward(in).logits, choose))
+          .contiguous();
+  for (int i = 0, n = sim.num_robots(); i < n; ++i)
+    actions[i] = static_cast<uint8_t>(chosen.data_ptr<int64_t>()[i]);
   if (sampling_.shield) shield_.apply(sim, actions);
 }
 
