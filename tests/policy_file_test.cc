@@ -116,8 +116,18 @@ TEST_F(PolicyFileTest, TheRecordedDecodingRoundTripsAndOldFilesHaveNone) {
 
   save_policy_file(path("argmax.pt"), back.weights, back.probe, PolicyDecoding{"argmax", 0.5});
   EXPECT_EQ(*load_policy_file(path("argmax.pt")).decoding, (PolicyDecoding{"argmax", 0.5}));
+  // Ranked needs a network with intent exchange.
   PolicyDecoding ranked{"sample", 1.0, "ranked"};
-  save_policy_file(path("ranked.pt"), back.weights, back.probe, ranked);
+  EXPECT_THROW(save_policy_file(path("ranked.pt"), back.weights, back.probe, ranked),
+               std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(path("ranked.pt")));
+  GraphProxConfig intents;
+  intents.intent_rounds = 1;
+  ModelSpec spec = spec_of(intents);
+  spec.features.priority = true;
+  spec.graphprox.robot_features = Featuriser(map_, spec.features).num_robot_features();
+  const PolicyFile with_intents = load_policy_file(save(spec, "intents.pt"));
+  save_policy_file(path("ranked.pt"), with_intents.weights, with_intents.probe, ranked);
   EXPECT_EQ(*load_policy_file(path("ranked.pt")).decoding, ranked);
   ranked.order = "sideways";
   EXPECT_THROW(save_policy_file(path("bad.pt"), back.weights, back.probe, ranked),
@@ -150,6 +160,15 @@ TEST_F(PolicyFileTest, ARecordedDecodingThatMakesNoSenseIsRefused) {
   const InputError o = test::expect_input_error([&] { load_policy_file(path("order.pt")); });
   EXPECT_NE(o.reason().find("decoding.order"), std::string::npos) << o.what();
   EXPECT_NE(o.reason().find("backwards"), std::string::npos) << o.what();
+  // Ranked, for a network without intent exchange.
+  d.insert_or_assign("order", std::string("ranked"));
+  root.insert_or_assign("decoding", d);
+  const std::vector<char> ranked = torch::pickle_save(root);
+  std::ofstream(path("ranked.pt"), std::ios::binary).write(ranked.data(), ranked.size());
+  const InputError r = test::expect_input_error([&] { load_policy_file(path("ranked.pt")); });
+  EXPECT_NE(r.reason().find("needs a graphprox network with intent exchange"), std::string::npos)
+      << r.what();
+  EXPECT_NE(std::string(r.what()).find(path("ranked.pt")), std::string::npos) << r.what();
 }
 
 TEST_F(PolicyFileTest, WritingLeavesNoTemporaryFile) {

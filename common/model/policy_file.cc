@@ -329,7 +329,10 @@ void save_policy_file(const std::string& path, const graphprox::proto::PolicyWei
                                    .clone());
 
   if (decoding) {
-    validate(*decoding, weights_spec(weights));
+    // The spec only when ranked: files with any settings, even ones the
+    // network refuses, still save a plain decoding (the Python loader's tests).
+    validate(*decoding);
+    if (decoding->order == "ranked") validate(*decoding, weights_spec(weights));
     Dict d = make_dict();
     d.insert("mode", decoding->mode);
     // A 0-dim float64 tensor, not a float: torch 1.13's weights_only
@@ -421,18 +424,18 @@ PolicyFile parse_policy_file(const std::string& text, const std::string& path) {
   check_state_dict(path, get("state_dict"), out.weights, records);
   out.decoding = read_decoding(path, root, records);
   out.probe = read_probe(path, get("probe"), records);
-  if (out.decoding) {
-    try {
-      validate(*out.decoding, weights_spec(out.weights));
-    } catch (const std::invalid_argument& e) {
-      throw InputError(path, 0, e.what());
-    }
-  }
 
   try {
     out.model = model_from_weights(out.weights);
   } catch (const WeightsError& e) {
     throw InputError(path, 0, std::string("\"weights_proto\": ") + e.what());
+  }
+  if (out.decoding) {
+    try {
+      validate(*out.decoding, out.model.spec);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(path, 0, e.what());
+    }
   }
   out.model.net->eval();
   out.probe_difference = check_probe(path, *out.model.net, out.probe);
