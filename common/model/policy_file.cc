@@ -365,10 +365,13 @@ void validate(const PolicyDecoding& d) {
                                 d.order + "\"");
 }
 
+bool can_decode_ranked(const ModelSpec& spec) {
+  return spec.kind == ModelKind::kGraphProx && spec.graphprox.intent_rounds > 0;
+}
+
 void validate(const PolicyDecoding& d, const ModelSpec& spec) {
   validate(d);
-  if (d.order == "ranked" &&
-      !(spec.kind == ModelKind::kGraphProx && spec.graphprox.intent_rounds > 0))
+  if (d.order == "ranked" && !can_decode_ranked(spec))
     throw std::invalid_argument(
         std::string("decoding.order \"ranked\" needs a graphprox network with intent "
                     "exchange (model.graphprox.intent_rounds > 0); this one is a ") +

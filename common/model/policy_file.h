@@ -68,8 +68,11 @@ PolicyDecoding trained_decoding(const ModelSpec& spec);
 // temperature out of range.
 void validate(const PolicyDecoding& decoding);
 
-// validate(decoding), and ranked only for a network that exchanges intents
-// (the order changes what its last round reads; others have nothing to rank).
+// Whether a network can decode ranked: only one that exchanges intents (the
+// order changes what its last round reads; others have nothing to rank).
+bool can_decode_ranked(const ModelSpec& spec);
+
+// validate(decoding), and ranked only where can_decode_ranked(spec).
 void validate(const PolicyDecoding& decoding, const ModelSpec& spec);
 
 // Largest |recomputed - recorded| the probe check allows, on top of a relative

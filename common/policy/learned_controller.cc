@@ -2,7 +2,6 @@
 
 #include <torch/torch.h>
 
-#include "model/graphprox_net.h"
 #include "model/model_registry.h"
 #include "model/policy_source.h"
 #include "util/input_error.h"
@@ -15,6 +14,7 @@ LoadedPolicy load_policy(const std::string& path) {
   out.version = source.weights.version();
   out.kind = model_info(source.model.spec.kind).method;
   out.features = source.model.spec.features;
+  out.can_decode_ranked = can_decode_ranked(source.model.spec);
   out.model = source.model.net;
   out.decoding = source.decoding;
   out.path = path;
@@ -32,8 +32,7 @@ LearnedController::LearnedController(const std::string& method, LoadedPolicy pol
     throw InputError("--policy-temperature", 0,
                      "must be above 0, got " + std::to_string(sampling_.temperature));
   }
-  const auto* net = dynamic_cast<const GraphProxNetImpl*>(policy_.model.get());
-  if (sampling_.ranked && !sampling_.pibt && !(net && net->config().intent_rounds > 0)) {
+  if (sampling_.ranked && !sampling_.pibt && !policy_.can_decode_ranked) {
     throw InputError(policy_.path, 0,
                      "ranked decoding (--policy-order ranked, or the order the file records) "
                      "needs a network with intent exchange (model.graphprox.intent_rounds)");

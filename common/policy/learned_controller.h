@@ -25,6 +25,7 @@ struct LoadedPolicy {
   std::string kind;  // "graphprox" or "mappo"
   uint64_t version = 0;
   FeatureSpec features;
+  bool can_decode_ranked = false;  // can_decode_ranked(spec), model/policy_file.h
   ActorCritic model;
   std::optional<PolicyDecoding> decoding;  // recorded in the file; none in old files, checkpoints
   std::string path;
