@@ -184,8 +184,9 @@ void RolloutWorker::reset_env(int k) {
     if (expert_runs()) {
       if (!e.expert) {
         e.expert = std::make_unique<PibtStepper>(e.map, e.n);
-        e.expert->set_hold_limits(
-            {options_.features.hold_patience, options_.features.hold_protected_stall});
+        e.expert->set_hold_limits({options_.features.hold_patience,
+                                   options_.features.hold_protected_stall,
+                                   options_.features.hold_release_in_the_way});
       }
       // The simulator's tie-breakers, so the priorities the policy reads are the expert's.
       e.ties.resize(n);

@@ -13,6 +13,7 @@
 
 #include "cli/commands.h"
 #include "config/run_config.h"
+#include "features/featuriser.h"
 #include "model/make_model.h"
 #include "model/plain_policy.h"
 #include "model/policy_source.h"
@@ -29,6 +30,7 @@ struct ExportArgs {
   std::string policy_mode;
   double policy_temperature = 1.0;
   std::string policy_order;
+  std::string hold_release;
 };
 
 // Where the weights come from: a policy file (re-export) or checkpoint, or,
@@ -54,7 +56,16 @@ std::string beside(const std::string& out, const std::string& suffix) {
 
 int run_export(const ExportArgs& a, const CLI::App& cmd) {
   const RunSetup setup = load_run_config(a.config);
-  const PolicySource source = source_policy(a, setup);
+  PolicySource source = source_policy(a, setup);
+  if (cmd.count("--hold-release")) {
+    // Only the action mask reads it, so the weights and the probe stay valid.
+    FeatureSpec& f = source.model.spec.features;
+    f.hold_release_in_the_way = a.hold_release == "in-the-way";
+    if (const auto conflict = feature_conflict(f))
+      throw InputError("--hold-release", 0,
+                       "model.features." + conflict->field + " " + conflict->reason);
+    source.weights = to_weights(*source.model.net, source.model.spec, source.weights.version());
+  }
   // The recorded decoding: the flags', else the source file's, else the one
   // the network trains with.
   PolicyDecoding decoding = source.decoding.value_or(trained_decoding(source.model.spec));
@@ -116,6 +127,11 @@ Action add_export_command(CLI::App& app) {
                   "Order to record: simultaneous or ranked (default: --from's, else ranked "
                   "for a network trained with model.graphprox.ranked_intents, else simultaneous)")
       ->check(CLI::IsMember({"simultaneous", "ranked"}));
+  cmd->add_option("--hold-release", args->hold_release,
+                  "Which holds on unsafe goals the policy's hold limits let go: any, or only "
+                  "in-the-way (a held robot every route of the robot it protects passes; "
+                  "model.features.hold_release_in_the_way) (default: --from's)")
+      ->check(CLI::IsMember({"any", "in-the-way"}));
   return [args, cmd] { return run_export(*args, *cmd); };
 }
 

@@ -262,5 +262,38 @@ TEST_F(ExportTest, ARankedNetworkRecordsRankedDecodingAndOthersRefuseIt) {
   EXPECT_TRUE(contains(r.output, path("plain.pt"))) << r.output;
 }
 
+TEST_F(ExportTest, HoldReleaseIsRecordedInEveryFileAndNeedsAHoldLimit) {
+  // --hold-release in-the-way records model.features.hold_release_in_the_way
+  // in the policy file and its metadata; "any" takes it off again; a network
+  // whose holds have no limit refuses it, and nothing is written.
+  write("held.textproto",
+        slurp(kConfig) +
+            "model { features { priority: true pibt_priority: true hold_unsafe_goals: true "
+            "hold_protected_stall: 16 } }\n");
+  ASSERT_EQ(graphprox({"export", "--config", path("held.textproto"), "--out", path("h.pt")}).status,
+            0);
+  test::RunResult r =
+      graphprox({"export", "--config", path("held.textproto"), "--from", path("h.pt"), "--out",
+                 path("w.pt"), "--hold-release", "in-the-way"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(contains(slurp(path("h.json")), "hold_release_in_the_way"));
+  EXPECT_TRUE(contains(slurp(path("w.json")), "\"hold_release_in_the_way\": true"));
+  r = graphprox({"eval", "--method", "graphprox", "--policy", path("w.pt"), "--config", kConfig,
+                 "--episodes", "1", "--max-steps", "5"});
+  EXPECT_EQ(r.status, 0) << r.output;
+  r = graphprox({"export", "--config", path("held.textproto"), "--from", path("w.pt"), "--out",
+                 path("a.pt"), "--hold-release", "any"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(contains(slurp(path("a.json")), "hold_release_in_the_way"));
+
+  r = graphprox(
+      {"export", "--config", kConfig, "--out", path("n.pt"), "--hold-release", "in-the-way"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--hold-release")) << r.output;
+  EXPECT_TRUE(contains(r.output, "needs features.hold_patience or features.hold_protected_stall"))
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(path("n.pt")));
+}
+
 }  // namespace
 }  // namespace gp

@@ -698,6 +698,76 @@ TEST(Pibt, ProtectedStallLetsGoOfAHoldOnceTheRobotItProtectsStopsComingCloser) {
   EXPECT_GT(extended, 0) << "no hold outlasted the patience: the case is not covered";
 }
 
+// Whether every route of a robot from `from` to `to` on `map`, around the
+// nodes in `blocked`, passes `cut`: breadth-first, the test's own.
+bool every_route_passes(const GridMap& map, int from, int to, int cut,
+                        const std::vector<uint8_t>& blocked) {
+  if (from == cut || to == cut) return true;
+  std::vector<uint8_t> seen(static_cast<size_t>(map.num_nodes()), 0);
+  std::vector<int> queue = {from};
+  seen[from] = 1;
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const int v = queue[head];
+    if (v == to) return false;
+    for (int a = 1; a < kNumActions; ++a) {
+      const int u = map.next_table()[v * kNumActions + a];
+      if (u < 0 || u == cut || blocked[u] || seen[u]) continue;
+      seen[u] = 1;
+      queue.push_back(u);
+    }
+  }
+  return true;
+}
+
+TEST(Pibt, InTheWayReleaseLetsGoOnlyOfHoldsThatStandOnEveryRouteOfTheProtectedRobot) {
+  // The maze of the test above, protected stall 5. With only_in_the_way, a
+  // held robot past the stall is let go only when every route of the robot
+  // it protects, around the done robots, passes the held robot's node; the
+  // other holds last as long as PIBT's. PIBT's own moves do not change.
+  const auto map = std::make_shared<const GridMap>(generate_floor(FloorFamily::kMaze, 24, 24, 5));
+  const int n = 30;
+  const Task task = random_task(map, n, 4);
+  PibtStepper limited(map, n), in_the_way(map, n);
+  limited.set_hold_limits({0, 5});
+  in_the_way.set_hold_limits({0, 5, true});
+  limited.reset(task.goals.data(), 3);
+  in_the_way.reset(task.goals.data(), 3);
+  std::vector<int32_t> pos = task.starts, next_limited(n), next_way(n);
+  std::vector<uint8_t> done(n, 0), blocked(static_cast<size_t>(map->num_nodes()), 0);
+  int released = 0, kept = 0;
+  for (int step = 0; step < 200; ++step) {
+    limited.update_priorities(pos.data(), task.goals.data(), done.data());
+    in_the_way.update_priorities(pos.data(), task.goals.data(), done.data());
+    for (int i = 0; i < n; ++i) blocked[pos[i]] = done[i];
+    for (int i = 0; i < n; ++i) {
+      if (done[i]) continue;
+      SCOPED_TRACE("step " + std::to_string(step) + " robot " + std::to_string(i));
+      ASSERT_EQ(in_the_way.yielding(i), limited.yielding(i));
+      if (!limited.yielding(i)) {
+        EXPECT_FALSE(in_the_way.held()[i]);
+        continue;
+      }
+      const int k = limited.protects(i);
+      ASSERT_EQ(in_the_way.protects(i), k);
+      if (limited.held()[i]) {  // within the stall: held either way
+        EXPECT_TRUE(in_the_way.held()[i]);
+        continue;
+      }
+      const bool in_way = every_route_passes(*map, pos[k], task.goals[k], pos[i], blocked);
+      EXPECT_EQ(in_the_way.held()[i] == 0, in_way);
+      released += in_way;
+      kept += !in_way;
+    }
+    limited.step(pos.data(), task.goals.data(), done.data(), next_limited.data());
+    in_the_way.step(pos.data(), task.goals.data(), done.data(), next_way.data());
+    ASSERT_EQ(next_way, next_limited) << "step " << step;
+    pos = next_limited;
+    for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+  }
+  EXPECT_GT(released, 0) << "no stalled hold stood in the way: the case is not covered";
+  EXPECT_GT(kept, 0) << "every stalled hold stood in the way: the case is not covered";
+}
+
 TEST(PibtController, PrioritiesFollowTheRobotsWhenTheCallerMovesThem) {
   // A caller that reads PIBT's priorities but moves the robots itself (a
   // policy with FeatureSpec::pibt_priority): act() keeps them current, and

@@ -192,6 +192,16 @@ TEST(PolicyWeights, FeatureOptionsOffLeaveTheSpecAsItWas) {
   watching.features.hold_unsafe_goals = true;
   watching.features.hold_protected_stall = -1;
   EXPECT_THROW(validate(watching), std::invalid_argument);
+  // And which holds the limits let go, written only when in the way only.
+  EXPECT_FALSE(sw.features().has_hold_release_in_the_way());
+  watching.features.hold_protected_stall = 24;
+  watching.features.hold_release_in_the_way = true;
+  const auto ww = to_weights(*make_net(1, watching), watching, 1);
+  EXPECT_TRUE(ww.features().hold_release_in_the_way());
+  EXPECT_EQ(weights_spec(ww), watching);
+  EXPECT_NE(model_fingerprint(watching), model_fingerprint(hold));
+  watching.features.hold_protected_stall = 0;
+  EXPECT_THROW(validate(watching), std::invalid_argument);
   // A network without the hold starts one with it: the features may differ.
   auto held_net = make_net(2, hold);
   load_network_weights(iw, hold, *held_net);

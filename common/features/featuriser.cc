@@ -24,6 +24,10 @@ std::optional<FeatureConflict> feature_conflict(const FeatureSpec& spec) {
       return FeatureConflict{
           field, "needs features.hold_unsafe_goals: it limits how long robots are held"};
   }
+  if (spec.hold_release_in_the_way && spec.hold_patience == 0 && spec.hold_protected_stall == 0)
+    return FeatureConflict{"hold_release_in_the_way",
+                           "needs features.hold_patience or features.hold_protected_stall: it says "
+                           "which holds those limits let go"};
   return std::nullopt;
 }
 

@@ -84,6 +84,10 @@ struct FeatureSpec {
   // robot through, on a floor of any size. With hold_patience as well, the
   // robot is let go once past both. 0, the default: no such limit.
   int hold_protected_stall = 0;
+  // With a hold limit: only a held robot standing in the way of the robot it
+  // protects is let go past it (HoldLimits::only_in_the_way); elsewhere a
+  // hold lasts as long as the expert's. Off by default.
+  bool hold_release_in_the_way = false;
 };
 
 // The first option of `spec` that lacks one it needs, as the field's name

@@ -84,6 +84,7 @@ FeatureSpec read_features(const pb::FeatureConfig& m, const FieldReader& r) {
   hold_limit(m.has_hold_patience(), m.hold_patience(), "hold_patience", f.hold_patience);
   hold_limit(m.has_hold_protected_stall(), m.hold_protected_stall(), "hold_protected_stall",
              f.hold_protected_stall);
+  if (m.has_hold_release_in_the_way()) f.hold_release_in_the_way = m.hold_release_in_the_way();
   if (const auto conflict = feature_conflict(f)) r.fail(conflict->field, conflict->reason);
   return f;
 }
@@ -181,6 +182,7 @@ pb::FeatureConfig to_proto(const FeatureSpec& f) {
   if (f.hold_patience > 0) m.set_hold_patience(static_cast<uint32_t>(f.hold_patience));
   if (f.hold_protected_stall > 0)
     m.set_hold_protected_stall(static_cast<uint32_t>(f.hold_protected_stall));
+  if (f.hold_release_in_the_way) m.set_hold_release_in_the_way(true);
   return m;
 }
 

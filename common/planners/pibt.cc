@@ -59,6 +59,7 @@ PibtStepper::PibtStepper(std::shared_ptr<const GridMap> map, int num_robots)
   goal_owner_.assign(nodes, -1);
   stub_.reserve(nodes);
   queue_.reserve(nodes);
+  way_seen_.assign(nodes, 0);
   seeds_.reserve(nodes);
   fifo_.reserve(nodes);
 }
@@ -345,7 +346,8 @@ void PibtStepper::update_priorities(const int32_t* positions, const int32_t* goa
   for (const int i : order_) {
     const int k = protects_[i];
     held_[i] = yielding_[i] && !(hold_limits_.past_patience(held_for_[i]) &&
-                                 hold_limits_.past_stall(k < 0 ? 0 : waiting_[k]));
+                                 hold_limits_.past_stall(k < 0 ? 0 : waiting_[k]) &&
+                                 (!hold_limits_.only_in_the_way || stands_in_the_way(i, k)));
   }
   std::sort(order_.begin(), order_.end(), [this](int a, int b) {
     return priority_[a] != priority_[b] ? priority_[a] > priority_[b] : a < b;

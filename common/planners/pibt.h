@@ -81,6 +81,11 @@ struct HoldLimits {
   // is no progress): a hold that no longer lets a robot through is let go,
   // however long the floor makes the wait for one that does.
   int protected_stall = 0;
+  // With a limit set: let go only a robot that stands in the way of the
+  // robot it protects (that robot's every route to its goal passes the held
+  // robot's cell), where waiting on cannot let it through; any other hold
+  // lasts as long as PIBT's.
+  bool only_in_the_way = false;
 
   bool past_patience(int held_for) const {
     return patience > 0 ? held_for > patience : protected_stall > 0;
@@ -191,6 +196,7 @@ class PibtStepper {
   bool goal_is_safe(int i);
   int stub_blocks(int i, int from);
   int split_at(int cut, const int* nb, int m);
+  bool stands_in_the_way(int i, int k);
   int piece_of(int u) const;
 
   std::shared_ptr<const GridMap> map_;
@@ -243,8 +249,10 @@ class PibtStepper {
   int piece_[kNumActions] = {}, big_piece_ = -1;  // split_at: merged fronts
   std::vector<int32_t> fronts_[kNumActions];      // split_at: BFS queues
   size_t heads_[kNumActions] = {};
-  std::vector<int32_t> stub_index_, stub_;          // corridor scratch of stub_blocks
-  std::vector<int32_t> queue_;                      // BFS scratch
+  std::vector<int32_t> stub_index_, stub_;  // corridor scratch of stub_blocks
+  std::vector<int32_t> queue_;              // BFS scratch
+  std::vector<int32_t> way_seen_;           // stands_in_the_way: stamp per node
+  int32_t way_stamp_ = 0;
   std::vector<std::pair<int32_t, int32_t>> seeds_;  // repair scratch (distance, node)
   std::vector<int32_t> fifo_;                       // repair scratch
 };

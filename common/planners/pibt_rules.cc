@@ -241,6 +241,34 @@ int PibtStepper::stub_blocks(int i, int from) {
   return blocks;
 }
 
+// Does every route of robot k to its goal, around the done robots, pass the
+// node robot i stands on? Then robot i waiting where it is holds k up as
+// surely as parking would wall it off.
+bool PibtStepper::stands_in_the_way(int i, int k) {
+  if (k < 0) return false;
+  const int from = pos_[k], to = goal_[k], cut = pos_[i];
+  if (from == cut || to == cut) return true;
+  if (++way_stamp_ == 0) {  // wrapped: start the stamps again
+    std::fill(way_seen_.begin(), way_seen_.end(), 0);
+    way_stamp_ = 1;
+  }
+  const int32_t* next = map_->next_table();
+  queue_.clear();
+  queue_.push_back(from);
+  way_seen_[from] = way_stamp_;
+  for (size_t head = 0; head < queue_.size(); ++head) {
+    const int v = queue_[head];
+    if (v == to) return false;
+    for (int a = 1; a < kNumActions; ++a) {
+      const int u = next[v * kNumActions + a];
+      if (u < 0 || u == cut || blocked_[u] || way_seen_[u] == way_stamp_) continue;
+      way_seen_[u] = way_stamp_;
+      queue_.push_back(u);
+    }
+  }
+  return true;
+}
+
 // True unless robot i stepping onto its goal now would cut another robot
 // (not done, not arriving, not already walled off) off from its goal; that
 // robot, when false, is protects_[i].

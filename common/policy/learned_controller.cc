@@ -51,7 +51,8 @@ void LearnedController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
     featurised_map_ = &sim.map();
   }
   if (sampling_.pibt || policy_.features.pibt_priority) {
-    pibt_.set_hold_limits({policy_.features.hold_patience, policy_.features.hold_protected_stall});
+    pibt_.set_hold_limits({policy_.features.hold_patience, policy_.features.hold_protected_stall,
+                           policy_.features.hold_release_in_the_way});
     pibt_.begin_episode(sim, seed);
   }
 }
