@@ -9,6 +9,8 @@
 #   bash deploy/make_results.sh report          # only the page
 #   bash deploy/make_results.sh search          # LaCAM, LaCAM* and PIBT over the policy (issue 19)
 #   bash deploy/make_results.sh generalisation-ppo  # the general policy after PPO, on the unseen floors
+#   bash deploy/make_results.sh generalisation-rl   # PPO alone, no imitation (policies/floors-graphprox-rl),
+#                                               # on the unseen floors
 #   bash deploy/make_results.sh general         # the committed general policy (policies/graphprox),
 #                                               # alone and under PIBT, on the unseen floors and the paper's
 #   bash deploy/make_results.sh mappo           # the committed MAPPO baseline (policies/mappo),
@@ -51,6 +53,9 @@ general="graphprox=$pol/floors-graphprox-imitation/policy.pt"
 # Its second stage, PPO from it (issue 18), shown beside it as
 # "graphprox (imitation then PPO)".
 general_ppo="graphprox=$pol/floors-graphprox-ppo/policy.pt"
+# The same network and PPO settings trained by RL alone, from a fresh
+# network (issue 18's "RL only" rows).
+general_rl="graphprox=$pol/floors-graphprox-rl/policy.pt"
 # The committed general policy, what eval runs without --policy (issue 18):
 # its rows are the plain "graphprox" ones of the "Unseen" sections, and the
 # earlier stages are labelled by stage.
@@ -149,6 +154,13 @@ learned_ppo() {
       --policy "$general_ppo" --json "results/$1-ppo.json" --quiet ;;
   esac
 }
+learned_rl() {
+  [[ -f $pol/floors-graphprox-rl/policy.pt ]] || return 0
+  case "$1" in
+    gen-*) $bin eval --method graphprox --config "configs/generalisation/${1#gen-}.textproto" \
+      --policy "$general_rl" --json "results/$1-rl.json" --quiet ;;
+  esac
+}
 # The paper's floor and the unseen ones for a committed general policy:
 # `methods` on `policy`, into `out` with {} replaced by the section name.
 general_rows() {
@@ -183,8 +195,9 @@ run_section() {
     learned) for s in paper scale100 movingai100 movingai300 "${gen_sections[@]}"; do
         echo "== $s (learned)"; learned "$s"; done ;;
     generalisation) for s in "${gen_sections[@]}"; do echo "== $s"; planners "$s"; learned "$s"
-        learned_ppo "$s"; learned_general "$s"; mappo_general "$s"; done ;;
+        learned_ppo "$s"; learned_rl "$s"; learned_general "$s"; mappo_general "$s"; done ;;
     generalisation-ppo) for s in "${gen_sections[@]}"; do echo "== $s (PPO)"; learned_ppo "$s"; done ;;
+    generalisation-rl) for s in "${gen_sections[@]}"; do echo "== $s (RL only)"; learned_rl "$s"; done ;;
     general) for s in paper "${gen_sections[@]}"; do echo "== $s (general)"; learned_general "$s"; done ;;
     mappo) for s in paper "${gen_sections[@]}"; do echo "== $s (mappo)"; mappo_general "$s"; done ;;
     pibt-order) stage_rows pibt-order ;;
@@ -249,6 +262,7 @@ for s in "${all_sections[@]}"; do
     case "$f" in *-learned.json|*-search.json) files+=("$f$stage") ;; *) files+=("$f") ;; esac
   done
   [[ -f results/$s-ppo.json ]] && files+=("results/$s-ppo.json#imitation then PPO")
+  [[ -f results/$s-rl.json ]] && files+=("results/$s-rl.json#RL only")
   if [[ -f results/$s-general.json ]]; then
     if [[ $s == gen-* ]]; then files+=("results/$s-general.json"); else files+=("results/$s-general.json#general policy"); fi
   fi
