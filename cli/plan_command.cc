@@ -104,6 +104,7 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   outcome.vertex_collisions = m.vertex_collisions;
   outcome.edge_collisions = m.edge_collisions;
   outcome.illegal_actions = m.illegal_actions;
+  outcome.walled_off = m.walled_off;
   outcome.embed_grid = setup.config.map().has_warehouse();
   const Plan plan = plan_of(trace, setup.sim.goal_rule, outcome);
   const PlanCheck check =
@@ -125,7 +126,10 @@ int run_plan(const PlanArgs& a, CLI::App& cmd) {
   if (!m.all_arrived()) {
     std::cerr << "warning: " << m.robots - m.arrived << " of " << m.robots
               << " robots did not reach their goal within " << m.max_steps << " steps"
-              << (episode.timed_out ? " (the planner hit its time limit)" : "") << "\n";
+              << (episode.timed_out ? " (the planner hit its time limit)" : "");
+    if (m.walled_off > 0)
+      std::cerr << "; " << m.walled_off << " of them walled off by robots parked on their goals";
+    std::cerr << "\n";
   }
   spdlog::info("wrote {}", a.out);
   return 0;

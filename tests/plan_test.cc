@@ -57,7 +57,7 @@ TEST(Plan, JsonUsesMovingAiCoordinatesAndRecordsTheOutcome) {
             "\"goal_rule\":\"stay\",\"steps\":2,\"finished\":true,\"planner_solved\":null,"
             "\"timed_out\":false,\"metrics\":{\"robots\":2,\"arrived\":2,\"makespan\":2,"
             "\"sum_of_costs\":2,\"moves_of_arrived\":2,\"vertex_collisions\":0,"
-            "\"edge_collisions\":0,\"illegal_actions\":0},\"agents\": [\n"
+            "\"edge_collisions\":0,\"illegal_actions\":0,\"walled_off\":0},\"agents\": [\n"
             "  {\"start\":[0,0],\"goal\":[1,1],\"arrival\":2,\"path\":[[0,0],[1,0],[1,1]]},\n"
             "  {\"start\":[2,1],\"goal\":[2,1],\"arrival\":0,\"path\":[[2,1]]}\n"
             "]}\n");

@@ -215,6 +215,31 @@ TEST_F(SimRules, TimeLimitEndsTheEpisodeAndChargesTheLimit) {
   EXPECT_DOUBLE_EQ(m.success_rate(), 50.0);
 }
 
+TEST_F(SimRules, RobotsWalledOffByParkedRobotsAreCountedAtTheEnd) {
+  // Robot 0 parks between robot 1 and its goal: robot 1 is walled off for
+  // good. Robot 2 only waited; robot 1 (not done) on its goal does not wall
+  // it off.
+  SimConfig cfg;
+  cfg.max_steps = 3;
+  const std::vector<Robot> robots = {{1, 0, 2, 0}, {4, 0, 0, 0}, {5, 0, 3, 0}};
+  start({"......"}, robots, cfg);
+  step({kEast, kWest, kWait});  // robot 0 parks on (2, 0); robot 1 to (3, 0)
+  step({kWait, kWait, kWait});
+  step({kWait, kWait, kWait});
+  ASSERT_TRUE(sim_->over());
+  EXPECT_EQ(sim_->metrics().arrived, 1);
+  EXPECT_EQ(sim_->metrics().walled_off, 1);
+
+  // Under the standard rule nobody parks for good.
+  cfg.goal_rule = GoalRule::kStandard;
+  start({"......"}, robots, cfg);
+  step({kEast, kWest, kWait});
+  step({kWait, kWait, kWait});
+  step({kWait, kWait, kWait});
+  ASSERT_TRUE(sim_->over());
+  EXPECT_EQ(sim_->metrics().walled_off, 0);
+}
+
 TEST_F(SimRules, RewardsFollowTheWeights) {
   SimConfig cfg;
   cfg.reward = {-0.1f, 2.0f, -1.0f};

@@ -117,7 +117,7 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
   MethodSummary s;
   s.method = method;
   s.episodes = static_cast<int>(episodes.size());
-  std::vector<double> success, all, makespan, soc, coll, path, dec, solve, ratio;
+  std::vector<double> success, all, makespan, soc, coll, walled, path, dec, solve, ratio;
   std::vector<double> throughput, service_mean, service_p95, coll_rate, tasks_rate;
   for (const EpisodeResult& r : episodes) {
     const EpisodeMetrics& m = r.metrics;
@@ -126,6 +126,7 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
     makespan.push_back(m.makespan);
     soc.push_back(static_cast<double>(m.sum_of_costs));
     coll.push_back(static_cast<double>(m.collisions()));
+    walled.push_back(m.walled_off);
     if (m.arrived > 0) path.push_back(m.avg_path_length());
     if (m.all_arrived() && r.shortest_sum > 0)
       ratio.push_back(static_cast<double>(m.sum_of_costs) / static_cast<double>(r.shortest_sum));
@@ -151,6 +152,7 @@ MethodSummary summarise(const std::string& method, std::vector<EpisodeResult> ep
   s.makespan = mean_std(makespan);
   s.sum_of_costs = mean_std(soc);
   s.collisions = mean_std(coll);
+  s.walled_off = mean_std(walled);
   s.avg_path_length = path.empty() ? MeanStd{std::nan(""), std::nan("")} : mean_std(path);
   s.soc_over_shortest = mean_std_or_nan(ratio);
   s.throughput = mean_std_or_nan(throughput);
@@ -278,6 +280,7 @@ std::string eval_json(const RunSetup& setup, const EvalOptions& options,
       write_mean_std(w, "collisions_per_robot_step", s.collisions_per_robot_step);
     }
     write_mean_std(w, "collisions", s.collisions);
+    if (!s.lifelong) write_mean_std(w, "walled_off", s.walled_off);
     write_mean_std(w, "avg_path_length", s.avg_path_length);
     write_mean_std(w, "decision_ms", s.decision_ms);
     write_mean_std(w, "solve_s", s.solve_s);

@@ -36,6 +36,9 @@ struct MethodSummary {
   MeanStd makespan;
   MeanStd sum_of_costs;
   MeanStd collisions;
+  // Robots walled off from their goals by robots parked on theirs, per
+  // episode (EpisodeMetrics::walled_off).
+  MeanStd walled_off;
   MeanStd avg_path_length;  // over episodes where at least one robot arrived
   // Sum of costs over the sum of shortest paths, over the episodes where
   // every robot arrived (NaN when none did).

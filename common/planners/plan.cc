@@ -94,6 +94,7 @@ std::string plan_json(const GridMap& map, const std::string& map_path, const std
   head.key("vertex_collisions").value(static_cast<long long>(outcome.vertex_collisions));
   head.key("edge_collisions").value(static_cast<long long>(outcome.edge_collisions));
   head.key("illegal_actions").value(static_cast<long long>(outcome.illegal_actions));
+  head.key("walled_off").value(outcome.walled_off);
   head.end_object();
   head.key("agents");
   // The writer's text so far ends with the key; the agents follow, one per

@@ -57,6 +57,7 @@ struct PlanOutcome {
   int arrived = 0, makespan = 0;
   int64_t sum_of_costs = 0, moves_of_arrived = 0;
   int64_t vertex_collisions = 0, edge_collisions = 0, illegal_actions = 0;
+  int walled_off = 0;
   // Generated floors have no .map file: their rows are written into the JSON.
   bool embed_grid = false;
 };
@@ -85,7 +86,9 @@ struct PlanOutcome {
 //   "timed_out"     the method hit its compute time limit (--time-limit)
 //   "metrics"       what the tool measured: robots, arrived, makespan,
 //                   sum_of_costs, moves_of_arrived, vertex_collisions,
-//                   edge_collisions, illegal_actions
+//                   edge_collisions, illegal_actions, walled_off (stay rule:
+//                   robots not home that robots parked on their goals wall
+//                   off from theirs)
 //   "agents"        per robot {"start": [x, y], "goal": [x, y],
 //                   "arrival": t or null, "path": [[x, y], ...]}
 //

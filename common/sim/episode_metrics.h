@@ -26,6 +26,12 @@ struct EpisodeMetrics {
   int64_t moves_of_arrived = 0;
   // Actions that tried to leave the map or enter an obstacle (executed as wait).
   int64_t illegal_actions = 0;
+  // Stay rule, one-shot goals: robots not on their goal at the end that no
+  // path could take there any more, around the robots done on their goals
+  // (walled off for good; the other stragglers were slow or deadlocked).
+  // 0 under the standard rule and in lifelong mode, where no robot parks
+  // for good.
+  int walled_off = 0;
   // Lifelong mode: goals reached (each robot gets a new goal on arrival),
   // and for each, in the order reached, the steps from its assignment (the
   // episode's start or the robot's previous arrival) to its arrival.

@@ -38,6 +38,8 @@ WarehouseSim::WarehouseSim(std::shared_ptr<const GridMap> map, SimConfig config,
     bfs_queue_.reserve(map_->num_nodes());
   }
   if (around_parked()) parked_.assign(map_->num_nodes(), 0);
+  piece_.assign(map_->num_nodes(), -1);
+  bfs_queue_.reserve(map_->num_nodes());
   if (config_.lifelong_goals)
     goals_ = std::make_unique<GoalDispatcher>(map_, config_.lifelong_tasks, n_);
 }
@@ -291,6 +293,38 @@ void WarehouseSim::finalise_metrics() {
     }
   }
   if (m.arrived < n_) m.makespan = config_.max_steps;
+  m.walled_off = config_.lifelong_goals || standard() || m.arrived == n_ ? 0 : count_walled_off();
+}
+
+// Components of the floor without the done robots' nodes, then the robots
+// not done whose node and goal lie in different ones.
+int WarehouseSim::count_walled_off() {
+  const int nodes = map_->num_nodes();
+  const int32_t* next = map_->next_table();
+  std::fill(piece_.begin(), piece_.end(), -2);  // -2: not labelled yet
+  for (int i = 0; i < n_; ++i)
+    if (done_[i]) piece_[pos_[i]] = -1;
+  int32_t pieces = 0;
+  for (int s = 0; s < nodes; ++s) {
+    if (piece_[s] != -2) continue;
+    bfs_queue_.clear();
+    bfs_queue_.push_back(s);
+    piece_[s] = pieces;
+    for (size_t head = 0; head < bfs_queue_.size(); ++head) {
+      const int v = bfs_queue_[head];
+      for (int a = 1; a < kNumActions; ++a) {
+        const int u = next[v * kNumActions + a];
+        if (u < 0 || piece_[u] != -2) continue;
+        piece_[u] = pieces;
+        bfs_queue_.push_back(u);
+      }
+    }
+    ++pieces;
+  }
+  int walled = 0;
+  for (int i = 0; i < n_; ++i)
+    if (!done_[i] && piece_[pos_[i]] != piece_[goal_[i]]) ++walled;
+  return walled;
 }
 
 }  // namespace gp

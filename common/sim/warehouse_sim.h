@@ -112,6 +112,7 @@ class WarehouseSim {
   void finish_arrival(int robot);
   bool idle(int robot) const { return goals_ && goals_->idle(robot); }
   void finalise_metrics();
+  int count_walled_off();
   void update_priority();
   bool shaping() const { return config_.reward.progress != 0.0f; }
   // Progress shaping: robot i's distance table, refreshed when its goal changes
@@ -144,7 +145,8 @@ class WarehouseSim {
   std::vector<int32_t> worklist_;
   std::vector<int32_t> assigned_step_;  // lifelong: when each robot got its current goal
   std::vector<int32_t> dist_;           // progress shaping: num_robots x num_nodes, else empty
-  std::vector<int32_t> bfs_queue_;      // scratch of refresh_distances
+  std::vector<int32_t> bfs_queue_;      // scratch of refresh_distances and count_walled_off
+  std::vector<int32_t> piece_;   // count_walled_off: component of each node, -1 on done robots
   std::vector<uint8_t> parked_;  // progress_around_parked: per node, a done robot rests there
   // Per node.
   std::vector<int32_t> occ_;       // robot on the node, -1 if none
