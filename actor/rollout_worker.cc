@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "features/hold_limits.h"
 #include "floors/floor_message.h"
 #include "modelspec/model_proto.h"
 #include "planners/plan.h"
@@ -184,9 +185,7 @@ void RolloutWorker::reset_env(int k) {
     if (expert_runs()) {
       if (!e.expert) {
         e.expert = std::make_unique<PibtStepper>(e.map, e.n);
-        e.expert->set_hold_limits({options_.features.hold_patience,
-                                   options_.features.hold_protected_stall,
-                                   options_.features.hold_release_in_the_way});
+        e.expert->set_hold_limits(hold_limits(options_.features));
       }
       // The simulator's tie-breakers, so the priorities the policy reads are the expert's.
       e.ties.resize(n);

@@ -47,7 +47,7 @@ int run(const std::string& config, const std::string& policy_path, const std::se
   WarehouseSim sim(setup.map, setup.sim, setup.robots, seed);
   sim.reset(task, 0);
   LoadedPolicy policy = load_policy(policy_path);
-  Featuriser featuriser(setup.map, policy.features);
+  Featuriser featuriser(setup.map, policy.spec.features);
   LearnedController driver(policy.kind, load_policy(policy_path), {PolicyMode::kSample});
   LearnedController greedy(policy.kind, load_policy(policy_path), {PolicyMode::kArgmax});
   driver.begin_episode(sim, method_seed(seed, 0));

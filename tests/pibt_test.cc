@@ -64,6 +64,21 @@ Task random_task(const std::shared_ptr<const GridMap>& map, int robots, uint64_t
 
 using test::task_of;
 
+// Marks the robots standing on their goals as done, for good.
+void mark_arrivals(const std::vector<int32_t>& pos, const Task& task, std::vector<uint8_t>& done) {
+  for (size_t i = 0; i < done.size(); ++i) done[i] = done[i] || pos[i] == task.goals[i];
+}
+
+// A maze of 1-wide corridors with 30 robots, where nearly every cell cuts the
+// floor and PIBT holds robots back for long stretches: the hold-limit tests'
+// floor.
+struct HoldMaze {
+  std::shared_ptr<const GridMap> map =
+      std::make_shared<const GridMap>(generate_floor(FloorFamily::kMaze, 24, 24, 5));
+  int n = 30;
+  Task task = random_task(map, n, 4);
+};
+
 PlannerLimits limits(int max_steps = 2000) {
   PlannerLimits l;
   l.max_steps = max_steps;
@@ -325,7 +340,7 @@ TEST(Pibt, DistanceTablesStayExactAroundDoneRobots) {
   std::vector<int32_t> pos = task.starts, next(n);
   std::vector<uint8_t> done(n, 0);
   for (int step = 0; step < 400 && pibt.repairs() < 2000; ++step) {
-    for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+    mark_arrivals(pos, task, done);
     pibt.step(pos.data(), task.goals.data(), done.data(), next.data());
     if (step % 7 == 0) {  // checking every step is slow; every 7th covers plenty
       for (int i = 0; i < n; ++i) {
@@ -357,7 +372,7 @@ TEST(Pibt, StepAllocatesNothingOnceWarm) {
     pos = task.starts;
     std::fill(done.begin(), done.end(), 0);
     for (int step = 0; step < 300; ++step) {
-      for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+      mark_arrivals(pos, task, done);
       const long allocations = test::allocations_during(
           [&] { pibt.step(pos.data(), task.goals.data(), done.data(), next.data()); });
       if (episode == 1) during_steps += allocations;
@@ -577,20 +592,20 @@ TEST(Pibt, PrioritiesReadBeforeTheStepAreTheStepsOwn) {
       redrawn += reading.tie_redrawn(i);
     }
     pos = next_plain;
-    for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+    mark_arrivals(pos, task, done);
   }
   EXPECT_GT(held, 0) << "no robot was held back: the case is not covered";
   EXPECT_GT(redrawn, 0) << "no tie was redrawn: the case is not covered";
 }
 
 TEST(Pibt, HoldPatienceLetsGoOfARobotHeldTooLongAndLeavesTheMovesAlone) {
-  // A maze of 1-wide corridors, where nearly every cell cuts the floor and
-  // PIBT holds robots back for long stretches. With a patience of 5 the flags
-  // the policy reads stay up for 5 steps in a row at most; PIBT's own moves
-  // and yielding are those without a patience.
-  const auto map = std::make_shared<const GridMap>(generate_floor(FloorFamily::kMaze, 24, 24, 5));
-  const int n = 30;
-  const Task task = random_task(map, n, 4);
+  // On the hold maze, with a patience of 5 the flags the policy reads stay up
+  // for 5 steps in a row at most; PIBT's own moves and yielding are those
+  // without a patience.
+  const HoldMaze maze;
+  const auto& map = maze.map;
+  const int n = maze.n;
+  const Task& task = maze.task;
   PibtStepper patient(map, n), plain(map, n);
   patient.set_hold_limits({5, 0});
   EXPECT_THROW(patient.set_hold_limits({-1, 0}), std::invalid_argument);
@@ -619,22 +634,23 @@ TEST(Pibt, HoldPatienceLetsGoOfARobotHeldTooLongAndLeavesTheMovesAlone) {
       plain.step(pos.data(), task.goals.data(), done.data(), next_plain.data());
       ASSERT_EQ(next_patient, next_plain) << "step " << step;
       pos = next_plain;
-      for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+      mark_arrivals(pos, task, done);
     }
   }
   EXPECT_GT(released, 20) << "no robot was held for longer than the patience";
 }
 
 TEST(Pibt, ProtectedStallLetsGoOfAHoldOnceTheRobotItProtectsStopsComingCloser) {
-  // The same maze. With a protected stall of 5 a held robot's flag stays up
+  // The hold maze. With a protected stall of 5 a held robot's flag stays up
   // while the robot it protects has come closer to its goal than ever since
   // its table last changed (counted here from distances()) within the last
   // 5 steps, however long the hold; PIBT's own moves do not change. With a
   // patience of 8 as well, the flag stays up for 8 steps, and beyond them
   // while the protected robot keeps coming closer.
-  const auto map = std::make_shared<const GridMap>(generate_floor(FloorFamily::kMaze, 24, 24, 5));
-  const int n = 30;
-  const Task task = random_task(map, n, 4);
+  const HoldMaze maze;
+  const auto& map = maze.map;
+  const int n = maze.n;
+  const Task& task = maze.task;
   PibtStepper limited(map, n), both(map, n), plain(map, n);
   limited.set_hold_limits({0, 5});
   both.set_hold_limits({8, 5});
@@ -690,7 +706,7 @@ TEST(Pibt, ProtectedStallLetsGoOfAHoldOnceTheRobotItProtectsStopsComingCloser) {
     ASSERT_EQ(next_limited, next_plain) << "step " << step;
     ASSERT_EQ(next_both, next_plain) << "step " << step;
     pos = next_plain;
-    for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+    mark_arrivals(pos, task, done);
   }
   EXPECT_GT(retabled, 0) << "no table was repaired: the case is not covered";
   EXPECT_GT(released, 20) << "no hold outlasted the protected robot's progress";
@@ -720,13 +736,14 @@ bool every_route_passes(const GridMap& map, int from, int to, int cut,
 }
 
 TEST(Pibt, InTheWayReleaseLetsGoOnlyOfHoldsThatStandOnEveryRouteOfTheProtectedRobot) {
-  // The maze of the test above, protected stall 5. With only_in_the_way, a
+  // The hold maze, protected stall 5. With only_in_the_way, a
   // held robot past the stall is let go only when every route of the robot
   // it protects, around the done robots, passes the held robot's node; the
   // other holds last as long as PIBT's. PIBT's own moves do not change.
-  const auto map = std::make_shared<const GridMap>(generate_floor(FloorFamily::kMaze, 24, 24, 5));
-  const int n = 30;
-  const Task task = random_task(map, n, 4);
+  const HoldMaze maze;
+  const auto& map = maze.map;
+  const int n = maze.n;
+  const Task& task = maze.task;
   PibtStepper limited(map, n), in_the_way(map, n);
   limited.set_hold_limits({0, 5});
   in_the_way.set_hold_limits({0, 5, true});
@@ -762,7 +779,7 @@ TEST(Pibt, InTheWayReleaseLetsGoOnlyOfHoldsThatStandOnEveryRouteOfTheProtectedRo
     in_the_way.step(pos.data(), task.goals.data(), done.data(), next_way.data());
     ASSERT_EQ(next_way, next_limited) << "step " << step;
     pos = next_limited;
-    for (int i = 0; i < n; ++i) done[i] = done[i] || pos[i] == task.goals[i];
+    mark_arrivals(pos, task, done);
   }
   EXPECT_GT(released, 0) << "no stalled hold stood in the way: the case is not covered";
   EXPECT_GT(kept, 0) << "every stalled hold stood in the way: the case is not covered";

@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include "features/hold_limits.h"
 #include "model/model_registry.h"
 #include "model/policy_source.h"
 #include "util/input_error.h"
@@ -13,8 +14,7 @@ LoadedPolicy load_policy(const std::string& path) {
   LoadedPolicy out;
   out.version = source.weights.version();
   out.kind = model_info(source.model.spec.kind).method;
-  out.features = source.model.spec.features;
-  out.can_decode_ranked = can_decode_ranked(source.model.spec);
+  out.spec = source.model.spec;
   out.model = source.model.net;
   out.decoding = source.decoding;
   out.path = path;
@@ -32,7 +32,7 @@ LearnedController::LearnedController(const std::string& method, LoadedPolicy pol
     throw InputError("--policy-temperature", 0,
                      "must be above 0, got " + std::to_string(sampling_.temperature));
   }
-  if (sampling_.ranked && !sampling_.pibt && !policy_.can_decode_ranked) {
+  if (sampling_.ranked && !sampling_.pibt && !can_decode_ranked(policy_.spec)) {
     throw InputError(policy_.path, 0,
                      "ranked decoding (--policy-order ranked, or the order the file records) "
                      "needs a network with intent exchange (model.graphprox.intent_rounds)");
@@ -47,12 +47,11 @@ LearnedController::LearnedController(const std::string& method, LoadedPolicy pol
 void LearnedController::begin_episode(const WarehouseSim& sim, uint64_t seed) {
   rng_.reseed(seed);
   if (featurised_map_ != &sim.map()) {
-    featuriser_ = std::make_unique<Featuriser>(sim.map_ptr(), policy_.features);
+    featuriser_ = std::make_unique<Featuriser>(sim.map_ptr(), policy_.spec.features);
     featurised_map_ = &sim.map();
   }
-  if (sampling_.pibt || policy_.features.pibt_priority) {
-    pibt_.set_hold_limits({policy_.features.hold_patience, policy_.features.hold_protected_stall,
-                           policy_.features.hold_release_in_the_way});
+  if (sampling_.pibt || policy_.spec.features.pibt_priority) {
+    pibt_.set_hold_limits(hold_limits(policy_.spec.features));
     pibt_.begin_episode(sim, seed);
   }
 }
@@ -82,12 +81,12 @@ void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
   if (!featuriser_) throw std::logic_error("LearnedController::act before begin_episode");
   // Where PIBT runs alongside, the features read its own tables around
   // parked robots instead of computing the same distances a second time.
-  const bool pibt_runs = sampling_.pibt || policy_.features.pibt_priority;
-  const bool lend = pibt_runs && policy_.features.route_around_parked;
+  const bool pibt_runs = sampling_.pibt || policy_.spec.features.pibt_priority;
+  const bool lend = pibt_runs && policy_.spec.features.route_around_parked;
   const int32_t* const* tables = lend ? pibt_.distances_around_done(sim) : nullptr;
-  const float* priorities = policy_.features.pibt_priority ? pibt_.priorities(sim) : nullptr;
+  const float* priorities = policy_.spec.features.pibt_priority ? pibt_.priorities(sim) : nullptr;
   featuriser_->featurise(sim, batch_, tables, priorities,
-                         policy_.features.hold_unsafe_goals ? pibt_.held() : nullptr);
+                         policy_.spec.features.hold_unsafe_goals ? pibt_.held() : nullptr);
   torch::NoGradGuard no_grad;
   const ModelInputs in = wrap_inputs(batch_, featuriser_->map_tensors());
   if (sampling_.pibt) {
@@ -95,7 +94,7 @@ void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
     pibt_.act(sim, probs.contiguous().data_ptr<float>(), actions);
     return;
   }
-  if (policy_.features.pibt_priority) {  // PIBT's own step, only to keep its priorities
+  if (policy_.spec.features.pibt_priority) {  // PIBT's own step, only to keep its priorities
     pibt_moves_.resize(static_cast<size_t>(sim.num_robots()));
     pibt_.act(sim, nullptr, pibt_moves_.data());
   }

@@ -17,6 +17,7 @@
 #include "features/featuriser.h"
 #include "model/actor_critic.h"
 #include "model/policy_file.h"
+#include "modelspec/model_spec.h"
 #include "util/rng.h"
 
 namespace gp {
@@ -24,8 +25,7 @@ namespace gp {
 struct LoadedPolicy {
   std::string kind;  // "graphprox" or "mappo"
   uint64_t version = 0;
-  FeatureSpec features;
-  bool can_decode_ranked = false;  // can_decode_ranked(spec), model/policy_file.h
+  ModelSpec spec;  // what the network is and reads
   ActorCritic model;
   std::optional<PolicyDecoding> decoding;  // recorded in the file; none in old files, checkpoints
   std::string path;

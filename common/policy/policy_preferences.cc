@@ -12,7 +12,7 @@ void PolicyPreferences::operator()(const std::shared_ptr<const GridMap>& map,
                                    const std::vector<uint8_t>& done,
                                    const std::vector<float>& priority, float* out) {
   if (featurised_map_ != map.get()) {
-    featuriser_ = std::make_unique<Featuriser>(map, policy_.features);
+    featuriser_ = std::make_unique<Featuriser>(map, policy_.spec.features);
     featurised_map_ = map.get();
   }
   const SceneView scene{nodes.data(), goals.data(), done.data(), static_cast<int>(nodes.size()),
