@@ -123,10 +123,11 @@ Action add_export_command(CLI::App& app) {
   cmd->add_option("--policy-temperature", args->policy_temperature,
                   "Sampling temperature to record (default: --from's, else 1)")
       ->check(CLI::Range(0.01, 100.0));
-  cmd->add_option("--policy-order", args->policy_order,
-                  "Order to record: simultaneous or ranked (default: --from's, else ranked "
-                  "for a network trained with model.graphprox.ranked_intents, else simultaneous)")
-      ->check(CLI::IsMember({"simultaneous", "ranked"}));
+  cmd->add_option(
+         "--policy-order", args->policy_order,
+         "Order to record: simultaneous, ranked or reserved (default: --from's, else ranked "
+         "for a network trained with model.graphprox.ranked_intents, else simultaneous)")
+      ->check(CLI::IsMember({"simultaneous", "ranked", "reserved"}));
   cmd->add_option("--hold-release", args->hold_release,
                   "Which holds on unsafe goals the policy's hold limits let go: any, or only "
                   "in-the-way (a held robot every route of the robot it protects passes; "

@@ -154,10 +154,11 @@ Action add_package_command(CLI::App& app) {
   cmd->add_option("--policy-temperature", args->policy_temperature,
                   "Sampling temperature it records (default 1)")
       ->check(CLI::Range(0.01, 100.0));
-  cmd->add_option("--policy-order", args->policy_order,
-                  "Order it records: simultaneous or ranked (default: ranked for a network "
-                  "trained with model.graphprox.ranked_intents, else simultaneous)")
-      ->check(CLI::IsMember({"simultaneous", "ranked"}));
+  cmd->add_option(
+         "--policy-order", args->policy_order,
+         "Order it records: simultaneous, ranked or reserved (default: ranked for a network "
+         "trained with model.graphprox.ranked_intents, else simultaneous)")
+      ->check(CLI::IsMember({"simultaneous", "ranked", "reserved"}));
   return [args] { return run_package(*args); };
 }
 

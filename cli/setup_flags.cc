@@ -39,8 +39,9 @@ void add_setup_flags(CLI::App& cmd, SetupFlags& f) {
   cmd.add_option("--policy-order", f.policy_order,
                  "Learned methods: robots choose at once (simultaneous), or in PIBT's order, "
                  "each reading the moves of those above it (ranked; policies with intent "
-                 "exchange) (default: what the policy file records, else simultaneous)")
-      ->check(CLI::IsMember({"simultaneous", "ranked"}));
+                 "exchange), and never taking a cell one of them has taken (reserved) "
+                 "(default: what the policy file records, else simultaneous)")
+      ->check(CLI::IsMember({"simultaneous", "ranked", "reserved"}));
 }
 
 RunSetup make_setup(const SetupFlags& f, const CLI::App& cmd) {
@@ -161,7 +162,7 @@ std::unique_ptr<Controller> make_method(const std::string& method, const RunSetu
     request.decoding.mode =
         flags.policy_mode == "argmax" ? PolicyMode::kArgmax : PolicyMode::kSample;
   if (cmd.count("--policy-temperature")) request.decoding.temperature = flags.policy_temperature;
-  if (cmd.count("--policy-order")) request.decoding.ranked = flags.policy_order == "ranked";
+  if (cmd.count("--policy-order")) request.decoding.order = flags.policy_order;
   return info->make(request);
 }
 

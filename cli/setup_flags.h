@@ -23,7 +23,7 @@ struct SetupFlags {
   // Learned methods: --policy [METHOD=]FILE (repeatable), --policy-mode.
   std::vector<std::string> policies;
   std::string policy_mode;   // empty: what the policy file records, else sample
-  std::string policy_order;  // empty: what the policy file records, else simultaneous
+  std::string policy_order;  // simultaneous, ranked or reserved; empty: the policy file's
   double policy_temperature = 1.0;
 };
 

@@ -462,6 +462,41 @@ TEST_F(IntentWindows, CommittedMovesOfTheRobotsAboveCountWhereTheyEnd) {
   EXPECT_EQ(std::vector<float>(out.begin(), out.begin() + 2 * s), expected1);
 }
 
+// Reservations: the moves of a robot that end on the cell a robot above it
+// chose to end on, or swap with such a robot, are reserved; robots below it
+// reserve nothing, and a robot above in reach without a move is refused.
+TEST_F(IntentWindows, ReservedMovesAreTheCellsAndSwapsOfTheRobotsAbove) {
+  // Robot 2 (at (2, 0)) steps south to (2, 1), north of robot 0 at (2, 2).
+  const std::vector<int64_t> committed = {-1, kWest, kSouth, kWait};
+  const std::vector<int64_t> rows = {0, 1};
+  std::vector<uint8_t> reserved(2 * kNumActions, 9);
+  model_detail::IntentScratch scratch;
+  model_detail::reserved_moves(cells.data(), robot.data(), committed.data(), 1, n, rf, h, w,
+                               rows.data(), 1, reserved.data(), scratch);
+  EXPECT_EQ(std::vector<uint8_t>(reserved.begin(), reserved.begin() + kNumActions),
+            (std::vector<uint8_t>{0, 1, 0, 0, 0}));  // north only
+  // Robot 2 one row down, at (2, 1), choosing south onto robot 0's cell:
+  // robot 0's wait is reserved, and so is its swap north.
+  const std::vector<int64_t> near = {2 * w + 2, 2 * w + 3, 1 * w + 2, 0};
+  const std::vector<int64_t> pushed = {kWait, -1, kSouth, kWait};
+  model_detail::reserved_moves(near.data(), robot.data(), pushed.data(), 1, n, rf, h, w,
+                               rows.data(), 1, reserved.data(), scratch);
+  EXPECT_EQ(std::vector<uint8_t>(reserved.begin(), reserved.begin() + kNumActions),
+            (std::vector<uint8_t>{1, 1, 0, 0, 0}));
+  // Robot 1, east of robot 0 and below it: robot 0 waits on the cell west of
+  // it, where robot 2 also ends; its wait and other moves are free.
+  const std::vector<int64_t> row1 = {1};
+  model_detail::reserved_moves(near.data(), robot.data(), pushed.data(), 1, n, rf, h, w,
+                               row1.data(), 1, reserved.data(), scratch);
+  EXPECT_EQ(std::vector<uint8_t>(reserved.begin(), reserved.begin() + kNumActions),
+            (std::vector<uint8_t>{0, 0, 0, 0, 1}));
+  // Robot 0 has not chosen, but outranks robot 1 within reach: refused.
+  const std::vector<int64_t> none = {-1, -1, kSouth, kWait};
+  EXPECT_THROW(model_detail::reserved_moves(near.data(), robot.data(), none.data(), 1, n, rf, h, w,
+                                            row1.data(), 1, reserved.data(), scratch),
+               std::logic_error);
+}
+
 // Waves: a robot waits for the robots above it within reach, and no longer.
 TEST(RankWaves, FollowTheOrderOfRobotsWithinReach) {
   const int64_t h = 1, w = 12, n = 4, rf = kRobotTie + 1;
@@ -611,6 +646,59 @@ TEST_F(GraphProxNetTest, RankedDecodingIsWhatCommittedMovesReadBack) {
   EXPECT_EQ(calls, 1);
   EXPECT_EQ(once.actions.sizes(), torch::IntArrayRef({3, 40}));
   EXPECT_FALSE(plain->ranked());
+}
+
+// Reserved ranked decoding on a crowded floor: no robot's chosen move ends on
+// the cell a robot above it chose, or swaps with one, unless it had no other
+// move and waits; the chunk's moves read back as committed with reserve give
+// the same logits (what the learner would score), and without reserve the
+// same choices do collide.
+TEST_F(GraphProxNetTest, ReservedDecodingNeverTakesACellARobotAboveChose) {
+  Inputs in(warehouse(12, 12), 2, 60, 53, priority_features());
+  GraphProxConfig c = intent_config(in, 1);
+  c.ranked_intents = true;
+  GraphProxNet net = make_net(c, 53);
+  torch::NoGradGuard no_grad;
+  at::Generator gen = at::detail::createCPUGenerator(9);
+  const ActionChooser choose = [&](const torch::Tensor& logits, const int64_t* rows, int64_t count,
+                                   int64_t* out) {
+    const torch::Tensor d = torch::multinomial(torch::softmax(logits, -1), 1, false, gen);
+    for (int64_t k = 0; k < count; ++k) out[rows[k]] = d.data_ptr<int64_t>()[k];
+  };
+  const int64_t scenes = 2, n = 60, w = in.tensors.node.size(3);
+  const int64_t rf = in.tensors.robot.size(2);
+  // Counts the moves that end on, or swap with, the move of a robot above.
+  const auto conflicts = [&](const torch::Tensor& actions, int64_t* forced_waits) {
+    int64_t count = 0;
+    const int64_t* a = actions.data_ptr<int64_t>();
+    const int64_t* cell = in.tensors.robot_cell.data_ptr<int64_t>();
+    const float* f = in.tensors.robot.contiguous().data_ptr<float>();
+    const auto end = [&](int64_t b, int64_t i) {
+      const int64_t at = cell[b * n + i], m = a[b * n + i];
+      return (at / w + kActionDy[m]) * w + at % w + kActionDx[m];
+    };
+    for (int64_t b = 0; b < scenes; ++b)
+      for (int64_t i = 0; i < n; ++i)
+        for (int64_t j = 0; j < n; ++j) {
+          if (j == i || !model_detail::outranks(f + b * n * rf, rf, j, i)) continue;
+          const bool same = end(b, i) == end(b, j);
+          const bool swap =
+              a[b * n + i] != kWait && end(b, i) == cell[b * n + j] && end(b, j) == cell[b * n + i];
+          if (same && a[b * n + i] == kWait && forced_waits) ++*forced_waits;
+          count += same || swap;
+        }
+    return count;
+  };
+  ModelInputs reserving = in.tensors;
+  reserving.reserve = true;
+  int64_t forced = 0;
+  const ModelOutput reserved = decide(*net, reserving, choose);
+  EXPECT_EQ(conflicts(reserved.actions, &forced), forced);
+  ModelInputs replay = reserving;
+  replay.committed = reserved.actions;
+  EXPECT_LT((net->forward(replay).logits - reserved.logits).abs().max().item<double>(), 1e-4);
+  const ModelOutput plain = decide(*net, in.tensors, choose);
+  EXPECT_GT(conflicts(plain.actions, nullptr), forced) << "the floor is not crowded enough";
 }
 
 // Intent rounds need the priority features, which say who outranks whom.

@@ -325,8 +325,25 @@ TEST_F(LearnedControllerTest, RankedDecodingReplaysAndNeedsIntentExchange) {
     LearnedController at_once("graphprox", path("intents.pt"), {mode});
     EXPECT_GT(replays_unlike(r, at_once), 0);
   }
+  // Reserved: the same order, and fewer collisions than ranked alone, which
+  // draws moves onto the cells robots above it chose.
   PolicySampling ranked{PolicyMode::kSample};
   ranked.ranked = true;
+  PolicySampling reserved = ranked;
+  reserved.reserve = true;
+  LearnedController r("graphprox", path("intents.pt"), ranked);
+  LearnedController res("graphprox", path("intents.pt"), reserved);
+  replays_unlike(res, r);
+  int64_t ranked_collisions = 0, reserved_collisions = 0;
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    ranked_collisions += episode(r, seed).collisions();
+    reserved_collisions += episode(res, seed).collisions();
+  }
+  EXPECT_GT(ranked_collisions, 0) << "the case is not covered";
+  EXPECT_LT(reserved_collisions, ranked_collisions);
+  PolicySampling unranked{PolicyMode::kSample};
+  unranked.reserve = true;
+  EXPECT_THROW(LearnedController("graphprox", path("intents.pt"), unranked), std::invalid_argument);
   const InputError e =
       test::expect_input_error([&] { LearnedController("graphprox", policy_, ranked); });
   EXPECT_EQ(e.file(), policy_);

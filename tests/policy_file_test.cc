@@ -129,6 +129,12 @@ TEST_F(PolicyFileTest, TheRecordedDecodingRoundTripsAndOldFilesHaveNone) {
   const PolicyFile with_intents = load_policy_file(save(spec, "intents.pt"));
   save_policy_file(path("ranked.pt"), with_intents.weights, with_intents.probe, ranked);
   EXPECT_EQ(*load_policy_file(path("ranked.pt")).decoding, ranked);
+  // Reserved is ranked with reservations: the same network, the same rule.
+  const PolicyDecoding reserved{"sample", 1.0, "reserved"};
+  EXPECT_THROW(save_policy_file(path("reserved.pt"), back.weights, back.probe, reserved),
+               std::invalid_argument);
+  save_policy_file(path("reserved.pt"), with_intents.weights, with_intents.probe, reserved);
+  EXPECT_EQ(*load_policy_file(path("reserved.pt")).decoding, reserved);
   ranked.order = "sideways";
   EXPECT_THROW(save_policy_file(path("bad.pt"), back.weights, back.probe, ranked),
                std::invalid_argument);

@@ -56,6 +56,10 @@ struct PolicySampling {
   // (model/actor_critic.h); needs a network with intent exchange; ignored
   // under pibt.
   bool ranked = false;
+  // With ranked: a robot never takes a move onto the cell a robot above it
+  // has chosen, nor swaps with one; left with no other move it waits
+  // (ModelInputs::reserve). Decoding order "reserved".
+  bool reserve = false;
 };
 
 // Settings of the methods, from the config's `planners` section and flags.

@@ -21,7 +21,7 @@ namespace gp {
 struct DecodingRequest {
   std::optional<PolicyMode> mode;
   std::optional<double> temperature;
-  std::optional<bool> ranked;  // --policy-order ranked
+  std::optional<std::string> order;  // --policy-order: simultaneous, ranked or reserved
 };
 
 // What a method's factory gets.

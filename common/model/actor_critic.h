@@ -42,6 +42,12 @@ inline constexpr float kMaskedLogit = -1e9f;
 //                 their moves to actions[rows[t]]; ModelOutput::actions holds
 //                 them all afterwards. Models without intent exchange call it
 //                 once for every robot (decide()).
+//   reserve       with either: a robot may not take a move that ends on the
+//                 cell a robot outranking it has chosen to end on, nor swap
+//                 with one (its logits there are kMaskedLogit, as PIBT's
+//                 robots never take a cell reserved above them); a robot
+//                 left with no other move waits (model/intent_windows.h,
+//                 reserved_moves)
 // Given neither, every robot reads the others' expected moves (simultaneous).
 using ActionChooser = std::function<void(const torch::Tensor& logits, const int64_t* rows,
                                          int64_t count, int64_t* actions)>;
@@ -50,6 +56,7 @@ struct ModelInputs {
   torch::Tensor robot, robot_cell, robot_node, action_mask;
   torch::Tensor committed;
   const ActionChooser* choose = nullptr;
+  bool reserve = false;
 };
 
 // Wraps the buffers without a copy (torch::from_blob). The tensors alias

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,23 @@ std::vector<int64_t> node_of_cells(const torch::Tensor& cell_of_node, int64_t ce
   const int64_t* cell = cell_of_node.data_ptr<int64_t>();
   for (int64_t i = 0; i < cell_of_node.size(0); ++i) row_of_cell[static_cast<size_t>(cell[i])] = i;
   return row_of_cell;
+}
+
+// `blocked` ([count, 5] bool, the illegal moves of robots `rows`) with the
+// moves reserved by the robots above them added (ModelInputs::reserve); a
+// robot left with no move may only wait.
+torch::Tensor with_reservations(const torch::Tensor& blocked, const int64_t* cell,
+                                const torch::Tensor& robot, const int64_t* committed, int64_t h,
+                                int64_t w, const int64_t* rows, int64_t count,
+                                model_detail::IntentScratch& scratch) {
+  torch::Tensor reserved = torch::empty({count, kNumActions}, torch::kUInt8);
+  model_detail::reserved_moves(cell, robot.data_ptr<float>(), committed, robot.size(0),
+                               robot.size(1), robot.size(2), h, w, rows, count,
+                               reserved.data_ptr<uint8_t>(), scratch);
+  const torch::Tensor with = blocked.logical_or(reserved.to(torch::kBool));
+  torch::Tensor wait_only = torch::ones_like(with);
+  wait_only.select(1, 0).fill_(false);
+  return torch::where(with.all(1, true), wait_only, with);
 }
 
 }  // namespace
@@ -386,9 +404,17 @@ ModelOutput GraphProxNetImpl::heads(const ModelInputs& in, const torch::Tensor& 
     model_detail::intent_windows(p.data_ptr<float>(), cell, robot.data_ptr<float>(), scenes, n,
                                  robot.size(2), h, w, r, intents.data_ptr<float>(), scratch,
                                  select);
+    torch::Tensor blocked = illegal;
+    if (committed.defined() && in.reserve) {
+      std::vector<int64_t> all(static_cast<size_t>(scenes * n));
+      std::iota(all.begin(), all.end(), int64_t{0});
+      blocked = with_reservations(illegal.reshape({scenes * n, kNumActions}), cell, robot,
+                                  select.committed, h, w, all.data(), scenes * n, scratch)
+                    .view({scenes, n, kNumActions});
+    }
     const torch::Tensor x = torch::cat({intents, p, own, in.robot}, -1);
     out.logits = (first + intent_->forward(x.view({scenes * n, -1})).view({scenes, n, kNumActions}))
-                     .masked_fill(illegal, kMaskedLogit);
+                     .masked_fill(blocked, kMaskedLogit);
   }
   if (config_.critic == CriticKind::kPerRobot) {
     const torch::Tensor state =
@@ -439,8 +465,12 @@ torch::Tensor GraphProxNetImpl::ranked_round(const ModelInputs& in, const torch:
         torch::cat({intents, p_rows.index_select(0, index), own_rows.index_select(0, index),
                     robot_rows.index_select(0, index)},
                    -1);
+    torch::Tensor blocked = illegal_rows.index_select(0, index);
+    if (in.reserve)
+      blocked =
+          with_reservations(blocked, cell, robot, chosen, h, w, wave_rows.data(), count, scratch);
     const torch::Tensor l = (first_rows.index_select(0, index) + intent_->forward(x))
-                                .masked_fill(illegal_rows.index_select(0, index), kMaskedLogit);
+                                .masked_fill(blocked, kMaskedLogit);
     logits.index_copy_(0, index, l);
     (*in.choose)(l, wave_rows.data(), count, chosen);
     for (const int64_t k : wave_rows)

@@ -108,6 +108,50 @@ void intent_windows(const float* p, const int64_t* robot_cell, const float* robo
   }
 }
 
+void reserved_moves(const int64_t* robot_cell, const float* robot, const int64_t* committed,
+                    int64_t scenes, int64_t n, int64_t robot_features, int64_t h, int64_t w,
+                    const int64_t* rows, int64_t count, uint8_t* reserved, IntentScratch& scratch) {
+  const int64_t rf = robot_features;
+  auto& occupant = scratch.first;  // robot on each cell of the current scene, -1
+  occupant.assign(static_cast<size_t>(h * w), -1);
+  std::fill(reserved, reserved + count * kNumActions, uint8_t{0});
+  for (int64_t k = 0; k < count; ++k)
+    if (rows[k] < 0 || rows[k] >= scenes * n)
+      throw std::invalid_argument("row " + std::to_string(rows[k]) + " is not a robot of " +
+                                  std::to_string(scenes) + " scenes of " + std::to_string(n));
+  for (int64_t k0 = 0; k0 < count;) {
+    const int64_t b = rows[k0] / n;
+    int64_t k1 = k0;
+    while (k1 < count && rows[k1] / n == b) ++k1;
+    const int64_t* cell = robot_cell + b * n;
+    const float* f = robot + b * n * rf;
+    const int64_t* moves = committed + b * n;
+    for (int64_t j = 0; j < n; ++j)
+      occupant[static_cast<size_t>(cell[j])] = static_cast<int32_t>(j);
+    for (int64_t k = k0; k < k1; ++k) {
+      const int64_t i = rows[k] % n;
+      const int64_t y = cell[i] / w, x = cell[i] % w;
+      uint8_t* out = reserved + k * kNumActions;
+      for (int64_t yy = std::max<int64_t>(0, y - 2); yy <= std::min(h - 1, y + 2); ++yy)
+        for (int64_t xx = std::max<int64_t>(0, x - 2); xx <= std::min(w - 1, x + 2); ++xx) {
+          const int32_t j = occupant[static_cast<size_t>(yy * w + xx)];
+          if (j < 0 || j == i || !outranks(f, rf, j, i)) continue;
+          if (moves[j] < 0 || moves[j] >= kNumActions)
+            throw std::logic_error("robot " + std::to_string(j) + " outranks robot " +
+                                   std::to_string(i) + " but has no committed move");
+          const int64_t taken = end_cell(cell[j], static_cast<int>(moves[j]), h, w);
+          for (int a = 0; a < kNumActions; ++a) {
+            const int64_t c = end_cell(cell[i], a, h, w);
+            if (c < 0) continue;
+            if (c == taken || (a != 0 && c == cell[j] && taken == cell[i])) out[a] = 1;
+          }
+        }
+    }
+    for (int64_t j = 0; j < n; ++j) occupant[static_cast<size_t>(cell[j])] = -1;
+    k0 = k1;
+  }
+}
+
 int64_t rank_waves(const int64_t* robot_cell, const float* robot, int64_t scenes, int64_t n,
                    int64_t robot_features, int64_t h, int64_t w, int64_t reach, int32_t* wave,
                    IntentScratch& scratch) {

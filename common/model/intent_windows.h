@@ -43,6 +43,17 @@ void intent_windows(const float* p, const int64_t* robot_cell, const float* robo
                     int64_t n, int64_t robot_features, int64_t h, int64_t w, int64_t r, float* out,
                     IntentScratch& scratch, const IntentRows& select = {});
 
+// Reservations under ranked decoding: for every robot of `rows` (indices
+// b * N + i, `count` of them), reserved[k * 5 + a] = 1 when its move a ends
+// on the cell a robot that outranks it has committed to end on, or swaps
+// with such a robot (takes the cell it leaves towards i's cell), else 0.
+// Every robot that outranks i within Chebyshev distance 2 must have a
+// committed move ([B, N], 0..4, -1 for none yet); a move off the grid is
+// never reserved (the action mask forbids it).
+void reserved_moves(const int64_t* robot_cell, const float* robot, const int64_t* committed,
+                    int64_t scenes, int64_t n, int64_t robot_features, int64_t h, int64_t w,
+                    const int64_t* rows, int64_t count, uint8_t* reserved, IntentScratch& scratch);
+
 // The order of ranked decoding: robot i's wave is 0 when no robot that
 // outranks it stands within Chebyshev distance `reach` of it, else one more
 // than the largest wave among those that do. Robots of one wave can choose

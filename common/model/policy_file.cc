@@ -332,7 +332,7 @@ void save_policy_file(const std::string& path, const graphprox::proto::PolicyWei
     // The spec only when ranked: files with any settings, even ones the
     // network refuses, still save a plain decoding (the Python loader's tests).
     validate(*decoding);
-    if (decoding->order == "ranked") validate(*decoding, weights_spec(weights));
+    if (decoding->order != "simultaneous") validate(*decoding, weights_spec(weights));
     Dict d = make_dict();
     d.insert("mode", decoding->mode);
     // A 0-dim float64 tensor, not a float: torch 1.13's weights_only
@@ -360,9 +360,10 @@ void validate(const PolicyDecoding& d) {
   if (!(d.temperature >= 0.01 && d.temperature <= 100.0))
     throw std::invalid_argument("decoding.temperature must be in [0.01, 100], got " +
                                 std::to_string(d.temperature));
-  if (d.order != "simultaneous" && d.order != "ranked")
-    throw std::invalid_argument("decoding.order must be \"simultaneous\" or \"ranked\", got \"" +
-                                d.order + "\"");
+  if (d.order != "simultaneous" && d.order != "ranked" && d.order != "reserved")
+    throw std::invalid_argument(
+        "decoding.order must be \"simultaneous\", \"ranked\" or \"reserved\", got \"" + d.order +
+        "\"");
 }
 
 bool can_decode_ranked(const ModelSpec& spec) {
@@ -371,10 +372,11 @@ bool can_decode_ranked(const ModelSpec& spec) {
 
 void validate(const PolicyDecoding& d, const ModelSpec& spec) {
   validate(d);
-  if (d.order == "ranked" && !can_decode_ranked(spec))
+  if (d.order != "simultaneous" && !can_decode_ranked(spec))
     throw std::invalid_argument(
-        std::string("decoding.order \"ranked\" needs a graphprox network with intent "
-                    "exchange (model.graphprox.intent_rounds > 0); this one is a ") +
+        "decoding.order \"" + d.order +
+        "\" needs a graphprox network with intent exchange (model.graphprox.intent_rounds > 0); "
+        "this one is a " +
         to_string(spec.kind) + " network" +
         (spec.kind == ModelKind::kGraphProx ? " without intent rounds" : ""));
 }

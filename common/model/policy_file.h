@@ -18,9 +18,9 @@
 //                     from which C++ reloads the network bit-exactly
 //   "decoding"        optional: how to turn the logits into actions, as
 //                     {"mode": "sample" or "argmax", "temperature": T (a
-//                     0-dim float64 tensor), "order": "ranked" (only when
-//                     ranked; absent means simultaneous)}; files written
-//                     before it existed lack it
+//                     0-dim float64 tensor), "order": "ranked" or
+//                     "reserved" (only when not simultaneous; absent means
+//                     simultaneous)}; files written before it existed lack it
 //
 // deploy/python/load_policy.py rebuilds the network in PyTorch from "model"
 // and "state_dict" and checks it against the probe.
@@ -53,7 +53,8 @@ PolicyProbe make_probe(ActorCriticImpl& net, const ModelInputs& inputs);
 struct PolicyDecoding {
   std::string mode = "sample";  // "sample" or "argmax"
   double temperature = 1.0;     // sample: softmax(logits / T), T in [0.01, 100]
-  // "simultaneous" or "ranked" (PolicySampling::ranked)
+  // "simultaneous", "ranked" (PolicySampling::ranked) or "reserved" (ranked,
+  // and PolicySampling::reserve)
   std::string order = "simultaneous";
   bool operator==(const PolicyDecoding& o) const {
     return mode == o.mode && temperature == o.temperature && order == o.order;
@@ -72,7 +73,7 @@ void validate(const PolicyDecoding& decoding);
 // order changes what its last round reads; others have nothing to rank).
 bool can_decode_ranked(const ModelSpec& spec);
 
-// validate(decoding), and ranked only where can_decode_ranked(spec).
+// validate(decoding), and ranked or reserved only where can_decode_ranked(spec).
 void validate(const PolicyDecoding& decoding, const ModelSpec& spec);
 
 // Largest |recomputed - recorded| the probe check allows, on top of a relative

@@ -32,10 +32,13 @@ LearnedController::LearnedController(const std::string& method, LoadedPolicy pol
     throw InputError("--policy-temperature", 0,
                      "must be above 0, got " + std::to_string(sampling_.temperature));
   }
+  if (sampling_.reserve && !sampling_.ranked)
+    throw std::invalid_argument("PolicySampling: reserve needs ranked");
   if (sampling_.ranked && !sampling_.pibt && !can_decode_ranked(policy_.spec)) {
-    throw InputError(policy_.path, 0,
-                     "ranked decoding (--policy-order ranked, or the order the file records) "
-                     "needs a network with intent exchange (model.graphprox.intent_rounds)");
+    throw InputError(
+        policy_.path, 0,
+        "ranked decoding (--policy-order ranked or reserved, or the order the file "
+        "records) needs a network with intent exchange (model.graphprox.intent_rounds)");
   }
   // "graphprox+shield" runs a graphprox policy.
   if (policy_.kind != method.substr(0, method.find('+'))) {
@@ -88,7 +91,8 @@ void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
   featuriser_->featurise(sim, batch_, tables, priorities,
                          policy_.spec.features.hold_unsafe_goals ? pibt_.held() : nullptr);
   torch::NoGradGuard no_grad;
-  const ModelInputs in = wrap_inputs(batch_, featuriser_->map_tensors());
+  ModelInputs in = wrap_inputs(batch_, featuriser_->map_tensors());
+  in.reserve = sampling_.reserve;
   if (sampling_.pibt) {
     const torch::Tensor probs = torch::softmax(scaled(policy_.model->forward(in).logits[0]), -1);
     pibt_.act(sim, probs.contiguous().data_ptr<float>(), actions);

@@ -22,16 +22,21 @@ std::unique_ptr<Controller> make_learned(const MethodRequest& q, Guard guard) {
   sampling.mode = q.decoding.mode.value_or(recorded.mode == "argmax" ? PolicyMode::kArgmax
                                                                      : PolicyMode::kSample);
   sampling.temperature = q.decoding.temperature.value_or(recorded.temperature);
-  sampling.ranked = q.decoding.ranked.value_or(recorded.order == "ranked");
+  const std::string order = q.decoding.order.value_or(recorded.order);
+  sampling.ranked = order != "simultaneous";
+  sampling.reserve = order == "reserved";
   // Under PIBT the order is PIBT's own, whatever the policy decodes.
-  if (guard == Guard::kPibt) sampling.ranked = false;
+  if (guard == Guard::kPibt) sampling.ranked = sampling.reserve = false;
   sampling.shield = guard == Guard::kShield;
   sampling.pibt = guard == Guard::kPibt;
   if (sampling.pibt) {
     spdlog::info("{}: PIBT with ties among equally short moves broken by the policy", q.method);
     return std::make_unique<LearnedController>(q.method, std::move(policy), sampling);
   }
-  spdlog::info("{}: {}{} decoding{} ({})", q.method, sampling.ranked ? "ranked " : "",
+  spdlog::info("{}: {}{} decoding{} ({})", q.method,
+               sampling.reserve  ? "ranked, reserved, "
+               : sampling.ranked ? "ranked "
+                                 : "",
                sampling.mode == PolicyMode::kArgmax ? "argmax" : "sample",
                sampling.mode == PolicyMode::kArgmax
                    ? ""
