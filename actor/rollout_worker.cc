@@ -332,7 +332,8 @@ void RolloutWorker::infer() {
       if (options_.features.hold_unsafe_goals) g.views[b].held = e.expert->held();
     }
     g.featuriser->featurise(g.views.data(), count, g.batch);
-    const ModelInputs in = wrap_inputs(g.batch, g.featuriser->map_tensors());
+    ModelInputs in = wrap_inputs(g.batch, g.featuriser->map_tensors());
+    in.reserve = model_->reserved();
     torch::Tensor values;
     // Where the expert drives, its moves are the ones taken (and, ranked,
     // the ones the robots below read).

@@ -24,7 +24,10 @@ std::string describe_model(const ModelSpec& m) {
            std::to_string(g.hidden) + ", " + to_string(g.update) + " update, " +
            to_string(g.critic) + " critic" +
            (g.intent_rounds > 0 ? ", intent rounds " + std::to_string(g.intent_rounds) : "") +
-           (g.ranked_intents ? ", ranked" : "") + ")";
+           (g.reserved_intents ? ", ranked, reserved"
+            : g.ranked_intents ? ", ranked"
+                               : "") +
+           ")";
   }
   const MappoCnnConfig& c = m.mappo_cnn;
   return kind + " (window radius " + std::to_string(c.window_radius) + ", " +

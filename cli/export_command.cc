@@ -61,6 +61,7 @@ int run_export(const ExportArgs& a, const CLI::App& cmd) {
     // Only the action mask reads it, so the weights and the probe stay valid.
     FeatureSpec& f = source.model.spec.features;
     f.hold_release_in_the_way = a.hold_release == "in-the-way";
+    if (a.hold_release == "none") f.hold_patience = f.hold_protected_stall = 0;
     if (const auto conflict = feature_conflict(f))
       throw InputError("--hold-release", 0,
                        "model.features." + conflict->field + " " + conflict->reason);
@@ -129,10 +130,11 @@ Action add_export_command(CLI::App& app) {
          "for a network trained with model.graphprox.ranked_intents, else simultaneous)")
       ->check(CLI::IsMember({"simultaneous", "ranked", "reserved"}));
   cmd->add_option("--hold-release", args->hold_release,
-                  "Which holds on unsafe goals the policy's hold limits let go: any, or only "
+                  "Which holds on unsafe goals the policy's hold limits let go: any, only "
                   "in-the-way (a held robot every route of the robot it protects passes; "
-                  "model.features.hold_release_in_the_way) (default: --from's)")
-      ->check(CLI::IsMember({"any", "in-the-way"}));
+                  "model.features.hold_release_in_the_way), or none (the limits set to 0: "
+                  "held as long as PIBT holds them) (default: --from's)")
+      ->check(CLI::IsMember({"any", "in-the-way", "none"}));
   return [args, cmd] { return run_export(*args, *cmd); };
 }
 

@@ -91,8 +91,10 @@ ModelOutput PpoTrainer::forward_scenes(const RolloutBatch& b, const int32_t* sce
   timing_.featurise_s += seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   ModelInputs in = wrap_inputs(features, featuriser.map_tensors());
-  if (moves && model_->ranked())
+  if (moves && model_->ranked()) {
     in.committed = torch::from_blob(moves, {count, b.scene_robots(scenes[0])}, torch::kInt64);
+    in.reserve = model_->reserved();
+  }
   ModelOutput out = model_->forward(in);
   (torch::GradMode::is_enabled() ? timing_.forward_s : timing_.prepare_forward_s) +=
       seconds_since(t0);
@@ -278,7 +280,12 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
   const double ppo_weight = imitation_.enabled() ? imitation_.ppo_coef : 1.0;
   l.total = ppo_weight * l.policy + config_.value_coef * l.value - config_.entropy_coef * l.entropy;
   if (imitation_.enabled()) {
-    const torch::Tensor e_mask = tensor(expert_mask);
+    // A label the reservations mask (the robot's own committed move left it
+    // none) has no probability to raise: left out.
+    const torch::Tensor t_labels = torch::from_blob(expert.data(), {rows, 1}, i64);
+    const torch::Tensor e_mask =
+        tensor(expert_mask) *
+        (logits.detach().gather(1, t_labels).squeeze(1) > kMaskedLogit / 2).to(torch::kFloat32);
     const torch::Tensor e_count =
         reducer_ ? torch::full({}, expert_count_all, f32) : e_mask.sum().clamp_min(1.0);
     const torch::Tensor t_expert = torch::from_blob(expert.data(), {rows, 1}, i64).clone();

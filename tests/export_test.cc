@@ -264,8 +264,9 @@ TEST_F(ExportTest, ARankedNetworkRecordsRankedDecodingAndOthersRefuseIt) {
 
 TEST_F(ExportTest, HoldReleaseIsRecordedInEveryFileAndNeedsAHoldLimit) {
   // --hold-release in-the-way records model.features.hold_release_in_the_way
-  // in the policy file and its metadata; "any" takes it off again; a network
-  // whose holds have no limit refuses it, and nothing is written.
+  // in the policy file and its metadata; "any" takes it off again, "none"
+  // the limit itself; a network whose holds have no limit refuses it, and
+  // nothing is written.
   write("held.textproto",
         slurp(kConfig) +
             "model { features { priority: true pibt_priority: true hold_unsafe_goals: true "
@@ -285,6 +286,13 @@ TEST_F(ExportTest, HoldReleaseIsRecordedInEveryFileAndNeedsAHoldLimit) {
                  path("a.pt"), "--hold-release", "any"});
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_FALSE(contains(slurp(path("a.json")), "hold_release_in_the_way"));
+  // "none" takes the limit off: the holds last as long as PIBT's.
+  EXPECT_TRUE(contains(slurp(path("a.json")), "\"hold_protected_stall\": 16"));
+  r = graphprox({"export", "--config", path("held.textproto"), "--from", path("a.pt"), "--out",
+                 path("none.pt"), "--hold-release", "none"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(contains(slurp(path("none.json")), "hold_protected_stall"));
+  EXPECT_TRUE(contains(slurp(path("none.json")), "\"hold_unsafe_goals\": true"));
 
   r = graphprox(
       {"export", "--config", kConfig, "--out", path("n.pt"), "--hold-release", "in-the-way"});

@@ -469,58 +469,65 @@ TEST_F(RolloutWorkerTest, PrioritiesTravelWithTheChunks) {
   EXPECT_GT(checked, 50);
 }
 
-// Ranked intents: the actor samples wave by wave, and a chunk's log-probs
-// are what the network gives with the chunk's own moves committed (what the
-// learner computes), not what it gives simultaneously.
+// Ranked intents, and reserved ones as well: the actor samples wave by wave,
+// and a chunk's log-probs are what the network gives with the chunk's own
+// moves committed (what the learner computes; reserved, under the same
+// mask), not what it gives simultaneously.
 TEST_F(RolloutWorkerTest, RankedChunksReplayWithTheirMovesCommitted) {
-  ModelSpec spec = priority_spec(false, false);
-  spec.graphprox.intent_rounds = 1;
-  spec.graphprox.ranked_intents = true;
-  const auto map = small_map();
-  RolloutOptions o;
-  o.num_envs = 2;
-  o.chunk_steps = kSteps;
-  o.seed = 17;
-  o.features = spec.features;
-  RolloutWorker worker(map, short_episodes(), std::make_unique<RandomTaskSource>(map, 12, 17), o);
-  torch::manual_seed(5);
-  const ActorCritic model = make_model(spec);
-  {
-    torch::NoGradGuard no_grad;
-    for (auto& p : model->named_parameters())
-      if (p.key().rfind("intent.4.", 0) == 0) p.value().normal_(0.0, 0.5);
-  }
-  ASSERT_TRUE(model->ranked());
-  worker.set_policy(model, 1);
-  torch::NoGradGuard no_grad;
-  Featuriser f(map, spec.features);
-  double apart = 0.0;
-  for (int round = 0; round < 2; ++round) {
-    for (const TrajectoryChunk& c : worker.collect()) {
-      const int n = static_cast<int>(c.num_robots()), steps = static_cast<int>(c.steps());
-      std::vector<SceneView> scenes;
-      for (int t = 0; t < steps; ++t) {
-        SceneView v{c.positions().data() + t * n, c.goals().data() + t * n,
-                    reinterpret_cast<const uint8_t*>(c.done().data()) + t * n, n};
-        v.priority = c.priority().data() + t * n;
-        scenes.push_back(v);
-      }
-      FeatureBatch batch;
-      f.featurise(scenes.data(), steps, batch);
-      ModelInputs in = wrap_inputs(batch, f.map_tensors());
-      const torch::Tensor simultaneous = model->forward(in).logits;
-      std::vector<int64_t> moves(c.actions().begin(), c.actions().end());
-      in.committed = torch::from_blob(moves.data(), {steps, n}, torch::kInt64);
-      const torch::Tensor a = in.committed.unsqueeze(2);
-      const torch::Tensor lp = torch::log_softmax(model->forward(in).logits, -1).gather(2, a);
-      const torch::Tensor lp_sim = torch::log_softmax(simultaneous, -1).gather(2, a);
-      const float* got = lp.contiguous().data_ptr<float>();
-      for (int k = 0; k < steps * n; ++k)
-        ASSERT_NEAR(c.log_probs(k), got[k], 1e-4) << "entry " << k;
-      apart = std::max(apart, (lp - lp_sim).abs().max().item<double>());
+  for (const bool reserved : {false, true}) {
+    SCOPED_TRACE(reserved ? "reserved" : "ranked");
+    ModelSpec spec = priority_spec(false, false);
+    spec.graphprox.intent_rounds = 1;
+    spec.graphprox.ranked_intents = true;
+    spec.graphprox.reserved_intents = reserved;
+    const auto map = small_map();
+    RolloutOptions o;
+    o.num_envs = 2;
+    o.chunk_steps = kSteps;
+    o.seed = 17;
+    o.features = spec.features;
+    RolloutWorker worker(map, short_episodes(), std::make_unique<RandomTaskSource>(map, 12, 17), o);
+    torch::manual_seed(5);
+    const ActorCritic model = make_model(spec);
+    {
+      torch::NoGradGuard no_grad;
+      for (auto& p : model->named_parameters())
+        if (p.key().rfind("intent.4.", 0) == 0) p.value().normal_(0.0, 0.5);
     }
+    ASSERT_TRUE(model->ranked());
+    ASSERT_EQ(model->reserved(), reserved);
+    worker.set_policy(model, 1);
+    torch::NoGradGuard no_grad;
+    Featuriser f(map, spec.features);
+    double apart = 0.0;
+    for (int round = 0; round < 2; ++round) {
+      for (const TrajectoryChunk& c : worker.collect()) {
+        const int n = static_cast<int>(c.num_robots()), steps = static_cast<int>(c.steps());
+        std::vector<SceneView> scenes;
+        for (int t = 0; t < steps; ++t) {
+          SceneView v{c.positions().data() + t * n, c.goals().data() + t * n,
+                      reinterpret_cast<const uint8_t*>(c.done().data()) + t * n, n};
+          v.priority = c.priority().data() + t * n;
+          scenes.push_back(v);
+        }
+        FeatureBatch batch;
+        f.featurise(scenes.data(), steps, batch);
+        ModelInputs in = wrap_inputs(batch, f.map_tensors());
+        const torch::Tensor simultaneous = model->forward(in).logits;
+        std::vector<int64_t> moves(c.actions().begin(), c.actions().end());
+        in.committed = torch::from_blob(moves.data(), {steps, n}, torch::kInt64);
+        in.reserve = reserved;
+        const torch::Tensor a = in.committed.unsqueeze(2);
+        const torch::Tensor lp = torch::log_softmax(model->forward(in).logits, -1).gather(2, a);
+        const torch::Tensor lp_sim = torch::log_softmax(simultaneous, -1).gather(2, a);
+        const float* got = lp.contiguous().data_ptr<float>();
+        for (int k = 0; k < steps * n; ++k)
+          ASSERT_NEAR(c.log_probs(k), got[k], 1e-4) << "entry " << k;
+        apart = std::max(apart, (lp - lp_sim).abs().max().item<double>());
+      }
+    }
+    EXPECT_GT(apart, 1e-3);
   }
-  EXPECT_GT(apart, 1e-3);
 }
 
 TEST_F(RolloutWorkerTest, PibtPrioritiesAreTheExpertsOrderWithoutImitation) {

@@ -393,6 +393,8 @@ TEST_F(RunConfigTest, BadModelSettings) {
                     {"model.graphprox.intent_rounds", "needs features.priority"});
   expect_bad_config(base + "model {\n  graphprox { ranked_intents: true }\n}\n", 6,
                     {"model.graphprox.ranked_intents", "needs intent_rounds > 0"});
+  expect_bad_config(base + "model {\n  graphprox { reserved_intents: true }\n}\n", 6,
+                    {"model.graphprox.reserved_intents", "needs ranked_intents"});
   expect_bad_config(base + "model {\n  features { pibt_priority: true }\n}\n", 6,
                     {"model.features.pibt_priority", "needs features.priority"});
   expect_bad_config(base + "model {\n  features { priority: true hold_unsafe_goals: true }\n}\n", 6,

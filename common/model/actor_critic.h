@@ -78,6 +78,9 @@ class ActorCriticImpl : public torch::nn::Module {
   // Trained with ranked decoding: actors sample through decide() and the
   // learner scores moves with ModelInputs::committed.
   virtual bool ranked() const { return false; }
+  // Trained with reserved decoding as well (ModelInputs::reserve), on both
+  // sides.
+  virtual bool reserved() const { return false; }
 };
 using ActorCritic = std::shared_ptr<ActorCriticImpl>;
 

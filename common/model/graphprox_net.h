@@ -104,6 +104,7 @@ class GraphProxNetImpl : public ActorCriticImpl {
 
   const GraphProxConfig& config() const { return config_; }
   bool ranked() const override { return config_.ranked_intents; }
+  bool reserved() const override { return config_.reserved_intents; }
   // Selects the message-passing implementation; parameters are unaffected.
   void set_message_passing(MessagePassing mode) { mode_ = mode; }
   MessagePassing message_passing() const { return mode_; }

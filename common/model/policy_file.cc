@@ -349,7 +349,8 @@ void save_policy_file(const std::string& path, const graphprox::proto::PolicyWei
 
 PolicyDecoding trained_decoding(const ModelSpec& spec) {
   PolicyDecoding d;
-  if (spec.kind == ModelKind::kGraphProx && spec.graphprox.ranked_intents) d.order = "ranked";
+  if (spec.kind == ModelKind::kGraphProx && spec.graphprox.ranked_intents)
+    d.order = spec.graphprox.reserved_intents ? "reserved" : "ranked";
   return d;
 }
 

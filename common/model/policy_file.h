@@ -62,7 +62,7 @@ struct PolicyDecoding {
 };
 
 // The decoding a network trains with: sample at temperature 1, ranked when
-// it was trained with ranked intents.
+// it was trained with ranked intents, reserved with reserved intents.
 PolicyDecoding trained_decoding(const ModelSpec& spec);
 
 // Throws std::invalid_argument naming the field for an unknown mode or a

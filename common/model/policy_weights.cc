@@ -119,10 +119,12 @@ void load_network_weights(const PolicyWeights& w, const ModelSpec& spec, ActorCr
         if (name.rfind("intent.", 0) == 0) add_tensor(with_features, name, value);
     }
   }
-  // Ranked intents change how the same layers are read, not which there are.
-  if (both_graphprox && rounds > 0 &&
-      theirs.graphprox.ranked_intents != spec.graphprox.ranked_intents)
+  // Ranked and reserved intents change how the same layers are read, not
+  // which there are.
+  if (both_graphprox && rounds > 0) {
     with_features.mutable_model()->set_ranked_intents(spec.graphprox.ranked_intents);
+    with_features.mutable_model()->set_reserved_intents(spec.graphprox.reserved_intents);
+  }
   load_weights(with_features, spec, net);
 }
 

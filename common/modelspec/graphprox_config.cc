@@ -24,6 +24,8 @@ void validate(const GraphProxConfig& config) {
         "they say which robots outrank which");
   if (config.ranked_intents && config.intent_rounds == 0)
     throw std::invalid_argument("GraphProxConfig.ranked_intents needs intent_rounds > 0");
+  if (config.reserved_intents && !config.ranked_intents)
+    throw std::invalid_argument("GraphProxConfig.reserved_intents needs ranked_intents");
   if (config.aggregation != "mean")
     throw std::invalid_argument("GraphProxConfig.aggregation must be \"mean\", got \"" +
                                 config.aggregation + "\"");
@@ -34,7 +36,7 @@ bool operator==(const GraphProxConfig& a, const GraphProxConfig& b) {
          a.layers == b.layers && a.width == b.width && a.actor_radius == b.actor_radius &&
          a.hidden == b.hidden && a.update == b.update && a.critic == b.critic &&
          a.aggregation == b.aggregation && a.intent_rounds == b.intent_rounds &&
-         a.ranked_intents == b.ranked_intents;
+         a.ranked_intents == b.ranked_intents && a.reserved_intents == b.reserved_intents;
 }
 
 const char* to_string(MessageUpdate update) {

@@ -46,6 +46,10 @@ struct GraphProxConfig {
   // robot (ranked decoding, model/actor_critic.h): how the actors sample and
   // the learner scores moves. Needs intent_rounds > 0.
   bool ranked_intents = false;
+  // With ranked_intents: the last round masks the moves reserved by the
+  // robots above (ModelInputs::reserve); how the actors sample and the
+  // learner scores moves.
+  bool reserved_intents = false;
 };
 
 // Throws std::invalid_argument naming the offending field.

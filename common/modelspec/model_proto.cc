@@ -118,6 +118,11 @@ GraphProxConfig read_graphprox(const pb::GraphProxModel& m, int channels, int ro
     if (c.ranked_intents && c.intent_rounds == 0)
       r.fail("ranked_intents", "needs intent_rounds > 0: it changes how the last round reads");
   }
+  if (m.has_reserved_intents()) {
+    c.reserved_intents = m.reserved_intents();
+    if (c.reserved_intents && !c.ranked_intents)
+      r.fail("reserved_intents", "needs ranked_intents: only a ranked round has moves to reserve");
+  }
   return c;
 }
 
@@ -154,6 +159,7 @@ pb::GraphProxModel to_proto(const GraphProxConfig& c) {
   m.set_aggregation(c.aggregation);
   if (c.intent_rounds > 0) m.set_intent_rounds(static_cast<uint32_t>(c.intent_rounds));
   if (c.ranked_intents) m.set_ranked_intents(true);
+  if (c.reserved_intents) m.set_reserved_intents(true);
   return m;
 }
 
