@@ -280,15 +280,14 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
   const double ppo_weight = imitation_.enabled() ? imitation_.ppo_coef : 1.0;
   l.total = ppo_weight * l.policy + config_.value_coef * l.value - config_.entropy_coef * l.entropy;
   if (imitation_.enabled()) {
-    // A label the reservations mask (the robot's own committed move left it
-    // none) has no probability to raise: left out.
-    const torch::Tensor t_labels = torch::from_blob(expert.data(), {rows, 1}, i64);
+    const torch::Tensor t_expert = torch::from_blob(expert.data(), {rows, 1}, i64).clone();
+    // A label on a cell a robot above took (reserved decoding) has no
+    // probability to raise: left out.
     const torch::Tensor e_mask =
         tensor(expert_mask) *
-        (logits.detach().gather(1, t_labels).squeeze(1) > kMaskedLogit / 2).to(torch::kFloat32);
+        (logits.detach().gather(1, t_expert).squeeze(1) > kMaskedLogit / 2).to(torch::kFloat32);
     const torch::Tensor e_count =
         reducer_ ? torch::full({}, expert_count_all, f32) : e_mask.sum().clamp_min(1.0);
-    const torch::Tensor t_expert = torch::from_blob(expert.data(), {rows, 1}, i64).clone();
     l.imitation = -masked_mean(logp_all.gather(1, t_expert).squeeze(1), e_mask, e_count);
     l.total = l.total + imitation_.loss_coef * l.imitation;
     torch::NoGradGuard no_grad;
