@@ -126,8 +126,9 @@ Action add_export_command(CLI::App& app) {
       ->check(CLI::Range(0.01, 100.0));
   cmd->add_option(
          "--policy-order", args->policy_order,
-         "Order to record: simultaneous, ranked or reserved (default: --from's, else ranked "
-         "for a network trained with model.graphprox.ranked_intents, else simultaneous)")
+         "Order to record: simultaneous, ranked or reserved (default: --from's, else the order "
+         "the network was trained with: reserved with model.graphprox.reserved_intents, "
+         "ranked with ranked_intents alone, else simultaneous)")
       ->check(CLI::IsMember({"simultaneous", "ranked", "reserved"}));
   cmd->add_option("--hold-release", args->hold_release,
                   "Which holds on unsafe goals the policy's hold limits let go: any, only "

@@ -31,7 +31,7 @@ struct PackageArgs {
   int curve_points = 200;
   std::string policy_mode = "sample";
   double policy_temperature = 1.0;
-  std::string policy_order;  // empty: ranked for a network trained so, else simultaneous
+  std::string policy_order;  // empty: the order the network was trained with (trained_decoding)
 };
 
 #ifdef GRAPHPROX_WITH_TORCH
@@ -156,8 +156,9 @@ Action add_package_command(CLI::App& app) {
       ->check(CLI::Range(0.01, 100.0));
   cmd->add_option(
          "--policy-order", args->policy_order,
-         "Order it records: simultaneous, ranked or reserved (default: ranked for a network "
-         "trained with model.graphprox.ranked_intents, else simultaneous)")
+         "Order it records: simultaneous, ranked or reserved (default: the order the network "
+         "was trained with: reserved with model.graphprox.reserved_intents, ranked with "
+         "ranked_intents alone, else simultaneous)")
       ->check(CLI::IsMember({"simultaneous", "ranked", "reserved"}));
   return [args] { return run_package(*args); };
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -326,7 +327,29 @@ std::vector<Target> scale_targets(const Json& methods) {
           {"decision well under 10 ms per step", fmt(ms, 2) + " ms", ms < 10.0}};
 }
 
-void write_policy(std::ostream& out, const std::string& name, const std::string& dir) {
+// The summary of the policy a stage started from (`init`, a summary's
+// init_policy): the packaged folder whose run ended with that very policy
+// (same version, environment steps and wall time), since folders get renamed
+// when a new default replaces them; else the folder its path names, if it
+// still holds a summary.
+std::optional<fs::path> init_summary(const Json& init, const std::vector<std::string>& packaged) {
+  for (const std::string& dir : packaged) {
+    const fs::path path = fs::path(dir) / "summary.json";
+    if (!fs::exists(path)) continue;
+    const Json s = read_json_file(path.string());
+    if (s.has("policy_version") && s.has("env_steps") && s.has("wall_s") &&
+        s["policy_version"].number == init["version"].number &&
+        s["env_steps"].number == init["env_steps"].number &&
+        std::fabs(s["wall_s"].number - init["wall_s"].number) < 1e-3)
+      return path;
+  }
+  const fs::path named = fs::path(init["path"].string).parent_path() / "summary.json";
+  if (fs::exists(named)) return named;
+  return std::nullopt;
+}
+
+void write_policy(std::ostream& out, const std::string& name, const std::string& dir,
+                  const std::vector<std::string>& packaged) {
   const Json s = read_json_file((fs::path(dir) / "summary.json").string());
   out << "### " << name << " (`" << dir << "`)\n\n";
   out << "- model: " << s["model"].string << "; config `" << dir << "/config.textproto`\n";
@@ -341,23 +364,29 @@ void write_policy(std::ostream& out, const std::string& name, const std::string&
     out << "- started from `" << init["path"].string << "` (version "
         << fmt(init["version"].number, 0) << ", itself trained " << fmt(init["env_steps"].number, 0)
         << " environment steps in " << fmt(init["wall_s"].number / 60.0, 1) << " min)";
-    // Earlier stages: a packaged policy's folder holds its own summary.json
-    // (read once: a stage packaged over the one it started from names itself).
+    // Earlier stages: each packaged policy's folder holds its own summary.json
+    // (each read once, so a chain that names a folder twice ends).
     double steps = s["env_steps"].number, wall = s["wall_s"].number;
     int stages = 1;
-    std::set<fs::path> read{fs::path(dir) / "summary.json"};
+    bool complete = false;
+    std::set<fs::path> read{fs::weakly_canonical(fs::path(dir) / "summary.json")};
     for (Json at = init;;) {
       steps += at["env_steps"].number;
       wall += at["wall_s"].number;
-      ++stages;
-      const fs::path before = fs::path(at["path"].string).parent_path() / "summary.json";
-      if (!fs::exists(before) || !read.insert(before).second) break;
-      const Json earlier = read_json_file(before.string());
-      if (!earlier.has("init_policy")) break;
+      stages += at["env_steps"].number > 0;  // a re-exported network is no stage of its own
+      const std::optional<fs::path> before = init_summary(at, packaged);
+      if (!before || !read.insert(fs::weakly_canonical(*before)).second) break;
+      const Json earlier = read_json_file(before->string());
+      if (!earlier.has("init_policy")) {
+        complete = true;  // back to a first stage
+        break;
+      }
       at = earlier["init_policy"];
     }
-    out << "; in all, over " << stages << " stages, " << fmt(steps, 0) << " environment steps, "
-        << fmt(wall / 60.0, 1) << " min\n";
+    out << (complete ? "; in all, over " : "; over the ") << stages
+        << (stages == 1 ? " stage" : " stages") << (complete ? "" : " recorded here") << ", "
+        << fmt(steps, 0) << " environment steps, " << fmt(wall / 60.0, 1) << " min"
+        << (complete ? "" : " (the stages before are not packaged)") << "\n";
   }
   out << "- rolling training success at the end: " << fmt(s["rolling_success_rate"].number, 1)
       << "% (all arrived: " << fmt(s["rolling_all_success_rate"].number, 1) << "%)\n\n";
@@ -412,10 +441,12 @@ int run_report(const ReportArgs& a) {
     write_sweep(out, s.name, s.path);
   }
   if (!a.policies.empty()) out << "## Training\n\n";
+  std::vector<std::string> packaged;
+  for (const std::string& arg : a.policies) packaged.push_back(split_named(arg, "--policy").path);
   for (const std::string& arg : a.policies) {
     const Named p = split_named(arg, "--policy");
     try {
-      write_policy(out, p.name, p.path);
+      write_policy(out, p.name, p.path, packaged);
     } catch (const JsonError& e) {
       throw InputError(p.path, 0, std::string("not a packaged policy: ") + e.what());
     }

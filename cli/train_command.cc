@@ -289,7 +289,9 @@ Action add_train_command(CLI::App& app) {
   cmd->add_option("--target-success", args->target_success,
                   "Stop when the rolling success rate reaches this percent")
       ->check(CLI::Range(0.0, 100.0));
-  cmd->add_option("--max-wall", args->max_wall_s, "Stop after this many seconds")
+  cmd->add_option("--max-wall", args->max_wall_s,
+                  "Stop after this many seconds of this sitting (a resumed run's earlier "
+                  "time does not count)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-restarts", args->max_restarts, "Actor restarts allowed in all")
       ->check(CLI::NonNegativeNumber);

@@ -30,7 +30,9 @@ int main(int argc, char** argv) {
   app.add_option("--target-success", o.target_success,
                  "Stop when the rolling success rate reaches this percent")
       ->check(CLI::Range(0.0, 100.0));
-  app.add_option("--max-wall", o.max_wall_s, "Stop after this many seconds")
+  app.add_option("--max-wall", o.max_wall_s,
+                 "Stop after this many seconds of this sitting (a resumed run's earlier "
+                 "time does not count)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--actor-timeout", o.actor_timeout_s,
                  "Seconds without a heartbeat before an actor counts as lost (default 5)")

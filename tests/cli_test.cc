@@ -626,6 +626,44 @@ TEST_F(CliTest, EvalRunsEveryBaselineAndPlannersCollideNever) {
             j["methods"]["pibt"]["sum_of_costs"]["mean"].number);
 }
 
+// A stage's "in all" figures follow its earlier stages by the policy each
+// started from, also when the folder that held it was renamed (a default
+// replaced by the next stage) or its run folder is gone.
+TEST_F(CliTest, ReportCountsEveryStageOfAPolicyWhoseFoldersMoved) {
+  const auto summary = [](int version, int steps, int wall, const std::string& init) {
+    return "{\"run_id\": \"r\", \"model\": \"graphprox\", \"end\": \"done\", \"policy_version\": " +
+           std::to_string(version) + ", \"updates\": 1, \"env_steps\": " + std::to_string(steps) +
+           ", \"wall_s\": " + std::to_string(wall) +
+           ", \"episodes\": 1, \"rolling_success_rate\": 90, \"rolling_all_success_rate\": 50, "
+           "\"machine\": \"m\"" +
+           init + "}";
+  };
+  const auto init = [](const std::string& path, int version, int steps, int wall) {
+    return ", \"init_policy\": {\"path\": \"" + path +
+           "\", \"version\": " + std::to_string(version) +
+           ", \"env_steps\": " + std::to_string(steps) + ", \"wall_s\": " + std::to_string(wall) +
+           "}";
+  };
+  // first: a first stage; old: started from it by a run folder that is gone;
+  // current: started from `old` when `old` was the folder it now occupies.
+  write("first/summary.json", summary(10, 1000, 60, ""));
+  write("old/summary.json",
+        summary(20, 2000, 120, init(path("runs/gone/policy.pt"), 10, 1000, 60)));
+  write("current/summary.json",
+        summary(30, 3000, 180, init(path("current/policy.pt"), 20, 2000, 120)));
+  eval_movingai(1, "eval.json");
+  const std::string page = path("RESULTS.md");
+  const RunResult r = run({"report", "--section", "S=" + path("eval.json"), "--policy",
+                           "current=" + path("current"), "--policy", "old=" + path("old"),
+                           "--policy", "first=" + path("first"), "--out", page});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string results = slurp(page);
+  EXPECT_TRUE(contains(results, "in all, over 3 stages, 6000 environment steps, 6.0 min"))
+      << results;
+  EXPECT_TRUE(contains(results, "in all, over 2 stages, 3000 environment steps, 3.0 min"))
+      << results;
+}
+
 TEST_F(CliTest, BenchSimPrintsJson) {
   const RunResult r = run({"bench", "sim", "--seconds", "0.1", "--json"}, /*with_stderr=*/false);
   ASSERT_EQ(r.status, 0) << r.output;
