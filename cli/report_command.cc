@@ -327,30 +327,35 @@ std::vector<Target> scale_targets(const Json& methods) {
           {"decision well under 10 ms per step", fmt(ms, 2) + " ms", ms < 10.0}};
 }
 
-// The summary of the policy a stage started from (`init`, a summary's
-// init_policy): the packaged folder whose run ended with that very policy
-// (same version, environment steps and wall time), since folders get renamed
-// when a new default replaces them; else the folder its path names, if it
-// still holds a summary.
-std::optional<fs::path> init_summary(const Json& init, const std::vector<std::string>& packaged) {
-  for (const std::string& dir : packaged) {
-    const fs::path path = fs::path(dir) / "summary.json";
-    if (!fs::exists(path)) continue;
-    const Json s = read_json_file(path.string());
+// A packaged policy (`graphprox package`): its folder and its summary.json.
+struct Packaged {
+  std::string dir;
+  Json summary;
+};
+
+// The policy a stage started from (`init`, a summary's init_policy): the
+// packaged one whose run ended with that very policy (same version,
+// environment steps and wall time), since folders get renamed when a new
+// default replaces them; else the folder its path names, if that still holds
+// a summary.
+std::optional<Packaged> started_from(const Json& init, const std::vector<Packaged>& packaged) {
+  for (const Packaged& p : packaged) {
+    const Json& s = p.summary;
     if (s.has("policy_version") && s.has("env_steps") && s.has("wall_s") &&
         s["policy_version"].number == init["version"].number &&
         s["env_steps"].number == init["env_steps"].number &&
         std::fabs(s["wall_s"].number - init["wall_s"].number) < 1e-3)
-      return path;
+      return p;
   }
-  const fs::path named = fs::path(init["path"].string).parent_path() / "summary.json";
-  if (fs::exists(named)) return named;
-  return std::nullopt;
+  const fs::path named = fs::path(init["path"].string).parent_path();
+  if (!fs::exists(named / "summary.json")) return std::nullopt;
+  return Packaged{named.string(), read_json_file((named / "summary.json").string())};
 }
 
-void write_policy(std::ostream& out, const std::string& name, const std::string& dir,
-                  const std::vector<std::string>& packaged) {
-  const Json s = read_json_file((fs::path(dir) / "summary.json").string());
+void write_policy(std::ostream& out, const std::string& name, const Packaged& policy,
+                  const std::vector<Packaged>& packaged) {
+  const std::string& dir = policy.dir;
+  const Json& s = policy.summary;
   out << "### " << name << " (`" << dir << "`)\n\n";
   out << "- model: " << s["model"].string << "; config `" << dir << "/config.textproto`\n";
   out << "- trained: " << fmt(s["env_steps"].number, 0) << " environment steps ("
@@ -369,14 +374,14 @@ void write_policy(std::ostream& out, const std::string& name, const std::string&
     double steps = s["env_steps"].number, wall = s["wall_s"].number;
     int stages = 1;
     bool complete = false;
-    std::set<fs::path> read{fs::weakly_canonical(fs::path(dir) / "summary.json")};
+    std::set<fs::path> read{fs::weakly_canonical(dir)};
     for (Json at = init;;) {
       steps += at["env_steps"].number;
       wall += at["wall_s"].number;
       stages += at["env_steps"].number > 0;  // a re-exported network is no stage of its own
-      const std::optional<fs::path> before = init_summary(at, packaged);
-      if (!before || !read.insert(fs::weakly_canonical(*before)).second) break;
-      const Json earlier = read_json_file(before->string());
+      const std::optional<Packaged> before = started_from(at, packaged);
+      if (!before || !read.insert(fs::weakly_canonical(before->dir)).second) break;
+      const Json& earlier = before->summary;
       if (!earlier.has("init_policy")) {
         complete = true;  // back to a first stage
         break;
@@ -441,14 +446,18 @@ int run_report(const ReportArgs& a) {
     write_sweep(out, s.name, s.path);
   }
   if (!a.policies.empty()) out << "## Training\n\n";
-  std::vector<std::string> packaged;
-  for (const std::string& arg : a.policies) packaged.push_back(split_named(arg, "--policy").path);
+  std::vector<Named> names;
+  std::vector<Packaged> packaged;
   for (const std::string& arg : a.policies) {
-    const Named p = split_named(arg, "--policy");
+    names.push_back(split_named(arg, "--policy"));
+    packaged.push_back({names.back().path,
+                        read_json_file((fs::path(names.back().path) / "summary.json").string())});
+  }
+  for (size_t k = 0; k < names.size(); ++k) {
     try {
-      write_policy(out, p.name, p.path, packaged);
+      write_policy(out, names[k].name, packaged[k], packaged);
     } catch (const JsonError& e) {
-      throw InputError(p.path, 0, std::string("not a packaged policy: ") + e.what());
+      throw InputError(names[k].path, 0, std::string("not a packaged policy: ") + e.what());
     }
   }
   out << kMetricDefinitions;
