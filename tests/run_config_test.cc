@@ -80,7 +80,7 @@ TEST_F(RunConfigTest, GoodWarehouseConfig) {
                                  "tasks { random {} }\n"
                                  "robots: 30\n"
                                  "sim { max_steps: 250 lifelong_goals: true reward { goal: 2.5 "
-                                 "progress: 0.1 progress_around_parked: true } }\n"
+                                 "progress: 0.1 progress_around_parked: true wall: -1 } }\n"
                                  "eval { episodes: 7 seed: 9 }\n"
                                  "seed: 123\n");
   const RunSetup s = load_run_config(path);
@@ -97,6 +97,7 @@ TEST_F(RunConfigTest, GoodWarehouseConfig) {
   EXPECT_FLOAT_EQ(s.sim.reward.goal, 2.5f);
   EXPECT_FLOAT_EQ(s.sim.reward.progress, 0.1f);
   EXPECT_TRUE(s.sim.reward.progress_around_parked);
+  EXPECT_FLOAT_EQ(s.sim.reward.wall, -1.0f);
   EXPECT_FLOAT_EQ(s.sim.reward.step, SimConfig{}.reward.step);  // untouched default
   EXPECT_EQ(s.eval_episodes, 7);
   EXPECT_EQ(s.eval_seed, 9u);
@@ -451,6 +452,12 @@ TEST_F(RunConfigTest, ZeroMaxSteps) {
                         "  max_steps: 0\n"
                         "}\n",
                     7, {"sim.max_steps", "got 0"});
+}
+
+TEST_F(RunConfigTest, RewardWeightsMustBeFinite) {
+  const std::string base = warehouse_config("robots: 3");  // 4 lines
+  expect_bad_config(base + "sim { reward { wall: -inf } }\n", 5, {"sim.reward.wall", "got -inf"});
+  expect_bad_config(base + "sim {\n  reward { goal: nan }\n}\n", 6, {"sim.reward.goal", "got nan"});
 }
 
 TEST_F(RunConfigTest, TransportSettings) {

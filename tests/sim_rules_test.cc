@@ -326,6 +326,47 @@ TEST_F(SimRules, ProgressAroundParkedRobotsFallsBackWhenWalledOff) {
   EXPECT_FLOAT_EQ(sim_->rewards()[0], 0.25f);  // the map distance, 4 -> 3
 }
 
+TEST_F(SimRules, AnArrivalThatWallsRobotsOffIsChargedForEach) {
+  SimConfig cfg;
+  cfg.reward = {0.0f, 1.0f, 0.0f, 0.0f, false, -0.75f};
+  // A corridor: robot 2 parks on x = 2, between robots 0 and 1 (x = 1 and 0)
+  // and their goals (x = 5 and 4). Robot 3 parks on x = 6 a step later,
+  // walling no one more.
+  start({"......."}, {{1, 0, 5, 0}, {0, 0, 4, 0}, {3, 0, 2, 0}, {4, 0, 6, 0}}, cfg);
+  step({kWait, kWait, kWest, kEast});
+  EXPECT_FLOAT_EQ(sim_->rewards()[2], 1.0f - 2 * 0.75f);
+  EXPECT_FLOAT_EQ(sim_->rewards()[3], 0.0f);
+  EXPECT_FLOAT_EQ(sim_->rewards()[0], 0.0f);
+  EXPECT_FLOAT_EQ(sim_->rewards()[1], 0.0f);
+  // The walls already charged are not charged again.
+  step({kWait, kWait, kWait, kEast});
+  EXPECT_EQ(at(3), P(6, 0));
+  EXPECT_FLOAT_EQ(sim_->rewards()[3], 1.0f);
+}
+
+TEST_F(SimRules, RobotsArrivingTogetherShareTheWallCharge) {
+  SimConfig cfg;
+  cfg.reward = {0.0f, 1.0f, 0.0f, 0.0f, false, -1.0f};
+  // Robots 0 and 1 park on x = 1 and x = 3 in one step; robot 2, on x = 2,
+  // is shut in between them, away from its goal on x = 4.
+  start({"....."}, {{0, 0, 1, 0}, {4, 0, 3, 0}, {2, 0, 4, 0}}, cfg);
+  step({kEast, kWest, kWait});
+  EXPECT_FLOAT_EQ(sim_->rewards()[0], 0.5f);
+  EXPECT_FLOAT_EQ(sim_->rewards()[1], 0.5f);
+}
+
+TEST_F(SimRules, WallsAreNotChargedUnderTheStandardRuleNorInLifelongMode) {
+  for (const bool lifelong : {false, true}) {
+    SimConfig cfg;
+    cfg.reward = {0.0f, 1.0f, 0.0f, 0.0f, false, -1.0f};
+    cfg.goal_rule = lifelong ? GoalRule::kStay : GoalRule::kStandard;
+    cfg.lifelong_goals = lifelong;
+    start({"....."}, {{0, 0, 4, 0}, {1, 0, 2, 0}}, cfg);
+    step({kWait, kEast});
+    EXPECT_FLOAT_EQ(sim_->rewards()[1], 1.0f) << "lifelong " << lifelong;
+  }
+}
+
 TEST_F(SimRules, LifelongGoalsGiveANewGoalOnArrival) {
   SimConfig cfg;
   cfg.lifelong_goals = true;

@@ -24,6 +24,7 @@ void load_reward(const proto::RewardWeights& r, RewardWeights& out, const FieldL
   if (r.has_collision()) out.collision = checked_weight(loc, "sim.reward.collision", r.collision());
   if (r.has_progress()) out.progress = checked_weight(loc, "sim.reward.progress", r.progress());
   if (r.has_progress_around_parked()) out.progress_around_parked = r.progress_around_parked();
+  if (r.has_wall()) out.wall = checked_weight(loc, "sim.reward.wall", r.wall());
 }
 
 TaskAssigner assigner_of(const proto::LifelongGoals& l, const FieldLocator& loc) {

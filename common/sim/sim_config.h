@@ -24,6 +24,13 @@ struct RewardWeights {
   // penalised as a step away. Where parked robots wall a robot off from its
   // goal, the plain map distance is used. Off by default.
   bool progress_around_parked = false;
+  // Stay rule, one-shot goals: paid once for each robot that a step's
+  // arrivals wall off from its goal for good (no path left around the done
+  // robots), shared equally by the robots that arrived in that step. The
+  // robot that parks learns what its arrival costs the ones it shuts out (at
+  // -goal, the goal reward they can no longer earn). 0 (the default) turns
+  // it off.
+  float wall = 0.0f;
 };
 
 struct SimConfig {

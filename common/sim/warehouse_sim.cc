@@ -105,6 +105,7 @@ void WarehouseSim::reset(const Task& task, uint64_t episode) {
   }
   update_priority();
   for (int i = 0; i < n_; ++i) refresh_distances(i);
+  walled_ = charges_walls() && remaining_ < n_ ? count_walled_off() : 0;
   if (remaining_ == 0 && !config_.lifelong_goals) {
     over_ = true;
     finalise_metrics();
@@ -245,6 +246,7 @@ void WarehouseSim::step(const uint8_t* actions) {
       ++elapsed_[i];
     }
   }
+  if (charges_walls() && remaining_ < remaining_before && remaining_ > 0) charge_walls(t_);
   update_priority();
   // New parked robots change the others' routes; this step's progress was
   // measured on the old tables, the next one on the new.
@@ -294,6 +296,21 @@ void WarehouseSim::finalise_metrics() {
   }
   if (m.arrived < n_) m.makespan = config_.max_steps;
   m.walled_off = config_.lifelong_goals || standard() || m.arrived == n_ ? 0 : count_walled_off();
+}
+
+// The robots this step's arrivals (those done at step `arrived_at`) walled
+// off: parked robots never move again, so a robot walled off stays so, and
+// the count only grows.
+void WarehouseSim::charge_walls(int arrived_at) {
+  const int walled = count_walled_off();
+  if (walled <= walled_) return;
+  int parkers = 0;
+  for (int i = 0; i < n_; ++i) parkers += done_[i] && arrival_step_[i] == arrived_at;
+  const float share = config_.reward.wall * static_cast<float>(walled - walled_) / parkers;
+  for (int i = 0; i < n_; ++i) {
+    if (done_[i] && arrival_step_[i] == arrived_at) reward_[i] += share;
+  }
+  walled_ = walled;
 }
 
 // Components of the floor without the done robots' nodes, then the robots

@@ -24,7 +24,8 @@
 // Rewards per robot and step (SimConfig::reward): step while off the goal,
 // goal on arrival (and -goal for leaving it under the standard rule, so that
 // coming back earns nothing), collision when its own move was blocked by a
-// conflict, and the optional shortest-path progress term.
+// conflict, the optional shortest-path progress term, and the optional wall
+// charge for arrivals that shut other robots out (stay rule, one-shot).
 //
 // PIBT's priority per robot (planners/pibt.h): elapsed = steps since the
 // robot last reached its goal (0 at reset; a done robot stays at 0; with
@@ -122,6 +123,10 @@ class WarehouseSim {
   bool around_parked() const {
     return shaping() && config_.reward.progress_around_parked && !standard();
   }
+  bool charges_walls() const {
+    return config_.reward.wall != 0.0f && !standard() && !config_.lifelong_goals;
+  }
+  void charge_walls(int arrived_before);
 
   std::shared_ptr<const GridMap> map_;
   SimConfig config_;
@@ -133,6 +138,7 @@ class WarehouseSim {
   bool standard() const { return config_.goal_rule == GoalRule::kStandard; }
   int remaining_ = 0;  // robots not yet done (classic mode); off their goals (standard rule)
   int last_collisions_ = 0;
+  int walled_ = 0;  // charges_walls(): robots walled off so far (never fewer later)
   EpisodeMetrics metrics_;
 
   // Per robot.
