@@ -49,6 +49,7 @@ void fill_summary(const EpisodeMetrics& m, double return_sum, pb::EpisodeSummary
   out->set_collisions(static_cast<uint64_t>(m.collisions()));
   out->set_moves_of_arrived(static_cast<uint64_t>(m.moves_of_arrived));
   out->set_goals_reached(static_cast<uint64_t>(m.goals_reached));
+  out->set_walled_off(static_cast<uint32_t>(m.walled_off));
   out->set_mean_return(m.robots ? return_sum / m.robots : 0.0);
 }
 

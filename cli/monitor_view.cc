@@ -123,6 +123,7 @@ std::string MonitorView::dashboard(int width, bool colour) const {
     out.push_back(
         printf_string("episode   makespan %.1f · collisions %.2f · path %.1f · return %.3f",
                       s.makespan(), s.collisions(), s.avg_path_length(), s.episode_return()) +
+        (s.walled_off() > 0 ? printf_string(" · walled off %.2f", s.walled_off()) : "") +
         (s.throughput() > 0 ? printf_string(" · %.3f goals/step", s.throughput()) : ""));
   }
   out.push_back(
@@ -186,6 +187,7 @@ std::string MonitorView::lines() const {
       s.collisions(), s.avg_path_length(), s.episode_return(), ull(s.episodes()), s.samples_per_s(),
       s.lag_min(), s.lag_mean(), s.lag_max(), s.policy_loss(), s.value_loss(), s.entropy(),
       s.approx_kl(), s.clip_fraction(), s.explained_variance(), s.actors_alive(), s.actors_lost());
+  if (s.walled_off() > 0) text += printf_string(" | walled off %.2f", s.walled_off());
   if (s.throughput() > 0) text += printf_string(" | goals/step %.3f", s.throughput());
   if (s.imitation_loss() > 0 || s.density_bound() > 0) {
     text += printf_string(" | imitation %.4f agree %.3f density %.3f", s.imitation_loss(),

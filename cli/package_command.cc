@@ -72,7 +72,7 @@ const char* const kCurveFields[] = {
     "env_steps",          "wall_s",        "policy_version",  "success_rate",   "all_success_rate",
     "makespan",           "collisions",    "avg_path_length", "episode_return", "episodes",
     "policy_loss",        "value_loss",    "entropy",         "approx_kl",      "clip_fraction",
-    "explained_variance", "samples_per_s", "throughput"};
+    "explained_variance", "samples_per_s", "throughput",      "walled_off"};
 
 // The status rows of metrics.jsonl after the first update, thinned evenly.
 std::string thin_curve(const fs::path& metrics, int points) {

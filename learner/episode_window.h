@@ -19,6 +19,7 @@ struct EpisodeAverages {
   double avg_path_length = 0.0;  // moves per arrived robot; NaN when none arrived
   double episode_return = 0.0;   // per robot
   double throughput = 0.0;       // lifelong goals reached per step (0 in classic runs)
+  double walled_off = 0.0;       // robots walled off per one-shot episode
   size_t episodes = 0;
 };
 
@@ -43,7 +44,7 @@ class EpisodeWindow {
     total_ = total;
   }
 
-  // Success, makespan and path over the one-shot episodes (a lifelong
+  // Success, makespan, walls and path over the one-shot episodes (a lifelong
   // episode's end is only its time limit), throughput over the lifelong ones;
   // collisions and return over all.
   EpisodeAverages averages() const {
@@ -64,6 +65,7 @@ class EpisodeWindow {
       a.success_rate += e.robots() ? 100.0 * e.arrived() / e.robots() : 0.0;
       a.all_success_rate += e.arrived() == e.robots() ? 100.0 : 0.0;
       a.makespan += e.makespan();
+      a.walled_off += e.walled_off();
       moves += e.moves_of_arrived();
       arrived += e.arrived();
     }
@@ -72,6 +74,7 @@ class EpisodeWindow {
     a.success_rate /= m;
     a.all_success_rate /= m;
     a.makespan /= m;
+    a.walled_off /= m;
     a.collisions /= n;
     a.episode_return /= n;
     a.throughput = steps ? static_cast<double>(goals) / static_cast<double>(steps) : 0.0;

@@ -174,6 +174,7 @@ void TrainingLoop::report(Status& s) const {
       {&Status::set_avg_path_length, e.avg_path_length},
       {&Status::set_episode_return, e.episode_return},
       {&Status::set_throughput, e.throughput},
+      {&Status::set_walled_off, e.walled_off},
       {&Status::set_imitation_loss, last_.imitation_loss},
       {&Status::set_expert_agreement, last_.expert_agreement},
   };

@@ -57,6 +57,18 @@ TEST(EpisodeWindow, LifelongThroughputPoolsGoalsOverSteps) {
   EXPECT_DOUBLE_EQ(classic.averages().throughput, 0.0);
 }
 
+TEST(EpisodeWindow, WalledOffRobotsAreAveragedOverTheOneShotEpisodes) {
+  EpisodeWindow w(10);
+  graphprox::proto::EpisodeSummary a = episode(10, 7, 500, 30), b = episode(10, 10, 80, 50);
+  a.set_walled_off(3);
+  graphprox::proto::EpisodeSummary lifelong = episode(10, 2, 256, 0);
+  lifelong.set_lifelong(true);
+  w.add(a);
+  w.add(b);
+  w.add(lifelong);
+  EXPECT_DOUBLE_EQ(w.averages().walled_off, 1.5);  // (3 + 0) / 2
+}
+
 TEST(EpisodeWindow, KeepsOnlyTheLastEpisodesButCountsThemAll) {
   EpisodeWindow w(2);
   w.add(episode(2, 0, 9, 0));

@@ -144,6 +144,19 @@ TEST(MonitorViewTest, LifelongThroughputShowsOnlyWhenTheRunHasIt) {
   EXPECT_NE(view.lines().find("| goals/step 5.250"), std::string::npos) << view.lines();
 }
 
+TEST(MonitorViewTest, WalledOffRobotsShowOnlyWhenThereAreSome) {
+  MonitorView view;
+  Status s = status(60, 6000, 5, 100);
+  view.add(s);
+  EXPECT_EQ(view.dashboard(120, false).find("walled off"), std::string::npos);
+  EXPECT_EQ(view.lines().find("walled off"), std::string::npos);
+  s.set_walled_off(1.25);
+  view.add(s);
+  EXPECT_NE(view.dashboard(140, false).find("· walled off 1.25"), std::string::npos)
+      << view.dashboard(140, false);
+  EXPECT_NE(view.lines().find("| walled off 1.25"), std::string::npos) << view.lines();
+}
+
 TEST(MonitorViewTest, LearnerRanksShowOnlyWhenThereAreSeveral) {
   MonitorView view;
   Status s = status(60, 6000, 5, 100);

@@ -169,6 +169,7 @@ TEST_F(RolloutWorkerTest, ChunksReplayTheSimulatorAndTheModel) {
           EXPECT_EQ(end.metrics().arrived(), static_cast<uint32_t>(sim.metrics().arrived));
           EXPECT_EQ(end.metrics().steps(), static_cast<uint32_t>(sim.metrics().steps));
           EXPECT_EQ(end.metrics().collisions(), static_cast<uint64_t>(sim.metrics().collisions()));
+          EXPECT_EQ(end.metrics().walled_off(), static_cast<uint32_t>(sim.metrics().walled_off));
           start(c, t + 1);  // the next state is the new episode's first
         } else {
           for (int i = 0; i < n; ++i) {
