@@ -246,7 +246,7 @@ void WarehouseSim::step(const uint8_t* actions) {
       ++elapsed_[i];
     }
   }
-  if (charges_walls() && remaining_ < remaining_before && remaining_ > 0) charge_walls(t_);
+  if (charges_walls() && remaining_ < remaining_before && remaining_ > 0) charge_walls();
   update_priority();
   // New parked robots change the others' routes; this step's progress was
   // measured on the old tables, the next one on the new.
@@ -298,17 +298,16 @@ void WarehouseSim::finalise_metrics() {
   m.walled_off = config_.lifelong_goals || standard() || m.arrived == n_ ? 0 : count_walled_off();
 }
 
-// The robots this step's arrivals (those done at step `arrived_at`) walled
-// off: parked robots never move again, so a robot walled off stays so, and
-// the count only grows.
-void WarehouseSim::charge_walls(int arrived_at) {
+// The robots this step's arrivals (those done at step t_) walled off: parked robots never move
+// again, so a robot walled off stays so, and the count only grows.
+void WarehouseSim::charge_walls() {
   const int walled = count_walled_off();
   if (walled <= walled_) return;
   int parkers = 0;
-  for (int i = 0; i < n_; ++i) parkers += done_[i] && arrival_step_[i] == arrived_at;
+  for (int i = 0; i < n_; ++i) parkers += done_[i] && arrival_step_[i] == t_;
   const float share = config_.reward.wall * static_cast<float>(walled - walled_) / parkers;
   for (int i = 0; i < n_; ++i) {
-    if (done_[i] && arrival_step_[i] == arrived_at) reward_[i] += share;
+    if (done_[i] && arrival_step_[i] == t_) reward_[i] += share;
   }
   walled_ = walled;
 }

@@ -126,7 +126,7 @@ class WarehouseSim {
   bool charges_walls() const {
     return config_.reward.wall != 0.0f && !standard() && !config_.lifelong_goals;
   }
-  void charge_walls(int arrived_before);
+  void charge_walls();
 
   std::shared_ptr<const GridMap> map_;
   SimConfig config_;
