@@ -20,6 +20,7 @@
 #                                               # into results/stage-NAME/, not on the page
 #   bash deploy/make_results.sh pibt-order      # stage-pibt-order, the sixth stage
 #   bash deploy/make_results.sh lifelong        # lifelong throughput (issue 21)
+#   bash deploy/make_results.sh pp              # prioritised planning on the paper's, scale and unseen floors
 #   bash deploy/make_results.sh pibt            # the planner files with a PIBT row, but CBS at 100
 #                                               # robots (scale100-pibt holds that section's PIBT)
 # Sections: paper (40x40, 30 robots), scale100 (40x40, 100 robots), cbs100
@@ -90,6 +91,20 @@ planners() {
       --agents "${1#movingai}" --episodes 10 --seed 1 --json "results/$1-planners.json" ;;
     gen-*) $bin eval --method pibt,greedy --config "configs/generalisation/${1#gen-}.textproto" \
       --json "results/$1-planners.json" --quiet ;;
+  esac
+}
+# Prioritised planning (planners/prioritized.h), in files of its own
+# (results/<section>-pp.json), on the same tasks as the planners above.
+prioritized() {
+  case "$1" in
+    paper) $bin eval --method pp --config configs/warehouse40-30.textproto --episodes 100 --seed 1 \
+      --time-limit 60 --json results/paper-pp.json --quiet ;;
+    scale100) $bin eval --method pp --config configs/warehouse40-100.textproto --episodes 100 \
+      --seed 1 --time-limit 60 --json results/scale100-pp.json --quiet ;;
+    movingai100|movingai300) $bin eval --method pp --config configs/movingai-warehouse-300.textproto \
+      --agents "${1#movingai}" --episodes 10 --seed 1 --time-limit 60 --json "results/$1-pp.json" --quiet ;;
+    gen-*) $bin eval --method pp --config "configs/generalisation/${1#gen-}.textproto" \
+      --time-limit 60 --json "results/$1-pp.json" --quiet ;;
   esac
 }
 learned() {
@@ -210,7 +225,9 @@ run_section() {
     pibt) for s in paper scale100-pibt movingai100 movingai300 "${gen_sections[@]}"; do
         echo "== $s (planners)"; planners "$s"; done ;;
     scale100-pibt) planners "$1" ;;
-    paper|scale100|cbs100|movingai100|movingai300|gen-*) planners "$1"; learned "$1"; search "$1"
+    pp) for s in paper scale100 movingai100 movingai300 "${gen_sections[@]}"; do
+        echo "== $s (pp)"; prioritized "$s"; done ;;
+    paper|scale100|cbs100|movingai100|movingai300|gen-*) planners "$1"; prioritized "$1"; learned "$1"; search "$1"
       learned_general "$1"; mappo_general "$1" ;;
     *) echo "unknown section '$1'" >&2; exit 2 ;;
   esac
@@ -255,7 +272,8 @@ for s in "${all_sections[@]}"; do
   # the stages before it are labelled.
   stage=
   [[ $s == gen-* ]] && stage="#imitation"
-  for f in results/$s.json results/$s-planners.json results/$s-pibt.json results/$s-learned.json \
+  for f in results/$s.json results/$s-planners.json results/$s-pibt.json results/$s-pp.json \
+    results/$s-learned.json \
     results/$s-lacam.json \
     results/$s-search.json; do
     [[ -f $f ]] || continue

@@ -56,6 +56,7 @@ add_dependencies(plan_check_test graphprox)
 
 graphprox_test(cbs_test DEPS graphprox_planners graphprox_sim)
 graphprox_test(lacam_test DEPS graphprox_planners graphprox_sim)
+graphprox_test(prioritized_test DEPS graphprox_planners graphprox_sim)
 graphprox_test(plan_refiner_test DEPS graphprox_planners graphprox_sim)
 
 graphprox_test(plan_test DEPS graphprox_planners)

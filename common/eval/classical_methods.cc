@@ -6,6 +6,7 @@
 #include "eval/random_controller.h"
 #include "planners/cbs.h"
 #include "planners/lacam.h"
+#include "planners/prioritized.h"
 
 namespace gp {
 
@@ -28,6 +29,13 @@ void register_classical_methods(MethodRegistry& r) {
   r.add({"lacam", "LaCAM, search over configurations with PIBT as successor generator (complete)",
          true, true, "", [](const MethodRequest& q) {
            return std::make_unique<PlannerController>(std::make_unique<LacamPlanner>(),
+                                                      q.options.limits);
+         }});
+  r.add({"pp",
+         "prioritised planning, space-time A* robot by robot; a robot walled off goes first next "
+         "attempt",
+         true, true, "", [](const MethodRequest& q) {
+           return std::make_unique<PlannerController>(std::make_unique<PrioritizedPlanner>(),
                                                       q.options.limits);
          }});
   r.add({"lacam-star",
