@@ -11,6 +11,7 @@
 #include "floors/floor_message.h"
 #include "modelspec/model_proto.h"
 #include "planners/plan.h"
+#include "planners/prioritized.h"
 #include "util/rng.h"
 
 namespace gp {
@@ -70,6 +71,11 @@ struct RolloutWorker::Env {
   int t0 = 0;             // the collect step the open chunk started at
   std::vector<uint8_t> actions, expert_actions;
   std::vector<int32_t> expert_next;
+  // imitation.expert pp: the plan the labels follow, from episode step
+  // plan_t (-1: none); no new plan is tried before step retry_t.
+  Plan plan;
+  int plan_t = -1, retry_t = 0;
+  bool plan_failed = false;  // the last plan tried found none
   std::vector<float> log_probs, values, ties;
 };
 
@@ -195,6 +201,9 @@ void RolloutWorker::reset_env(int k) {
                       e.ties.data());
       e.expert_actions.assign(n, 0);
       e.expert_next.assign(n, 0);
+      e.plan_t = -1;
+      e.retry_t = 0;
+      e.plan_failed = false;
     }
     if (options_.imitation.enabled()) {
       Rng coin(derive_seed(options_.seed, (1ull << 41) + episode));
@@ -296,6 +305,54 @@ void RolloutWorker::label_expert(int k) {
     if (held && held[i] && a != kWait && e.expert_next[i] == sim.goals()[i]) a = kWait;
     e.expert_actions[static_cast<size_t>(i)] = a;
   }
+  if (options_.imitation.expert == Expert::kPp && !sim.config().lifelong_goals) label_from_plan(k);
+}
+
+void RolloutWorker::label_from_plan(int k) {
+  Env& e = *envs_[static_cast<size_t>(k)];
+  const WarehouseSim& sim = *e.sim;
+  const int t = sim.t();
+  const auto plan_holds = [&] {
+    if (e.plan_t < 0) return false;
+    for (int i = 0; i < e.n; ++i)
+      if (e.plan.at(i, t - e.plan_t) != sim.positions()[i]) return false;
+    return true;
+  };
+  if (!plan_holds()) {
+    // A plan the policy left: no labels until the next is due (planning
+    // every state would cost the actor most of its rate). Where none was
+    // found: PIBT's.
+    if (e.plan_t >= 0) e.retry_t = e.plan_t + kReplanPeriod;
+    e.plan_t = -1;
+    if (t < e.retry_t) {
+      if (!e.plan_failed)
+        for (int i = 0; i < e.n; ++i)
+          if (!sim.done()[i]) e.expert_actions[static_cast<size_t>(i)] = kNoLabel;
+      return;
+    }
+    Task task;
+    task.starts.assign(sim.positions(), sim.positions() + e.n);
+    task.goals.assign(sim.goals(), sim.goals() + e.n);
+    PlannerLimits limits;
+    limits.time_limit_s = kPlanTimeLimitS;
+    limits.max_steps = std::max(1, sim.config().max_steps - t);
+    PrioritizedPlanner pp(derive_seed(options_.seed, (1ull << 42) + plans_++), kPlanAttempts);
+    PlanResult r = pp.solve(e.map, task, limits);
+    e.plan_failed = !r.solved;
+    if (!r.solved) {
+      ++plans_failed_;
+      e.retry_t = t + kPlanRetrySteps;
+      return;
+    }
+    e.plan = std::move(r.plan);
+    e.plan_t = t;
+  }
+  const int at = t - e.plan_t;
+  for (int i = 0; i < e.n; ++i) {
+    if (sim.done()[i]) continue;
+    e.expert_actions[static_cast<size_t>(i)] =
+        static_cast<uint8_t>(action_between(*e.map, e.plan.at(i, at), e.plan.at(i, at + 1)));
+  }
 }
 
 void RolloutWorker::regroup() {
@@ -340,7 +397,9 @@ void RolloutWorker::infer() {
     // the ones the robots below read).
     const auto expert_move = [&](int64_t row) -> int64_t {
       const Env& e = *envs_[static_cast<size_t>(g.envs[row / g.n])];
-      return e.expert_drives ? e.expert_actions[static_cast<size_t>(row % g.n)] : -1;
+      if (!e.expert_drives) return -1;
+      const uint8_t label = e.expert_actions[static_cast<size_t>(row % g.n)];
+      return label != kNoLabel ? label : -1;
     };
     torch::Tensor log_p;
     if (model_->ranked()) {

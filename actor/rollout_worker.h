@@ -20,9 +20,12 @@
 //
 // Imitation (RolloutOptions::imitation): every environment runs the expert
 // (PIBT) beside the simulator and every chunk carries its action for each
-// robot and state (expert_actions). An episode is driven by the expert
-// instead of the policy with probability imitation.expert_episodes (DAgger's
-// beta); its log-probabilities are then the policy's of the expert's action.
+// robot and state (expert_actions). With imitation.expert pp, one-shot
+// episodes are labelled by a prioritised plan from the state instead (kept
+// while the robots follow it, made again every few steps when one does not,
+// the states between unlabelled); lifelong ones by PIBT. An episode is driven by the expert instead
+// of the policy with probability imitation.expert_episodes (DAgger's beta); its log-probabilities
+// are then the policy's of the expert's action.
 //
 // Policies: set_policy() may be called from any thread; the new weights are
 // taken at the start of the next collect(), so every chunk is produced by one
@@ -90,6 +93,15 @@ class RolloutWorker {
   const RolloutOptions& options() const { return options_; }
   uint64_t env_steps() const { return env_steps_; }  // summed over environments
   uint64_t episodes_finished() const { return episodes_; }
+  // imitation.expert pp: plans tried, and those that found none (their
+  // states kept PIBT's labels).
+  uint64_t plans_tried() const { return plans_; }
+  uint64_t plans_failed() const { return plans_failed_; }
+  // imitation.expert pp (label_from_plan).
+  static constexpr int kReplanPeriod = 8;
+  static constexpr int kPlanAttempts = 16;
+  static constexpr double kPlanTimeLimitS = 1.0;
+  static constexpr int kPlanRetrySteps = 8;
   // Training floors: the curriculum's current density bound; 0 without floors.
   double density_bound() const;
 
@@ -113,6 +125,14 @@ class RolloutWorker {
   // Plans the expert's step for the current state; its actions are the
   // labels with imitation.
   void label_expert(int k);
+  // imitation.expert pp: the labels of robots not done become the next moves
+  // of a prioritised plan (planners/prioritized.h) from this state, kept
+  // while every robot follows it. Once a robot leaves it, the states have no
+  // label (kNoLabel) until a new plan is made, kReplanPeriod steps after the
+  // last. Where no plan is found within kPlanAttempts attempts or
+  // kPlanTimeLimitS, PIBT's labels stay and no plan is tried for
+  // kPlanRetrySteps steps.
+  void label_from_plan(int k);
   void infer();
   void record_step(int k, int t);
   void regroup();
@@ -139,6 +159,7 @@ class RolloutWorker {
   size_t used_ = 0;  // chunks_ filled by this collect
   uint64_t env_steps_ = 0;
   uint64_t episodes_ = 0;
+  uint64_t plans_ = 0, plans_failed_ = 0;
 };
 
 }  // namespace gp

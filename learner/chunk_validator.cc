@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <tuple>
 #include <utility>
 
-#include <string>
 #include "config/run_config.h"
 #include "modelspec/model_proto.h"
 
@@ -138,14 +139,16 @@ std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) co
         check_finite("rewards", c.rewards())}) {
     if (bad) return bad;
   }
-  for (const auto& [field, acts] :
-       {std::pair<const char*, const std::string*>{"actions", &c.actions()},
-        {"expert_actions", &c.expert_actions()}}) {
+  for (const auto& [field, acts, unlabelled] :
+       {std::tuple<const char*, const std::string*, bool>{"actions", &c.actions(), false},
+        {"expert_actions", &c.expert_actions(), true}}) {
     for (size_t k = 0; k < acts->size(); ++k) {
       const auto a = static_cast<uint8_t>((*acts)[k]);
-      if (a >= kNumActions) {
-        return reject(DropReason::kAction, std::string(field) + "[" + std::to_string(k) +
-                                               "] = " + std::to_string(a) + " is not in 0..4");
+      if (a >= kNumActions && !(unlabelled && a == kNoLabel)) {
+        return reject(
+            DropReason::kAction,
+            std::string(field) + "[" + std::to_string(k) + "] = " + std::to_string(a) +
+                (unlabelled ? " is neither in 0..4 nor 255 (no label)" : " is not in 0..4"));
       }
     }
   }

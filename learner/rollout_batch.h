@@ -31,7 +31,7 @@ namespace gp {
 
 class RolloutBatch {
  public:
-  static constexpr uint8_t kNoExpert = 255;
+  static constexpr uint8_t kNoExpert = kNoLabel;
 
   // `num_robots` > 0: every chunk must have that many robots (a run on one
   // map); 0: any count.

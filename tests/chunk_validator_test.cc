@@ -92,6 +92,18 @@ TEST_F(ChunkValidatorTest, RejectsActionsOutsideZeroToFour) {
   expect_rejected([](TrajectoryChunk& c) { (*c.mutable_actions())[0] = '\xff'; }, "action");
 }
 
+TEST_F(ChunkValidatorTest, ExpertLabelsAreActionsOrNoLabel) {
+  good.mutable_expert_actions()->assign(4 * 2, '\x02');  // T * N
+  validator.expect_expert_actions();
+  EXPECT_FALSE(validator.check(good).has_value());
+  (*good.mutable_expert_actions())[3] = static_cast<char>(kNoLabel);
+  EXPECT_FALSE(validator.check(good).has_value()) << "255 is a state without a label";
+  expect_rejected([](TrajectoryChunk& c) { (*c.mutable_expert_actions())[1] = 5; }, "action");
+  expect_rejected([](TrajectoryChunk& c) { c.mutable_expert_actions()->pop_back(); }, "size");
+  // Taken actions have no such value.
+  expect_rejected([](TrajectoryChunk& c) { (*c.mutable_actions())[1] = '\xff'; }, "action");
+}
+
 TEST_F(ChunkValidatorTest, RejectsDoneFlagsOtherThanZeroOrOne) {
   expect_rejected([](TrajectoryChunk& c) { (*c.mutable_done())[1] = 2; }, "flag");
 }

@@ -106,6 +106,13 @@ TEST(PrioritizedTest, AnInstanceItCannotOrderEndsAtTheTimeLimit) {
   EXPECT_TRUE(r.timed_out);
   EXPECT_EQ(r.message.rfind("time limit after ", 0), 0u) << r.message;
   EXPECT_GE(r.nodes_generated, 2);
+  // With a bound on the attempts it gives up after them instead.
+  PrioritizedPlanner bounded(0, 5);
+  const PlanResult early = bounded.solve(m, task_of(*m, {{0, 2, 0, 1}, {3, 0, 0, 3}}), limits(30));
+  EXPECT_FALSE(early.solved);
+  EXPECT_FALSE(early.timed_out);
+  EXPECT_EQ(early.nodes_generated, 5);
+  EXPECT_EQ(early.message, "no plan in 5 attempts");
 }
 
 TEST(PrioritizedTest, SolvesOneWideAislesSomeOnlyAfterARestart) {

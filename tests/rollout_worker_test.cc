@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -348,6 +349,105 @@ TEST_F(RolloutWorkerTest, ExpertEpisodesFollowPibtWithoutCollisions) {
   }
   ASSERT_GT(robots, 0);
   EXPECT_GT(static_cast<double>(arrived) / robots, 0.9) << arrived << " of " << robots;
+}
+
+// Robot i's move in step t of chunk c under `actions` (expert_actions or actions).
+int moved_to(const GridMap& floor, const TrajectoryChunk& c, const std::string& actions, uint32_t t,
+             int i) {
+  const int n = static_cast<int>(c.num_robots());
+  return floor.next(c.positions(static_cast<int>(t) * n + i),
+                    static_cast<uint8_t>(actions[t * n + i]));
+}
+
+TEST_F(RolloutWorkerTest, PrioritisedPlanEpisodesBringEveryRobotHome) {
+  RolloutOptions o = floors_options(6, 1.0);
+  o.imitation.expert = Expert::kPp;
+  SimConfig sim;
+  sim.max_steps = 64;
+  RolloutWorker worker(small_map(), sim, nullptr, o);
+  worker.set_policy(small_model(4), 1);
+  int episodes = 0;
+  for (int round = 0; round < 12; ++round) {
+    for (const TrajectoryChunk& c : worker.collect()) {
+      ASSERT_EQ(c.actions(), c.expert_actions()) << "every episode is the expert's";
+      const GridMap floor = read_floor(c.floor());
+      const int n = static_cast<int>(c.num_robots());
+      for (uint32_t t = 0; t < c.steps(); ++t)
+        for (int i = 0; i < n; ++i)
+          EXPECT_EQ(moved_to(floor, c, c.expert_actions(), t, i),
+                    c.positions(static_cast<int>(t + 1) * n + i))
+              << "step " << t << " robot " << i;
+      for (const auto& e : c.episode_ends()) {
+        // The plan is conflict-free and ends with every robot on its goal.
+        EXPECT_EQ(e.metrics().collisions(), 0u);
+        EXPECT_EQ(e.metrics().arrived(), e.metrics().robots());
+        ++episodes;
+      }
+    }
+  }
+  EXPECT_GT(episodes, 10);
+  // Robots that follow a plan never need another: at most one found per
+  // episode begun (where none is found, PIBT drives and a plan is tried
+  // again later).
+  const uint64_t found = worker.plans_tried() - worker.plans_failed();
+  EXPECT_GT(found, static_cast<uint64_t>(episodes) / 2);
+  EXPECT_LE(found, static_cast<uint64_t>(episodes + kEnvs));
+}
+
+TEST_F(RolloutWorkerTest, PrioritisedPlanLabelsOfThePolicysStatesAreAJointMoveWithoutConflicts) {
+  RolloutOptions o = floors_options(7, 0.0);
+  o.imitation.expert = Expert::kPp;
+  SimConfig sim;
+  sim.max_steps = 64;
+  RolloutWorker worker(small_map(), sim, nullptr, o);
+  worker.set_policy(small_model(5), 1);
+  int steps = 0, labelled = 0, unlabelled = 0, disagreements = 0;
+  for (int round = 0; round < 6; ++round) {
+    for (const TrajectoryChunk& c : worker.collect()) {
+      const GridMap floor = read_floor(c.floor());
+      const int n = static_cast<int>(c.num_robots());
+      for (uint32_t t = 0; t < c.steps(); ++t) {
+        ++steps;
+        const auto label = [&](int i) {
+          return static_cast<uint8_t>(c.expert_actions()[t * n + i]);
+        };
+        const bool done_all = [&] {
+          for (int i = 0; i < n; ++i)
+            if (!c.done()[t * n + i]) return false;
+          return true;
+        }();
+        bool none = !done_all;
+        for (int i = 0; i < n; ++i) none = none && (c.done()[t * n + i] || label(i) == kNoLabel);
+        if (none) {  // between plans: no robot has a label
+          ++unlabelled;
+          continue;
+        }
+        ++labelled;
+        std::set<int> taken;
+        for (int i = 0; i < n; ++i) {
+          ASSERT_NE(label(i), kNoLabel) << "a state half labelled, step " << t;
+          const int to = moved_to(floor, c, c.expert_actions(), t, i);
+          ASSERT_GE(to, 0) << "an illegal label, step " << t << " robot " << i;
+          EXPECT_TRUE(taken.insert(to).second) << "two labels meet, step " << t;
+          for (int j = 0; j < i; ++j) {
+            const int from_i = c.positions(static_cast<int>(t) * n + i);
+            const int from_j = c.positions(static_cast<int>(t) * n + j);
+            EXPECT_FALSE(to == from_j && moved_to(floor, c, c.expert_actions(), t, j) == from_i &&
+                         from_i != from_j)
+                << "two labels swap, step " << t;
+          }
+        }
+        for (int i = 0; i < n; ++i)
+          disagreements += c.actions()[t * n + i] != c.expert_actions()[t * n + i];
+      }
+    }
+  }
+  EXPECT_GT(labelled, 20);
+  EXPECT_GT(unlabelled, 20) << "the policy leaves its plans, and they are not made every step";
+  EXPECT_GT(disagreements, 0) << "the policy drove: its moves are not the labels";
+  // A plan every kReplanPeriod steps of an environment, or when an episode begins.
+  EXPECT_GT(worker.plans_tried(), static_cast<uint64_t>(steps / RolloutWorker::kReplanPeriod));
+  EXPECT_LT(worker.plans_tried(), static_cast<uint64_t>(steps / 2));
 }
 
 TEST_F(RolloutWorkerTest, LifelongTrainingEpisodesRunToTheLimitAndCountGoals) {

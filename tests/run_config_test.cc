@@ -655,6 +655,10 @@ TEST_F(RunConfigTest, ImitationAndTrainingFloors) {
   EXPECT_DOUBLE_EQ(s.imitation.expert_episodes, 0.25);
   EXPECT_DOUBLE_EQ(s.imitation.loss_coef, 2.0);
   EXPECT_DOUBLE_EQ(s.imitation.ppo_coef, 0.0);
+  EXPECT_EQ(parse_run_config(warehouse_config("robots: 5") + "imitation { expert: \"pp\" }\n",
+                             "inline.textproto")
+                .imitation.expert,
+            Expert::kPp);
   ASSERT_TRUE(s.floors.has_value());
   const TrainingFloorsConfig& f = *s.floors;
   EXPECT_EQ(f.family_weights, (std::array<double, 4>{2, 0, 0, 1}));
@@ -692,7 +696,7 @@ TEST_F(RunConfigTest, AFloorOfATrainingFamily) {
 TEST_F(RunConfigTest, BadImitationAndFloorSettings) {
   const std::string base = warehouse_config("robots: 3");  // 4 lines
   expect_bad_config(base + "imitation { expert: \"cbs\" }\n", 5,
-                    {"imitation.expert", "\"pibt\" or \"none\"", "\"cbs\""});
+                    {"imitation.expert", "\"pibt\", \"pp\" or \"none\"", "\"cbs\""});
   expect_bad_config(base + "imitation {\n  expert: \"pibt\"\n  expert_episodes: 1.5\n}\n", 7,
                     {"imitation.expert_episodes", "got 1.5"});
   expect_bad_config(base + "imitation { loss_coef: 1 }\n", 5, {"imitation.expert", "pibt"});

@@ -31,7 +31,9 @@ struct PpoConfig {
 };
 
 // imitation.* (learner/ppo_trainer.h, actor/rollout_worker.h).
-enum class Expert { kNone, kPibt };
+// kPp: prioritised plans label one-shot episodes, PIBT lifelong ones
+// (actor/rollout_worker.h).
+enum class Expert { kNone, kPibt, kPp };
 struct ImitationConfig {
   Expert expert = Expert::kNone;
   double expert_episodes = 0.0;  // DAgger beta: share of episodes the expert drives

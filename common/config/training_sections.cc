@@ -80,10 +80,12 @@ void load_imitation_section(RunSetup& s, const FieldLocator& loc) {
   if (m.has_expert()) {
     if (m.expert() == "pibt") {
       o.expert = Expert::kPibt;
+    } else if (m.expert() == "pp") {
+      o.expert = Expert::kPp;
     } else if (m.expert() == "none") {
       o.expert = Expert::kNone;
     } else {
-      loc.fail(f + "expert", "must be \"pibt\" or \"none\", got \"" + m.expert() + "\"");
+      loc.fail(f + "expert", "must be \"pibt\", \"pp\" or \"none\", got \"" + m.expert() + "\"");
     }
   }
   if (m.has_expert_episodes()) {
@@ -95,7 +97,8 @@ void load_imitation_section(RunSetup& s, const FieldLocator& loc) {
   if (m.has_ppo_coef())
     o.ppo_coef = checked_real(loc, f + "ppo_coef", m.ppo_coef(), 0, 1e3, false, false);
   if (!o.enabled() && (m.has_expert_episodes() || m.has_loss_coef() || m.has_ppo_coef())) {
-    loc.fail(f + "expert", "set imitation.expert (\"pibt\") to use the other imitation fields");
+    loc.fail(f + "expert",
+             "set imitation.expert (\"pibt\" or \"pp\") to use the other imitation fields");
   }
   // Expert-driven steps are not the policy's own: PPO's ratio would be wrong on them.
   if (o.ppo_coef > 0 && o.expert_episodes > 0) {

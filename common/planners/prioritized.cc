@@ -21,9 +21,10 @@ constexpr int64_t kMaxTableEntries = int64_t{1} << 26;
 
 class Search {
  public:
-  Search(std::shared_ptr<const GridMap> map, const Task& task, uint64_t seed,
+  Search(std::shared_ptr<const GridMap> map, const Task& task, uint64_t seed, int max_attempts,
          const PlannerLimits& limits)
-      : map_(std::move(map)),
+      : max_attempts_(max_attempts),
+        map_(std::move(map)),
         task_(task),
         n_(task.num_robots()),
         nodes_(map_->num_nodes()),
@@ -102,6 +103,8 @@ class Search {
         r.timed_out = true;
         return give_up("time limit after " + std::to_string(r.nodes_generated) + " attempts");
       }
+      if (max_attempts_ > 0 && r.nodes_generated >= max_attempts_)
+        return give_up("no plan in " + std::to_string(max_attempts_) + " attempts");
       // The robot that found no path goes first among the moving robots
       // (robots on their goals never fail: they come first, and
       // walled_by_parked() checked that they wall nobody off).
@@ -141,6 +144,7 @@ class Search {
     return -1;
   }
 
+  const int max_attempts_;
   std::shared_ptr<const GridMap> map_;
   const Task& task_;
   const int n_, nodes_, horizon_;
@@ -154,7 +158,7 @@ class Search {
 PlanResult PrioritizedPlanner::solve(std::shared_ptr<const GridMap> map, const Task& task,
                                      const PlannerLimits& limits) {
   check_planner_task(*map, task, "PrioritizedPlanner");
-  Search search(std::move(map), task, seed_, limits);
+  Search search(std::move(map), task, seed_, max_attempts_, limits);
   return search.run();
 }
 

@@ -37,9 +37,14 @@ namespace gp {
 class PrioritizedPlanner final : public Planner {
  public:
   // `seed` breaks ties in the first order (robots with longer trips first).
-  explicit PrioritizedPlanner(uint64_t seed = 0) : seed_(seed) {}
+  // `max_attempts` (0: no bound) ends the search as a failure after that many
+  // attempts, for callers that would rather give up early than wait out the
+  // time limit on an instance the order cannot fix.
+  explicit PrioritizedPlanner(uint64_t seed = 0, int max_attempts = 0)
+      : seed_(seed), max_attempts_(max_attempts) {}
   std::string name() const override { return "pp"; }
-  // solved = false with timed_out at the time limit; with a message starting
+  // solved = false with timed_out at the time limit; with a message saying
+  // so after max_attempts attempts; with a message starting
   // "no solution" when a robot cannot reach its goal at all, or robots that
   // start on their goals wall one off; a message saying the reservation table
   // would exceed its memory bound on floors too large for max_steps.
@@ -50,6 +55,7 @@ class PrioritizedPlanner final : public Planner {
 
  private:
   uint64_t seed_;
+  int max_attempts_;
 };
 
 }  // namespace gp

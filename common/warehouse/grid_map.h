@@ -17,6 +17,9 @@ namespace gp {
 // The five actions, in the order the policy's logits use.
 enum Action : uint8_t { kWait = 0, kNorth = 1, kEast = 2, kSouth = 3, kWest = 4 };
 inline constexpr int kNumActions = 5;
+// An imitation label's value where a state has no expert action
+// (TrajectoryChunk.expert_actions).
+inline constexpr uint8_t kNoLabel = 255;
 inline constexpr std::array<int, kNumActions> kActionDx = {0, 0, 1, 0, -1};
 inline constexpr std::array<int, kNumActions> kActionDy = {0, -1, 0, 1, 0};
 const char* action_name(int action);
