@@ -1,8 +1,9 @@
 // `graphprox plan` against the independent checker deploy/check_plan.py: for
-// a solved CBS instance, a CBS timeout, a PIBT run and a failed rollout, the
-// checker finds every move legal and no conflicts, and the numbers it
-// recomputes from the paths and the step limit alone are those of `graphprox
-// eval --episodes 1` on the same instance and seed, and those plan prints.
+// a solved CBS instance, a LaCAM and a prioritised plan, a CBS timeout, a
+// PIBT run and a failed rollout, the checker finds every move legal and no
+// conflicts, and the numbers it recomputes from the paths and the step limit
+// alone are those of `graphprox eval --episodes 1` on the same instance and
+// seed, and those plan prints.
 
 #include <gtest/gtest.h>
 
@@ -131,6 +132,16 @@ TEST_F(PlanCheckTest, SolvedLacamInstanceAtADensityCbsCannotSolve) {
   EXPECT_EQ(stay.plan["goal_rule"].string, "stay");
   EXPECT_TRUE(stay.plan["finished"].boolean);
   EXPECT_EQ(stay.checked["arrived"].number, 40);
+}
+
+// Prioritised planning at 200 robots on the MovingAI warehouse: a plan the
+// independent checker passes, every robot home.
+TEST_F(PlanCheckTest, SolvedPrioritisedInstance) {
+  const Outcome o = run_all("pp", {"--map", kMap, "--scen", kScen, "--agents", "200",
+                                   "--time-limit", "60", "--seed", "2"});
+  EXPECT_TRUE(o.plan["finished"].boolean);
+  EXPECT_TRUE(o.plan["planner_solved"].boolean);
+  EXPECT_EQ(o.checked["arrived"].number, 200);
 }
 
 TEST_F(PlanCheckTest, CbsTimeoutScoresEveryRobotAtTheStepLimit) {
