@@ -359,12 +359,17 @@ int moved_to(const GridMap& floor, const TrajectoryChunk& c, const std::string& 
                     static_cast<uint8_t>(actions[t * n + i]));
 }
 
-TEST_F(RolloutWorkerTest, PrioritisedPlanEpisodesBringEveryRobotHome) {
-  RolloutOptions o = floors_options(6, 1.0);
+// A worker on training floors labelled by prioritised plans (64-step episodes).
+RolloutWorker plan_labelled_worker(uint64_t seed, double expert_episodes) {
+  RolloutOptions o = floors_options(seed, expert_episodes);
   o.imitation.expert = Expert::kPp;
   SimConfig sim;
   sim.max_steps = 64;
-  RolloutWorker worker(small_map(), sim, nullptr, o);
+  return RolloutWorker(small_map(), sim, nullptr, o);
+}
+
+TEST_F(RolloutWorkerTest, PrioritisedPlanEpisodesBringEveryRobotHome) {
+  RolloutWorker worker = plan_labelled_worker(6, 1.0);
   worker.set_policy(small_model(4), 1);
   int episodes = 0;
   for (int round = 0; round < 12; ++round) {
@@ -395,11 +400,7 @@ TEST_F(RolloutWorkerTest, PrioritisedPlanEpisodesBringEveryRobotHome) {
 }
 
 TEST_F(RolloutWorkerTest, PrioritisedPlanLabelsOfThePolicysStatesAreAJointMoveWithoutConflicts) {
-  RolloutOptions o = floors_options(7, 0.0);
-  o.imitation.expert = Expert::kPp;
-  SimConfig sim;
-  sim.max_steps = 64;
-  RolloutWorker worker(small_map(), sim, nullptr, o);
+  RolloutWorker worker = plan_labelled_worker(7, 0.0);
   worker.set_policy(small_model(5), 1);
   int steps = 0, labelled = 0, unlabelled = 0, disagreements = 0;
   for (int round = 0; round < 6; ++round) {
