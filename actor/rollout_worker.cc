@@ -70,6 +70,7 @@ struct RolloutWorker::Env {
   int chunk = -1;         // the open chunk in chunks_, or -1
   int t0 = 0;             // the collect step the open chunk started at
   std::vector<uint8_t> actions, expert_actions;
+  std::vector<uint8_t> expert_planned;  // imitation.expert pp: the label is the plan's
   std::vector<int32_t> expert_next;
   // imitation.expert pp: the plan the labels follow, from episode step
   // plan_t (-1: none); no new plan is tried before step retry_t.
@@ -200,6 +201,7 @@ void RolloutWorker::reset_env(int k) {
       e.expert->reset(e.sim->goals(), derive_seed(options_.seed, (1ull << 40) + episode),
                       e.ties.data());
       e.expert_actions.assign(n, 0);
+      e.expert_planned.assign(n, 0);
       e.expert_next.assign(n, 0);
       e.plan_t = -1;
       e.retry_t = 0;
@@ -242,6 +244,8 @@ void RolloutWorker::open_chunk(int k, int t) {
   c.mutable_rewards()->Resize(steps, 0.0f);
   if (options_.imitation.enabled())
     c.mutable_expert_actions()->assign(static_cast<size_t>(steps), '\0');
+  if (options_.imitation.expert == Expert::kPp)
+    c.mutable_expert_planned()->assign(static_cast<size_t>(steps), '\0');
   if (options_.features.priority) c.mutable_priority()->Resize(states, 0.0f);
   if (options_.features.hold_unsafe_goals)
     c.mutable_held()->assign(static_cast<size_t>(states), '\0');
@@ -283,6 +287,8 @@ void RolloutWorker::close_chunk(int k, int steps) {
   c.mutable_values()->Truncate(acts);
   c.mutable_rewards()->Truncate(acts);
   if (options_.imitation.enabled()) c.mutable_expert_actions()->resize(static_cast<size_t>(acts));
+  if (options_.imitation.expert == Expert::kPp)
+    c.mutable_expert_planned()->resize(static_cast<size_t>(acts));
   if (options_.features.priority) c.mutable_priority()->Truncate(states);
   if (options_.features.hold_unsafe_goals) c.mutable_held()->resize(static_cast<size_t>(states));
   e.chunk = -1;
@@ -305,7 +311,9 @@ void RolloutWorker::label_expert(int k) {
     if (held && held[i] && a != kWait && e.expert_next[i] == sim.goals()[i]) a = kWait;
     e.expert_actions[static_cast<size_t>(i)] = a;
   }
-  if (options_.imitation.expert == Expert::kPp && !sim.config().lifelong_goals) label_from_plan(k);
+  if (options_.imitation.expert != Expert::kPp) return;
+  std::fill(e.expert_planned.begin(), e.expert_planned.end(), 0);
+  if (!sim.config().lifelong_goals) label_from_plan(k);
 }
 
 void RolloutWorker::label_from_plan(int k) {
@@ -352,6 +360,7 @@ void RolloutWorker::label_from_plan(int k) {
     if (sim.done()[i]) continue;
     e.expert_actions[static_cast<size_t>(i)] =
         static_cast<uint8_t>(action_between(*e.map, e.plan.at(i, at), e.plan.at(i, at + 1)));
+    e.expert_planned[static_cast<size_t>(i)] = 1;
   }
 }
 
@@ -453,6 +462,10 @@ void RolloutWorker::record_step(int k, int t) {
   if (options_.imitation.enabled()) {
     std::copy(e.expert_actions.begin(), e.expert_actions.end(),
               c.mutable_expert_actions()->begin() + row);
+  }
+  if (options_.imitation.expert == Expert::kPp) {
+    std::copy(e.expert_planned.begin(), e.expert_planned.end(),
+              c.mutable_expert_planned()->begin() + row);
   }
   copy_into(c.mutable_log_probs(), row, e.log_probs.data(), e.n);
   copy_into(c.mutable_values(), row, e.values.data(), e.n);

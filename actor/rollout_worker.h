@@ -23,7 +23,8 @@
 // robot and state (expert_actions). With imitation.expert pp, one-shot
 // episodes are labelled by a prioritised plan from the state instead (kept
 // while the robots follow it, made again every few steps when one does not,
-// the states between unlabelled); lifelong ones by PIBT. An episode is driven by the expert instead
+// the states between unlabelled; expert_planned marks the plan's labels); lifelong ones by PIBT.
+// An episode is driven by the expert instead
 // of the policy with probability imitation.expert_episodes (DAgger's beta); its log-probabilities
 // are then the policy's of the expert's action.
 //

@@ -73,6 +73,7 @@ ChunkValidator run_chunk_validator(const RunSetup& setup, FloorCache* floors) {
                    setup.actor.chunk_steps);
   if (setup.floors) v.expect_floors(floors, setup.floors->max_robots);
   if (setup.imitation.enabled()) v.expect_expert_actions();
+  if (setup.imitation.expert == Expert::kPp) v.expect_expert_planned();
   if (setup.model.features.priority) v.expect_priorities();
   if (setup.model.features.hold_unsafe_goals) v.expect_held();
   return v;
@@ -125,17 +126,24 @@ std::optional<ChunkRejection> ChunkValidator::check(const TrajectoryChunk& c) co
   const size_t states = (t + 1) * n, steps = t * n;
   for (auto bad :
        {check_size("positions", c.positions_size(), states),
-        check_size("goals", c.goals_size(), states), check_size("done", c.done().size(), states),
+        check_size("goals", c.goals_size(), states),
+        check_size("done", c.done().size(), states),
         check_size("actions", c.actions().size(), steps),
         check_size("log_probs", c.log_probs_size(), steps),
         check_size("values", c.values_size(), steps),
         check_size("rewards", c.rewards_size(), steps),
         check_size("expert_actions", c.expert_actions().size(), expert_actions_ ? steps : 0),
+        check_size("expert_planned", c.expert_planned().size(), expert_planned_ ? steps : 0),
+        check_flags("expert_planned", c.expert_planned()),
         check_size("priority", c.priority_size(), priorities_ ? states : 0),
-        check_size("held", c.held().size(), held_ ? states : 0), check_flags("held", c.held()),
-        check_finite("priority", c.priority()), check_nodes("positions", c.positions(), num_nodes),
-        check_nodes("goals", c.goals(), num_nodes), check_flags("done", c.done()),
-        check_finite("log_probs", c.log_probs()), check_finite("values", c.values()),
+        check_size("held", c.held().size(), held_ ? states : 0),
+        check_flags("held", c.held()),
+        check_finite("priority", c.priority()),
+        check_nodes("positions", c.positions(), num_nodes),
+        check_nodes("goals", c.goals(), num_nodes),
+        check_flags("done", c.done()),
+        check_finite("log_probs", c.log_probs()),
+        check_finite("values", c.values()),
         check_finite("rewards", c.rewards())}) {
     if (bad) return bad;
   }

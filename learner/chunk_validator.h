@@ -39,6 +39,9 @@ class ChunkValidator {
   void expect_floors(FloorCache* cache, int max_robots);
   // Imitation: every chunk carries an expert action per robot and step.
   void expect_expert_actions() { expert_actions_ = true; }
+  // Imitation of prioritised plans: every chunk also flags, per robot and
+  // step, the labels that are a plan's (expert_planned).
+  void expect_expert_planned() { expert_planned_ = true; }
   // The model reads PIBT priorities: every state carries them, finite.
   void expect_priorities() { priorities_ = true; }
   // The model holds robots back from unsafe goals: every state carries a
@@ -56,6 +59,7 @@ class ChunkValidator {
   FloorCache* floors_ = nullptr;
   int max_floor_robots_ = 0;
   bool expert_actions_ = false;
+  bool expert_planned_ = false;
   bool priorities_ = false;
   bool held_ = false;
   uint64_t model_hash_;

@@ -177,7 +177,9 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
   }
   std::vector<int64_t> actions(total), expert(total);
   std::vector<float> old_logp(total), adv(total), target(total), old_value(total), mask(total),
-      expert_mask(total);
+      expert_mask(total), expert_weight(total);
+  const double pibt_weight =
+      imitation_.expert == Expert::kPp ? imitation_.pibt_label_coef() : imitation_.loss_coef;
   size_t dst = 0;
   for (const auto& [key, js] : groups) {
     const int n = key.second;
@@ -193,6 +195,8 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
         const bool labelled = b.active[src] && b.expert[src] != RolloutBatch::kNoExpert;
         expert[dst] = labelled ? b.expert[src] : 0;
         expert_mask[dst] = labelled ? 1.0f : 0.0f;
+        expert_weight[dst] =
+            static_cast<float>(b.expert_planned[src] ? imitation_.loss_coef : pibt_weight);
       }
     }
   }
@@ -288,8 +292,10 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
         (logits.detach().gather(1, t_expert).squeeze(1) > kMaskedLogit / 2).to(torch::kFloat32);
     const torch::Tensor e_count =
         reducer_ ? torch::full({}, expert_count_all, f32) : e_mask.sum().clamp_min(1.0);
-    l.imitation = -masked_mean(logp_all.gather(1, t_expert).squeeze(1), e_mask, e_count);
-    l.total = l.total + imitation_.loss_coef * l.imitation;
+    const torch::Tensor expert_logp = logp_all.gather(1, t_expert).squeeze(1);
+    l.imitation = -masked_mean(expert_logp, e_mask, e_count);
+    // Each label pulls with its source's weight (imitation.pibt_loss_coef).
+    l.total = l.total - masked_mean(expert_logp * tensor(expert_weight), e_mask, e_count);
     torch::NoGradGuard no_grad;
     const torch::Tensor agree = (logits.argmax(1) == t_expert.squeeze(1)).to(torch::kFloat32);
     l.agreement = masked_mean(agree, e_mask, e_count);

@@ -21,7 +21,8 @@
 //     steps trained so far.
 //  3. imitation (set_imitation with an expert): the loss gains
 //     loss_coef * cross-entropy of the policy towards the expert's action,
-//     over the acting robots the chunks labelled, and the surrogate is
+//     over the acting robots the chunks labelled (with expert pp, PIBT's
+//     labels weigh imitation.pibt_loss_coef instead), and the surrogate is
 //     weighted by imitation.ppo_coef (0: imitation only; the critic still
 //     learns the behaviour's values, ready for PPO to start from).
 //

@@ -50,7 +50,7 @@ void RolloutBatch::clear() {
   scene_priority_.clear();
   scene_held_.clear();
   for (auto* v : {&state_scene, &next_scene}) v->clear();
-  for (auto* v : {&breaks, &actions, &active, &terminal, &expert}) v->clear();
+  for (auto* v : {&breaks, &actions, &active, &terminal, &expert, &expert_planned}) v->clear();
   for (auto* v : {&log_probs, &behaviour_values, &rewards}) v->clear();
   policy_version.clear();
   robot_begin.assign(1, 0);
@@ -78,6 +78,9 @@ void RolloutBatch::add(const graphprox::proto::TrajectoryChunk& c,
   const auto* acts = reinterpret_cast<const uint8_t*>(c.actions().data());
   const bool labelled = !c.expert_actions().empty();
   const auto* expert_acts = reinterpret_cast<const uint8_t*>(c.expert_actions().data());
+  const auto* planned = c.expert_planned().empty()
+                            ? nullptr
+                            : reinterpret_cast<const uint8_t*>(c.expert_planned().data());
   const size_t un = static_cast<size_t>(n);
   const int first = num_scenes();
   const float* priority = c.priority_size() > 0 ? c.priority().data() : nullptr;
@@ -114,6 +117,7 @@ void RolloutBatch::add(const graphprox::proto::TrajectoryChunk& c,
       active.push_back(acted);
       terminal.push_back(all_done || next_done[i]);
       expert.push_back(labelled ? expert_acts[row + i] : kNoExpert);
+      expert_planned.push_back(planned ? planned[row + i] : 0);
       log_probs.push_back(c.log_probs(static_cast<int>(row + i)));
       behaviour_values.push_back(c.values(static_cast<int>(row + i)));
       rewards.push_back(c.rewards(static_cast<int>(row + i)));

@@ -18,6 +18,7 @@
 //   terminal  no future reward after j: done in the next state, or the
 //             episode ended with every robot done (not a time-limit end)
 //   expert    the expert's action (imitation), or kNoExpert
+//   expert_planned  1 where that action is a prioritised plan's (expert pp)
 // and per transition: breaks (an episode or the chunk ended at j).
 #include <cstdint>
 #include <memory>
@@ -70,7 +71,7 @@ class RolloutBatch {
   std::vector<int64_t> robot_begin{0};  // J + 1 offsets into the per-robot arrays
 
   // Per robot entry.
-  std::vector<uint8_t> actions, active, terminal, expert;
+  std::vector<uint8_t> actions, active, terminal, expert, expert_planned;
   std::vector<float> log_probs, behaviour_values, rewards;
 
  private:

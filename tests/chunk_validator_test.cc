@@ -104,6 +104,18 @@ TEST_F(ChunkValidatorTest, ExpertLabelsAreActionsOrNoLabel) {
   expect_rejected([](TrajectoryChunk& c) { (*c.mutable_actions())[1] = '\xff'; }, "action");
 }
 
+TEST_F(ChunkValidatorTest, PrioritisedPlanLabelsAreFlaggedPerRobotAndStep) {
+  good.mutable_expert_actions()->assign(4 * 2, '\x02');
+  validator.expect_expert_actions();
+  validator.expect_expert_planned();
+  expect_rejected([](TrajectoryChunk&) {}, "size");  // missing
+  good.mutable_expert_planned()->assign(4 * 2, '\x01');
+  (*good.mutable_expert_planned())[5] = 0;
+  EXPECT_FALSE(validator.check(good).has_value());
+  expect_rejected([](TrajectoryChunk& c) { (*c.mutable_expert_planned())[2] = 2; }, "flag");
+  expect_rejected([](TrajectoryChunk& c) { c.mutable_expert_planned()->pop_back(); }, "size");
+}
+
 TEST_F(ChunkValidatorTest, RejectsDoneFlagsOtherThanZeroOrOne) {
   expect_rejected([](TrajectoryChunk& c) { (*c.mutable_done())[1] = 2; }, "flag");
 }

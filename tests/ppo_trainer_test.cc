@@ -170,6 +170,15 @@ RolloutBatch labelled_floor_rollout(const ActorCritic& model, uint64_t seed) {
   return b;
 }
 
+// Large, many steps: a few updates move a small policy towards the labels.
+PpoConfig imitation_ppo_config() {
+  PpoConfig config;
+  config.learning_rate = 3e-3;
+  config.epochs = 8;
+  config.minibatches = 2;
+  return config;
+}
+
 TEST_F(PpoTrainerTest, ImitationOnTrainingFloorsRaisesAgreementWithTheExpert) {
   const RolloutBatch batch = labelled_floor_rollout(model, 41);
   ASSERT_TRUE(batch.has_expert());
@@ -177,10 +186,7 @@ TEST_F(PpoTrainerTest, ImitationOnTrainingFloorsRaisesAgreementWithTheExpert) {
   std::set<int> counts;
   for (int j = 0; j < batch.num_transitions(); ++j) counts.insert(batch.robots_of(j));
   ASSERT_GT(counts.size(), 1u) << "the batch should mix robot counts";
-  PpoConfig config;
-  config.learning_rate = 3e-3;
-  config.epochs = 8;
-  config.minibatches = 2;
+  const PpoConfig config = imitation_ppo_config();
   ImitationConfig imitation;
   imitation.expert = Expert::kPibt;
   PpoTrainer trainer(model, small_map(), config, 1);
@@ -193,6 +199,32 @@ TEST_F(PpoTrainerTest, ImitationOnTrainingFloorsRaisesAgreementWithTheExpert) {
   EXPECT_LT(after.imitation_loss, before.imitation_loss - 0.3);
   EXPECT_GT(after.expert_agreement, before.expert_agreement + 0.15);
   EXPECT_GT(after.expert_agreement, 0.6);
+}
+
+TEST_F(PpoTrainerTest, UnderPrioritisedPlansPibtsLabelsPullWithTheirOwnWeight) {
+  RolloutBatch batch = labelled_floor_rollout(model, 43);
+  const PpoConfig config = imitation_ppo_config();
+  ImitationConfig imitation;
+  imitation.expert = Expert::kPp;
+  imitation.pibt_loss_coef = 0.0;
+  // The same labels, first all PIBT's (unflagged), then all a plan's.
+  for (const bool planned : {false, true}) {
+    std::fill(batch.expert_planned.begin(), batch.expert_planned.end(), planned ? 1 : 0);
+    torch::manual_seed(21);
+    ActorCritic fresh = GraphProxNet(small_config()).ptr();
+    PpoTrainer trainer(fresh, small_map(), config, 1);
+    trainer.set_imitation(imitation);
+    const PreparedBatch p = trainer.prepare(batch);
+    const PpoStats before = trainer.evaluate(p);
+    for (int u = 0; u < 3; ++u) trainer.optimise(p);
+    const PpoStats after = trainer.evaluate(p);
+    if (planned) {
+      EXPECT_GT(after.expert_agreement, before.expert_agreement + 0.15);
+    } else {
+      EXPECT_LT(after.expert_agreement, before.expert_agreement + 0.05)
+          << "PIBT's labels weigh pibt_loss_coef = 0";
+    }
+  }
 }
 
 TEST_F(PpoTrainerTest, WithoutAnExpertTheImitationLossIsZero) {

@@ -360,9 +360,11 @@ int moved_to(const GridMap& floor, const TrajectoryChunk& c, const std::string& 
 }
 
 // A worker on training floors labelled by prioritised plans (64-step episodes).
-RolloutWorker plan_labelled_worker(uint64_t seed, double expert_episodes) {
+RolloutWorker plan_labelled_worker(uint64_t seed, double expert_episodes,
+                                   double lifelong_fraction = 0.0) {
   RolloutOptions o = floors_options(seed, expert_episodes);
   o.imitation.expert = Expert::kPp;
+  o.floors->lifelong_fraction = lifelong_fraction;
   SimConfig sim;
   sim.max_steps = 64;
   return RolloutWorker(small_map(), sim, nullptr, o);
@@ -402,16 +404,29 @@ TEST_F(RolloutWorkerTest, PrioritisedPlanEpisodesBringEveryRobotHome) {
 TEST_F(RolloutWorkerTest, PrioritisedPlanLabelsOfThePolicysStatesAreAJointMoveWithoutConflicts) {
   RolloutWorker worker = plan_labelled_worker(7, 0.0);
   worker.set_policy(small_model(5), 1);
-  int steps = 0, labelled = 0, unlabelled = 0, disagreements = 0;
+  int steps = 0, labelled = 0, planned = 0, unlabelled = 0, disagreements = 0;
   for (int round = 0; round < 6; ++round) {
     for (const TrajectoryChunk& c : worker.collect()) {
       const GridMap floor = read_floor(c.floor());
       const int n = static_cast<int>(c.num_robots());
+      ASSERT_EQ(c.expert_planned().size(), c.expert_actions().size());
       for (uint32_t t = 0; t < c.steps(); ++t) {
         ++steps;
         const auto label = [&](int i) {
           return static_cast<uint8_t>(c.expert_actions()[t * n + i]);
         };
+        // A state's labels are all the plan's (flagged) or all PIBT's.
+        std::set<char> flags;
+        for (int i = 0; i < n; ++i)
+          if (!c.done()[t * n + i] && label(i) != kNoLabel)
+            flags.insert(c.expert_planned()[t * n + i]);
+        ASSERT_LE(flags.size(), 1u) << "step " << t;
+        planned += flags.count(1) > 0;
+        for (int i = 0; i < n; ++i) {
+          if (label(i) == kNoLabel) {
+            EXPECT_EQ(c.expert_planned()[t * n + i], 0);
+          }
+        }
         const bool done_all = [&] {
           for (int i = 0; i < n; ++i)
             if (!c.done()[t * n + i]) return false;
@@ -444,11 +459,32 @@ TEST_F(RolloutWorkerTest, PrioritisedPlanLabelsOfThePolicysStatesAreAJointMoveWi
     }
   }
   EXPECT_GT(labelled, 20);
+  // Every plan found labels at least the state it was made for.
+  EXPECT_GE(static_cast<uint64_t>(planned), worker.plans_tried() - worker.plans_failed());
+  EXPECT_GT(planned, 10) << "the plans' labels are flagged";
   EXPECT_GT(unlabelled, 20) << "the policy leaves its plans, and they are not made every step";
   EXPECT_GT(disagreements, 0) << "the policy drove: its moves are not the labels";
   // A plan every kReplanPeriod steps of an environment, or when an episode begins.
   EXPECT_GT(worker.plans_tried(), static_cast<uint64_t>(steps / RolloutWorker::kReplanPeriod));
   EXPECT_LT(worker.plans_tried(), static_cast<uint64_t>(steps / 2));
+}
+
+TEST_F(RolloutWorkerTest, PrioritisedPlanRunsLeaveLifelongEpisodesToPibtsUnflaggedLabels) {
+  RolloutWorker worker = plan_labelled_worker(8, 0.0, 1.0);
+  worker.set_policy(small_model(6), 1);
+  int labels = 0;
+  for (int round = 0; round < 2; ++round) {
+    for (const TrajectoryChunk& c : worker.collect()) {
+      ASSERT_EQ(c.expert_planned().size(), c.expert_actions().size());
+      for (size_t k = 0; k < c.expert_actions().size(); ++k) {
+        EXPECT_NE(static_cast<uint8_t>(c.expert_actions()[k]), kNoLabel);
+        EXPECT_EQ(c.expert_planned()[k], 0);
+        ++labels;
+      }
+    }
+  }
+  EXPECT_GT(labels, 100);
+  EXPECT_EQ(worker.plans_tried(), 0u);
 }
 
 TEST_F(RolloutWorkerTest, LifelongTrainingEpisodesRunToTheLimitAndCountGoals) {

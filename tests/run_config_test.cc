@@ -655,10 +655,19 @@ TEST_F(RunConfigTest, ImitationAndTrainingFloors) {
   EXPECT_DOUBLE_EQ(s.imitation.expert_episodes, 0.25);
   EXPECT_DOUBLE_EQ(s.imitation.loss_coef, 2.0);
   EXPECT_DOUBLE_EQ(s.imitation.ppo_coef, 0.0);
-  EXPECT_EQ(parse_run_config(warehouse_config("robots: 5") + "imitation { expert: \"pp\" }\n",
-                             "inline.textproto")
-                .imitation.expert,
-            Expert::kPp);
+  const ImitationConfig pp =
+      parse_run_config(warehouse_config("robots: 5") + "imitation { expert: \"pp\" }\n",
+                       "inline.textproto")
+          .imitation;
+  EXPECT_EQ(pp.expert, Expert::kPp);
+  EXPECT_DOUBLE_EQ(pp.pibt_label_coef(), pp.loss_coef) << "PIBT's labels pull as the plans' do";
+  const ImitationConfig pp_split =
+      parse_run_config(warehouse_config("robots: 5") +
+                           "imitation { expert: \"pp\" loss_coef: 0.5 pibt_loss_coef: 0.1 }\n",
+                       "inline.textproto")
+          .imitation;
+  EXPECT_DOUBLE_EQ(pp_split.loss_coef, 0.5);
+  EXPECT_DOUBLE_EQ(pp_split.pibt_label_coef(), 0.1);
   ASSERT_TRUE(s.floors.has_value());
   const TrainingFloorsConfig& f = *s.floors;
   EXPECT_EQ(f.family_weights, (std::array<double, 4>{2, 0, 0, 1}));
@@ -700,6 +709,10 @@ TEST_F(RunConfigTest, BadImitationAndFloorSettings) {
   expect_bad_config(base + "imitation {\n  expert: \"pibt\"\n  expert_episodes: 1.5\n}\n", 7,
                     {"imitation.expert_episodes", "got 1.5"});
   expect_bad_config(base + "imitation { loss_coef: 1 }\n", 5, {"imitation.expert", "pibt"});
+  expect_bad_config(base + "imitation {\n  expert: \"pibt\"\n  pibt_loss_coef: 0.1\n}\n", 7,
+                    {"imitation.pibt_loss_coef", "\"pp\"", "loss_coef", "got 0.1"});
+  expect_bad_config(base + "imitation { expert: \"pp\" pibt_loss_coef: -1 }\n", 5,
+                    {"imitation.pibt_loss_coef", "got -1"});
   expect_bad_config(base + "imitation { expert: \"pibt\" expert_episodes: 0.5 ppo_coef: 1 }\n", 5,
                     {"imitation.ppo_coef", "expert_episodes", "got 1"});
   expect_bad_config(base + "floors { min_size: 4 }\n", 5, {"floors.min_size", "got 4"});

@@ -39,7 +39,11 @@ struct ImitationConfig {
   double expert_episodes = 0.0;  // DAgger beta: share of episodes the expert drives
   double loss_coef = 1.0;        // cross-entropy weight
   double ppo_coef = 0.0;         // weight of PPO's surrogate beside it (with an expert)
+  // Expert pp: the cross-entropy weight of PIBT's labels (lifelong episodes,
+  // states no plan was found for); negative: loss_coef.
+  double pibt_loss_coef = -1.0;
   bool enabled() const { return expert != Expert::kNone; }
+  double pibt_label_coef() const { return pibt_loss_coef < 0.0 ? loss_coef : pibt_loss_coef; }
 };
 
 // floors.* (floors/episode_floors.h): a new floor, robot count and tasks per

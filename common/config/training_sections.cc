@@ -96,6 +96,16 @@ void load_imitation_section(RunSetup& s, const FieldLocator& loc) {
     o.loss_coef = checked_real(loc, f + "loss_coef", m.loss_coef(), 0, 1e3, false, false);
   if (m.has_ppo_coef())
     o.ppo_coef = checked_real(loc, f + "ppo_coef", m.ppo_coef(), 0, 1e3, false, false);
+  if (m.has_pibt_loss_coef()) {
+    o.pibt_loss_coef =
+        checked_real(loc, f + "pibt_loss_coef", m.pibt_loss_coef(), 0, 1e3, false, false);
+    if (o.expert != Expert::kPp) {
+      loc.fail(f + "pibt_loss_coef",
+               "needs imitation.expert \"pp\" (with \"pibt\" every label is PIBT's: use "
+               "loss_coef), got " +
+                   config_number(o.pibt_loss_coef));
+    }
+  }
   if (!o.enabled() && (m.has_expert_episodes() || m.has_loss_coef() || m.has_ppo_coef())) {
     loc.fail(f + "expert",
              "set imitation.expert (\"pibt\" or \"pp\") to use the other imitation fields");
