@@ -69,6 +69,36 @@ int run_actor(const ActorOptions& o) {
   std::string stop_reason;
   Clock::time_point waiting_since = start, last_wait_note = start;
 
+  // Sent between collects and, through the worker's step hook, between the
+  // steps of one (a collect can outlast the learner's actor timeout).
+  const auto beat_if_due = [&] {
+    if (seconds_since(last_beat) < setup.transport.heartbeat_period_s) return;
+    const double dt = seconds_since(last_beat);
+    graphprox::proto::Heartbeat h;
+    h.set_actor_id(o.actor_id);
+    h.set_host(host_name());
+    h.set_pid(static_cast<uint32_t>(getpid()));
+    h.set_policy_version(worker.has_policy() ? worker.policy_version() : 0);
+    h.set_envs(static_cast<uint32_t>(setup.actor.envs));
+    h.set_env_steps(worker.env_steps());
+    h.set_env_steps_per_s(dt < 1e6 ? static_cast<double>(worker.env_steps() - steps_at_beat) / dt
+                                   : 0.0);
+    h.set_chunks_sent(sent);
+    h.set_uptime_s(seconds_since(start));
+    h.set_state(state);
+    h.set_first_weights_s(first_weights_s);
+    h.set_density_bound(worker.density_bound());
+    h.set_idle_share(dt < 1e6 && dt > 0 ? std::min(1.0, (idle_s - idle_at_beat) / dt) : 0.0);
+    h.set_idle_s(idle_s);
+    rejected.add_to(*h.mutable_dropped());
+    add_transport_drops(node.counters(), *h.mutable_dropped());
+    heartbeat.write(h);
+    last_beat = Clock::now();
+    steps_at_beat = worker.env_steps();
+    idle_at_beat = idle_s;
+  };
+  worker.set_step_hook(beat_if_due);
+
   while (!transport::stop_requested()) {
     const Clock::time_point iteration = Clock::now();
     if (o.max_wall_s > 0 && seconds_since(start) >= o.max_wall_s) {
@@ -132,31 +162,7 @@ int run_actor(const ActorOptions& o) {
                 ? graphprox::proto::waiting_for_update
                 : graphprox::proto::running;
 
-    if (seconds_since(last_beat) >= setup.transport.heartbeat_period_s) {
-      const double dt = seconds_since(last_beat);
-      graphprox::proto::Heartbeat h;
-      h.set_actor_id(o.actor_id);
-      h.set_host(host_name());
-      h.set_pid(static_cast<uint32_t>(getpid()));
-      h.set_policy_version(worker.has_policy() ? worker.policy_version() : 0);
-      h.set_envs(static_cast<uint32_t>(setup.actor.envs));
-      h.set_env_steps(worker.env_steps());
-      h.set_env_steps_per_s(dt < 1e6 ? static_cast<double>(worker.env_steps() - steps_at_beat) / dt
-                                     : 0.0);
-      h.set_chunks_sent(sent);
-      h.set_uptime_s(seconds_since(start));
-      h.set_state(state);
-      h.set_first_weights_s(first_weights_s);
-      h.set_density_bound(worker.density_bound());
-      h.set_idle_share(dt < 1e6 && dt > 0 ? std::min(1.0, (idle_s - idle_at_beat) / dt) : 0.0);
-      h.set_idle_s(idle_s);
-      rejected.add_to(*h.mutable_dropped());
-      add_transport_drops(node.counters(), *h.mutable_dropped());
-      heartbeat.write(h);
-      last_beat = Clock::now();
-      steps_at_beat = worker.env_steps();
-      idle_at_beat = idle_s;
-    }
+    beat_if_due();
     if (state == graphprox::proto::waiting_for_weights ||
         state == graphprox::proto::waiting_for_learner) {
       if (seconds_since(last_wait_note) >= kWaitNoteS) {

@@ -518,6 +518,7 @@ const std::vector<pb::TrajectoryChunk>& RolloutWorker::collect() {
       record_step(k, t);
     }
     env_steps_ += static_cast<uint64_t>(num_envs());
+    if (step_hook_) step_hook_();
   }
   for (int k = 0; k < num_envs(); ++k) {
     const Env& e = *envs_[static_cast<size_t>(k)];

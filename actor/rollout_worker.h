@@ -41,6 +41,7 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -88,6 +89,10 @@ class RolloutWorker {
   // T steps of every environment; throws std::logic_error without a policy.
   // The chunks stay valid until the next call.
   const std::vector<graphprox::proto::TrajectoryChunk>& collect();
+  // Called after every step of collect(), on its thread: the actor's
+  // heartbeat, since a collect can outlast the learner's actor timeout
+  // (planned labels, many robots).
+  void set_step_hook(std::function<void()> hook) { step_hook_ = std::move(hook); }
 
   int num_envs() const { return static_cast<int>(envs_.size()); }
   const WarehouseSim& env(int k) const;
@@ -157,6 +162,7 @@ class RolloutWorker {
   uint64_t version_ = 0;
 
   std::vector<graphprox::proto::TrajectoryChunk> chunks_;
+  std::function<void()> step_hook_;
   size_t used_ = 0;  // chunks_ filled by this collect
   uint64_t env_steps_ = 0;
   uint64_t episodes_ = 0;

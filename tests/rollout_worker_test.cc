@@ -209,6 +209,17 @@ TEST_F(RolloutWorkerTest, NeedsAPolicy) {
   EXPECT_THROW(w.collect(), std::logic_error);
 }
 
+TEST_F(RolloutWorkerTest, TheStepHookRunsAfterEveryStepOfACollect) {
+  RolloutWorker w = make_worker(2);
+  w.set_policy(small_model(1), 1);
+  std::vector<uint64_t> steps_seen;
+  w.set_step_hook([&] { steps_seen.push_back(w.env_steps()); });
+  w.collect();
+  ASSERT_EQ(steps_seen.size(), static_cast<size_t>(kSteps));
+  for (int t = 0; t < kSteps; ++t)
+    EXPECT_EQ(steps_seen[static_cast<size_t>(t)], static_cast<uint64_t>((t + 1) * kEnvs));
+}
+
 TEST_F(RolloutWorkerTest, PolicySwapLabelsChunksWithTheirVersion) {
   const auto map = small_map();
   const ActorCritic m1 = small_model(7), m2 = small_model(8);
