@@ -23,10 +23,10 @@
 // robot and state (expert_actions). With imitation.expert pp, one-shot
 // episodes are labelled by a prioritised plan from the state instead (kept
 // while the robots follow it, made again every few steps when one does not,
-// the states between unlabelled; expert_planned marks the plan's labels); lifelong ones by PIBT.
-// An episode is driven by the expert instead
-// of the policy with probability imitation.expert_episodes (DAgger's beta); its log-probabilities
-// are then the policy's of the expert's action.
+// the states between unlabelled; expert_planned marks the plan's labels);
+// lifelong ones by PIBT. An episode is driven by the expert instead of the
+// policy with probability imitation.expert_episodes (DAgger's beta); its
+// log-probabilities are then the policy's of the expert's action.
 //
 // Policies: set_policy() may be called from any thread; the new weights are
 // taken at the start of the next collect(), so every chunk is produced by one

@@ -178,8 +178,7 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
   std::vector<int64_t> actions(total), expert(total);
   std::vector<float> old_logp(total), adv(total), target(total), old_value(total), mask(total),
       expert_mask(total), expert_weight(total);
-  const double pibt_weight =
-      imitation_.expert == Expert::kPp ? imitation_.pibt_label_coef() : imitation_.loss_coef;
+  const double pibt_weight = imitation_.pibt_label_coef();
   size_t dst = 0;
   for (const auto& [key, js] : groups) {
     const int n = key.second;

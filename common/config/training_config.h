@@ -43,7 +43,10 @@ struct ImitationConfig {
   // states no plan was found for); negative: loss_coef.
   double pibt_loss_coef = -1.0;
   bool enabled() const { return expert != Expert::kNone; }
-  double pibt_label_coef() const { return pibt_loss_coef < 0.0 ? loss_coef : pibt_loss_coef; }
+  // The weight of a label PIBT gave: loss_coef unless pp set its own.
+  double pibt_label_coef() const {
+    return expert == Expert::kPp && pibt_loss_coef >= 0.0 ? pibt_loss_coef : loss_coef;
+  }
 };
 
 // floors.* (floors/episode_floors.h): a new floor, robot count and tasks per
