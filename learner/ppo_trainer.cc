@@ -195,7 +195,8 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
         expert[dst] = labelled ? b.expert[src] : 0;
         expert_mask[dst] = labelled ? 1.0f : 0.0f;
         expert_weight[dst] =
-            static_cast<float>(b.expert_planned[src] ? imitation_.loss_coef : pibt_weight);
+            static_cast<float>((b.expert_planned[src] ? imitation_.loss_coef : pibt_weight) *
+                               (b.held[src] ? imitation_.held_label_factor : 1.0));
       }
     }
   }
@@ -293,7 +294,8 @@ PpoTrainer::Losses PpoTrainer::losses(const PreparedBatch& p,
         reducer_ ? torch::full({}, expert_count_all, f32) : e_mask.sum().clamp_min(1.0);
     const torch::Tensor expert_logp = logp_all.gather(1, t_expert).squeeze(1);
     l.imitation = -masked_mean(expert_logp, e_mask, e_count);
-    // Each label pulls with its source's weight (imitation.pibt_loss_coef).
+    // Each label pulls with its source's weight (imitation.pibt_loss_coef),
+    // a held robot's the more (imitation.held_label_factor).
     l.total = l.total - masked_mean(expert_logp * tensor(expert_weight), e_mask, e_count);
     torch::NoGradGuard no_grad;
     const torch::Tensor agree = (logits.argmax(1) == t_expert.squeeze(1)).to(torch::kFloat32);

@@ -6,7 +6,7 @@
 namespace gp {
 
 int RolloutBatch::add_scene(const int32_t* positions, const int32_t* goals, const uint8_t* done,
-                            const float* priority, const uint8_t* held, int n, int floor) {
+                            const float* priority, const uint8_t* held_flags, int n, int floor) {
   const int s = num_scenes();
   scene_begin_.push_back(static_cast<int64_t>(scene_positions_.size()));
   scene_n_.push_back(n);
@@ -19,8 +19,8 @@ int RolloutBatch::add_scene(const int32_t* positions, const int32_t* goals, cons
   } else {
     scene_priority_.resize(scene_priority_.size() + static_cast<size_t>(n), 0.0f);
   }
-  if (held) {
-    scene_held_.insert(scene_held_.end(), held, held + n);
+  if (held_flags) {
+    scene_held_.insert(scene_held_.end(), held_flags, held_flags + n);
   } else {
     scene_held_.resize(scene_held_.size() + static_cast<size_t>(n), 0);
   }
@@ -50,7 +50,8 @@ void RolloutBatch::clear() {
   scene_priority_.clear();
   scene_held_.clear();
   for (auto* v : {&state_scene, &next_scene}) v->clear();
-  for (auto* v : {&breaks, &actions, &active, &terminal, &expert, &expert_planned}) v->clear();
+  for (auto* v : {&breaks, &actions, &active, &terminal, &expert, &expert_planned, &held})
+    v->clear();
   for (auto* v : {&log_probs, &behaviour_values, &rewards}) v->clear();
   policy_version.clear();
   robot_begin.assign(1, 0);
@@ -84,10 +85,12 @@ void RolloutBatch::add(const graphprox::proto::TrajectoryChunk& c,
   const size_t un = static_cast<size_t>(n);
   const int first = num_scenes();
   const float* priority = c.priority_size() > 0 ? c.priority().data() : nullptr;
-  const auto* held = c.held().empty() ? nullptr : reinterpret_cast<const uint8_t*>(c.held().data());
+  const auto* held_flags =
+      c.held().empty() ? nullptr : reinterpret_cast<const uint8_t*>(c.held().data());
   for (int t = 0; t <= t_steps; ++t) {
     add_scene(c.positions().data() + t * un, c.goals().data() + t * un, done + t * un,
-              priority ? priority + t * un : nullptr, held ? held + t * un : nullptr, n, floor_id);
+              priority ? priority + t * un : nullptr, held_flags ? held_flags + t * un : nullptr, n,
+              floor_id);
   }
   int e = 0;  // next episode end
   for (int t = 0; t < t_steps; ++t) {
@@ -118,6 +121,7 @@ void RolloutBatch::add(const graphprox::proto::TrajectoryChunk& c,
       terminal.push_back(all_done || next_done[i]);
       expert.push_back(labelled ? expert_acts[row + i] : kNoExpert);
       expert_planned.push_back(planned ? planned[row + i] : 0);
+      held.push_back(held_flags ? held_flags[row + i] : 0);
       log_probs.push_back(c.log_probs(static_cast<int>(row + i)));
       behaviour_values.push_back(c.values(static_cast<int>(row + i)));
       rewards.push_back(c.rewards(static_cast<int>(row + i)));

@@ -19,6 +19,8 @@
 //             episode ended with every robot done (not a time-limit end)
 //   expert    the expert's action (imitation), or kNoExpert
 //   expert_planned  1 where that action is a prioritised plan's (expert pp)
+//   held      1 where the robot was held back from its goal in the state
+//             (features.hold_unsafe_goals)
 // and per transition: breaks (an episode or the chunk ended at j).
 #include <cstdint>
 #include <memory>
@@ -71,13 +73,13 @@ class RolloutBatch {
   std::vector<int64_t> robot_begin{0};  // J + 1 offsets into the per-robot arrays
 
   // Per robot entry.
-  std::vector<uint8_t> actions, active, terminal, expert, expert_planned;
+  std::vector<uint8_t> actions, active, terminal, expert, expert_planned, held;
   std::vector<float> log_probs, behaviour_values, rewards;
 
  private:
-  // `priority` may be null (every robot 0), `held` too (none held).
+  // `priority` may be null (every robot 0), `held_flags` too (none held).
   int add_scene(const int32_t* positions, const int32_t* goals, const uint8_t* done,
-                const float* priority, const uint8_t* held, int n, int floor);
+                const float* priority, const uint8_t* held_flags, int n, int floor);
 
   int n_;
   int chunks_ = 0;

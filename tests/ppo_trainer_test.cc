@@ -227,6 +227,40 @@ TEST_F(PpoTrainerTest, UnderPrioritisedPlansPibtsLabelsPullWithTheirOwnWeight) {
   }
 }
 
+TEST_F(PpoTrainerTest, HeldRobotsLabelsPullTheirFactorHarder) {
+  RolloutBatch batch = labelled_floor_rollout(model, 44);
+  // Robots of even index count as held and keep the expert's labels; the
+  // others are told to wait. Adam does not see a common scale, so the
+  // factor shows in which of the two the policy follows.
+  RolloutBatch held_only = batch;
+  for (int j = 0; j < batch.num_transitions(); ++j) {
+    for (int i = 0; i < batch.robots_of(j); ++i) {
+      const size_t k = static_cast<size_t>(batch.robot_begin[j] + i);
+      const bool held = i % 2 == 0;
+      batch.held[k] = held ? 1 : 0;
+      if (!held && batch.expert[k] != RolloutBatch::kNoExpert) batch.expert[k] = kWait;
+      if (!held) held_only.expert[k] = RolloutBatch::kNoExpert;
+    }
+  }
+  const PpoConfig config = imitation_ppo_config();
+  double agreement[2] = {0, 0};
+  for (const double factor : {1.0, 100.0}) {
+    ImitationConfig imitation;
+    imitation.expert = Expert::kPibt;
+    imitation.held_label_factor = factor;
+    torch::manual_seed(22);
+    ActorCritic fresh = GraphProxNet(small_config()).ptr();
+    PpoTrainer trainer(fresh, small_map(), config, 1);
+    trainer.set_imitation(imitation);
+    const PreparedBatch p = trainer.prepare(batch);
+    for (int u = 0; u < 3; ++u) trainer.optimise(p);
+    agreement[factor > 1 ? 1 : 0] = trainer.evaluate(trainer.prepare(held_only)).expert_agreement;
+  }
+  EXPECT_GT(agreement[1], agreement[0] + 0.3)
+      << "held robots' labels should win over the others' at 100 times their weight: "
+      << agreement[0] << " at 1, " << agreement[1] << " at 100";
+}
+
 TEST_F(PpoTrainerTest, WithoutAnExpertTheImitationLossIsZero) {
   const RolloutBatch batch = rollout(model, 42);
   PpoTrainer trainer(model, small_map(), PpoConfig{}, 1);

@@ -78,8 +78,8 @@ TEST(RolloutBatch, EpisodeEndsPointAtTheirFinalState) {
   EXPECT_EQ(b.num_scenes(), 0);
 }
 
-// The held flags of each state reach its scene; a chunk without them, and
-// an episode's final state, hold no robot back.
+// The held flags of each state reach its scene and its robot entries; a
+// chunk without them, and an episode's final state, hold no robot back.
 TEST(RolloutBatch, HeldFlagsReachTheirScenes) {
   const auto map = test::open_6x3();
   TrajectoryChunk c = test::east_walk_chunk(*map, 3, 2);
@@ -102,6 +102,15 @@ TEST(RolloutBatch, HeldFlagsReachTheirScenes) {
     }
   }
   EXPECT_EQ(b.next_scene[1], 4);  // the final state, held flags 0
+  // Each robot entry carries its state's flag (the trainer weighs held labels).
+  ASSERT_EQ(b.held.size(), static_cast<size_t>(b.robot_entries()));
+  for (int j = 0; j < b.num_transitions(); ++j) {
+    for (int i = 0; i < 2; ++i) {
+      const bool expected = j == 2 && i == 1;
+      EXPECT_EQ(b.held[static_cast<size_t>(b.robot_begin[j] + i)], expected ? 1 : 0)
+          << "transition " << j << " robot " << i;
+    }
+  }
 }
 
 TEST(RolloutBatch, RejectsAnotherRobotCount) {

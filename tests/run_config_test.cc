@@ -668,6 +668,13 @@ TEST_F(RunConfigTest, ImitationAndTrainingFloors) {
           .imitation;
   EXPECT_DOUBLE_EQ(pp_split.loss_coef, 0.5);
   EXPECT_DOUBLE_EQ(pp_split.pibt_label_coef(), 0.1);
+  EXPECT_DOUBLE_EQ(pp_split.held_label_factor, 1.0) << "held robots' labels pull as the others'";
+  const RunSetup held = parse_run_config(
+      warehouse_config("robots: 5") +
+          "imitation { expert: \"pp\" held_label_factor: 4 }\n"
+          "model { features { priority: true pibt_priority: true hold_unsafe_goals: true } }\n",
+      "inline.textproto");
+  EXPECT_DOUBLE_EQ(held.imitation.held_label_factor, 4.0);
   ASSERT_TRUE(s.floors.has_value());
   const TrainingFloorsConfig& f = *s.floors;
   EXPECT_EQ(f.family_weights, (std::array<double, 4>{2, 0, 0, 1}));
@@ -713,6 +720,11 @@ TEST_F(RunConfigTest, BadImitationAndFloorSettings) {
                     {"imitation.pibt_loss_coef", "\"pp\"", "loss_coef", "got 0.1"});
   expect_bad_config(base + "imitation { expert: \"pp\" pibt_loss_coef: -1 }\n", 5,
                     {"imitation.pibt_loss_coef", "got -1"});
+  expect_bad_config(base + "imitation {\n  expert: \"pp\"\n  held_label_factor: 2\n}\n", 7,
+                    {"imitation.held_label_factor", "hold_unsafe_goals", "got 2"});
+  expect_bad_config(base + "imitation { expert: \"pibt\" held_label_factor: 0 }\n", 5,
+                    {"imitation.held_label_factor", "got 0"});
+  expect_bad_config(base + "imitation { held_label_factor: 2 }\n", 5, {"imitation.expert", "pibt"});
   expect_bad_config(base + "imitation { expert: \"pibt\" expert_episodes: 0.5 ppo_coef: 1 }\n", 5,
                     {"imitation.ppo_coef", "expert_episodes", "got 1"});
   expect_bad_config(base + "floors { min_size: 4 }\n", 5, {"floors.min_size", "got 4"});

@@ -46,6 +46,12 @@ void load_model_section(RunSetup& s, const FieldLocator& loc) {
   } catch (const ModelSpecError& e) {
     loc.fail("model." + e.field(), e.reason());
   }
+  // Held robots are known only where the features hold them back.
+  if (s.config.imitation().has_held_label_factor() && !s.model.features.hold_unsafe_goals) {
+    loc.fail("imitation.held_label_factor",
+             "needs model.features.hold_unsafe_goals (no robot is held back without it), got " +
+                 config_number(s.imitation.held_label_factor));
+  }
 }
 
 }  // namespace gp

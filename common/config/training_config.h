@@ -42,6 +42,9 @@ struct ImitationConfig {
   // Expert pp: the cross-entropy weight of PIBT's labels (lifelong episodes,
   // states no plan was found for); negative: loss_coef.
   double pibt_loss_coef = -1.0;
+  // Held robots' labels (features.hold_unsafe_goals) pull this many times
+  // their source's weight: they are the few that must back out of the way.
+  double held_label_factor = 1.0;
   bool enabled() const { return expert != Expert::kNone; }
   // The weight of a label PIBT gave: loss_coef unless pp set its own.
   double pibt_label_coef() const {

@@ -106,7 +106,12 @@ void load_imitation_section(RunSetup& s, const FieldLocator& loc) {
                    config_number(o.pibt_loss_coef));
     }
   }
-  if (!o.enabled() && (m.has_expert_episodes() || m.has_loss_coef() || m.has_ppo_coef())) {
+  if (m.has_held_label_factor()) {
+    o.held_label_factor =
+        checked_real(loc, f + "held_label_factor", m.held_label_factor(), 0, 1e3, true, false);
+  }
+  if (!o.enabled() && (m.has_expert_episodes() || m.has_loss_coef() || m.has_ppo_coef() ||
+                       m.has_held_label_factor())) {
     loc.fail(f + "expert",
              "set imitation.expert (\"pibt\" or \"pp\") to use the other imitation fields");
   }
