@@ -410,16 +410,43 @@ void RolloutWorker::infer() {
       const uint8_t label = e.expert_actions[static_cast<size_t>(row % g.n)];
       return label != kNoLabel ? label : -1;
     };
+    // features.hold_joint_arrivals: the expert, which planned this state,
+    // checks each arrival against those chosen before it (PibtStepper's
+    // joint arrivals); a move it rejects is drawn again without it.
+    const auto parks = [&](const Env& e) {
+      return options_.features.hold_joint_arrivals && !e.lifelong &&
+             e.sim->config().goal_rule == GoalRule::kStay;
+    };
+    for (int b = 0; b < count; ++b) {
+      Env& e = *envs_[static_cast<size_t>(g.envs[b])];
+      if (parks(e)) e.expert->begin_arrivals(e.sim->positions());
+    }
+    const auto settle = [&](int64_t row, int64_t move, const torch::Tensor& probs) -> int64_t {
+      Env& e = *envs_[static_cast<size_t>(g.envs[row / g.n])];
+      if (!parks(e) || move == kWait) return move;
+      const int i = static_cast<int>(row % g.n);
+      const int32_t* next = e.map->next_table() + e.sim->positions()[i] * kNumActions;
+      const int32_t goal = e.sim->goals()[i];
+      if (next[move] == goal && expert_move(row) < 0 && !e.expert->arrival_fits(i)) {
+        torch::Tensor rest = probs.clone();
+        rest[move] = 0.0f;
+        move = rest.sum().item<float>() > 0.0f
+                   ? torch::multinomial(rest, 1, /*replacement=*/false, generator_).item<int64_t>()
+                   : int64_t{kWait};
+      }
+      if (move != kWait && next[move] == goal) e.expert->note_arrival(i);
+      return move;
+    };
     torch::Tensor log_p;
     if (model_->ranked()) {
       const ActionChooser choose = [&](const torch::Tensor& logits, const int64_t* rows, int64_t k,
                                        int64_t* out) {
-        const torch::Tensor drawn =
-            torch::multinomial(torch::softmax(logits, -1), 1, /*replacement=*/false, generator_);
+        const torch::Tensor probs = torch::softmax(logits, -1);
+        const torch::Tensor drawn = torch::multinomial(probs, 1, /*replacement=*/false, generator_);
         const int64_t* d = drawn.data_ptr<int64_t>();
         for (int64_t t = 0; t < k; ++t) {
           const int64_t expert = expert_move(rows[t]);
-          out[rows[t]] = expert >= 0 ? expert : d[t];
+          out[rows[t]] = settle(rows[t], expert >= 0 ? expert : d[t], probs[t]);
         }
       };
       const ModelOutput out = decide(*model_, in, choose);
@@ -429,13 +456,18 @@ void RolloutWorker::infer() {
     } else {
       const ModelOutput out = model_->forward(in);
       log_p = torch::log_softmax(out.logits.reshape({count * g.n, kNumActions}), 1);
-      torch::multinomial_out(g.sampled, log_p.exp(), 1, /*replacement=*/false, generator_);
+      const torch::Tensor probs = log_p.exp();
+      torch::multinomial_out(g.sampled, probs, 1, /*replacement=*/false, generator_);
       values = out.values.contiguous();
       int64_t* drawn = g.sampled.data_ptr<int64_t>();
       for (int64_t row = 0; row < int64_t{count} * g.n; ++row) {
         const int64_t expert = expert_move(row);
-        if (expert >= 0) drawn[row] = expert;
+        drawn[row] = settle(row, expert >= 0 ? expert : drawn[row], probs[row]);
       }
+    }
+    for (int b = 0; b < count; ++b) {
+      Env& e = *envs_[static_cast<size_t>(g.envs[b])];
+      if (parks(e)) e.expert->end_arrivals();
     }
     const int64_t* a = g.sampled.data_ptr<int64_t>();
     const torch::Tensor chosen = log_p.gather(1, g.sampled).contiguous();

@@ -31,6 +31,7 @@ struct ExportArgs {
   double policy_temperature = 1.0;
   std::string policy_order;
   std::string hold_release;
+  std::string joint_arrivals;
 };
 
 // Where the weights come from: a policy file (re-export) or checkpoint, or,
@@ -57,14 +58,19 @@ std::string beside(const std::string& out, const std::string& suffix) {
 int run_export(const ExportArgs& a, const CLI::App& cmd) {
   const RunSetup setup = load_run_config(a.config);
   PolicySource source = source_policy(a, setup);
-  if (cmd.count("--hold-release")) {
-    // Only the action mask reads it, so the weights and the probe stay valid.
+  if (cmd.count("--hold-release") || cmd.count("--joint-arrivals")) {
+    // Only the action mask and the moves chosen read them, so the weights and
+    // the probe stay valid.
     FeatureSpec& f = source.model.spec.features;
-    f.hold_release_in_the_way = a.hold_release == "in-the-way";
-    if (a.hold_release == "none") f.hold_patience = f.hold_protected_stall = 0;
+    if (cmd.count("--hold-release")) {
+      f.hold_release_in_the_way = a.hold_release == "in-the-way";
+      if (a.hold_release == "none") f.hold_patience = f.hold_protected_stall = 0;
+    }
+    if (cmd.count("--joint-arrivals")) f.hold_joint_arrivals = a.joint_arrivals == "hold";
     if (const auto conflict = feature_conflict(f))
-      throw InputError("--hold-release", 0,
-                       "model.features." + conflict->field + " " + conflict->reason);
+      throw InputError(
+          conflict->field == "hold_joint_arrivals" ? "--joint-arrivals" : "--hold-release", 0,
+          "model.features." + conflict->field + " " + conflict->reason);
     source.weights = to_weights(*source.model.net, source.model.spec, source.weights.version());
   }
   // The recorded decoding: the flags', else the source file's, else the one
@@ -136,6 +142,11 @@ Action add_export_command(CLI::App& app) {
                   "model.features.hold_release_in_the_way), or none (the limits set to 0: "
                   "held as long as PIBT holds them) (default: --from's)")
       ->check(CLI::IsMember({"any", "in-the-way", "none"}));
+  cmd->add_option("--joint-arrivals", args->joint_arrivals,
+                  "Robots whose arrival on their goals, together with the arrivals chosen before "
+                  "them in the same step, would wall another robot off: hold them back "
+                  "(model.features.hold_joint_arrivals) or let them arrive (default: --from's)")
+      ->check(CLI::IsMember({"hold", "allow"}));
   return [args, cmd] { return run_export(*args, *cmd); };
 }
 

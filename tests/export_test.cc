@@ -303,5 +303,34 @@ TEST_F(ExportTest, HoldReleaseIsRecordedInEveryFileAndNeedsAHoldLimit) {
   EXPECT_FALSE(std::filesystem::exists(path("n.pt")));
 }
 
+TEST_F(ExportTest, JointArrivalsAreRecordedAndNeedTheHold) {
+  // --joint-arrivals hold records model.features.hold_joint_arrivals, which
+  // eval then decodes with; "allow" takes it off again; a network without
+  // the goal rule's holds refuses it, and nothing is written.
+  write("held.textproto",
+        slurp(kConfig) +
+            "model { features { priority: true pibt_priority: true hold_unsafe_goals: true } }\n");
+  ASSERT_EQ(graphprox({"export", "--config", path("held.textproto"), "--out", path("h.pt")}).status,
+            0);
+  test::RunResult r = graphprox({"export", "--config", path("held.textproto"), "--from",
+                                 path("h.pt"), "--out", path("j.pt"), "--joint-arrivals", "hold"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(contains(slurp(path("h.json")), "hold_joint_arrivals"));
+  EXPECT_TRUE(contains(slurp(path("j.json")), "\"hold_joint_arrivals\": true"));
+  r = graphprox({"eval", "--method", "graphprox", "--policy", path("j.pt"), "--config", kConfig,
+                 "--episodes", "2", "--max-steps", "40"});
+  EXPECT_EQ(r.status, 0) << r.output;
+  r = graphprox({"export", "--config", path("held.textproto"), "--from", path("j.pt"), "--out",
+                 path("a.pt"), "--joint-arrivals", "allow"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(contains(slurp(path("a.json")), "hold_joint_arrivals"));
+
+  r = graphprox({"export", "--config", kConfig, "--out", path("n.pt"), "--joint-arrivals", "hold"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--joint-arrivals")) << r.output;
+  EXPECT_TRUE(contains(r.output, "needs features.hold_unsafe_goals")) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(path("n.pt")));
+}
+
 }  // namespace
 }  // namespace gp

@@ -272,6 +272,46 @@ TEST_F(LearnedControllerTest, AHeldRobotDoesNotParkWhereItWouldWallAnotherOff) {
   EXPECT_GT(plain, 0);
 }
 
+TEST_F(LearnedControllerTest, RobotsArrivingTogetherDoNotWallAnotherOff) {
+  // "....."  Robots 0 and 1 start at (3, 0) and (3, 1), beside goals that
+  // "....."  close column 2 between them; robot 2 starts at (0, 0) and must
+  // cross it to (4, 0). Either arrival alone is safe, so the goal rule holds
+  // neither back, and sampling nearly uniformly both sometimes arrive in the
+  // same step. With hold_joint_arrivals the second to choose never does.
+  const auto map = test::map_from_rows({".....", "....."});
+  FeatureSpec features;
+  features.priority = true;
+  Featuriser featuriser(map_, features);
+  save_graphprox(featuriser, 7, {path("sim.pt"), path("pibt.pt"), path("hold.pt")});
+  const Task task = test::task_of(*map, {{3, 0, 2, 0}, {3, 1, 2, 1}, {0, 0, 4, 0}});
+  PolicySampling flat{PolicyMode::kSample};
+  flat.temperature = 100.0;
+  const auto walls_off = [&](bool joint, uint64_t seed) {
+    LoadedPolicy policy = load_policy(path("hold.pt"));
+    policy.spec.features.hold_joint_arrivals = joint;
+    LearnedController c("graphprox", std::move(policy), flat);
+    SimConfig config;
+    config.max_steps = 20;
+    WarehouseSim sim(map, config, 3, seed);
+    sim.reset(task);
+    c.begin_episode(sim, seed);
+    std::vector<uint8_t> actions(3);
+    while (!sim.over()) {
+      c.act(sim, actions.data());
+      sim.step(actions.data());
+      if (sim.done()[0] && sim.done()[1] && map->x_of(sim.positions()[2]) < 2) return true;
+    }
+    EXPECT_EQ(sim.metrics().illegal_actions, 0);
+    return false;
+  };
+  int plain = 0;
+  for (uint64_t seed = 0; seed < 40; ++seed) {
+    plain += walls_off(false, seed);
+    EXPECT_FALSE(walls_off(true, seed)) << "seed " << seed;
+  }
+  EXPECT_GT(plain, 0);
+}
+
 TEST_F(LearnedControllerTest, LacamOverThePolicyPlansEveryEpisodeUnderBothRules) {
   for (const GoalRule rule : {GoalRule::kStay, GoalRule::kStandard}) {
     for (uint64_t seed = 0; seed < 4; ++seed) {

@@ -15,6 +15,8 @@
 #include <iostream>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "eval/greedy_controller.h"
 #include "eval/pibt_controller.h"
@@ -783,6 +785,42 @@ TEST(Pibt, InTheWayReleaseLetsGoOnlyOfHoldsThatStandOnEveryRouteOfTheProtectedRo
   }
   EXPECT_GT(released, 0) << "no stalled hold stood in the way: the case is not covered";
   EXPECT_GT(kept, 0) << "every stalled hold stood in the way: the case is not covered";
+}
+
+TEST(Pibt, ArrivalsThatWallARobotOffOnlyTogetherAreCaught) {
+  // Robots 0 and 1 stand beside goals that close column 2 between them; robot
+  // 2 must cross it. Either arrival alone leaves a way round, so the goal rule
+  // holds neither back; the second to arrive in a step does not fit.
+  const auto map = test::map_from_rows({".....", "....."});
+  const Task task = test::task_of(*map, {{3, 0, 2, 0}, {3, 1, 2, 1}, {0, 0, 4, 0}});
+  PibtStepper pibt(map, 3);
+  pibt.reset(task.goals.data(), 1);
+  std::vector<int32_t> next(3);
+  const std::vector<uint8_t> done(3, 0);
+  pibt.step(task.starts.data(), task.goals.data(), done.data(), next.data());
+  EXPECT_FALSE(pibt.yielding(0));
+  EXPECT_FALSE(pibt.yielding(1));
+  EXPECT_THROW(pibt.arrival_fits(0), std::logic_error);
+  for (const auto& [first, second] : {std::pair{0, 1}, std::pair{1, 0}}) {
+    pibt.begin_arrivals(task.starts.data());
+    EXPECT_TRUE(pibt.arrival_fits(first));
+    EXPECT_TRUE(pibt.arrival_fits(second));
+    pibt.note_arrival(first);
+    EXPECT_FALSE(pibt.arrival_fits(second)) << "robot " << second << " after " << first;
+    EXPECT_TRUE(pibt.arrival_fits(2));  // its goal closes nothing
+    pibt.end_arrivals();
+  }
+  // A robot the goal rule holds back on its own is left to its hold.
+  const auto corridor = test::map_from_rows({"....."});
+  const Task walled = test::task_of(*corridor, {{1, 0, 2, 0}, {0, 0, 4, 0}, {4, 0, 3, 0}});
+  PibtStepper held(corridor, 3);
+  held.reset(walled.goals.data(), 1);
+  held.step(walled.starts.data(), walled.goals.data(), done.data(), next.data());
+  ASSERT_TRUE(held.yielding(0));
+  held.begin_arrivals(walled.starts.data());
+  held.note_arrival(2);
+  EXPECT_TRUE(held.arrival_fits(0));
+  held.end_arrivals();
 }
 
 TEST(PibtController, PrioritiesFollowTheRobotsWhenTheCallerMovesThem) {

@@ -200,6 +200,16 @@ TEST(PolicyWeights, FeatureOptionsOffLeaveTheSpecAsItWas) {
   EXPECT_TRUE(ww.features().hold_release_in_the_way());
   EXPECT_EQ(weights_spec(ww), watching);
   EXPECT_NE(model_fingerprint(watching), model_fingerprint(hold));
+  // Joint arrivals, written only when set; they extend the holds.
+  EXPECT_FALSE(ww.features().has_hold_joint_arrivals());
+  ModelSpec joint = hold;
+  joint.features.hold_joint_arrivals = true;
+  const auto jw = to_weights(*make_net(1, joint), joint, 1);
+  EXPECT_TRUE(jw.features().hold_joint_arrivals());
+  EXPECT_EQ(weights_spec(jw), joint);
+  EXPECT_NE(model_fingerprint(joint), model_fingerprint(hold));
+  joint.features.hold_unsafe_goals = false;
+  EXPECT_THROW(validate(joint), std::invalid_argument);
   watching.features.hold_protected_stall = 0;
   EXPECT_THROW(validate(watching), std::invalid_argument);
   // A network without the hold starts one with it: the features may differ.

@@ -829,6 +829,76 @@ TEST_F(RolloutWorkerTest, ProtectedStallLetsGoOfHoldsThatNoLongerHelp) {
   EXPECT_GT(released_limited, released_plain);
 }
 
+// A policy that heads for the goal: logits of 8 per step closer (the
+// distance deltas), so that robots arrive often and together.
+class GoalSeeker final : public ActorCriticImpl {
+ public:
+  ModelOutput forward(const ModelInputs& in) override {
+    const torch::Tensor delta =
+        in.robot.slice(2, kRobotDistanceDelta, kRobotDistanceDelta + kNumActions);
+    ModelOutput out;
+    out.logits = (-8.0f * delta).masked_fill(in.action_mask == 0, kMaskedLogit);
+    out.values = torch::zeros({in.robot.size(0), in.robot.size(1)});
+    return out;
+  }
+};
+
+// The same task every episode.
+class OneTask final : public TaskSource {
+ public:
+  explicit OneTask(Task task) : task_(std::move(task)) {}
+  int num_robots() const override { return task_.num_robots(); }
+  void make(uint64_t, Task& out) override { out = task_; }
+  std::string describe() const override { return "one task"; }
+  std::unique_ptr<TaskSource> clone() const override { return std::make_unique<OneTask>(task_); }
+
+ private:
+  Task task_;
+};
+
+// features.hold_joint_arrivals reaches the actors. Robots 0 and 1 stand
+// beside goals that close column 2 between them, robot 2 must cross it, and
+// the policy heads for the goals: each arrival alone is safe, so without the
+// option both robots arrive in the first step and wall robot 2 off; with it
+// the second to choose waits, and no robot is ever walled off.
+TEST_F(RolloutWorkerTest, JointArrivalsNeverWallARobotOff) {
+  const auto map = test::map_from_rows({".....", "....."});
+  const Task task = test::task_of(*map, {{3, 0, 2, 0}, {3, 1, 2, 1}, {0, 0, 4, 0}});
+  const auto walls = [&](bool joint) {
+    ModelSpec spec = priority_spec(true, true);
+    spec.features.hold_joint_arrivals = joint;
+    RolloutOptions o;
+    o.num_envs = 2;
+    o.chunk_steps = 4;
+    o.seed = 3;
+    o.model_hash = kModelHash;
+    o.features = spec.features;
+    SimConfig sim;
+    sim.max_steps = 4;
+    RolloutWorker worker(map, sim, std::make_unique<OneTask>(task), o);
+    worker.set_policy(std::make_shared<GoalSeeker>(), 1);
+    int walled = 0, arrivals = 0;
+    for (int round = 0; round < 5; ++round) {
+      for (const TrajectoryChunk& c : worker.collect()) {
+        // Each chunk is one episode; robot 2 is walled off when it ends with
+        // both column-2 goals taken and robot 2 left of them.
+        EXPECT_EQ(c.episode_ends_size(), 1);
+        if (c.episode_ends_size() != 1) continue;
+        const auto& end = c.episode_ends(0);
+        const auto* done = reinterpret_cast<const uint8_t*>(c.done().data());
+        const auto* last = reinterpret_cast<const uint8_t*>(end.final_done().data());
+        walled += last[0] && last[1] && map->x_of(end.final_positions(2)) < 2;
+        for (uint32_t t = 0; t < c.steps(); ++t)
+          for (int i = 0; i < 2; ++i) arrivals += !done[t * 3 + i] && done[(t + 1) * 3 + i];
+      }
+    }
+    EXPECT_GT(arrivals, 0);
+    return walled;
+  };
+  EXPECT_GT(walls(false), 0) << "the two robots never arrived together";
+  EXPECT_EQ(walls(true), 0);
+}
+
 TEST_F(RolloutWorkerTest, DISABLED_Bench) {
   configure_torch_runtime(1);
   const RunSetup setup =

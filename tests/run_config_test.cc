@@ -416,6 +416,10 @@ TEST_F(RunConfigTest, BadModelSettings) {
                     8,
                     {"model.features.hold_release_in_the_way",
                      "needs features.hold_patience or features.hold_protected_stall"});
+  expect_bad_config(base +
+                        "model {\n  features {\n    priority: true pibt_priority: true\n"
+                        "    hold_joint_arrivals: true\n  }\n}\n",
+                    8, {"model.features.hold_joint_arrivals", "needs features.hold_unsafe_goals"});
   expect_bad_config(base + "model { features { hold_protected_stall: 2000000 } }\n", 5,
                     {"model.features.hold_protected_stall: must be in 0..1048576, got 2000000"});
   expect_bad_config(base + "model {\n  mappo_cnn {\n    channels: 0\n  }\n}\n", 7,

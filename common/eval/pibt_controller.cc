@@ -56,6 +56,25 @@ const uint8_t* PibtController::done_for_pibt(const WarehouseSim& sim) {
   return arrived_.data();
 }
 
+void PibtController::begin_arrivals(const WarehouseSim& sim) {
+  if (!pibt_) throw std::logic_error("PibtController::begin_arrivals before begin_episode");
+  arrivals_open_ = sim.config().goal_rule == GoalRule::kStay && !sim.config().lifelong_goals;
+  if (arrivals_open_) pibt_->begin_arrivals(sim.positions());
+}
+
+bool PibtController::arrival_fits(int robot) {
+  return !arrivals_open_ || pibt_->arrival_fits(robot);
+}
+
+void PibtController::note_arrival(int robot) {
+  if (arrivals_open_) pibt_->note_arrival(robot);
+}
+
+void PibtController::end_arrivals() {
+  if (arrivals_open_) pibt_->end_arrivals();
+  arrivals_open_ = false;
+}
+
 void PibtController::act(const WarehouseSim& sim, const float* preferences, uint8_t* actions) {
   if (!pibt_) throw std::logic_error("PibtController::act before begin_episode");
   const int32_t* pos = sim.positions();

@@ -46,6 +46,14 @@ class PibtController final : public Controller {
   // After priorities(), for the same step: the robots PIBT's goal rule holds
   // back from their goals (PibtStepper::held), valid until act().
   const uint8_t* held() const;
+  // After act(), for a policy that then moves the robots itself, robot by
+  // robot (FeatureSpec::hold_joint_arrivals): PibtStepper's joint arrivals
+  // for the state act() planned. Only where robots park on their goals (the
+  // stay rule, one-shot goals); elsewhere arrival_fits() is always true.
+  void begin_arrivals(const WarehouseSim& sim);
+  bool arrival_fits(int robot);
+  void note_arrival(int robot);
+  void end_arrivals();
   // PibtStepper::set_hold_limits, for every episode from the next
   // begin_episode().
   void set_hold_limits(HoldLimits limits) { hold_limits_ = limits; }
@@ -60,6 +68,7 @@ class PibtController final : public Controller {
   std::unique_ptr<PibtStepper> pibt_;
   std::vector<int32_t> next_;
   std::vector<uint8_t> arrived_;  // standard rule: reached its goal this episode
+  bool arrivals_open_ = false;    // begin_arrivals() ran where robots park
 };
 
 }  // namespace gp

@@ -88,6 +88,14 @@ struct FeatureSpec {
   // protects is let go past it (HoldLimits::only_in_the_way); elsewhere a
   // hold lasts as long as the expert's. Off by default.
   bool hold_release_in_the_way = false;
+  // With hold_unsafe_goals: as robots choose their moves in order (PIBT's
+  // with ranked or reserved decoding, else the robots' own), a robot may not step onto its goal
+  // when that, together with the arrivals chosen before it this step, would cut another robot off
+  // from its goal (PibtStepper::arrival_fits). The held flags test one
+  // arrival at a time; this closes the walls two arrivals make together.
+  // Only the move chosen changes, not the features or the mask. Off by
+  // default.
+  bool hold_joint_arrivals = false;
 };
 
 // The first option of `spec` that lacks one it needs, as the field's name

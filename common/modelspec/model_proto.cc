@@ -85,6 +85,7 @@ FeatureSpec read_features(const pb::FeatureConfig& m, const FieldReader& r) {
   hold_limit(m.has_hold_protected_stall(), m.hold_protected_stall(), "hold_protected_stall",
              f.hold_protected_stall);
   if (m.has_hold_release_in_the_way()) f.hold_release_in_the_way = m.hold_release_in_the_way();
+  if (m.has_hold_joint_arrivals()) f.hold_joint_arrivals = m.hold_joint_arrivals();
   if (const auto conflict = feature_conflict(f)) r.fail(conflict->field, conflict->reason);
   return f;
 }
@@ -189,6 +190,7 @@ pb::FeatureConfig to_proto(const FeatureSpec& f) {
   if (f.hold_protected_stall > 0)
     m.set_hold_protected_stall(static_cast<uint32_t>(f.hold_protected_stall));
   if (f.hold_release_in_the_way) m.set_hold_release_in_the_way(true);
+  if (f.hold_joint_arrivals) m.set_hold_joint_arrivals(true);
   return m;
 }
 

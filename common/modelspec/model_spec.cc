@@ -51,7 +51,8 @@ bool operator==(const ModelSpec& a, const ModelSpec& b) {
       a.features.hold_unsafe_goals != b.features.hold_unsafe_goals ||
       a.features.hold_patience != b.features.hold_patience ||
       a.features.hold_protected_stall != b.features.hold_protected_stall ||
-      a.features.hold_release_in_the_way != b.features.hold_release_in_the_way)
+      a.features.hold_release_in_the_way != b.features.hold_release_in_the_way ||
+      a.features.hold_joint_arrivals != b.features.hold_joint_arrivals)
     return false;
   return a.kind == ModelKind::kGraphProx ? a.graphprox == b.graphprox : a.mappo_cnn == b.mappo_cnn;
 }

@@ -180,6 +180,22 @@ class PibtStepper {
   // reads them); the array lives as long as the stepper. Done robots' flags
   // are not meaningful.
   const uint8_t* held() const { return held_.data(); }
+  // Arrivals decided one robot at a time, by a policy that moves the robots
+  // itself once this stepper has planned the same state (step()): the goal
+  // rule above tests one arrival against the done robots, so two robots it
+  // lets arrive in the same step can still wall a third off between them
+  // (FeatureSpec::hold_joint_arrivals). begin_arrivals() forgets earlier
+  // arrivals; `positions`, the state step() planned, must stay valid until
+  // end_arrivals().
+  void begin_arrivals(const int32_t* positions);
+  // False when robot i stepping onto its goal now would cut another robot
+  // off from its goal only because of the arrivals noted so far. A robot the
+  // goal rule holds back on its own (yielding) gets true: its hold and the
+  // hold limits decide for it, not the others' arrivals.
+  bool arrival_fits(int i);
+  // Robot i steps onto its goal this step.
+  void note_arrival(int i);
+  void end_arrivals();
   // This episode: table repairs around new done robots, and robot-steps in
   // which a robot was held back from its goal.
   int64_t repairs() const { return repairs_; }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 
 #include "planners/pibt.h"  // PibtStepper; this file holds part of its members
@@ -316,6 +317,35 @@ bool PibtStepper::goal_is_safe(int i) {
     if (!all) return false;
   }
   return safe_[i] != 0;
+}
+
+// ------------------------------------------------------------ joint arrivals
+
+void PibtStepper::begin_arrivals(const int32_t* positions) {
+  end_arrivals();
+  pos_ = positions;
+  ++step_;  // goal_is_safe's answers of step() counted that step's own arrivals
+  for (int i = 0; i < n_; ++i) occ_now_[positions[i]] = i;
+}
+
+bool PibtStepper::arrival_fits(int i) {
+  if (pos_ == nullptr) throw std::logic_error("PibtStepper::arrival_fits before begin_arrivals");
+  return arrivals_.empty() || yielding_[i] || goal_is_safe(i);
+}
+
+void PibtStepper::note_arrival(int i) {
+  const int g = goal_[i];
+  if (arriving_[g]) return;
+  arriving_[g] = 1;
+  arrivals_.push_back(g);
+}
+
+void PibtStepper::end_arrivals() {
+  for (const int u : arrivals_) arriving_[u] = 0;
+  arrivals_.clear();
+  if (pos_ != nullptr)
+    for (int i = 0; i < n_; ++i) occ_now_[pos_[i]] = -1;
+  pos_ = nullptr;
 }
 
 }  // namespace gp

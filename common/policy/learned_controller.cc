@@ -63,16 +63,22 @@ torch::Tensor LearnedController::scaled(const torch::Tensor& logits) const {
   return sampling_.temperature == 1.0 ? logits : logits / sampling_.temperature;
 }
 
-int LearnedController::choose_action(const float* p, const uint8_t* legal) {
+int LearnedController::choose_action(const float* p, const uint8_t* legal, int banned) {
+  const auto allowed = [&](int a) { return legal[a] && a != banned; };
   int choice = kWait;
   if (sampling_.mode == PolicyMode::kArgmax) {
     for (int a = 1; a < kNumActions; ++a)
-      if (legal[a] && p[a] > p[choice]) choice = a;
+      if (allowed(a) && p[a] > p[choice]) choice = a;
     return choice;
   }
   double u = rng_.uniform(), acc = 0.0;
+  if (banned >= 0) {  // draw from the others, in proportion
+    double rest = 0.0;
+    for (int a = 0; a < kNumActions; ++a) rest += allowed(a) ? p[a] : 0.0;
+    u *= rest;
+  }
   for (int a = 0; a < kNumActions; ++a) {
-    if (!legal[a]) continue;
+    if (!allowed(a)) continue;
     choice = a;
     acc += p[a];
     if (u < acc) break;
@@ -102,19 +108,33 @@ void LearnedController::act(const WarehouseSim& sim, uint8_t* actions) {
     pibt_moves_.resize(static_cast<size_t>(sim.num_robots()));
     pibt_.act(sim, nullptr, pibt_moves_.data());
   }
+  const bool joint_arrivals = policy_.spec.features.hold_joint_arrivals;
+  if (joint_arrivals) pibt_.begin_arrivals(sim);
   // Robots choose in row order, so a seed gives the same moves either way.
   const uint8_t* mask = batch_.action_mask.data();
+  const int32_t* next = sim.map().next_table();
   const ActionChooser choose = [&](const torch::Tensor& logits, const int64_t* rows, int64_t count,
                                    int64_t* out) {
     const torch::Tensor probs = torch::softmax(scaled(logits), -1).contiguous();
-    for (int64_t k = 0; k < count; ++k)
-      out[rows[k]] =
-          choose_action(probs.data_ptr<float>() + k * kNumActions, mask + rows[k] * kNumActions);
+    for (int64_t k = 0; k < count; ++k) {
+      const float* p = probs.data_ptr<float>() + k * kNumActions;
+      const uint8_t* legal = mask + rows[k] * kNumActions;
+      const int i = static_cast<int>(rows[k]);
+      int a = choose_action(p, legal);
+      if (joint_arrivals && a != kWait) {
+        const bool arrives = next[sim.positions()[i] * kNumActions + a] == sim.goals()[i];
+        if (arrives && !pibt_.arrival_fits(i)) a = choose_action(p, legal, a);
+        if (a != kWait && next[sim.positions()[i] * kNumActions + a] == sim.goals()[i])
+          pibt_.note_arrival(i);
+      }
+      out[rows[k]] = a;
+    }
   };
   const torch::Tensor chosen =
       (sampling_.ranked ? decide(*policy_.model, in, choose).actions
                         : choose_all(policy_.model->forward(in).logits, choose))
           .contiguous();
+  if (joint_arrivals) pibt_.end_arrivals();
   for (int i = 0, n = sim.num_robots(); i < n; ++i)
     actions[i] = static_cast<uint8_t>(chosen.data_ptr<int64_t>()[i]);
   if (sampling_.shield) shield_.apply(sim, actions);

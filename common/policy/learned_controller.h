@@ -52,8 +52,9 @@ class LearnedController final : public Controller {
  private:
   // The logits divided by the sampling temperature.
   torch::Tensor scaled(const torch::Tensor& logits) const;
-  // One robot's move from its probabilities and legal actions.
-  int choose_action(const float* p, const uint8_t* legal);
+  // One robot's move from its probabilities and legal actions, but for
+  // `banned` (-1: none), drawn from the others in proportion.
+  int choose_action(const float* p, const uint8_t* legal, int banned = -1);
 
   std::string name_;
   PolicySampling sampling_;
