@@ -64,6 +64,7 @@ int run_export(const ExportArgs& a, const CLI::App& cmd) {
     FeatureSpec& f = source.model.spec.features;
     if (cmd.count("--hold-release")) {
       f.hold_release_in_the_way = a.hold_release == "in-the-way";
+      f.hold_release_when_trapped = a.hold_release == "trapped";
       if (a.hold_release == "none") f.hold_patience = f.hold_protected_stall = 0;
     }
     if (cmd.count("--joint-arrivals")) f.hold_joint_arrivals = a.joint_arrivals == "hold";
@@ -139,9 +140,10 @@ Action add_export_command(CLI::App& app) {
   cmd->add_option("--hold-release", args->hold_release,
                   "Which holds on unsafe goals the policy's hold limits let go: any, only "
                   "in-the-way (a held robot every route of the robot it protects passes; "
-                  "model.features.hold_release_in_the_way), or none (the limits set to 0: "
-                  "held as long as PIBT holds them) (default: --from's)")
-      ->check(CLI::IsMember({"any", "in-the-way", "none"}));
+                  "model.features.hold_release_in_the_way), only trapped (a held robot with no "
+                  "move left but onto its goal; model.features.hold_release_when_trapped), or "
+                  "none (the limits set to 0: held as long as PIBT holds them) (default: --from's)")
+      ->check(CLI::IsMember({"any", "in-the-way", "trapped", "none"}));
   cmd->add_option("--joint-arrivals", args->joint_arrivals,
                   "Robots whose arrival on their goals, together with the arrivals chosen before "
                   "them in the same step, would wall another robot off: hold them back "

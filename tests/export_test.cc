@@ -286,6 +286,11 @@ TEST_F(ExportTest, HoldReleaseIsRecordedInEveryFileAndNeedsAHoldLimit) {
                  path("a.pt"), "--hold-release", "any"});
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_FALSE(contains(slurp(path("a.json")), "hold_release_in_the_way"));
+  r = graphprox({"export", "--config", path("held.textproto"), "--from", path("a.pt"), "--out",
+                 path("t.pt"), "--hold-release", "trapped"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(contains(slurp(path("t.json")), "\"hold_release_when_trapped\": true"));
+  EXPECT_FALSE(contains(slurp(path("t.json")), "hold_release_in_the_way"));
   // "none" takes the limit off: the holds last as long as PIBT's.
   EXPECT_TRUE(contains(slurp(path("a.json")), "\"hold_protected_stall\": 16"));
   r = graphprox({"export", "--config", path("held.textproto"), "--from", path("a.pt"), "--out",

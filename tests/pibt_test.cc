@@ -787,6 +787,56 @@ TEST(Pibt, InTheWayReleaseLetsGoOnlyOfHoldsThatStandOnEveryRouteOfTheProtectedRo
   EXPECT_GT(kept, 0) << "every stalled hold stood in the way: the case is not covered";
 }
 
+TEST(Pibt, TrappedReleaseLetsGoOnlyOfHoldsWithNoMoveButTheGoal) {
+  // The hold maze, protected stall 5. With only_when_trapped, a held robot
+  // past the stall is let go only when every neighbour of its node but its
+  // goal is a wall, a done robot or a robot standing there; the other holds
+  // last as long as PIBT's. PIBT's own moves do not change.
+  const HoldMaze maze;
+  const auto& map = maze.map;
+  const int n = maze.n;
+  const Task& task = maze.task;
+  PibtStepper limited(map, n), trapped(map, n);
+  limited.set_hold_limits({0, 5});
+  HoldLimits when_trapped{0, 5};
+  when_trapped.only_when_trapped = true;
+  trapped.set_hold_limits(when_trapped);
+  limited.reset(task.goals.data(), 3);
+  trapped.reset(task.goals.data(), 3);
+  std::vector<int32_t> pos = task.starts, next_limited(n), next_trapped(n);
+  std::vector<uint8_t> done(n, 0);
+  int released = 0, kept = 0;
+  for (int step = 0; step < 200; ++step) {
+    limited.update_priorities(pos.data(), task.goals.data(), done.data());
+    trapped.update_priorities(pos.data(), task.goals.data(), done.data());
+    std::vector<uint8_t> taken(static_cast<size_t>(map->num_nodes()), 0);
+    for (int i = 0; i < n; ++i) taken[pos[i]] = 1;
+    for (int i = 0; i < n; ++i) {
+      if (done[i] || !limited.yielding(i)) continue;
+      SCOPED_TRACE("step " + std::to_string(step) + " robot " + std::to_string(i));
+      if (limited.held()[i]) {  // within the stall: held either way
+        EXPECT_TRUE(trapped.held()[i]);
+        continue;
+      }
+      bool no_move = true;
+      for (int a = 1; a < kNumActions; ++a) {
+        const int u = map->next(pos[i], a);
+        no_move = no_move && (u < 0 || u == task.goals[i] || taken[u]);
+      }
+      EXPECT_EQ(trapped.held()[i] == 0, no_move);
+      released += no_move;
+      kept += !no_move;
+    }
+    limited.step(pos.data(), task.goals.data(), done.data(), next_limited.data());
+    trapped.step(pos.data(), task.goals.data(), done.data(), next_trapped.data());
+    ASSERT_EQ(next_trapped, next_limited) << "step " << step;
+    pos = next_limited;
+    mark_arrivals(pos, task, done);
+  }
+  EXPECT_GT(released, 0) << "no stalled hold was trapped: the case is not covered";
+  EXPECT_GT(kept, 0) << "every stalled hold was trapped: the case is not covered";
+}
+
 TEST(Pibt, ArrivalsThatWallARobotOffOnlyTogetherAreCaught) {
   // Robots 0 and 1 stand beside goals that close column 2 between them; robot
   // 2 must cross it. Either arrival alone leaves a way round, so the goal rule

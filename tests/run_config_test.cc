@@ -418,6 +418,12 @@ TEST_F(RunConfigTest, BadModelSettings) {
                      "needs features.hold_patience or features.hold_protected_stall"});
   expect_bad_config(base +
                         "model {\n  features {\n    priority: true pibt_priority: true\n"
+                        "    hold_unsafe_goals: true hold_release_when_trapped: true\n  }\n}\n",
+                    8,
+                    {"model.features.hold_release_when_trapped",
+                     "needs features.hold_patience or features.hold_protected_stall"});
+  expect_bad_config(base +
+                        "model {\n  features {\n    priority: true pibt_priority: true\n"
                         "    hold_joint_arrivals: true\n  }\n}\n",
                     8, {"model.features.hold_joint_arrivals", "needs features.hold_unsafe_goals"});
   expect_bad_config(base + "model { features { hold_protected_stall: 2000000 } }\n", 5,

@@ -28,6 +28,10 @@ std::optional<FeatureConflict> feature_conflict(const FeatureSpec& spec) {
     return FeatureConflict{"hold_release_in_the_way",
                            "needs features.hold_patience or features.hold_protected_stall: it says "
                            "which holds those limits let go"};
+  if (spec.hold_release_when_trapped && spec.hold_patience == 0 && spec.hold_protected_stall == 0)
+    return FeatureConflict{"hold_release_when_trapped",
+                           "needs features.hold_patience or features.hold_protected_stall: it says "
+                           "which holds those limits let go"};
   if (spec.hold_joint_arrivals && !spec.hold_unsafe_goals)
     return FeatureConflict{"hold_joint_arrivals",
                            "needs features.hold_unsafe_goals: it extends the goal rule's holds to "

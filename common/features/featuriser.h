@@ -88,6 +88,9 @@ struct FeatureSpec {
   // protects is let go past it (HoldLimits::only_in_the_way); elsewhere a
   // hold lasts as long as the expert's. Off by default.
   bool hold_release_in_the_way = false;
+  // With a hold limit: only a held robot with no move left but onto its goal
+  // (HoldLimits::only_when_trapped) is let go past it. Off by default.
+  bool hold_release_when_trapped = false;
   // With hold_unsafe_goals: as robots choose their moves in order (PIBT's
   // with ranked or reserved decoding, else the robots' own), a robot may not step onto its goal
   // when that, together with the arrivals chosen before it this step, would cut another robot off

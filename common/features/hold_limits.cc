@@ -3,7 +3,8 @@
 namespace gp {
 
 HoldLimits hold_limits(const FeatureSpec& spec) {
-  return {spec.hold_patience, spec.hold_protected_stall, spec.hold_release_in_the_way};
+  return {spec.hold_patience, spec.hold_protected_stall, spec.hold_release_in_the_way,
+          spec.hold_release_when_trapped};
 }
 
 }  // namespace gp

@@ -86,6 +86,8 @@ FeatureSpec read_features(const pb::FeatureConfig& m, const FieldReader& r) {
              f.hold_protected_stall);
   if (m.has_hold_release_in_the_way()) f.hold_release_in_the_way = m.hold_release_in_the_way();
   if (m.has_hold_joint_arrivals()) f.hold_joint_arrivals = m.hold_joint_arrivals();
+  if (m.has_hold_release_when_trapped())
+    f.hold_release_when_trapped = m.hold_release_when_trapped();
   if (const auto conflict = feature_conflict(f)) r.fail(conflict->field, conflict->reason);
   return f;
 }
@@ -191,6 +193,7 @@ pb::FeatureConfig to_proto(const FeatureSpec& f) {
     m.set_hold_protected_stall(static_cast<uint32_t>(f.hold_protected_stall));
   if (f.hold_release_in_the_way) m.set_hold_release_in_the_way(true);
   if (f.hold_joint_arrivals) m.set_hold_joint_arrivals(true);
+  if (f.hold_release_when_trapped) m.set_hold_release_when_trapped(true);
   return m;
 }
 

@@ -52,7 +52,8 @@ bool operator==(const ModelSpec& a, const ModelSpec& b) {
       a.features.hold_patience != b.features.hold_patience ||
       a.features.hold_protected_stall != b.features.hold_protected_stall ||
       a.features.hold_release_in_the_way != b.features.hold_release_in_the_way ||
-      a.features.hold_joint_arrivals != b.features.hold_joint_arrivals)
+      a.features.hold_joint_arrivals != b.features.hold_joint_arrivals ||
+      a.features.hold_release_when_trapped != b.features.hold_release_when_trapped)
     return false;
   return a.kind == ModelKind::kGraphProx ? a.graphprox == b.graphprox : a.mappo_cnn == b.mappo_cnn;
 }

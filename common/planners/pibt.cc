@@ -347,7 +347,8 @@ void PibtStepper::update_priorities(const int32_t* positions, const int32_t* goa
     const int k = protects_[i];
     held_[i] = yielding_[i] && !(hold_limits_.past_patience(held_for_[i]) &&
                                  hold_limits_.past_stall(k < 0 ? 0 : waiting_[k]) &&
-                                 (!hold_limits_.only_in_the_way || stands_in_the_way(i, k)));
+                                 (!hold_limits_.only_in_the_way || stands_in_the_way(i, k)) &&
+                                 (!hold_limits_.only_when_trapped || trapped(i)));
   }
   std::sort(order_.begin(), order_.end(), [this](int a, int b) {
     return priority_[a] != priority_[b] ? priority_[a] > priority_[b] : a < b;

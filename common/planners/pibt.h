@@ -86,6 +86,12 @@ struct HoldLimits {
   // robot's cell), where waiting on cannot let it through; any other hold
   // lasts as long as PIBT's.
   bool only_in_the_way = false;
+  // With a limit set: let go only a robot with no move left but onto its
+  // goal (every other neighbour of its node is a wall, a done robot or a
+  // robot standing there now), where waiting on cannot make way; any other
+  // hold lasts as long as PIBT's. With only_in_the_way as well, both must
+  // hold.
+  bool only_when_trapped = false;
 
   bool past_patience(int held_for) const {
     return patience > 0 ? held_for > patience : protected_stall > 0;
@@ -213,6 +219,7 @@ class PibtStepper {
   int stub_blocks(int i, int from);
   int split_at(int cut, const int* nb, int m);
   bool stands_in_the_way(int i, int k);
+  bool trapped(int i) const;
   int piece_of(int u) const;
 
   std::shared_ptr<const GridMap> map_;

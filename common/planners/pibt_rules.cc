@@ -319,6 +319,18 @@ bool PibtStepper::goal_is_safe(int i) {
   return safe_[i] != 0;
 }
 
+// Robot i has no move but onto its goal: every other neighbour of its node is
+// a wall, a done robot or a robot standing there (occ_now_, during
+// update_priorities).
+bool PibtStepper::trapped(int i) const {
+  const int32_t* next = map_->next_table() + pos_[i] * kNumActions;
+  for (int a = 1; a < kNumActions; ++a) {
+    const int u = next[a];
+    if (u >= 0 && u != goal_[i] && !blocked_[u] && occ_now_[u] < 0) return false;
+  }
+  return true;
+}
+
 // ------------------------------------------------------------ joint arrivals
 
 void PibtStepper::begin_arrivals(const int32_t* positions) {
